@@ -1,0 +1,50 @@
+cmake_minimum_required(VERSION 3.25)
+project(vkvr VERSION 0.1.0 LANGUAGES CXX C)
+
+# Release by default: the exact integrator and the harness are numerically heavy.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(VKVR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(VKVR_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+option(VKVR_BUILD_TESTS "Build the GoogleTest unit and regression tests" ON)
+
+find_package(PkgConfig REQUIRED)
+find_package(Vulkan REQUIRED)
+find_package(glm REQUIRED)
+find_package(OpenEXR REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(Threads REQUIRED)
+pkg_check_modules(CERF REQUIRED IMPORTED_TARGET libcerf)
+find_program(GLSLANG_VALIDATOR NAMES glslangValidator glslang REQUIRED)
+
+# Warnings apply to the project's own targets only (not to third-party headers,
+# which are included as SYSTEM by their imported targets).
+add_library(vkvr_warnings INTERFACE)
+target_compile_options(vkvr_warnings INTERFACE -Wall -Wextra -Wpedantic)
+
+if(VKVR_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+add_subdirectory(shaders)
+add_subdirectory(renderer)
+add_subdirectory(harness)
+
+if(VKVR_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()

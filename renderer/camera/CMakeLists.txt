@@ -1,0 +1,1 @@
+target_sources(vkvr_renderer PRIVATE camera.cpp)
