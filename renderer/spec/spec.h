@@ -7,6 +7,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <filesystem>
 #include <map>
 #include <optional>
@@ -44,6 +45,11 @@ struct GridSpec {
   glm::dmat4 transform{1.0};  // column-major glm; JSON holds it row-major
   std::vector<MirrorSpec> symmetry;
   std::optional<std::string> derived;  // e.g. "velocity_magnitude", "pressure"
+  // Format-specific reader settings (e.g. PLOT3D "iblank": "auto"), as strings.
+  std::map<std::string, std::string> reader_options;
+  // What to do with NaN/Inf scalars: "error" (refuse, with their count) or
+  // "zero" (replace by 0 and report the count).
+  std::string nonfinite = "error";
 };
 
 struct DatasetSpec {
@@ -117,6 +123,13 @@ struct RendererSpec {
   std::map<std::string, std::string> approximations; // PT settings, key -> value
 };
 
+// Refusals before allocation, so an absurd request fails clearly instead of
+// exhausting memory. Overridable in the spec.
+struct LimitsSpec {
+  int64_t max_pixels = int64_t(1) << 26;  // 8192 x 8192
+  int64_t max_cells = 50'000'000;         // tetrahedra after splitting
+};
+
 struct Spec {
   int spec_version = 1;
   DatasetSpec dataset;
@@ -128,6 +141,7 @@ struct Spec {
   OpticalModelSpec optical_model;
   ImageSpec image;
   RendererSpec renderer;
+  LimitsSpec limits;
   std::filesystem::path source;  // the spec file it came from (for messages)
 };
 

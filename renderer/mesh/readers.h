@@ -1,0 +1,43 @@
+// Mesh file readers. Each returns the one TetMesh type (cells split into
+// positively oriented tets by mesh/tetrahedralize.h, all fields kept) and
+// throws InputError naming the file and the line or byte offset for bad
+// input (truncation, wrong counts, indices out of range, NaN coordinates,
+// unknown cell types, short binary blocks).
+#pragma once
+
+#include <filesystem>
+#include <map>
+#include <string>
+
+#include "mesh/tet_mesh.h"
+
+namespace vkvr {
+
+// VTK legacy: UNSTRUCTURED_GRID, STRUCTURED_GRID (and STRUCTURED_POINTS),
+// ASCII and BINARY (big-endian), POINT_DATA/CELL_DATA SCALARS and FIELD arrays.
+TetMesh readVtkLegacy(const std::filesystem::path& file);
+
+// VTK XML UnstructuredGrid (.vtu): ascii, base64 binary, appended raw;
+// zlib-compressed blocks.
+TetMesh readVtu(const std::filesystem::path& file);
+
+// Tetrahedral OFF of the classic benchmark data: vertex and tet counts, then
+// "x y z scalar" per vertex, then four indices per tet. Field name "scalar".
+TetMesh readOff(const std::filesystem::path& file);
+
+// AVS UCD ASCII (.inp): nodes, cells (tet, hex, prism, pyr), node/cell data.
+TetMesh readUcd(const std::filesystem::path& file);
+
+// PLOT3D grid (xyz) and optional solution (q) files: single or multiple
+// grids, with or without iblank (blanked points' cells excluded), with or
+// without Fortran record markers, byte order detected. options:
+// "iblank" = auto|yes|no, "multigrid" = auto|yes|no, "gamma" (default 1.4).
+// Fields: density, momentum (3 comp.), energy, and the derived quantities of
+// mesh/derived_fields.h.
+TetMesh readPlot3d(const std::filesystem::path& xyzFile, const std::filesystem::path& qFile,
+                   const std::map<std::string, std::string>& options);
+
+// Dispatches on grid.format ("vtk", "vtu", "off", "ucd", "plot3d").
+TetMesh readMesh(const GridSpec& grid);
+
+}  // namespace vkvr
