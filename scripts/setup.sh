@@ -7,7 +7,7 @@ packages=(
   build-essential cmake ninja-build pkg-config
   libvulkan-dev mesa-vulkan-drivers vulkan-tools glslang-tools spirv-tools
   libglm-dev libopenexr-dev libopencv-dev libgtest-dev libgmock-dev
-  nlohmann-json3-dev libcli11-dev libcerf-dev zlib1g-dev libtbb-dev
+  nlohmann-json3-dev libcli11-dev libcerf-dev zlib1g-dev
   clang libclang-rt-14-dev
   python3-vtk9 python3-numpy
 )
