@@ -1,0 +1,124 @@
+#include "image/image.h"
+
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfInputFile.h>
+#include <ImfOutputFile.h>
+#include <ImfStringAttribute.h>
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "util/atomic_file.h"
+#include "util/error.h"
+
+namespace vkvr {
+namespace {
+
+// One FrameBuffer slice per channel of the interleaved RGBA buffer. `base` is
+// the address of pixel (0, 0) shifted by the data window origin, as OpenEXR
+// addresses pixels by absolute data-window coordinates.
+void addSlices(Imf::FrameBuffer& fb, char* base, const char* const* names, int count,
+               size_t rowStride) {
+  for (int c = 0; c < count; ++c)
+    fb.insert(names[c], Imf::Slice(Imf::FLOAT, base + c * sizeof(float), 4 * sizeof(float),
+                                   rowStride, 1, 1, c == 3 ? 1.0 : 0.0));
+}
+
+const char* const kChannelNames[4] = {"R", "G", "B", "A"};
+
+}  // namespace
+
+void writeExr(const std::filesystem::path& file, const ImageRGBA& image,
+              const std::map<std::string, std::string>& attributes) {
+  if (image.width <= 0 || image.height <= 0 ||
+      image.rgba.size() != size_t(image.width) * size_t(image.height) * 4)
+    throw InputError(file.string(), "", "image to write has inconsistent size " +
+                                            std::to_string(image.width) + "x" +
+                                            std::to_string(image.height));
+  checkWritable(file);
+  writeAtomically(file, [&](const std::filesystem::path& tmp) {
+    try {
+      // ZIP is lossless, so FLOAT pixels come back bit for bit.
+      Imf::Header header(image.width, image.height, 1.0f, Imath::V2f(0, 0), 1.0f,
+                         Imf::INCREASING_Y, Imf::ZIP_COMPRESSION);
+      for (const char* name : kChannelNames) header.channels().insert(name, Imf::Channel(Imf::FLOAT));
+      for (const auto& [key, value] : attributes) header.insert(key, Imf::StringAttribute(value));
+      Imf::OutputFile out(tmp.c_str(), header);
+      Imf::FrameBuffer fb;
+      // The FrameBuffer API wants a mutable base pointer even for writing.
+      char* base = reinterpret_cast<char*>(const_cast<float*>(image.rgba.data()));
+      addSlices(fb, base, kChannelNames, 4, size_t(image.width) * 4 * sizeof(float));
+      out.setFrameBuffer(fb);
+      out.writePixels(image.height);
+    } catch (const InputError&) {
+      throw;
+    } catch (const std::exception& e) {
+      throw InputError(file.string(), "", std::string("cannot write EXR: ") + e.what());
+    }
+  });
+}
+
+ImageFile readExr(const std::filesystem::path& file) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec))
+    throw InputError(file.string(), "", "no such image file");
+  ImageFile result;
+  try {
+    Imf::InputFile in(file.c_str());
+    const Imf::Header& header = in.header();
+    for (const char* name : {"R", "G", "B"})
+      if (!header.channels().findChannel(name))
+        throw InputError(file.string(), "channel list",
+                         std::string("missing colour channel '") + name + "' (expected R, G, B and optionally A)");
+    const Imath::Box2i dw = header.dataWindow();
+    const int64_t w = int64_t(dw.max.x) - dw.min.x + 1, h = int64_t(dw.max.y) - dw.min.y + 1;
+    if (w <= 0 || h <= 0 || w * h > (int64_t(1) << 28))
+      throw InputError(file.string(), "dataWindow",
+                       "implausible image size " + std::to_string(w) + "x" + std::to_string(h));
+    if (!in.isComplete())
+      throw InputError(file.string(), "pixel data", "file is truncated or incomplete");
+    result.image = ImageRGBA(int(w), int(h));
+    Imf::FrameBuffer fb;
+    const size_t rowStride = size_t(w) * 4 * sizeof(float);
+    char* base = reinterpret_cast<char*>(result.image.rgba.data()) -
+                 (int64_t(dw.min.x) * 4 * int64_t(sizeof(float))) - int64_t(dw.min.y) * int64_t(rowStride);
+    // A missing A channel is filled with the slice's fill value, 1.
+    addSlices(fb, base, kChannelNames, 4, rowStride);
+    in.setFrameBuffer(fb);
+    in.readPixels(dw.min.y, dw.max.y);
+    for (auto it = header.begin(); it != header.end(); ++it)
+      if (const auto* s = dynamic_cast<const Imf::StringAttribute*>(&it.attribute()))
+        result.attributes[it.name()] = s->value();
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw InputError(file.string(), "", std::string("unreadable or malformed EXR: ") + e.what());
+  }
+  return result;
+}
+
+void writePngPreview(const std::filesystem::path& file, const ImageRGBA& image) {
+  checkWritable(file);
+  cv::Mat bgr(image.height, image.width, CV_8UC3);
+  for (int y = 0; y < image.height; ++y) {
+    auto* row = bgr.ptr<cv::Vec3b>(y);
+    for (int x = 0; x < image.width; ++x) {
+      const float* p = image.at(x, y);
+      for (int c = 0; c < 3; ++c) {
+        const float v = std::isfinite(p[c]) ? std::clamp(p[c], 0.0f, 1.0f) : 0.0f;
+        row[x][2 - c] = static_cast<uchar>(std::lround(v * 255.0f));
+      }
+    }
+  }
+  writeAtomically(file, [&](const std::filesystem::path& tmp) {
+    if (!cv::imwrite(tmp.string(), bgr))
+      throw InputError(file.string(), "", "cannot write PNG preview");
+  });
+}
+
+}  // namespace vkvr
