@@ -1,0 +1,45 @@
+# libFuzzer targets (clang only; configure with -DVKVR_FUZZ=ON, usually together
+# with -DVKVR_SANITIZE=ON). Each target gets a ctest entry labelled "fuzz" that
+# runs it for VKVR_FUZZ_SECONDS on a corpus seeded from tests/data and the real
+# data; a crash fails the test and leaves the input in build/fuzz/artifacts/.
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "VKVR_FUZZ needs clang (CC=clang CXX=clang++)")
+endif()
+set(VKVR_FUZZ_SECONDS 60 CACHE STRING "seconds per fuzz target in the ctest run")
+
+set(seeds_mesh ${CMAKE_SOURCE_DIR}/tests/data/mesh)
+set(shared ${CMAKE_SOURCE_DIR}/../shared/data)
+
+function(vkvr_fuzz_target name)
+  cmake_parse_arguments(F "" "" "SOURCES;DEFINES;SEEDS" ${ARGN})
+  add_executable(${name} ${F_SOURCES})
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_compile_definitions(${name} PRIVATE ${F_DEFINES})
+  target_link_libraries(${name} PRIVATE vkvr_renderer vkvr_warnings)
+  add_test(NAME fuzz.${name}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzz.sh $<TARGET_FILE:${name}>
+                   ${VKVR_FUZZ_SECONDS} ${CMAKE_CURRENT_BINARY_DIR} ${F_SEEDS})
+  set_tests_properties(fuzz.${name} PROPERTIES LABELS fuzz TIMEOUT 900)
+endfunction()
+
+vkvr_fuzz_target(fuzz_vtk_legacy SOURCES fuzz_mesh_readers.cpp
+  DEFINES VKVR_FUZZ_READER=readVtkLegacy VKVR_FUZZ_EXT="vtk"
+  SEEDS "${seeds_mesh}/*.vtk" "${shared}/vtk_tetramesh_small/tetraMesh.vtk"
+        "${shared}/lox_post_tets_vtk/post.vtk" "${shared}/spx/spx.vtk" "${shared}/torus_tets/torus.vtk")
+vkvr_fuzz_target(fuzz_vtu SOURCES fuzz_mesh_readers.cpp
+  DEFINES VKVR_FUZZ_READER=readVtu VKVR_FUZZ_EXT="vtu"
+  SEEDS "${CMAKE_SOURCE_DIR}/tests/data/vtu/*.vtu" "${seeds_mesh}/*.vtu")
+vkvr_fuzz_target(fuzz_off SOURCES fuzz_mesh_readers.cpp
+  DEFINES VKVR_FUZZ_READER=readOff VKVR_FUZZ_EXT="off"
+  SEEDS "${seeds_mesh}/*.off")
+vkvr_fuzz_target(fuzz_ucd SOURCES fuzz_mesh_readers.cpp
+  DEFINES VKVR_FUZZ_READER=readUcd VKVR_FUZZ_EXT="inp"
+  SEEDS "${seeds_mesh}/*.inp" "${shared}/spx/spx.inp")
+vkvr_fuzz_target(fuzz_plot3d SOURCES fuzz_mesh_readers.cpp
+  DEFINES VKVR_FUZZ_PLOT3D
+  SEEDS "${CMAKE_SOURCE_DIR}/tests/data/plot3d/*.bin")
+vkvr_fuzz_target(fuzz_spec SOURCES fuzz_spec.cpp
+  SEEDS "${CMAKE_SOURCE_DIR}/specs/*.json" "${CMAKE_SOURCE_DIR}/tests/data/spec/*.json")
+vkvr_fuzz_target(fuzz_exr SOURCES fuzz_exr.cpp
+  SEEDS "${CMAKE_SOURCE_DIR}/tests/data/image/*.exr")
