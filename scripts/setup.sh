@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build pkg-config
-  libvulkan-dev mesa-vulkan-drivers vulkan-tools glslang-tools spirv-tools
+  libvulkan-dev mesa-vulkan-drivers vulkan-tools glslang-tools spirv-tools vulkan-validationlayers
   libglm-dev libopenexr-dev libopencv-dev libgtest-dev libgmock-dev
   nlohmann-json3-dev libcli11-dev libcerf-dev zlib1g-dev
   clang libclang-rt-14-dev
