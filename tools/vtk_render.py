@@ -1,0 +1,73 @@
+#!/usr/bin/python3
+"""Renders a vkvr generation spec with VTK's unstructured-grid volume mappers.
+
+    tools/vtk_render.py SPEC -o OUT.exr --mapper projected|raycast|zsweep
+                        [--integrator linear|partial|preintegration|homogeneous]
+
+Writes an RGBA float EXR carrying the resolved spec ("vkvr.spec") and VTK's
+settings ("vkvr.renderer"). Specs VTK cannot represent are refused with the
+parameter named, exit status 2. Needs Debian's python3-vtk9 (run with
+/usr/bin/python3); without an X display it re-runs itself under xvfb-run.
+docs/peers.md documents the mapping.
+"""
+
+import argparse
+import json
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+
+import vkvr_spec  # noqa: E402
+import vtk_scene  # noqa: E402
+from exr_write import write_exr  # noqa: E402
+
+
+def parse_args(argv, description):
+    p = argparse.ArgumentParser(description=description)
+    p.add_argument("spec", help="vkvr generation spec (JSON)")
+    p.add_argument("--mapper", required=True, choices=vtk_scene.MAPPERS)
+    p.add_argument("--integrator", choices=vtk_scene.INTEGRATORS,
+                   help="ray integrator of the raycast and zsweep mappers (default: VTK's own choice)")
+    return p
+
+
+def prepare(args, prog):
+    """The resolved spec, or exit 2 with the refused parameter named."""
+    try:
+        if args.mapper == "projected" and args.integrator is not None:
+            raise vkvr_spec.Refusal("--integrator", "the projected mapper has no ray integrator")
+        spec = vkvr_spec.load(args.spec)
+        vkvr_spec.check_vtk_representable(spec, args.mapper)
+        return spec
+    except vkvr_spec.Refusal as e:
+        sys.stderr.write("%s: %s: %s\n" % (prog, args.spec, e))
+        sys.exit(2)
+
+
+def build_scene(spec, args, prog):
+    try:
+        return vtk_scene.Scene(spec, args.mapper, args.integrator)
+    except vkvr_spec.Refusal as e:
+        sys.stderr.write("%s: %s: %s\n" % (prog, args.spec, e))
+        sys.exit(2)
+
+
+def main(argv):
+    parser = parse_args(argv, __doc__.split("\n\n")[0])
+    parser.add_argument("-o", "--output", required=True, help="output EXR file")
+    args = parser.parse_args(argv)
+    spec = prepare(args, "vtk_render")
+    vtk_scene.ensure_display([os.path.abspath(__file__)] + argv)
+    scene = build_scene(spec, args, "vtk_render")
+    scene.render()
+    attributes = {
+        "vkvr.spec": json.dumps(spec, sort_keys=True, separators=(",", ":")),
+        "vkvr.renderer": json.dumps(scene.settings(), sort_keys=True, separators=(",", ":")),
+    }
+    write_exr(args.output, scene.pixels(), attributes)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

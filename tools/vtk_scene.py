@@ -1,0 +1,384 @@
+"""A vkvr generation spec as a VTK scene: mesh, volume property, camera, window.
+
+Shared by vtk_render.py (one image to EXR) and vtk_time.py (frame times).
+docs/peers.md states the mapping and its assumptions; in short:
+- extinction tau (per world unit) -> VTK scalar opacity tau * U with
+  ScalarOpacityUnitDistance U = 1 / max(tau), so every opacity lies in [0, 1]
+  (VTK's projected-tetrahedra mapper stores it in 8 bits) and VTK's
+  attenuation opacity / U equals tau;
+- colour kappa (williams_max) -> VTK colour: VTK emits colour x attenuation;
+- window -> parallel scale / view angle plus vtkCamera window centre;
+- near/far -> the clipping range (both are depths along the view direction).
+"""
+
+import math
+import os
+import sys
+
+import numpy as np
+import vtk
+from vtk.util import numpy_support
+
+from vkvr_spec import Refusal
+
+MAPPERS = ["projected", "raycast", "zsweep"]
+INTEGRATORS = ["linear", "partial", "preintegration", "homogeneous"]
+
+# vkvr's PLOT3D field names (renderer/mesh/derived_fields.h) -> VTK reader
+# function number and the array it produces.
+PLOT3D_FIELDS = {
+    "density": (100, "Density"),
+    "energy": (163, "StagnationEnergy"),
+    "pressure": (110, "Pressure"),
+    "temperature": (120, "Temperature"),
+    "mach": (112, "MachNumber"),
+    "enthalpy": (130, "Enthalpy"),
+    "entropy": (170, "Entropy"),
+    "kinetic_energy": (144, "KineticEnergy"),
+    "velocity_magnitude": (153, "VelocityMagnitude"),
+}
+
+
+def ensure_display(argv):
+    """VTK 9.1 on Debian renders through GLX only: without a display, re-run under Xvfb."""
+    if os.environ.get("DISPLAY") or os.environ.get("VKVR_XVFB_CHILD"):
+        return
+    env = dict(os.environ, VKVR_XVFB_CHILD="1")
+    cmd = ["xvfb-run", "-a", "-s", "-screen 0 %dx%dx24" % (4096, 4096), sys.executable] + argv
+    try:
+        os.execvpe("xvfb-run", cmd, env)
+    except FileNotFoundError:
+        sys.stderr.write("vtk tools: no X display and no xvfb-run (install xvfb: scripts/setup.sh)\n")
+        sys.exit(1)
+
+
+# ---------------------------------------------------------------- the mesh
+
+def _read_grid(grid, path):
+    fmt, field = grid["format"], grid["derived"] or grid["field"]
+    if fmt == "vtk":
+        reader = vtk.vtkDataSetReader()
+        reader.SetFileName(grid["path"])
+        reader.ReadAllScalarsOn()
+        reader.ReadAllFieldsOn()
+    elif fmt == "vtu":
+        reader = vtk.vtkXMLUnstructuredGridReader()
+        reader.SetFileName(grid["path"])
+    elif fmt == "ucd":
+        reader = vtk.vtkAVSucdReader()
+        reader.SetFileName(grid["path"])
+    elif fmt == "off":
+        return _read_off(grid["path"], path)
+    else:  # plot3d
+        if field not in PLOT3D_FIELDS:
+            raise Refusal(path + ("/derived" if grid["derived"] else "/field"),
+                          "PLOT3D field '%s' not mapped (known: %s)" % (field, ", ".join(PLOT3D_FIELDS)))
+        reader = vtk.vtkMultiBlockPLOT3DReader()
+        reader.SetXYZFileName(grid["path"])
+        reader.SetQFileName(grid["solution"])
+        reader.AutoDetectFormatOn()
+        opts = grid["reader_options"]
+        if "gamma" in opts:
+            reader.SetGamma(float(opts["gamma"]))
+        if opts.get("iblank") in ("yes", "no"):
+            reader.SetIBlanking(opts["iblank"] == "yes")
+        if opts.get("multigrid") in ("yes", "no"):
+            reader.SetMultiGrid(opts["multigrid"] == "yes")
+        reader.AddFunction(PLOT3D_FIELDS[field][0])
+    reader.Update()
+    data = reader.GetOutputDataObject(0)
+    if fmt == "plot3d":
+        append = vtk.vtkAppendFilter()
+        it = data.NewIterator()
+        it.InitTraversal()
+        while not it.IsDoneWithTraversal():
+            append.AddInputData(it.GetCurrentDataObject())
+            it.GoToNextItem()
+        append.Update()
+        data, field = append.GetOutput(), PLOT3D_FIELDS[field][1]
+    if data is None or data.GetNumberOfPoints() == 0:
+        raise Refusal(path + "/path", "VTK read no points from %s" % grid["path"])
+    return data, field
+
+
+def _read_off(file, path):
+    """The classic tetrahedral OFF: counts, 'x y z s' per vertex, 4 indices per tet."""
+    try:
+        tokens = open(file, encoding="ascii").read().split()
+        nv, nt = int(tokens[0]), int(tokens[1])
+        values = np.array(tokens[2:2 + 4 * nv], dtype=float).reshape(nv, 4)
+        tets = np.array(tokens[2 + 4 * nv:2 + 4 * nv + 4 * nt], dtype=np.int64).reshape(nt, 4)
+    except (ValueError, IndexError, UnicodeDecodeError) as e:
+        raise Refusal(path + "/path", "malformed OFF file %s: %s" % (file, e))
+    if tets.size and (tets.min() < 0 or tets.max() >= nv):
+        raise Refusal(path + "/path", "OFF file %s: tet index out of range" % file)
+    ug = vtk.vtkUnstructuredGrid()
+    points = vtk.vtkPoints()
+    points.SetData(numpy_support.numpy_to_vtk(values[:, :3].copy(), deep=True))
+    ug.SetPoints(points)
+    cells = vtk.vtkCellArray()
+    conn = np.hstack([np.full((nt, 1), 4, np.int64), tets]).ravel()
+    cells.SetCells(nt, numpy_support.numpy_to_vtkIdTypeArray(conn, deep=True))
+    ug.SetCells(vtk.VTK_TETRA, cells)
+    scalar = numpy_support.numpy_to_vtk(values[:, 3].copy(), deep=True)
+    scalar.SetName("scalar")
+    ug.GetPointData().AddArray(scalar)
+    return ug, "scalar"
+
+
+def _transform(data, matrix16):
+    m = vtk.vtkMatrix4x4()
+    for r in range(4):
+        for c in range(4):
+            m.SetElement(r, c, matrix16[4 * r + c])
+    t = vtk.vtkTransform()
+    t.SetMatrix(m)
+    f = vtk.vtkTransformFilter()
+    f.SetTransform(t)
+    f.SetInputData(data)
+    f.Update()
+    return f.GetOutput()
+
+
+def _mirror(data, axis, offset):
+    matrix = list(np.eye(4).ravel())
+    matrix[5 * axis] = -1.0
+    matrix[4 * axis + 3] = 2.0 * offset  # x -> 2 offset - x
+    return _transform(data, matrix)
+
+
+def load_mesh(spec):
+    """One tetrahedral vtkUnstructuredGrid with the spec's field as active scalars."""
+    append = vtk.vtkAppendFilter()
+    location = None
+    for i, grid in enumerate(spec["dataset"]["grids"]):
+        path = "/dataset/grids/%d" % i
+        data, name = _read_grid(grid, path)
+        attrs = data.GetPointData() if grid["location"] == "vertex" else data.GetCellData()
+        array = attrs.GetArray(name)
+        if array is None:
+            have = [attrs.GetArrayName(k) for k in range(attrs.GetNumberOfArrays())]
+            raise Refusal(path + "/field", "no %s field '%s' in %s (have: %s)"
+                          % (grid["location"], name, grid["path"], ", ".join(have) or "none"))
+        if array.GetNumberOfComponents() != 1:
+            raise Refusal(path + "/field", "field '%s' has %d components; a scalar is needed"
+                          % (name, array.GetNumberOfComponents()))
+        values = numpy_support.vtk_to_numpy(array).astype(np.float64)
+        bad = ~np.isfinite(values)
+        if bad.any():
+            if grid["nonfinite"] == "error":
+                raise Refusal(path + "/nonfinite", "%d non-finite values in field '%s'"
+                              % (int(bad.sum()), name))
+            values[bad] = 0.0
+        scalars = numpy_support.numpy_to_vtk(values, deep=True)
+        scalars.SetName("vkvr_scalar")
+        # A bare copy with only the chosen field, so that no mapper picks another array.
+        bare = vtk.vtkUnstructuredGrid() if data.IsA("vtkUnstructuredGrid") else data.NewInstance()
+        bare.CopyStructure(data)
+        (bare.GetPointData() if grid["location"] == "vertex" else bare.GetCellData()).SetScalars(scalars)
+        if grid["transform"] != [float(v) for v in np.eye(4).ravel()]:
+            bare = _transform(bare, grid["transform"])
+        pieces = [bare]
+        for m in grid["symmetry"]:
+            pieces += [_mirror(p, "xyz".index(m["mirror"]), m["offset"]) for p in pieces]
+        for p in pieces:
+            append.AddInputData(p)
+        if location not in (None, grid["location"]):
+            raise Refusal(path + "/location", "grids mix vertex and cell data")
+        location = grid["location"]
+    append.Update()
+    tets = vtk.vtkDataSetTriangleFilter()
+    tets.TetrahedraOnlyOn()
+    tets.SetInputData(append.GetOutput())
+    tets.Update()
+    mesh = tets.GetOutput()
+    if mesh.GetNumberOfCells() > spec["limits"]["max_cells"]:
+        raise Refusal("/limits/max_cells", "%d tets exceed the limit" % mesh.GetNumberOfCells())
+    return mesh, location
+
+
+# ----------------------------------------------------- transfer function
+
+def opacity_unit_distance(spec):
+    """U = 1 / max tau: the largest extinction becomes VTK opacity 1."""
+    tau_max = max(p["extinction"] for p in spec["transfer_function"]["points"])
+    return 1.0 / tau_max if tau_max > 0 else 1.0
+
+
+def volume_property(spec):
+    unit = opacity_unit_distance(spec)
+    black = spec["optical_model"]["model"] == "absorption_only"  # g = 0: emit nothing
+    color = vtk.vtkColorTransferFunction()
+    color.SetColorSpaceToRGB()
+    color.ClampingOn()
+    opacity = vtk.vtkPiecewiseFunction()
+    opacity.ClampingOn()
+    for p in spec["transfer_function"]["points"]:
+        c = [0.0, 0.0, 0.0] if black else p["color"]
+        color.AddRGBPoint(p["s"], c[0], c[1], c[2])
+        opacity.AddPoint(p["s"], p["extinction"] * unit)
+    prop = vtk.vtkVolumeProperty()
+    prop.SetColor(color)
+    prop.SetScalarOpacity(opacity)
+    prop.SetScalarOpacityUnitDistance(unit)
+    prop.ShadeOff()
+    prop.SetInterpolationTypeToLinear()
+    prop.IndependentComponentsOn()
+    return prop
+
+
+# ---------------------------------------------------------------- mappers
+
+def default_integrator(location):
+    """What VTK's ray-cast mappers pick by themselves (vtkUnstructuredGridVolumeRayCastMapper.cxx)."""
+    return "homogeneous" if location == "cell" else "preintegration"
+
+
+def make_mapper(name, integrator, mesh):
+    if name == "projected":
+        mapper = vtk.vtkProjectedTetrahedraMapper()
+    elif name == "raycast":
+        mapper = vtk.vtkUnstructuredGridVolumeRayCastMapper()
+    else:
+        mapper = vtk.vtkUnstructuredGridVolumeZSweepMapper()
+    if name != "projected":
+        mapper.SetImageSampleDistance(1.0)  # one ray per pixel, no adaptive coarsening
+        mapper.SetAutoAdjustSampleDistances(0)
+        mapper.SetRayIntegrator({
+            "linear": vtk.vtkUnstructuredGridLinearRayIntegrator,
+            "partial": vtk.vtkUnstructuredGridPartialPreIntegration,
+            "preintegration": vtk.vtkUnstructuredGridPreIntegration,
+            "homogeneous": vtk.vtkUnstructuredGridHomogeneousRayIntegrator,
+        }[integrator]())
+    mapper.SetInputData(mesh)
+    return mapper
+
+
+# ----------------------------------------------------------------- camera
+
+def camera_window(spec):
+    """(left, right, bottom, top, mirror_x): the window VTK renders with centre sampling.
+
+    'corner' sampling puts pixel (i, j) at the window's grid corners; that is
+    centre sampling of a window shifted by half a pixel. A left-handed view
+    (u mirrored) is the right-handed image of the window (-right, -left),
+    mirrored left to right afterwards.
+    """
+    win = spec["view"]["window"]
+    left, right, bottom, top = win["left"], win["right"], win["bottom"], win["top"]
+    if spec["image"]["sample"] == "corner":
+        dx = (right - left) / spec["image"]["width"]
+        dy = (top - bottom) / spec["image"]["height"]
+        left, right = left - 0.5 * dx, right - 0.5 * dx
+        bottom, top = bottom + 0.5 * dy, top + 0.5 * dy
+    mirror = spec["view"]["handedness"] == "left"
+    if mirror:
+        left, right = -right, -left
+    return left, right, bottom, top, mirror
+
+
+def make_camera(spec):
+    view = spec["view"]
+    left, right, bottom, top, _ = camera_window(spec)
+    half_w, half_h = 0.5 * (right - left), 0.5 * (top - bottom)
+    cam = vtk.vtkCamera()
+    cam.SetPosition(*view["eye"])
+    cam.SetFocalPoint(*view["look_at"])
+    cam.SetViewUp(*view["up"])
+    cam.OrthogonalizeViewUp()
+    # vtkCamera: x range (WindowCenter.x -/+ 1) * half width, likewise y.
+    cam.SetWindowCenter(0.5 * (left + right) / half_w, 0.5 * (bottom + top) / half_h)
+    if view["projection"] == "orthographic":
+        cam.ParallelProjectionOn()
+        cam.SetParallelScale(half_h)
+    else:
+        cam.ParallelProjectionOff()
+        cam.UseHorizontalViewAngleOff()
+        cam.SetViewAngle(math.degrees(2.0 * math.atan(half_h / view["view_plane_distance"])))
+    cam.SetClippingRange(max(view["near"], 1e-6 * view["far"]), view["far"])
+    return cam
+
+
+# ----------------------------------------------------------------- scene
+
+class Scene:
+    """Everything built once; render() draws one frame, pixels() reads it back."""
+
+    def __init__(self, spec, mapper_name, integrator):
+        self.spec = spec
+        self.mesh, self.location = load_mesh(spec)
+        if mapper_name != "projected" and integrator is None:
+            integrator = default_integrator(self.location)
+        self.mapper_name, self.integrator = mapper_name, integrator
+        self.samples = spec["image"]["samples_per_pixel"]
+        self.width = spec["image"]["width"] * self.samples
+        self.height = spec["image"]["height"] * self.samples
+
+        self.volume = vtk.vtkVolume()
+        self.volume.SetMapper(make_mapper(mapper_name, integrator, self.mesh))
+        self.volume.SetProperty(volume_property(spec))
+        self.renderer = vtk.vtkRenderer()
+        self.renderer.SetBackground(*spec["background"]["color"])
+        self.renderer.SetBackgroundAlpha(0.0)
+        self.renderer.AddVolume(self.volume)
+        self.renderer.SetActiveCamera(make_camera(spec))
+        self.renderer.AutomaticLightCreationOff()
+        self.renderer.SetUseFXAA(False)
+        self.window = vtk.vtkRenderWindow()
+        self.window.SetOffScreenRendering(1)
+        self.window.SetMultiSamples(0)  # no MSAA: one sample at each pixel centre
+        self.window.SetAlphaBitPlanes(1)
+        self.window.AddRenderer(self.renderer)
+        self.window.SetSize(self.width, self.height)
+        # VTK 9.1's projected-tetrahedra mapper draws nothing in the first
+        # frame of a new window (seen under Mesa llvmpipe); one warm-up frame.
+        self.render()
+
+    def render(self):
+        self.window.Render()
+        self.window.WaitForCompletion()
+
+    def pixels(self):
+        """H x W x 4 float32, row 0 at the top (after spec origin, mirror and supersampling)."""
+        array = vtk.vtkFloatArray()
+        self.window.GetRGBAPixelData(0, 0, self.width - 1, self.height - 1, 0, array)
+        rgba = numpy_support.vtk_to_numpy(array).reshape(self.height, self.width, 4)[::-1]
+        n = self.samples
+        if n > 1:  # the N x N sub-pixel centres of each pixel, box-filtered
+            rgba = rgba.reshape(self.height // n, n, self.width // n, n, 4).mean(axis=(1, 3))
+        if camera_window(self.spec)[4]:
+            rgba = rgba[:, ::-1]
+        if self.spec["image"]["origin"] == "bottom_left":
+            rgba = rgba[::-1]
+        return np.ascontiguousarray(rgba, dtype=np.float32)
+
+    def settings(self):
+        """What vkvr.renderer records: enough to rerun and to know what VTK did."""
+        cam = self.renderer.GetActiveCamera()
+        caps = self.window.ReportCapabilities().splitlines()
+        gl = [line.split(":", 1)[1].strip() for line in caps if line.startswith("OpenGL renderer string")]
+        s = {
+            "method": "vtk",
+            "vtk_version": vtk.vtkVersion.GetVTKVersion(),
+            "mapper": self.mapper_name,
+            "vtk_mapper_class": self.volume.GetMapper().GetClassName(),
+            "integrator": self.integrator,
+            "scalar_opacity_unit_distance": self.volume.GetProperty().GetScalarOpacityUnitDistance(),
+            "tetrahedralization": "vtkDataSetTriangleFilter (TetrahedraOnly)",
+            "tets": self.mesh.GetNumberOfCells(),
+            "field_location": self.location,
+            "framebuffer": "8-bit RGBA window (read back as float)",
+            "window_size": [self.width, self.height],
+            "samples_per_pixel": self.samples,
+            "clipping_range": list(cam.GetClippingRange()),
+            "parallel_projection": bool(cam.GetParallelProjection()),
+            "parallel_scale": cam.GetParallelScale(),
+            "view_angle": cam.GetViewAngle(),
+            "window_center": list(cam.GetWindowCenter()),
+            "opengl_renderer": gl[0] if gl else "unknown",
+        }
+        if self.mapper_name == "projected":
+            mapper = self.volume.GetMapper()
+            if hasattr(mapper, "GetUseFloatingPointFrameBuffer"):
+                s["use_floating_point_frame_buffer"] = bool(mapper.GetUseFloatingPointFrameBuffer())
+        return s
