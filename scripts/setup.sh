@@ -9,7 +9,7 @@ packages=(
   libglm-dev libopenexr-dev libopencv-dev libgtest-dev libgmock-dev
   nlohmann-json3-dev libcli11-dev libcerf-dev zlib1g-dev
   clang libclang-rt-14-dev
-  python3-vtk9 python3-numpy
+  python3-vtk9 python3-numpy xvfb xauth
 )
 
 missing=()
