@@ -33,6 +33,7 @@ enum class Handedness { Right, Left };
 struct MirrorSpec {
   int axis = 0;         // 0 = x, 1 = y, 2 = z
   double offset = 0.0;  // the mirror plane is axis = offset (after the transform)
+  bool operator==(const MirrorSpec&) const = default;
 };
 
 struct GridSpec {
@@ -50,6 +51,11 @@ struct GridSpec {
   // What to do with NaN/Inf scalars: "error" (refuse, with their count) or
   // "zero" (replace by 0 and report the count).
   std::string nonfinite = "error";
+  // Intra-cell interpolation (the paper's "intra-cell interpolation
+  // information"): "linear" in each tetrahedron of the conforming tet split
+  // for vertex data, constant per cell for cell data. The only one rendered.
+  std::string interpolation = "linear";
+  bool operator==(const GridSpec&) const = default;
 };
 
 struct DatasetSpec {
@@ -57,12 +63,14 @@ struct DatasetSpec {
   std::string coordinate_system = "cartesian";
   Handedness handedness = Handedness::Right;
   std::string precision = "float64";
+  bool operator==(const DatasetSpec&) const = default;
 };
 
 struct TransferPoint {
   double s = 0.0;
   glm::dvec3 color{0.0};   // kappa (williams_max) or glow (wilhelms_van_gelder)
   double extinction = 0.0; // tau, per unit world length
+  bool operator==(const TransferPoint&) const = default;
 };
 
 // Exactly the paper's table: below s_1 the first entry, above s_n the last,
@@ -70,6 +78,7 @@ struct TransferPoint {
 struct TransferFunctionSpec {
   std::string color_model = "rgb";
   std::vector<TransferPoint> points;
+  bool operator==(const TransferFunctionSpec&) const = default;
 };
 
 struct BackgroundSpec {
@@ -77,6 +86,7 @@ struct BackgroundSpec {
   glm::dvec3 color{0.0};
   glm::dvec3 color2{1.0};   // checkerboard only
   double square_size = 16;  // checkerboard square side, in pixels
+  bool operator==(const BackgroundSpec&) const = default;
 };
 
 struct LightingSpec {
@@ -86,14 +96,17 @@ struct LightingSpec {
     std::string type;  // "directional" | "point"
     glm::dvec3 position_or_direction{0.0};
     glm::dvec3 color{1.0};
+    bool operator==(const Light&) const = default;
   };
   std::vector<Light> lights;
+  bool operator==(const LightingSpec&) const = default;
 };
 
 struct ObjectSpec {
   std::string type;  // e.g. "opaque_mesh"; renderers refuse types they cannot draw
   std::filesystem::path path;
   glm::dvec3 color{1.0};
+  bool operator==(const ObjectSpec&) const = default;
 };
 
 struct ViewSpec {
@@ -103,11 +116,13 @@ struct ViewSpec {
   double view_plane_distance = 1.0;
   double near = 0.01, far = 100.0;  // depth range along -w
   Handedness handedness = Handedness::Right;
+  bool operator==(const ViewSpec&) const = default;
 };
 
 struct OpticalModelSpec {
   OpticalModel model = OpticalModel::AbsorptionEmission;
   Glow glow = Glow::WilliamsMax;
+  bool operator==(const OpticalModelSpec&) const = default;
 };
 
 struct ImageSpec {
@@ -116,11 +131,16 @@ struct ImageSpec {
   ImageOrigin origin = ImageOrigin::TopLeft;
   int samples_per_pixel = 1;  // N: an N x N stratified pattern when N > 1
   std::string format = "exr";
+  // Pixel values as stored: raw linear intensities (no gamma, no tone
+  // mapping), single-precision floats, losslessly stored.
+  std::string pixel_type = "float32";
+  bool operator==(const ImageSpec&) const = default;
 };
 
 struct RendererSpec {
   std::string method = "exact";                      // "exact" | "pt"
   std::map<std::string, std::string> approximations; // PT settings, key -> value
+  bool operator==(const RendererSpec&) const = default;
 };
 
 // Refusals before allocation, so an absurd request fails clearly instead of
@@ -128,6 +148,7 @@ struct RendererSpec {
 struct LimitsSpec {
   int64_t max_pixels = int64_t(1) << 26;  // 8192 x 8192
   int64_t max_cells = 50'000'000;         // tetrahedra after splitting
+  bool operator==(const LimitsSpec&) const = default;
 };
 
 struct Spec {
@@ -143,6 +164,8 @@ struct Spec {
   RendererSpec renderer;
   LimitsSpec limits;
   std::filesystem::path source;  // the spec file it came from (for messages)
+  std::string description;       // free text: what the image is for
+  bool operator==(const Spec&) const = default;
 };
 
 // Reads, validates and resolves a spec file. Throws InputError naming the file,
@@ -161,5 +184,15 @@ void checkSpecFiles(const Spec& spec);
 // The fully resolved spec with every default explicit (paths absolute).
 nlohmann::json toJson(const Spec& spec);
 std::string toJsonString(const Spec& spec);  // compact, stable key order
+
+// The spec's spelling of each enumerator (e.g. "orthographic", "top_left").
+const char* toString(FieldLocation v);
+const char* toString(Projection v);
+const char* toString(OpticalModel v);
+const char* toString(Glow v);
+const char* toString(BackgroundType v);
+const char* toString(SamplePoint v);
+const char* toString(ImageOrigin v);
+const char* toString(Handedness v);
 
 }  // namespace vkvr
