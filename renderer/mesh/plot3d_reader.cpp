@@ -86,9 +86,12 @@ struct Layout {
   size_t trailingZeros = 0;
 };
 
-// A variant that does not fit: how far it got and why.
+// A variant that does not fit: where and why, and how much of the file it
+// had explained (the start of the record it failed on) so that the reading
+// that got furthest names the error.
 struct Misfit {
   size_t offset = 0;
+  size_t progress = 0;
   std::string what;
 };
 
@@ -100,6 +103,7 @@ class LayoutWalker {
 
   // Opens a record of `length` bytes; false (with a misfit) if it does not fit.
   bool open(size_t length, const char* what) {
+    recordStart_ = pos_;
     if (v_.markers) {
       if (!have(4, what)) return false;
       const uint32_t marker = dec_.get<uint32_t>(pos_);
@@ -126,7 +130,7 @@ class LayoutWalker {
                                    v_.describe() + ")");
   }
   bool fail(size_t offset, std::string what) {
-    misfit_ = Misfit{offset, std::move(what)};
+    misfit_ = Misfit{offset, recordStart_, std::move(what)};
     return false;
   }
 
@@ -151,10 +155,12 @@ class LayoutWalker {
         if (d < 1 || size_t(d) > bytes_.size()) return fail(at, "implausible grid dimension " + std::to_string(d));
         dims[size_t(g)][size_t(a)] = d;
       }
+    // Bounds the byte counts below far from overflow; the data records then
+    // check the dimensions against the file.
     for (const auto& d : dims)
-      if (double(d[0]) * d[1] * d[2] * v_.realSize > double(bytes_.size()))
-        return fail(pos_, "grid dimensions " + std::to_string(d[0]) + "x" + std::to_string(d[1]) + "x" +
-                              std::to_string(d[2]) + " exceed the file size");
+      if (double(d[0]) * d[1] * d[2] > 1e12)
+        return fail(pos_, "implausible grid dimensions " + std::to_string(d[0]) + "x" + std::to_string(d[1]) + "x" +
+                              std::to_string(d[2]));
     return close(length, "the grid dimensions");
   }
 
@@ -176,6 +182,7 @@ class LayoutWalker {
   Variant v_;
   Decoder dec_;
   size_t pos_ = 0;
+  size_t recordStart_ = 0;
   Misfit misfit_;
 };
 
@@ -223,9 +230,11 @@ std::optional<Layout> fitSolution(const std::vector<uint8_t>& bytes, const Varia
   return ok ? std::optional<Layout>(layout) : std::nullopt;
 }
 
-// Keeps the best fit: exact before padded, less padding first; an equal tie
-// between different variants is ambiguous. Remembers the misfit that got
-// furthest for the error message.
+// Keeps the best fit: an exact one, else the one leaving the most zero
+// padding (a reading that consumes more, e.g. with iblank or float64, would
+// take part of the padding as data: all-zero iblank, or garbage reals). An
+// equal tie between different variants is ambiguous. Remembers the misfit
+// that got furthest for the error message.
 struct FitChooser {
   std::optional<Layout> best;
   bool ambiguous = false;
@@ -234,10 +243,14 @@ struct FitChooser {
 
   void offer(std::optional<Layout> fit, const Misfit& misfit) {
     if (!fit) {
-      if (misfit.offset > furthest.offset || furthest.what.empty()) furthest = misfit;
+      if (misfit.progress > furthest.progress || furthest.what.empty()) furthest = misfit;
       return;
     }
-    if (!best || fit->trailingZeros < best->trailingZeros) {
+    auto better = [](const Layout& a, const Layout& b) {
+      return (a.trailingZeros == 0) != (b.trailingZeros == 0) ? a.trailingZeros == 0
+                                                              : a.trailingZeros > b.trailingZeros;
+    };
+    if (!best || better(*fit, *best)) {
       best = std::move(fit);
       ambiguous = false;
     } else if (fit->trailingZeros == best->trailingZeros) {
