@@ -31,6 +31,11 @@ struct MeshDiagnostics {
   int64_t inverted_cells = 0;    // negative orientation; reoriented
   int64_t blanked_points = 0;    // PLOT3D iblank == 0 points
   int64_t dropped_cells = 0;     // cells not kept (blanked, degenerate)
+  // Tets (after splitting) dropped for zero volume. A source cell losing some
+  // but not all of its tets counts in degenerate_cells; losing all, in
+  // dropped_cells too.
+  int64_t degenerate_tets = 0;
+  int64_t skipped_cells = 0;     // non-volume cells (triangles, lines, ...) ignored
   std::vector<std::string> notes;
 };
 
@@ -53,6 +58,11 @@ struct TetTopology {
     int8_t face;
   };
   std::vector<BoundaryFace> boundary;
+  // Faces shared by more than two tets (a non-conforming or overlapping mesh):
+  // how many distinct faces, and every (tet, face) on them. They are left
+  // unlinked (neighbor -1) and are not boundary faces.
+  int64_t nonmanifold_faces = 0;
+  std::vector<BoundaryFace> nonmanifold;
 };
 
 TetTopology buildTopology(const TetMesh& mesh);
@@ -69,6 +79,7 @@ struct Volume {
   TetMesh mesh;                  // points in world space (after transform)
   FieldLocation location = FieldLocation::Vertex;
   std::vector<double> scalar;    // per vertex or per tet, by location
+  std::string field;             // the field it came from (name[component] for vectors)
   TetTopology topology;
 };
 

@@ -1,0 +1,136 @@
+// vkvr info FILE: what a mesh holds (counts, bounds, fields and their ranges,
+// boundary faces, degenerate / inverted / blanked cells), or an EXR image's
+// size and its vkvr.spec / vkvr.renderer header attributes.
+#include <cmath>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cmd/commands.h"
+#include "image/image.h"
+#include "mesh/readers.h"
+#include "util/error.h"
+
+namespace vkvr::cmd {
+namespace {
+
+struct InfoOptions {
+  std::string file, format, solution;
+  std::vector<std::string> options;
+};
+
+std::string lower(std::string s) {
+  for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// The format from the extension, as documented in the command's help.
+std::string guessFormat(const InfoOptions& o) {
+  const std::string ext = lower(std::filesystem::path(o.file).extension().string());
+  if (ext == ".vtk") return "vtk";
+  if (ext == ".vtu") return "vtu";
+  if (ext == ".off") return "off";
+  if (ext == ".inp") return "ucd";
+  if (ext == ".exr") return "exr";
+  if (ext == ".xyz" || ext == ".x" || ext == ".g" || (ext == ".bin" && !o.solution.empty())) return "plot3d";
+  throw InputError(o.file, "", "cannot tell the format from the extension '" + ext +
+                                   "'; give --format vtk|vtu|off|ucd|plot3d|exr");
+}
+
+void printExr(const std::string& file) {
+  const ImageFile img = readExr(file);
+  std::cout << "file: " << file << "\nformat: exr\nsize: " << img.image.width << " x " << img.image.height
+            << "\nchannels: R G B A, float32 (a missing A reads as 1)\n";
+  for (const char* key : {kSpecAttribute, kRendererAttribute}) {
+    const auto it = img.attributes.find(key);
+    std::cout << key << ": " << (it == img.attributes.end() ? "(absent)" : it->second) << "\n";
+  }
+  for (const auto& [key, value] : img.attributes)
+    if (key != kSpecAttribute && key != kRendererAttribute) std::cout << "attribute " << key << ": " << value << "\n";
+}
+
+void printMesh(const InfoOptions& o, const std::string& format) {
+  GridSpec grid;
+  grid.path = o.file;
+  grid.format = format;
+  grid.solution_path = o.solution;
+  for (const std::string& kv : o.options) {
+    const size_t eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0) throw InputError("", "--option " + kv, "expected KEY=VALUE");
+    grid.reader_options[kv.substr(0, eq)] = kv.substr(eq + 1);
+  }
+  const TetMesh mesh = readMesh(grid);
+  const TetTopology topo = buildTopology(mesh);
+  const MeshDiagnostics& d = mesh.diagnostics;
+
+  std::cout << "file: " << o.file << "\n";
+  if (!o.solution.empty()) std::cout << "solution: " << o.solution << "\n";
+  std::cout << "format: " << format << "\npoints: " << mesh.points.size() << "\ntets: " << mesh.tets.size()
+            << "\nsource cells:";
+  for (const auto& [type, count] : d.source_cells) std::cout << " " << type << " " << count;
+  std::cout << "\n";
+  if (!mesh.points.empty()) {
+    glm::dvec3 lo = mesh.points[0], hi = lo;
+    for (const glm::dvec3& p : mesh.points) {
+      lo = glm::min(lo, p);
+      hi = glm::max(hi, p);
+    }
+    std::cout << "bounds: x [" << lo.x << ", " << hi.x << "] y [" << lo.y << ", " << hi.y << "] z [" << lo.z
+              << ", " << hi.z << "]\n";
+  }
+  double volume = 0;
+  for (const auto& t : mesh.tets)
+    volume += signedVolume(mesh.points[size_t(t[0])], mesh.points[size_t(t[1])], mesh.points[size_t(t[2])],
+                           mesh.points[size_t(t[3])]);
+  std::cout << "volume: " << volume << "\nfields:" << (mesh.fields.empty() ? " none" : "") << "\n";
+  for (const MeshField& f : mesh.fields) {
+    std::cout << "  " << f.name << " (" << (f.location == FieldLocation::Vertex ? "vertex" : "cell") << ", "
+              << f.components << (f.components == 1 ? " component)" : " components)");
+    const size_t k = size_t(f.components);
+    int64_t nonfinite = 0;
+    for (size_t c = 0; c < k; ++c) {
+      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+      for (size_t i = c; i < f.values.size(); i += k) {
+        if (!std::isfinite(f.values[i])) {
+          ++nonfinite;
+          continue;
+        }
+        lo = std::min(lo, f.values[i]);
+        hi = std::max(hi, f.values[i]);
+      }
+      std::cout << " [" << lo << ", " << hi << "]";
+    }
+    if (nonfinite) std::cout << " (" << nonfinite << " NaN/Inf)";
+    std::cout << "\n";
+  }
+  std::cout << "boundary faces: " << topo.boundary.size() << "\nnon-manifold faces: " << topo.nonmanifold_faces
+            << "\ndegenerate cells: " << d.degenerate_cells << " (" << d.degenerate_tets
+            << " zero-volume tets dropped)\ninverted cells: " << d.inverted_cells
+            << " (reoriented)\nblanked points: " << d.blanked_points << "\ndropped cells: " << d.dropped_cells
+            << "\nskipped non-volume cells: " << d.skipped_cells << "\n";
+  for (const std::string& n : d.notes) std::cout << "note: " << n << "\n";
+}
+
+}  // namespace
+
+void registerInfoCommand(CLI::App& app) {
+  auto o = std::make_shared<InfoOptions>();
+  auto* info = app.add_subcommand("info", "Describe a mesh (counts, bounds, fields, boundary, bad cells) or an EXR");
+  info->add_option("FILE", o->file, "mesh (.vtk .vtu .off .inp, PLOT3D .xyz/.bin) or image (.exr)")->required();
+  info->add_option("--format", o->format, "vtk|vtu|off|ucd|plot3d|exr (default: from the extension)")
+      ->check(CLI::IsMember({"vtk", "vtu", "off", "ucd", "plot3d", "exr"}));
+  info->add_option("--solution", o->solution, "PLOT3D solution (q) file");
+  info->add_option("--option", o->options, "reader option KEY=VALUE (PLOT3D: iblank, multigrid, gamma)");
+  info->callback([o] {
+    const std::string format = o->format.empty() ? guessFormat(*o) : o->format;
+    if (format == "exr")
+      printExr(o->file);
+    else
+      printMesh(*o, format);
+  });
+}
+
+}  // namespace vkvr::cmd

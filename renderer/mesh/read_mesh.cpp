@@ -1,0 +1,16 @@
+#include "mesh/readers.h"
+#include "util/error.h"
+
+namespace vkvr {
+
+TetMesh readMesh(const GridSpec& grid) {
+  if (grid.format == "vtk") return readVtkLegacy(grid.path);
+  if (grid.format == "vtu") return readVtu(grid.path);
+  if (grid.format == "off") return readOff(grid.path);
+  if (grid.format == "ucd") return readUcd(grid.path);
+  if (grid.format == "plot3d") return readPlot3d(grid.path, grid.solution_path, grid.reader_options);
+  throw InputError(grid.path.string(), "", "unknown mesh format '" + grid.format +
+                                               "' (expected vtk, vtu, off, ucd or plot3d)");
+}
+
+}  // namespace vkvr
