@@ -12,6 +12,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <set>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -529,6 +530,52 @@ json gridJson(const GridSpec& g) {
   return j;
 }
 
+// nlohmann keeps the last of duplicate keys silently; a spec saying "near"
+// twice is ambiguous, so the parse callback tracks the JSON path and refuses.
+class DuplicateKeyCheck {
+ public:
+  explicit DuplicateKeyCheck(const Context& ctx) : ctx_(ctx) {}
+
+  bool operator()(int, json::parse_event_t event, json& parsed) {
+    using E = json::parse_event_t;
+    switch (event) {
+      case E::object_start: frames_.push_back({false, 0, {}, {}}); break;
+      case E::array_start: frames_.push_back({true, 0, {}, {}}); break;
+      case E::key: {
+        Frame& f = frames_.back();
+        f.key = parsed.get<std::string>();
+        if (!f.keys.insert(f.key).second) fail(ctx_, pointer(), "duplicate key; each key may appear once");
+        break;
+      }
+      case E::object_end:
+      case E::array_end:
+        frames_.pop_back();
+        completed();
+        break;
+      case E::value: completed(); break;
+    }
+    return true;
+  }
+
+ private:
+  struct Frame {
+    bool array;
+    size_t index;
+    std::string key;
+    std::set<std::string> keys;
+  };
+  void completed() {
+    if (!frames_.empty() && frames_.back().array) ++frames_.back().index;
+  }
+  std::string pointer() const {
+    std::string p;
+    for (const Frame& f : frames_) p += "/" + (f.array ? std::to_string(f.index) : pointerToken(f.key));
+    return p;
+  }
+  const Context& ctx_;
+  std::vector<Frame> frames_;
+};
+
 int lineOf(const std::string& text, size_t byte, int* column) {
   int line = 1, col = 1;
   for (size_t i = 0; i < byte && i < text.size(); ++i) {
@@ -606,9 +653,10 @@ Spec loadSpec(const fs::path& file) {
   std::ostringstream buffer;
   buffer << in.rdbuf();
   const std::string text = buffer.str();
+  const Context ctx{file.string(), fs::absolute(file).parent_path()};
   json doc;
   try {
-    doc = json::parse(text);
+    doc = json::parse(text, DuplicateKeyCheck(ctx));
   } catch (const json::parse_error& e) {
     // e.byte is the 1-based offset of the last character read; report line:column.
     int column = 0;
@@ -633,7 +681,7 @@ Spec loadSpec(const fs::path& file) {
     throw InputError(file.string(), where, "invalid JSON: " + what.substr(what.find(']') + 2) +
                                                "; expected a finite number");
   }
-  Spec spec = parseSpec(doc, fs::absolute(file).parent_path(), file.string());
+  Spec spec = parseSpec(doc, ctx.baseDir, ctx.source);
   checkSpecFiles(spec);
   return spec;
 }

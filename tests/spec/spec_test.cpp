@@ -572,6 +572,23 @@ TEST_F(SpecFiles, SyntaxErrorsGiveLineAndColumn) {
   }
 }
 
+TEST_F(SpecFiles, DuplicateKeysAreRefusedWithTheirPath) {
+  for (const auto& [text, where] : std::vector<std::pair<std::string, std::string>>{
+           {R"({"spec_version": 1, "view": {"near": 1, "far": 5, "near": 2}})", "/view/near"},
+           {R"({"a": [{"s": 0}, {"s": 1, "s": 2}]})", "/a/1/s"},
+           {R"({"a": [[1, 2], {"x": {"y": 0}, "z": [3], "z": 4}]})", "/a/1/z"},
+           {R"({"spec_version": 1, "spec_version": 1})", "/spec_version"}}) {
+    const fs::path file = write("d.json", text);
+    try {
+      loadSpec(file);
+      ADD_FAILURE() << text;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.where(), where) << e.what();
+      EXPECT_NE(e.detail().find("duplicate key"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST_F(SpecFiles, TruncatedAndEmptyFiles) {
   for (const auto& [text, where] : std::vector<std::pair<std::string, std::string>>{
            {"", "line 1, column 1"}, {"{\n  \"spec_version\": 1,\n", "line 3, column 1"}}) {
