@@ -411,7 +411,8 @@ struct VtuFile {
       }
       // zlib cannot expand more than ~1032:1; refuse absurd sizes before allocating.
       const uint64_t bound = 1032 * compressedTotal + 1024;
-      if (compressedTotal > payload.capacity() || blockSize > bound || lastSize > blockSize)
+      // (VTK writes its block size, 32768, even for one short block.)
+      if (compressedTotal > payload.capacity() || (nblocks > 1 && blockSize > bound) || lastSize > blockSize)
         throw InputError(path, where, "compression header inconsistent (compressed sizes total " +
                                           std::to_string(compressedTotal) + ", block size " + std::to_string(blockSize) +
                                           ", last block " + std::to_string(lastSize) + ")");
