@@ -323,6 +323,24 @@ TEST(VtuReader, LowerDimensionalCellsAreSkippedAndCounted) {
   EXPECT_EQ(m.findField("material")->values.size(), 12u);
 }
 
+// Files written by VTK's own vtkXMLUnstructuredGridWriter (tests/data/vtu/
+// make_vtu.py): the same mesh, so the same expectations.
+class VtuWrittenByVtkTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(VtuWrittenByVtkTest, ReadsMixedCellsWithFields) {
+  expectMixedMesh(readVtu(fs::path(VKVR_TEST_DATA) / "vtu" / GetParam()), 1);
+}
+
+INSTANTIATE_TEST_SUITE_P(VtkWriter, VtuWrittenByVtkTest,
+                         ::testing::Values("mixed_ascii.vtu", "mixed_binary.vtu", "mixed_binary_zlib_blocks.vtu",
+                                           "mixed_appended_raw.vtu", "mixed_appended_raw_zlib_uint64_big.vtu",
+                                           "mixed_appended_base64_zlib.vtu"),
+                         [](const auto& info) {
+                           std::string n = info.param.substr(6, info.param.size() - 10);
+                           std::replace(n.begin(), n.end(), '_', 'X');
+                           return n;
+                         });
+
 // ---- Corrupt files -----------------------------------------------------------
 
 template <typename F>
@@ -448,6 +466,12 @@ TEST(VtuRealData, PostVtkRewrittenAsVtuMatchesTheLegacyReader) {
     EXPECT_NEAR(*hi, 1.64124, 1e-5);
     EXPECT_EQ(m.diagnostics.source_cells.at("tetra"), 8750);
   }
+  // The same mesh as VTK itself writes it (appended raw, zlib, Int64 ids).
+  const TetMesh m = readVtu(fs::path(VKVR_TEST_DATA) / "vtu/post_vtk_appended_zlib.vtu");
+  EXPECT_EQ(m.points, legacy.points);
+  EXPECT_EQ(m.tets, legacy.tets);
+  ASSERT_NE(m.findField("Pressure"), nullptr);
+  EXPECT_EQ(m.findField("Pressure")->values, pressure->values);
 }
 
 }  // namespace
