@@ -30,6 +30,7 @@ REQUIRED = object()  # marks keys without a default
 # Every key the format defines, with its default.
 DEFAULTS = {
     "spec_version": 1,
+    "description": "",
     "dataset": {"grids": REQUIRED, "coordinate_system": "cartesian", "handedness": "right",
                 "precision": "float64"},
     "transfer_function": {"color_model": "rgb", "points": REQUIRED},
@@ -43,13 +44,13 @@ DEFAULTS = {
              "view_plane_distance": 1.0, "near": 0.01, "far": 100.0, "handedness": "right"},
     "optical_model": {"model": "absorption_emission", "glow": "williams_max"},
     "image": {"width": 512, "height": 512, "sample": "center", "origin": "top_left",
-              "samples_per_pixel": 1, "format": "exr"},
+              "samples_per_pixel": 1, "format": "exr", "pixel_type": "float32"},
     "renderer": {"method": "exact", "approximations": {}},
     "limits": {"max_pixels": 1 << 26, "max_cells": 50000000},
 }
 GRID_DEFAULTS = {"path": REQUIRED, "solution": None, "format": None, "field": None, "location": "vertex",
                  "time_step": 0, "transform": IDENTITY, "symmetry": [], "derived": None,
-                 "reader_options": {}, "nonfinite": "error"}
+                 "interpolation": "linear", "reader_options": {}, "nonfinite": "error"}
 POINT_KEYS = {"s", "color", "extinction"}
 FORMAT_BY_EXTENSION = {".vtk": "vtk", ".vtu": "vtu", ".off": "off", ".inp": "ucd", ".x": "plot3d",
                        ".xyz": "plot3d", ".bin": "plot3d"}
@@ -140,6 +141,7 @@ def _resolve_dataset(spec, base):
         _choice(grid["format"], path + "/format", ["vtk", "vtu", "off", "ucd", "plot3d"])
         _choice(grid["location"], path + "/location", ["vertex", "cell"])
         _choice(grid["nonfinite"], path + "/nonfinite", ["error", "zero"])
+        _choice(grid["interpolation"], path + "/interpolation", ["linear"])
         t = grid["transform"]
         if not isinstance(t, list) or len(t) != 16:
             raise Refusal(path + "/transform", "expected 16 numbers (row-major 4x4)")

@@ -7,7 +7,7 @@
 Writes an RGBA float EXR carrying the resolved spec ("vkvr.spec") and VTK's
 settings ("vkvr.renderer"). Specs VTK cannot represent are refused with the
 parameter named, exit status 2. Needs Debian's python3-vtk9 (run with
-/usr/bin/python3); without an X display it re-runs itself under xvfb-run.
+/usr/bin/python3); without an X display it starts a private Xvfb.
 docs/peers.md documents the mapping.
 """
 
@@ -51,6 +51,9 @@ def build_scene(spec, args, prog):
     except vkvr_spec.Refusal as e:
         sys.stderr.write("%s: %s: %s\n" % (prog, args.spec, e))
         sys.exit(2)
+    except RuntimeError as e:  # no display
+        sys.stderr.write("%s: %s\n" % (prog, e))
+        sys.exit(1)
 
 
 def main(argv):
@@ -58,7 +61,6 @@ def main(argv):
     parser.add_argument("-o", "--output", required=True, help="output EXR file")
     args = parser.parse_args(argv)
     spec = prepare(args, "vtk_render")
-    vtk_scene.ensure_display([os.path.abspath(__file__)] + argv)
     scene = build_scene(spec, args, "vtk_render")
     scene.render()
     attributes = {

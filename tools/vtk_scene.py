@@ -12,13 +12,12 @@ docs/peers.md states the mapping and its assumptions; in short:
 """
 
 import math
-import os
-import sys
 
 import numpy as np
 import vtk
 from vtk.util import numpy_support
 
+import xvfb
 from vkvr_spec import Refusal
 
 MAPPERS = ["projected", "raycast", "zsweep"]
@@ -37,19 +36,6 @@ PLOT3D_FIELDS = {
     "kinetic_energy": (144, "KineticEnergy"),
     "velocity_magnitude": (153, "VelocityMagnitude"),
 }
-
-
-def ensure_display(argv):
-    """VTK 9.1 on Debian renders through GLX only: without a display, re-run under Xvfb."""
-    if os.environ.get("DISPLAY") or os.environ.get("VKVR_XVFB_CHILD"):
-        return
-    env = dict(os.environ, VKVR_XVFB_CHILD="1")
-    cmd = ["xvfb-run", "-a", "-s", "-screen 0 %dx%dx24" % (4096, 4096), sys.executable] + argv
-    try:
-        os.execvpe("xvfb-run", cmd, env)
-    except FileNotFoundError:
-        sys.stderr.write("vtk tools: no X display and no xvfb-run (install xvfb: scripts/setup.sh)\n")
-        sys.exit(1)
 
 
 # ---------------------------------------------------------------- the mesh
@@ -256,30 +242,64 @@ def make_mapper(name, integrator, mesh):
 
 # ----------------------------------------------------------------- camera
 
-def camera_window(spec):
-    """(left, right, bottom, top, mirror_x): the window VTK renders with centre sampling.
+def check_depth_range(spec, mesh):
+    """Refuses near/far planes that cut the data.
 
-    'corner' sampling puts pixel (i, j) at the window's grid corners; that is
-    centre sampling of a window shifted by half a pixel. A left-handed view
-    (u mirrored) is the right-handed image of the window (-right, -left),
-    mirrored left to right afterwards.
+    VTK's clipping range cannot stand for them: its ray casters ignore it,
+    its projected-tetrahedra mapper drops every cell with a vertex in front
+    of the near plane, and mapper clipping planes (tried) blank the image.
+    The depth dot(p - eye, -w) of the mesh points bounds every cell's.
     """
-    win = spec["view"]["window"]
+    view = spec["view"]
+    eye, look = np.array(view["eye"]), np.array(view["look_at"])
+    forward = (look - eye) / np.linalg.norm(look - eye)
+    points = numpy_support.vtk_to_numpy(mesh.GetPoints().GetData()).astype(np.float64)
+    depth = (points - eye) @ forward
+    if depth.min() < view["near"]:
+        raise Refusal("/view/near", "%g cuts the data (depths %g to %g): VTK's mappers do not clip "
+                      "at the near plane" % (view["near"], depth.min(), depth.max()))
+    if depth.max() > view["far"]:
+        raise Refusal("/view/far", "%g cuts the data (depths %g to %g): VTK's mappers do not clip "
+                      "at the far plane" % (view["far"], depth.min(), depth.max()))
+
+
+# Where each mapper samples a pixel of the window it is given, in pixels from
+# the pixel's centre (x right, y up). OpenGL rasterisation (projected
+# tetrahedra) and ZSweep sample the centre; VTK 9.1's ray caster samples the
+# lower-left corner (tests/tools: CameraMappingTest measures the centroid of
+# a box's coverage; its image is also blurred by up to a pixel, which is
+# VTK's and is not corrected).
+SAMPLE_OFFSET = {"projected": (0.0, 0.0), "zsweep": (0.0, 0.0), "raycast": (-0.5, -0.5)}
+
+
+def camera_window(spec, mapper):
+    """(left, right, bottom, top, mirror_x): the window to give VTK's camera.
+
+    The window is shifted so that the mapper's sample points land on the
+    spec's: its pixel centres ('center') or grid corners ('corner', half a
+    pixel left of and above the centres). A left-handed view (u mirrored) is
+    the right-handed image of the window (-right, -left), mirrored left to
+    right afterwards, so its horizontal shifts change sign.
+    """
+    win, image = spec["view"]["window"], spec["image"]
     left, right, bottom, top = win["left"], win["right"], win["bottom"], win["top"]
-    if spec["image"]["sample"] == "corner":
-        dx = (right - left) / spec["image"]["width"]
-        dy = (top - bottom) / spec["image"]["height"]
-        left, right = left - 0.5 * dx, right - 0.5 * dx
-        bottom, top = bottom + 0.5 * dy, top + 0.5 * dy
     mirror = spec["view"]["handedness"] == "left"
     if mirror:
         left, right = -right, -left
+    n = image["samples_per_pixel"]
+    dx, dy = (right - left) / (image["width"] * n), (top - bottom) / (image["height"] * n)
+    want_x, want_y = (-0.5, 0.5) if image["sample"] == "corner" else (0.0, 0.0)
+    if mirror:
+        want_x = -want_x
+    have_x, have_y = SAMPLE_OFFSET[mapper]
+    left, right = left + (want_x - have_x) * dx, right + (want_x - have_x) * dx
+    bottom, top = bottom + (want_y - have_y) * dy, top + (want_y - have_y) * dy
     return left, right, bottom, top, mirror
 
 
-def make_camera(spec):
+def make_camera(spec, mapper):
     view = spec["view"]
-    left, right, bottom, top, _ = camera_window(spec)
+    left, right, bottom, top, _ = camera_window(spec, mapper)
     half_w, half_h = 0.5 * (right - left), 0.5 * (top - bottom)
     cam = vtk.vtkCamera()
     cam.SetPosition(*view["eye"])
@@ -307,6 +327,7 @@ class Scene:
     def __init__(self, spec, mapper_name, integrator):
         self.spec = spec
         self.mesh, self.location = load_mesh(spec)
+        check_depth_range(spec, self.mesh)
         if mapper_name != "projected" and integrator is None:
             integrator = default_integrator(self.location)
         self.mapper_name, self.integrator = mapper_name, integrator
@@ -321,9 +342,11 @@ class Scene:
         self.renderer.SetBackground(*spec["background"]["color"])
         self.renderer.SetBackgroundAlpha(0.0)
         self.renderer.AddVolume(self.volume)
-        self.renderer.SetActiveCamera(make_camera(spec))
+        self.renderer.SetActiveCamera(make_camera(spec, mapper_name))
         self.renderer.AutomaticLightCreationOff()
         self.renderer.SetUseFXAA(False)
+        if not xvfb.start():  # after loading, so a refused spec leaves no server behind
+            raise RuntimeError("no X display and no Xvfb (install xvfb: scripts/setup.sh)")
         self.window = vtk.vtkRenderWindow()
         self.window.SetOffScreenRendering(1)
         self.window.SetMultiSamples(0)  # no MSAA: one sample at each pixel centre
@@ -346,7 +369,7 @@ class Scene:
         n = self.samples
         if n > 1:  # the N x N sub-pixel centres of each pixel, box-filtered
             rgba = rgba.reshape(self.height // n, n, self.width // n, n, 4).mean(axis=(1, 3))
-        if camera_window(self.spec)[4]:
+        if camera_window(self.spec, self.mapper_name)[4]:
             rgba = rgba[:, ::-1]
         if self.spec["image"]["origin"] == "bottom_left":
             rgba = rgba[::-1]
@@ -375,6 +398,7 @@ class Scene:
             "parallel_scale": cam.GetParallelScale(),
             "view_angle": cam.GetViewAngle(),
             "window_center": list(cam.GetWindowCenter()),
+            "sample_offset_corrected_px": list(SAMPLE_OFFSET[self.mapper_name]),
             "opengl_renderer": gl[0] if gl else "unknown",
         }
         if self.mapper_name == "projected":

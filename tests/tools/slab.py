@@ -19,12 +19,16 @@ _TETS = [(0, 3, 6, 5), (1, 0, 5, 3), (2, 0, 3, 6), (4, 0, 6, 5), (7, 3, 5, 6)]  
 
 
 def write_slab_vtk(path, half_width, z0, thickness, scalar=0.5, center=(0.013, 0.037)):
-    lines = ["# vtk DataFile Version 3.0", "homogeneous slab", "ASCII", "DATASET UNSTRUCTURED_GRID",
+    write_box_vtk(path, (center[0] - half_width, center[1] - half_width, z0),
+                  (center[0] + half_width, center[1] + half_width, z0 + thickness), scalar)
+
+
+def write_box_vtk(path, lo, hi, scalar=0.5):
+    """The box [lo, hi] as five tets with one vertex scalar everywhere."""
+    lines = ["# vtk DataFile Version 3.0", "homogeneous box", "ASCII", "DATASET UNSTRUCTURED_GRID",
              "POINTS 8 double"]
-    for x, y, z in _CORNERS:
-        lines.append("%.17g %.17g %.17g" % (center[0] + (2 * x - 1) * half_width,
-                                             center[1] + (2 * y - 1) * half_width,
-                                             z0 + z * thickness))
+    for corner in _CORNERS:
+        lines.append("%.17g %.17g %.17g" % tuple(l if c == 0 else h for c, l, h in zip(corner, lo, hi)))
     tets = _TETS
     lines.append("CELLS %d %d" % (len(tets), 5 * len(tets)))
     lines += ["4 %d %d %d %d" % tuple(t) for t in tets]
