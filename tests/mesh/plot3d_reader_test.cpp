@@ -12,9 +12,11 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
 #include <unistd.h>
 
 #include "mesh/derived_fields.h"
@@ -373,6 +375,68 @@ TEST(Plot3dReader, TrailingGarbageAndMismatchedSolutionAreRejected) {
   expectInputError([&] { readPlot3d(good, missing, {}); }, missing, "");
 }
 
+// ---- Against VTK's vtkMultiBlockPLOT3DReader (tests/data/plot3d) ----------
+
+nlohmann::json vtkReference() {
+  std::ifstream in(fs::path(VKVR_TEST_DATA) / "plot3d/vtk_reference.json");
+  return nlohmann::json::parse(in);
+}
+
+const std::map<std::string, std::string> kVtkFunctionNames{
+    {"Pressure", "pressure"}, {"Temperature", "temperature"}, {"Enthalpy", "enthalpy"},
+    {"KineticEnergy", "kinetic_energy"}, {"VelocityMagnitude", "velocity_magnitude"},
+    {"Entropy", "entropy"}, {"MachNumber", "mach"},
+    {"Density", "density"}, {"Momentum", "momentum"}, {"StagnationEnergy", "energy"}, {"IBlank", "iblank"}};
+
+// VTK is told each file's layout; vkvr detects it, and must read the same.
+class Plot3dVtkReferenceTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(Plot3dVtkReferenceTest, MatchesVtk) {
+  const std::string name = GetParam();
+  const nlohmann::json grids = vtkReference()["small"][name];
+  const fs::path dir = fs::path(VKVR_TEST_DATA) / "plot3d";
+  const TetMesh m = readPlot3d(dir / (name + ".xyz"), dir / (name + ".q"), {});
+  const double tol = name.find("f64") != std::string::npos ? 1e-12 : 2e-6;
+  size_t base = 0, expectedTets = 0;
+  for (size_t g = 0; g < grids.size(); ++g) {
+    const auto dims = grids[g]["dims"].get<std::array<int, 3>>();
+    const size_t n = size_t(dims[0]) * dims[1] * dims[2];
+    const auto points = grids[g]["points"].get<std::vector<double>>();
+    for (size_t i = 0; i < n; ++i)
+      for (int a = 0; a < 3; ++a) ASSERT_EQ(m.points[base + i][a], points[3 * i + size_t(a)]) << i;
+    for (const auto& [vtkName, ours] : kVtkFunctionNames) {
+      if (!grids[g].contains(vtkName)) continue;
+      const MeshField& f = field(m, ours);
+      const auto& expected = grids[g][vtkName];
+      ASSERT_EQ(expected.size(), n * size_t(f.components)) << vtkName;
+      for (size_t k = 0; k < expected.size(); ++k) {
+        const double mine = f.values[base * size_t(f.components) + k];
+        if (expected[k].is_null()) EXPECT_TRUE(std::isnan(mine)) << vtkName << " " << k;
+        else EXPECT_NEAR(mine, expected[k].get<double>(), tol * (1 + std::abs(mine))) << vtkName << " " << k;
+      }
+    }
+    // The cells VTK hides for IBLANK = 0 are exactly those vkvr drops. A
+    // kept hex's tets all have its (i, j, k) corner, its smallest id, as apex.
+    const auto hidden = grids[g]["hidden_cells"].get<std::set<size_t>>();
+    const size_t cells = size_t(dims[0] - 1) * (dims[1] - 1) * (dims[2] - 1);
+    std::set<size_t> kept;
+    for (const auto& t : m.tets) {
+      const size_t lo = size_t(*std::min_element(t.begin(), t.end()));
+      if (lo < base || lo >= base + n) continue;
+      const size_t local = lo - base, i = local % size_t(dims[0]), j = local / size_t(dims[0]) % size_t(dims[1]),
+                   k = local / size_t(dims[0] * dims[1]);
+      kept.insert(i + size_t(dims[0] - 1) * (j + size_t(dims[1] - 1) * k));
+    }
+    for (size_t c = 0; c < cells; ++c) EXPECT_EQ(kept.count(c) == 0, hidden.count(c) == 1) << "grid " << g << " cell " << c;
+    expectedTets += 6 * (cells - hidden.size());
+    base += n;
+  }
+  EXPECT_EQ(m.points.size(), base);
+  EXPECT_EQ(m.tets.size(), expectedTets);
+}
+
+INSTANTIATE_TEST_SUITE_P(VtkReader, Plot3dVtkReferenceTest, ::testing::Values("multi_le_markers_iblank", "single_be_f64"));
+
 // ---- Real data (../shared/data) --------------------------------------------
 
 fs::path sharedData(const std::string& rel) { return fs::path(VKVR_SHARED_DATA) / rel; }
@@ -500,6 +564,18 @@ TEST(Plot3dRealData, BluntFin) {
   EXPECT_NE(std::find(notes.begin(), notes.end(),
                       "PLOT3D grid: big-endian, no record markers, single grid, float32, 1 grid(s)"),
             notes.end());
+  // Every derived function against VTK's at sampled points and over the grid.
+  const nlohmann::json ref = vtkReference()["bluntfin"];
+  const auto sample = ref["sample"].get<std::vector<size_t>>();
+  for (const auto& [vtkName, ours] : kVtkFunctionNames) {
+    if (!ref.contains(vtkName)) continue;
+    const MeshField& f = field(m, ours);
+    const auto expected = ref[vtkName].get<std::vector<double>>();
+    for (size_t k = 0; k < sample.size(); ++k)
+      EXPECT_NEAR(f.values[sample[k]], expected[k], 2e-6 * (1 + std::abs(expected[k]))) << vtkName << " " << sample[k];
+    const auto r = ref[vtkName + "_range"].get<std::array<double, 2>>();
+    expectRange(f, r[0], r[1], 2e-6 * (1 + std::abs(r[1])));
+  }
 }
 
 TEST(Plot3dRealData, Combustor) {
