@@ -34,4 +34,33 @@ PieceLight integratePiece(const RayPiece& piece, OpticalModel model, Glow glow);
 // written as a function of the optical depths a = tauBack*D, b = tauFront*D.
 double psi(double tauBackD, double tauFrontD);
 
+// Beyond a single material: where grids overlap, extinction adds and so does
+// glow, and with williams_max the summed glow sum_i kappa_i tau_i is quadratic
+// along the piece. A glow quadratic in x in [0, 1] (x = 0 at the front) is
+// given by its Bernstein coefficients: g(x) = g0 (1-x)^2 + g1 2x(1-x) + g2 x^2.
+// Non-negative coefficients make every sum below cancellation-free.
+struct GlowPiece {
+  double length = 0.0;
+  double tauFront = 0.0, tauBack = 0.0;
+  glm::dvec3 glowBernstein[3] = {glm::dvec3(0.0), glm::dvec3(0.0), glm::dvec3(0.0)};
+};
+
+// The same integral as integratePiece for a GlowPiece; model selects what
+// attenuates (emission_only: nothing; absorption_only: no glow).
+PieceLight integrateGlowPiece(const GlowPiece& piece, OpticalModel model);
+
+// The glow of one material on a piece, as a GlowPiece (williams_max: the
+// product kappa * tau; wilhelms_van_gelder: the colour itself).
+GlowPiece glowPieceOf(const RayPiece& piece, Glow glow);
+
+// Bernstein moments of the transmittance to the front end, in optical depths
+// a = tauFront*L, b = tauBack*L: with O(x) = a x + (b - a) x^2 / 2,
+//   B0 = int_0^1 (1-x)^2 e^{-O}, B1 = int_0^1 2x(1-x) e^{-O}, B2 = int_0^1 x^2 e^{-O},
+// and transmittance = e^{-O(1)} = e^{-(a+b)/2}. B0 + B1 + B2 = psi.
+struct TransmittanceMoments {
+  double bernstein[3] = {0.0, 0.0, 0.0};
+  double transmittance = 1.0;
+};
+TransmittanceMoments transmittanceMoments(double tauFrontD, double tauBackD);
+
 }  // namespace vkvr

@@ -1,0 +1,55 @@
+// The transfer function exactly as the paper tabulates it (Williams & Uselton
+// 1996, Section 3): entries (s_i, c_i, e_i) with s_i <= s_{i+1}; below s_1
+// the first entry, above s_n the last, linear in between; two consecutive
+// entries with equal s are a discontinuity. c is kappa (williams_max glow) or
+// the glow itself (wilhelms_van_gelder); e is the extinction tau per unit
+// world length.
+#pragma once
+
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "spec/spec.h"
+
+namespace vkvr {
+
+struct TransferSample {
+  glm::dvec3 color{0.0};
+  double extinction = 0.0;
+};
+
+class TransferFunction {
+ public:
+  explicit TransferFunction(const TransferFunctionSpec& spec);
+
+  // The table at s. Exactly at a discontinuity the entry after it governs
+  // (the function is continuous from above there).
+  TransferSample evaluate(double s) const;
+
+  // The linear piece of the table that holds on the open scalar interval
+  // between lo and hi (which must not straddle a breakpoint), evaluated at
+  // both ends; one-sided at a discontinuity. lo == hi gives evaluate(lo) twice.
+  struct Ends {
+    TransferSample atLo, atHi;
+  };
+  Ends evaluatePiece(double lo, double hi) const;
+
+  // Distinct s_i, ascending: where the table's pieces meet.
+  const std::vector<double>& breakpoints() const { return breakpoints_; }
+
+  // The scalar interval from s0 to s1 (either order) split at every
+  // breakpoint strictly inside it: appends the fractions f in (0, 1),
+  // ascending, at which s0 + f (s1 - s0) is a breakpoint.
+  void splitInterval(double s0, double s1, std::vector<double>& fractions) const;
+
+ private:
+  // The table piece governing values just above s (index of the last entry
+  // with s_i <= s; -1 below the table).
+  int pieceAt(double s) const;
+
+  std::vector<TransferPoint> points_;
+  std::vector<double> breakpoints_;
+};
+
+}  // namespace vkvr
