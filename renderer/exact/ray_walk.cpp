@@ -1,0 +1,227 @@
+#include "exact/ray_walk.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace vkvr {
+namespace {
+
+// Outward windings of the faces of a positive tet (the order tetFace uses).
+constexpr int kFace[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
+
+// The ray's side of edge p -> q (p, q relative to the ray origin). Callers
+// always pass the lower vertex id first, so each edge has one value.
+inline double edgeSide(const glm::dvec3& d, const glm::dvec3& p, const glm::dvec3& q) {
+  return glm::dot(d, glm::cross(p, q));
+}
+
+// +1 when sorting the three ids is an even permutation of the given winding.
+int windingParity(int32_t a, int32_t b, int32_t c) {
+  const int inversions = (a > b) + (a > c) + (b > c);
+  return inversions % 2 == 0 ? 1 : -1;
+}
+
+// Local vertex indices of face k of tet v, ascending by global id, and the
+// sign that makes the sorted-order edge values positive on exit.
+struct SortedFace {
+  int l[3];
+  int exitSign;
+};
+SortedFace sortedFace(const std::array<int32_t, 4>& v, int k) {
+  SortedFace f{{kFace[k][0], kFace[k][1], kFace[k][2]}, windingParity(v[kFace[k][0]], v[kFace[k][1]], v[kFace[k][2]])};
+  std::sort(f.l, f.l + 3, [&](int x, int y) { return v[x] < v[y]; });
+  return f;
+}
+
+}  // namespace
+
+RayWalker::RayWalker(const Volume& volume, const Camera& camera) : volume_(volume) {
+  const auto& tets = volume.mesh.tets;
+  auto addFace = [&](const TetTopology::BoundaryFace& bf) {
+    const auto& v = tets[size_t(bf.tet)];
+    const SortedFace sf = sortedFace(v, bf.face);
+    faces_.push_back({bf.tet, bf.face, int8_t(sf.exitSign), {v[sf.l[0]], v[sf.l[1]], v[sf.l[2]]}});
+  };
+  for (const auto& bf : volume.topology.boundary) addFace(bf);
+  for (const auto& bf : volume.topology.nonmanifold) addFace(bf);
+
+  const int w = camera.width(), h = camera.height();
+  const double perBin = double(w) * h / std::max<size_t>(faces_.size(), 1);
+  binSize_ = std::clamp(int(std::lround(2 * std::sqrt(perBin))), 1, 64);
+  binsX_ = (w + binSize_ - 1) / binSize_;
+  binsY_ = (h + binSize_ - 1) / binSize_;
+
+  // Two passes (count, fill) into a compressed bin -> faces table.
+  struct Box {
+    int x0, x1, y0, y1;
+  };
+  std::vector<Box> boxes(faces_.size(), Box{0, -1, 0, -1});
+  for (size_t f = 0; f < faces_.size(); ++f) {
+    glm::dvec3 p[3];
+    for (int i = 0; i < 3; ++i) p[i] = camera.project(volume.mesh.points[size_t(faces_[f].v[i])]);
+    if (camera.perspective()) {
+      const double zs = std::max({std::fabs(p[0].z), std::fabs(p[1].z), std::fabs(p[2].z)}) * 1e-9;
+      const bool front = p[0].z > zs && p[1].z > zs && p[2].z > zs;
+      const bool behind = p[0].z < -zs && p[1].z < -zs && p[2].z < -zs;
+      if (!front && !behind) {
+        everywhere_.push_back(int32_t(f));
+        continue;
+      }
+    }
+    const double x0 = std::min({p[0].x, p[1].x, p[2].x}), x1 = std::max({p[0].x, p[1].x, p[2].x});
+    const double y0 = std::min({p[0].y, p[1].y, p[2].y}), y1 = std::max({p[0].y, p[1].y, p[2].y});
+    // A margin far above the rounding of project() against rayThrough().
+    const double mx = 1e-6 * (1 + std::max(std::fabs(x0), std::fabs(x1)));
+    const double my = 1e-6 * (1 + std::max(std::fabs(y0), std::fabs(y1)));
+    if (x1 < -mx || y1 < -my || x0 > w + mx || y0 > h + my) continue;
+    auto bin = [&](double v, int n) { return std::clamp(int(std::floor(v / binSize_)), 0, n - 1); };
+    boxes[f] = {bin(x0 - mx, binsX_), bin(x1 + mx, binsX_), bin(y0 - my, binsY_), bin(y1 + my, binsY_)};
+  }
+  binStart_.assign(size_t(binsX_) * size_t(binsY_) + 1, 0);
+  for (const Box& b : boxes)
+    for (int y = b.y0; y <= b.y1; ++y)
+      for (int x = b.x0; x <= b.x1; ++x) ++binStart_[size_t(y) * size_t(binsX_) + size_t(x) + 1];
+  for (size_t i = 1; i < binStart_.size(); ++i) binStart_[i] += binStart_[i - 1];
+  binFaces_.resize(size_t(binStart_.back()));
+  std::vector<int32_t> fill(binStart_.begin(), binStart_.end() - 1);
+  for (size_t f = 0; f < boxes.size(); ++f)
+    for (int y = boxes[f].y0; y <= boxes[f].y1; ++y)
+      for (int x = boxes[f].x0; x <= boxes[f].x1; ++x)
+        binFaces_[size_t(fill[size_t(y) * size_t(binsX_) + size_t(x)]++)] = int32_t(f);
+}
+
+void RayWalker::segments(const Ray& ray, double px, double py, Scratch& sc, std::vector<TetSegment>& out,
+                         Counters& counters) const {
+  const auto& pts = volume_.mesh.points;
+  const bool cell = volume_.location == FieldLocation::Cell;
+  const glm::dvec3 d = ray.direction;
+  if (sc.stamp.size() != volume_.mesh.tets.size()) sc.stamp.assign(volume_.mesh.tets.size(), 0);
+  if (++sc.ray == 0) {  // wrapped: forget every stamp
+    std::fill(sc.stamp.begin(), sc.stamp.end(), 0);
+    sc.ray = 1;
+  }
+  sc.hits.clear();
+  auto test = [&](int32_t f) {
+    const Face& face = faces_[size_t(f)];
+    const glm::dvec3 qa = pts[size_t(face.v[0])] - ray.origin, qb = pts[size_t(face.v[1])] - ray.origin,
+                     qc = pts[size_t(face.v[2])] - ray.origin;
+    const double wa = edgeSide(d, qb, qc), wb = -edgeSide(d, qa, qc), wc = edgeSide(d, qa, qb);
+    const double sg = face.exitSign, sum = wa + wb + wc;
+    // Entering: the ray is on the inner side of all three edges (ties included).
+    if (!(sg * wa <= 0 && sg * wb <= 0 && sg * wc <= 0 && sg * sum < 0)) return;
+    const double t = (wa * glm::dot(qa, d) + wb * glm::dot(qb, d) + wc * glm::dot(qc, d)) / sum;
+    const auto& sc_ = volume_.scalar;
+    const double s = cell ? sc_[size_t(face.tet)]
+                          : (wa * sc_[size_t(face.v[0])] + wb * sc_[size_t(face.v[1])] + wc * sc_[size_t(face.v[2])]) / sum;
+    sc.hits.push_back({t, s, face.tet, face.face});
+  };
+  if (binsX_ > 0 && binsY_ > 0) {
+    const int bx = std::clamp(int(std::floor(px / binSize_)), 0, binsX_ - 1);
+    const int by = std::clamp(int(std::floor(py / binSize_)), 0, binsY_ - 1);
+    const size_t b = size_t(by) * size_t(binsX_) + size_t(bx);
+    for (int32_t i = binStart_[b]; i < binStart_[b + 1]; ++i) test(binFaces_[size_t(i)]);
+  }
+  for (int32_t f : everywhere_) test(f);
+  std::sort(sc.hits.begin(), sc.hits.end(), [](const Scratch::Hit& x, const Scratch::Hit& y) {
+    return x.t != y.t ? x.t < y.t : x.tet != y.tet ? x.tet < y.tet : x.face < y.face;
+  });
+  // A volume's tets do not overlap, so an entry before the last walk's exit is
+  // the same entry seen again through another face (a ray through a boundary
+  // edge or vertex). An entry exactly at the exit is a real re-entry (blocks
+  // that touch without sharing vertices).
+  double exitedAt = -INFINITY;
+  for (const Scratch::Hit& hit : sc.hits) {
+    if (hit.t > ray.tMax) break;
+    if (hit.t < exitedAt || sc.stamp[size_t(hit.tet)] == sc.ray) continue;
+    const size_t first = out.size();
+    walk(ray, hit, sc, out, counters);
+    if (out.size() > first) exitedAt = std::max(exitedAt, out.back().tBack);
+  }
+}
+
+void RayWalker::walk(const Ray& ray, const Scratch::Hit& entry, Scratch& sc, std::vector<TetSegment>& out,
+                     Counters& counters) const {
+  const auto& tets = volume_.mesh.tets;
+  const auto& pts = volume_.mesh.points;
+  const auto& scalar = volume_.scalar;
+  const auto& neighbor = volume_.topology.neighbor;
+  const bool cell = volume_.location == FieldLocation::Cell;
+  const glm::dvec3 d = ray.direction;
+  int32_t tet = entry.tet;
+  int kin = entry.face;
+  double tIn = entry.t, sIn = entry.s;
+  ++counters.walks;
+  for (;;) {
+    sc.stamp[size_t(tet)] = sc.ray;
+    ++counters.steps;
+    const auto& v = tets[size_t(tet)];
+    glm::dvec3 q[4];
+    for (int i = 0; i < 4; ++i) q[i] = pts[size_t(v[i])] - ray.origin;
+    double e[4][4];
+    for (int i = 0; i < 4; ++i)
+      for (int j = i + 1; j < 4; ++j) e[i][j] = e[j][i] = v[i] < v[j] ? edgeSide(d, q[i], q[j]) : edgeSide(d, q[j], q[i]);
+
+    // Exit face: the one (not the entry) the ray leaves through; strict
+    // inside beats a tie on an edge, and among ties the lowest face wins.
+    int exitFace = -1;
+    SortedFace exitSf{};
+    double w[3] = {0, 0, 0};
+    bool strict = false;
+    for (int k = 0; k < 4 && !strict; ++k) {
+      if (k == kin) continue;
+      const SortedFace sf = sortedFace(v, k);
+      const double wk[3] = {e[sf.l[1]][sf.l[2]], -e[sf.l[0]][sf.l[2]], e[sf.l[0]][sf.l[1]]};
+      const double a = sf.exitSign * wk[0], b = sf.exitSign * wk[1], c = sf.exitSign * wk[2];
+      if (!(a >= 0 && b >= 0 && c >= 0 && a + b + c > 0)) continue;
+      strict = a > 0 && b > 0 && c > 0;
+      if (exitFace < 0 || strict) {
+        exitFace = k;
+        exitSf = sf;
+        std::copy(wk, wk + 3, w);
+      }
+    }
+    if (exitFace < 0) {
+      // Only when the ray lies in a face plane to rounding: leave through the
+      // face it is least outside of.
+      ++counters.degenerateSteps;
+      double best = -INFINITY;
+      for (int k = 0; k < 4; ++k) {
+        if (k == kin) continue;
+        const SortedFace sf = sortedFace(v, k);
+        const double wk[3] = {e[sf.l[1]][sf.l[2]], -e[sf.l[0]][sf.l[2]], e[sf.l[0]][sf.l[1]]};
+        const double m = std::min({sf.exitSign * wk[0], sf.exitSign * wk[1], sf.exitSign * wk[2]});
+        if (m > best) {
+          best = m;
+          exitFace = k;
+          exitSf = sf;
+          std::copy(wk, wk + 3, w);
+        }
+      }
+    }
+    const double sum = w[0] + w[1] + w[2];
+    double tOut = tIn, sOut = sIn;
+    if (sum != 0) {
+      const int* l = exitSf.l;
+      tOut = (w[0] * glm::dot(q[l[0]], d) + w[1] * glm::dot(q[l[1]], d) + w[2] * glm::dot(q[l[2]], d)) / sum;
+      if (!cell)
+        sOut = (w[0] * scalar[size_t(v[l[0]])] + w[1] * scalar[size_t(v[l[1]])] + w[2] * scalar[size_t(v[l[2]])]) / sum;
+    }
+    tOut = std::max(tOut, tIn);
+    if (cell) sIn = sOut = scalar[size_t(tet)];
+    out.push_back({tIn, tOut, sIn, sOut});
+
+    const int32_t next = neighbor[size_t(tet)][size_t(exitFace)];
+    if (next < 0 || tOut > ray.tMax) return;
+    // A convex cell is crossed once; a revisit could only come from rounding.
+    if (sc.stamp[size_t(next)] == sc.ray) return;
+    kin = -1;
+    for (int k = 0; k < 4; ++k)
+      if (neighbor[size_t(next)][size_t(k)] == tet) kin = k;
+    if (kin < 0) return;
+    tet = next;
+    tIn = tOut;
+    sIn = sOut;
+  }
+}
+
+}  // namespace vkvr
