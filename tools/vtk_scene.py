@@ -17,6 +17,7 @@ import numpy as np
 import vtk
 from vtk.util import numpy_support
 
+import tet_split
 import xvfb
 from vkvr_spec import Refusal
 
@@ -112,75 +113,102 @@ def _read_off(file, path):
     return ug, "scalar"
 
 
-def _transform(data, matrix16):
-    m = vtk.vtkMatrix4x4()
-    for r in range(4):
-        for c in range(4):
-            m.SetElement(r, c, matrix16[4 * r + c])
-    t = vtk.vtkTransform()
-    t.SetMatrix(m)
-    f = vtk.vtkTransformFilter()
-    f.SetTransform(t)
-    f.SetInputData(data)
-    f.Update()
-    return f.GetOutput()
+def _cells_by_type(data, path):
+    """{VTK cell type: m x n point ids} of any VTK data set (ids as in its file)."""
+    if not data.IsA("vtkUnstructuredGrid"):
+        append = vtk.vtkAppendFilter()  # one input: ids kept; blanked cells become empty cells
+        append.AddInputData(data)
+        append.Update()
+        data = append.GetOutput()
+    cells = data.GetCells()
+    offsets = numpy_support.vtk_to_numpy(cells.GetOffsetsArray()).astype(np.int64)
+    conn = numpy_support.vtk_to_numpy(cells.GetConnectivityArray()).astype(np.int64)
+    types = numpy_support.vtk_to_numpy(data.GetCellTypesArray())
+    out = {}
+    for t in np.unique(types):
+        rows = np.nonzero(types == t)[0]
+        if t == tet_split.VTK_EMPTY_CELL:
+            continue
+        if t not in tet_split.VERTEX_COUNT:
+            raise Refusal(path + "/path", "%d cells of VTK type %d, which vkvr does not split into tets"
+                          % (len(rows), t))
+        n = tet_split.VERTEX_COUNT[t]
+        out[int(t)] = (conn[offsets[rows][:, None] + np.arange(n)], rows)
+    return out
 
 
-def _mirror(data, axis, offset):
-    matrix = list(np.eye(4).ravel())
-    matrix[5 * axis] = -1.0
-    matrix[4 * axis + 3] = 2.0 * offset  # x -> 2 offset - x
-    return _transform(data, matrix)
+def _grid_pieces(grid, path):
+    """(points, {type: (ids, source rows)}, field values, field location) per copy of the grid."""
+    data, name = _read_grid(grid, path)
+    attrs = data.GetPointData() if grid["location"] == "vertex" else data.GetCellData()
+    array = attrs.GetArray(name)
+    if array is None:
+        have = [attrs.GetArrayName(k) for k in range(attrs.GetNumberOfArrays())]
+        raise Refusal(path + "/field", "no %s field '%s' in %s (have: %s)"
+                      % (grid["location"], name, grid["path"], ", ".join(have) or "none"))
+    if array.GetNumberOfComponents() != 1:
+        raise Refusal(path + "/field", "field '%s' has %d components; a scalar is needed"
+                      % (name, array.GetNumberOfComponents()))
+    values = numpy_support.vtk_to_numpy(array).astype(np.float64)
+    bad = ~np.isfinite(values)
+    if bad.any():
+        if grid["nonfinite"] == "error":
+            raise Refusal(path + "/nonfinite", "%d non-finite values in field '%s'" % (int(bad.sum()), name))
+        values[bad] = 0.0
+    points = numpy_support.vtk_to_numpy(data.GetPoints().GetData()).astype(np.float64)
+    m = np.array(grid["transform"]).reshape(4, 4)  # world = M * grid, row-major
+    points = points @ m[:3, :3].T + m[:3, 3]
+    cells = _cells_by_type(data, path)
+    pieces = [points]
+    for mirror in grid["symmetry"]:
+        axis = "xyz".index(mirror["mirror"])
+        for p in list(pieces):
+            q = p.copy()
+            q[:, axis] = 2.0 * mirror["offset"] - q[:, axis]
+            pieces.append(q)
+    return [(p, cells, values) for p in pieces]
 
 
 def load_mesh(spec):
-    """One tetrahedral vtkUnstructuredGrid with the spec's field as active scalars."""
-    append = vtk.vtkAppendFilter()
-    location = None
+    """(tetrahedral vtkUnstructuredGrid with the field as active scalars, location, degenerate tets dropped).
+
+    Cells are split by vkvr's rule (tet_split.py), so VTK renders the tets vkvr renders.
+    """
+    locations = {g["location"] for g in spec["dataset"]["grids"]}
+    if len(locations) > 1:
+        raise Refusal("/dataset/grids", "grids mix vertex and cell data")
+    location = locations.pop()
+    all_points, all_tets, all_values, dropped, base = [], [], [], 0, 0
     for i, grid in enumerate(spec["dataset"]["grids"]):
-        path = "/dataset/grids/%d" % i
-        data, name = _read_grid(grid, path)
-        attrs = data.GetPointData() if grid["location"] == "vertex" else data.GetCellData()
-        array = attrs.GetArray(name)
-        if array is None:
-            have = [attrs.GetArrayName(k) for k in range(attrs.GetNumberOfArrays())]
-            raise Refusal(path + "/field", "no %s field '%s' in %s (have: %s)"
-                          % (grid["location"], name, grid["path"], ", ".join(have) or "none"))
-        if array.GetNumberOfComponents() != 1:
-            raise Refusal(path + "/field", "field '%s' has %d components; a scalar is needed"
-                          % (name, array.GetNumberOfComponents()))
-        values = numpy_support.vtk_to_numpy(array).astype(np.float64)
-        bad = ~np.isfinite(values)
-        if bad.any():
-            if grid["nonfinite"] == "error":
-                raise Refusal(path + "/nonfinite", "%d non-finite values in field '%s'"
-                              % (int(bad.sum()), name))
-            values[bad] = 0.0
-        scalars = numpy_support.numpy_to_vtk(values, deep=True)
-        scalars.SetName("vkvr_scalar")
-        # A bare copy with only the chosen field, so that no mapper picks another array.
-        bare = vtk.vtkUnstructuredGrid() if data.IsA("vtkUnstructuredGrid") else data.NewInstance()
-        bare.CopyStructure(data)
-        (bare.GetPointData() if grid["location"] == "vertex" else bare.GetCellData()).SetScalars(scalars)
-        if grid["transform"] != [float(v) for v in np.eye(4).ravel()]:
-            bare = _transform(bare, grid["transform"])
-        pieces = [bare]
-        for m in grid["symmetry"]:
-            pieces += [_mirror(p, "xyz".index(m["mirror"]), m["offset"]) for p in pieces]
-        for p in pieces:
-            append.AddInputData(p)
-        if location not in (None, grid["location"]):
-            raise Refusal(path + "/location", "grids mix vertex and cell data")
-        location = grid["location"]
-    append.Update()
-    tets = vtk.vtkDataSetTriangleFilter()
-    tets.TetrahedraOnlyOn()
-    tets.SetInputData(append.GetOutput())
-    tets.Update()
-    mesh = tets.GetOutput()
-    if mesh.GetNumberOfCells() > spec["limits"]["max_cells"]:
-        raise Refusal("/limits/max_cells", "%d tets exceed the limit" % mesh.GetNumberOfCells())
-    return mesh, location
+        for points, cells, values in _grid_pieces(grid, "/dataset/grids/%d" % i):
+            for cell_type, (ids, rows) in cells.items():
+                tets, source, lost = tet_split.split_cells(points, cell_type, ids)
+                all_tets.append(tets + base)
+                dropped += lost
+                if location == "cell":
+                    all_values.append(values[rows[source]])
+            if location == "vertex":
+                all_values.append(values)
+            all_points.append(points)
+            base += len(points)
+    tets = np.concatenate(all_tets) if all_tets else np.zeros((0, 4), np.int64)
+    if len(tets) == 0:
+        raise Refusal("/dataset/grids", "no tetrahedra left after splitting and dropping degenerate cells")
+    if len(tets) > spec["limits"]["max_cells"]:
+        raise Refusal("/limits/max_cells", "%d tets exceed the limit" % len(tets))
+
+    mesh = vtk.vtkUnstructuredGrid()
+    vtk_points = vtk.vtkPoints()
+    vtk_points.SetData(numpy_support.numpy_to_vtk(np.concatenate(all_points), deep=True))
+    mesh.SetPoints(vtk_points)
+    cells = vtk.vtkCellArray()
+    cells.SetData(numpy_support.numpy_to_vtkIdTypeArray(np.arange(0, 4 * len(tets) + 1, 4, dtype=np.int64), deep=True),
+                  numpy_support.numpy_to_vtkIdTypeArray(tets.ravel().astype(np.int64), deep=True))
+    mesh.SetCells(vtk.VTK_TETRA, cells)
+    scalars = numpy_support.numpy_to_vtk(np.concatenate(all_values), deep=True)
+    scalars.SetName("vkvr_scalar")
+    (mesh.GetPointData() if location == "vertex" else mesh.GetCellData()).SetScalars(scalars)
+    return mesh, location, dropped
 
 
 # ----------------------------------------------------- transfer function
@@ -326,7 +354,7 @@ class Scene:
 
     def __init__(self, spec, mapper_name, integrator):
         self.spec = spec
-        self.mesh, self.location = load_mesh(spec)
+        self.mesh, self.location, self.degenerate_dropped = load_mesh(spec)
         check_depth_range(spec, self.mesh)
         if mapper_name != "projected" and integrator is None:
             integrator = default_integrator(self.location)
@@ -387,8 +415,9 @@ class Scene:
             "vtk_mapper_class": self.volume.GetMapper().GetClassName(),
             "integrator": self.integrator,
             "scalar_opacity_unit_distance": self.volume.GetProperty().GetScalarOpacityUnitDistance(),
-            "tetrahedralization": "vtkDataSetTriangleFilter (TetrahedraOnly)",
+            "tetrahedralization": "vkvr's rule (tools/tet_split.py)",
             "tets": self.mesh.GetNumberOfCells(),
+            "degenerate_tets_dropped": self.degenerate_dropped,
             "field_location": self.location,
             "framebuffer": "8-bit RGBA window (read back as float)",
             "window_size": [self.width, self.height],
