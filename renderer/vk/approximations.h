@@ -1,0 +1,57 @@
+// The projected-tetrahedra renderer's approximation settings (`--approx
+// key=value,...`, spec.renderer.approximations), parsed once into typed
+// values. Every setting is independent and the default is the exact choice;
+// docs/pt.md says what each value does to the image.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+
+namespace vkvr::pt {
+
+enum class Integration { Exact, Psi, PreIntegrated, Average, Gouraud };
+enum class TransferOrder { Post, Pre };           // tf=post|pre
+enum class Interpolation { Perspective, Screen };  // interp=perspective|screen
+enum class FramebufferFormat { Rgba32f, Rgba16f, Rgba8 };
+enum class OpacityModel { Exp, Linear };
+enum class VisibilitySort { Mpvonc, Centroid, None };
+
+struct Approximations {
+  Integration integration = Integration::Exact;
+  int tableSize = 0;  // N of psi:N / preint:N (0 otherwise)
+  TransferOrder tf = TransferOrder::Post;
+  Interpolation interp = Interpolation::Perspective;
+  FramebufferFormat framebuffer = FramebufferFormat::Rgba32f;
+  OpacityModel opacity = OpacityModel::Exp;
+  VisibilitySort sort = VisibilitySort::Mpvonc;
+  // VTK stores vertex colours and attenuations as 8-bit values; only
+  // preset=vtk turns this on.
+  bool quantizeVertexColors = false;
+};
+
+// One key and the values it accepts, for --help and error messages.
+struct ApproximationKey {
+  std::string key;
+  std::string values;  // e.g. "exact|psi:N|preint:N|average|gouraud"
+  std::string meaning;
+};
+const std::vector<ApproximationKey>& approximationKeys();
+std::string approximationHelp();  // one line per key
+
+// Parses key -> value settings. "preset=vtk" is applied first, explicit keys
+// override it. Throws InputError (file = source, where = the key) naming the
+// valid keys or values for anything unknown.
+Approximations parseApproximations(const std::map<std::string, std::string>& settings,
+                                   const std::string& source = "--approx");
+
+// Splits "k=v,k2=v2" into a map (InputError for an item without '=' or a
+// repeated key).
+std::map<std::string, std::string> splitApproximationList(const std::string& list);
+
+// The resolved settings, every key explicit (for the EXR header).
+nlohmann::json toJson(const Approximations& a);
+
+}  // namespace vkvr::pt

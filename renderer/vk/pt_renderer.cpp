@@ -1,0 +1,433 @@
+#include "vk/pt_renderer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+
+#include <glm/gtc/packing.hpp>
+#include <nlohmann/json.hpp>
+
+#include "camera/camera.h"
+#include "optics/optics.h"
+#include "spirv.h"
+#include "util/error.h"
+#include "vk/context.h"
+#include "vk/visibility_sort.h"
+
+namespace vkvr::pt {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+
+// Layouts shared with shaders/pt_common.glsl (std430).
+struct GpuTet {
+  glm::vec4 p[4];
+  glm::vec4 plane[4];
+  glm::vec4 s;
+};
+struct GpuVertex {
+  glm::vec4 pos, front, back, misc;
+};
+struct PushConstants {
+  glm::vec4 u, v, w, window, viewport, depthRange;
+  glm::uvec4 counts;
+};
+struct SpecConstants {
+  int32_t integration, tfPre, interpScreen, opacityLinear, model, glow, psiSize, quantize;
+  float tauMax;
+};
+
+constexpr uint32_t kSlotsPerTet = 12;
+constexpr uint32_t kChunkTets = 1u << 17;  // vertex buffer of 96 MiB per chunk
+
+// All volumes of the spec as one mesh: points, tets, corner scalars, topology.
+struct MergedMesh {
+  std::vector<glm::dvec3> points;
+  std::vector<std::array<int32_t, 4>> tets;
+  std::vector<glm::vec4> cornerScalars;
+  TetTopology topology;
+};
+
+MergedMesh merge(const std::vector<Volume>& volumes) {
+  MergedMesh m;
+  for (const Volume& vol : volumes) {
+    const int32_t pointBase = int32_t(m.points.size()), tetBase = int32_t(m.tets.size());
+    m.points.insert(m.points.end(), vol.mesh.points.begin(), vol.mesh.points.end());
+    for (size_t t = 0; t < vol.mesh.tets.size(); ++t) {
+      const auto& v = vol.mesh.tets[t];
+      m.tets.push_back({v[0] + pointBase, v[1] + pointBase, v[2] + pointBase, v[3] + pointBase});
+      glm::vec4 s;
+      for (int k = 0; k < 4; ++k)
+        s[k] = float(vol.location == FieldLocation::Cell ? vol.scalar[t] : vol.scalar[size_t(v[k])]);
+      m.cornerScalars.push_back(s);
+      std::array<int32_t, 4> nb = vol.topology.neighbor.empty() ? std::array<int32_t, 4>{-1, -1, -1, -1}
+                                                                 : vol.topology.neighbor[t];
+      for (auto& n : nb)
+        if (n >= 0) n += tetBase;
+      m.topology.neighbor.push_back(nb);
+    }
+  }
+  return m;
+}
+
+void checkSupported(const Spec& spec, const Approximations& a) {
+  const std::string src = spec.source.string();
+  if (spec.transfer_function.points.empty())
+    throw InputError(src, "/transfer_function/points", "the projected-tetrahedra renderer needs at least one point");
+  if (spec.optical_model.model == OpticalModel::AbsorptionEmission && spec.optical_model.glow == Glow::WilhelmsVanGelder)
+    throw InputError(src, "/optical_model/glow",
+                     "method pt integrates absorption_emission with glow williams_max only (wilhelms_van_gelder: "
+                     "use emission_only/absorption_only or method exact)");
+  if (a.integration == Integration::PreIntegrated)
+    throw InputError(src, "/renderer/approximations/integration",
+                     "preint:N is not implemented by method pt yet; valid now: exact, psi:N, average, gouraud");
+  if (a.integration == Integration::Psi &&
+      !(spec.optical_model.model == OpticalModel::AbsorptionEmission && spec.optical_model.glow == Glow::WilliamsMax))
+    throw InputError(src, "/renderer/approximations/integration",
+                     "psi:N applies to absorption_emission with glow williams_max");
+  if (!spec.objects.empty())
+    throw InputError(src, "/objects", "method pt draws volumes only; remove the objects or use method exact");
+  if (spec.image.samples_per_pixel != 1)
+    throw InputError(src, "/image/samples_per_pixel", "method pt renders one sample per pixel");
+}
+
+// Barycentric planes of a tet (corners relative to the eye): lambda_k(q) =
+// dot(n_k, q) + e_k is 1 at corner k and 0 on the opposite face.
+void barycentricPlanes(const glm::dvec3 p[4], glm::vec4 out[4]) {
+  const glm::dmat3 m(p[1] - p[0], p[2] - p[0], p[3] - p[0]);
+  const glm::dmat3 inv = glm::inverse(m);
+  glm::dvec3 nsum(0.0);
+  double esum = 0.0;
+  for (int k = 1; k <= 3; ++k) {
+    const glm::dvec3 n(inv[0][k - 1], inv[1][k - 1], inv[2][k - 1]);  // row k-1 of the inverse
+    const double e = -glm::dot(n, p[0]);
+    out[k] = glm::vec4(glm::vec3(n), float(e));
+    nsum += n;
+    esum += e;
+  }
+  out[0] = glm::vec4(glm::vec3(-nsum), float(1.0 - esum));
+}
+
+vk::Format formatOf(FramebufferFormat f) {
+  switch (f) {
+    case FramebufferFormat::Rgba32f: return vk::Format::eR32G32B32A32Sfloat;
+    case FramebufferFormat::Rgba16f: return vk::Format::eR16G16B16A16Sfloat;
+    case FramebufferFormat::Rgba8: return vk::Format::eR8G8B8A8Unorm;
+  }
+  return vk::Format::eR32G32B32A32Sfloat;
+}
+size_t texelBytes(FramebufferFormat f) { return f == FramebufferFormat::Rgba32f ? 16 : f == FramebufferFormat::Rgba16f ? 8 : 4; }
+
+void writeTexel(FramebufferFormat f, void* dst, const glm::vec4& c) {
+  if (f == FramebufferFormat::Rgba32f) std::memcpy(dst, &c, 16);
+  else if (f == FramebufferFormat::Rgba16f) {
+    const uint16_t h[4] = {glm::packHalf1x16(c.r), glm::packHalf1x16(c.g), glm::packHalf1x16(c.b), glm::packHalf1x16(c.a)};
+    std::memcpy(dst, h, 8);
+  } else {
+    uint8_t b[4];
+    for (int k = 0; k < 4; ++k) b[k] = uint8_t(std::lround(std::clamp(c[k], 0.0f, 1.0f) * 255.0f));
+    std::memcpy(dst, b, 4);
+  }
+}
+glm::vec4 readTexel(FramebufferFormat f, const void* src) {
+  glm::vec4 c;
+  if (f == FramebufferFormat::Rgba32f) std::memcpy(&c, src, 16);
+  else if (f == FramebufferFormat::Rgba16f) {
+    uint16_t h[4];
+    std::memcpy(h, src, 8);
+    for (int k = 0; k < 4; ++k) c[k] = glm::unpackHalf1x16(h[k]);
+  } else {
+    uint8_t b[4];
+    std::memcpy(b, src, 4);
+    for (int k = 0; k < 4; ++k) c[k] = b[k] / 255.0f;
+  }
+  return c;
+}
+
+std::vector<float> psiTable(int n) {
+  std::vector<float> t(size_t(n) * size_t(n), 0.0f);
+  auto depth = [n](int i) { const double g = double(i) / (n - 1); return g / (1.0 - g); };
+  for (int r = 0; r < n - 1; ++r)  // the last row and column (infinite depth) stay 0
+    for (int c = 0; c < n - 1; ++c) t[size_t(r) * n + c] = float(psi(depth(r), depth(c)));
+  return t;
+}
+
+}  // namespace
+
+PtRenderer::PtRenderer(const std::string& device) : context_(std::make_unique<Context>(device)) {}
+PtRenderer::~PtRenderer() = default;
+std::string PtRenderer::deviceName() const { return context_->info().name; }
+
+PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes, const Approximations& a) {
+  checkSupported(spec, a);
+  const Context& ctx = *context_;
+  const vk::raii::Device& dev = ctx.device();
+  const auto start = Clock::now();
+  PtResult result;
+  PtStats& st = result.stats;
+
+  const Camera camera(spec.view, spec.image);
+  const int W = camera.width(), H = camera.height();
+  const MergedMesh mesh = merge(volumes);
+  const uint32_t nTets = uint32_t(mesh.tets.size());
+  st.tets = nTets;
+
+  // Stage 1: visibility order.
+  auto t0 = Clock::now();
+  const Viewpoint viewpoint{camera.eye(), camera.w(), camera.perspective()};
+  SortResult sorted = visibilityOrder(a.sort, mesh.points, mesh.tets, mesh.topology, viewpoint);
+  st.sortMs = msSince(t0);
+  st.cyclesBroken = sorted.cyclesBroken;
+
+  t0 = Clock::now();
+  // Per-tet data, relative to the eye so that float keeps the precision.
+  std::vector<GpuTet> gpuTets(std::max<size_t>(nTets, 1));
+  for (uint32_t t = 0; t < nTets; ++t) {
+    glm::dvec3 p[4];
+    bool clipped = false;
+    for (int k = 0; k < 4; ++k) {
+      p[k] = mesh.points[size_t(mesh.tets[t][k])] - camera.eye();
+      gpuTets[t].p[k] = glm::vec4(glm::vec3(p[k]), 1.0f);
+      clipped |= glm::dot(p[k], -camera.w()) < spec.view.near;
+    }
+    st.clippedTets += clipped;
+    barycentricPlanes(p, gpuTets[t].plane);
+    gpuTets[t].s = mesh.cornerScalars[t];
+  }
+
+  std::vector<glm::vec4> tf;
+  float tauMax = 0.0f;
+  for (const auto& pt : spec.transfer_function.points) {
+    tf.push_back(glm::vec4(float(pt.s), 0, 0, 0));
+    tf.push_back(glm::vec4(glm::vec3(pt.color), float(pt.extinction)));
+    tauMax = std::max(tauMax, float(pt.extinction));
+  }
+  const int psiN = a.integration == Integration::Psi ? a.tableSize : 2;
+  const std::vector<float> psiValues = psiTable(psiN);
+
+  const auto storage = vk::BufferUsageFlagBits::eStorageBuffer;
+  Buffer tetBuf(ctx, sizeof(GpuTet) * gpuTets.size(), storage, true);
+  std::memcpy(tetBuf.mapped, gpuTets.data(), sizeof(GpuTet) * gpuTets.size());
+  Buffer orderBuf(ctx, 4 * std::max<size_t>(nTets, 1), storage, true);
+  if (nTets) std::memcpy(orderBuf.mapped, sorted.order.data(), 4 * size_t(nTets));
+  Buffer tfBuf(ctx, sizeof(glm::vec4) * tf.size(), storage, true);
+  std::memcpy(tfBuf.mapped, tf.data(), sizeof(glm::vec4) * tf.size());
+  Buffer psiBuf(ctx, 4 * psiValues.size(), storage, true);
+  std::memcpy(psiBuf.mapped, psiValues.data(), 4 * psiValues.size());
+  const uint32_t chunkTets = std::max(1u, std::min(nTets, kChunkTets));
+  const uint32_t chunks = (nTets + chunkTets - 1) / chunkTets;
+  Buffer vertBuf(ctx, sizeof(GpuVertex) * kSlotsPerTet * chunkTets, storage, false);
+  Buffer indirectBuf(ctx, 16 * std::max(chunks, 1u), storage | vk::BufferUsageFlagBits::eIndirectBuffer, false);
+
+  // Framebuffer: the background goes in first (copied per pixel, alpha holds
+  // the transmittance, 1), the tets blend over it.
+  const vk::Format format = formatOf(a.framebuffer);
+  const auto features = ctx.physicalDevice().getFormatProperties(format).optimalTilingFeatures;
+  if (!(features & vk::FormatFeatureFlagBits::eColorAttachmentBlend))
+    throw std::runtime_error(std::string("device cannot blend into ") + vk::to_string(format));
+  vk::raii::Image image(dev, vk::ImageCreateInfo({}, vk::ImageType::e2D, format, vk::Extent3D(uint32_t(W), uint32_t(H), 1), 1, 1,
+                                                 vk::SampleCountFlagBits::e1, vk::ImageTiling::eOptimal,
+                                                 vk::ImageUsageFlagBits::eColorAttachment |
+                                                     vk::ImageUsageFlagBits::eTransferSrc |
+                                                     vk::ImageUsageFlagBits::eTransferDst));
+  const auto imageReq = image.getMemoryRequirements();
+  vk::raii::DeviceMemory imageMem(dev, {imageReq.size, ctx.memoryType(imageReq.memoryTypeBits, vk::MemoryPropertyFlagBits::eDeviceLocal)});
+  image.bindMemory(*imageMem, 0);
+  vk::raii::ImageView view(dev, vk::ImageViewCreateInfo({}, *image, vk::ImageViewType::e2D, format, {},
+                                                        {vk::ImageAspectFlagBits::eColor, 0, 1, 0, 1}));
+  const size_t texel = texelBytes(a.framebuffer);
+  Buffer pixels(ctx, texel * size_t(W) * size_t(H), vk::BufferUsageFlagBits::eTransferSrc | vk::BufferUsageFlagBits::eTransferDst, true);
+  const double ox = camera.sampleOffset(), oy = camera.bottomLeftOrigin() ? 1.0 - ox : ox;
+  auto storedRow = [&](int y) { return camera.bottomLeftOrigin() ? H - 1 - y : y; };
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x)
+      writeTexel(a.framebuffer, static_cast<char*>(pixels.mapped) + texel * (size_t(y) * W + x),
+                 glm::vec4(glm::vec3(backgroundColor(spec.background, x, storedRow(y))), 1.0f));
+  st.deviceBytes = tetBuf.size + orderBuf.size + tfBuf.size + psiBuf.size + vertBuf.size + indirectBuf.size +
+                   imageReq.size + pixels.size;
+
+  // Render pass: load what is there (background, earlier chunks), keep it.
+  vk::AttachmentDescription attachment({}, format, vk::SampleCountFlagBits::e1, vk::AttachmentLoadOp::eLoad,
+                                       vk::AttachmentStoreOp::eStore, vk::AttachmentLoadOp::eDontCare,
+                                       vk::AttachmentStoreOp::eDontCare, vk::ImageLayout::eColorAttachmentOptimal,
+                                       vk::ImageLayout::eColorAttachmentOptimal);
+  vk::AttachmentReference colorRef(0, vk::ImageLayout::eColorAttachmentOptimal);
+  vk::SubpassDescription subpass({}, vk::PipelineBindPoint::eGraphics, {}, colorRef);
+  vk::SubpassDependency dependency(VK_SUBPASS_EXTERNAL, 0,
+                                   vk::PipelineStageFlagBits::eColorAttachmentOutput | vk::PipelineStageFlagBits::eTransfer,
+                                   vk::PipelineStageFlagBits::eColorAttachmentOutput,
+                                   vk::AccessFlagBits::eColorAttachmentWrite | vk::AccessFlagBits::eTransferWrite,
+                                   vk::AccessFlagBits::eColorAttachmentRead | vk::AccessFlagBits::eColorAttachmentWrite);
+  vk::raii::RenderPass renderPass(dev, vk::RenderPassCreateInfo({}, attachment, subpass, dependency));
+  vk::raii::Framebuffer framebuffer(dev, vk::FramebufferCreateInfo({}, *renderPass, *view, uint32_t(W), uint32_t(H), 1));
+
+  // Descriptors: one set for all three stages.
+  const auto allStages = vk::ShaderStageFlagBits::eCompute | vk::ShaderStageFlagBits::eVertex | vk::ShaderStageFlagBits::eFragment;
+  std::vector<vk::DescriptorSetLayoutBinding> bindings;
+  for (uint32_t b = 0; b < 6; ++b) bindings.emplace_back(b, vk::DescriptorType::eStorageBuffer, 1, allStages);
+  vk::raii::DescriptorSetLayout setLayout(dev, vk::DescriptorSetLayoutCreateInfo({}, bindings));
+  vk::DescriptorPoolSize poolSize(vk::DescriptorType::eStorageBuffer, 6);
+  vk::raii::DescriptorPool pool(dev, vk::DescriptorPoolCreateInfo(vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet, 1, poolSize));
+  vk::raii::DescriptorSets sets(dev, vk::DescriptorSetAllocateInfo(*pool, *setLayout));
+  const vk::Buffer bufs[6] = {*tetBuf.buffer, *orderBuf.buffer, *vertBuf.buffer, *indirectBuf.buffer, *tfBuf.buffer, *psiBuf.buffer};
+  std::vector<vk::DescriptorBufferInfo> infos;
+  for (auto b : bufs) infos.emplace_back(b, 0, VK_WHOLE_SIZE);
+  std::vector<vk::WriteDescriptorSet> writes;
+  for (uint32_t b = 0; b < 6; ++b) writes.emplace_back(*sets[0], b, 0, vk::DescriptorType::eStorageBuffer, nullptr, infos[b]);
+  dev.updateDescriptorSets(writes, {});
+  vk::PushConstantRange pushRange(allStages, 0, sizeof(PushConstants));
+  vk::raii::PipelineLayout layout(dev, vk::PipelineLayoutCreateInfo({}, *setLayout, pushRange));
+
+  const SpecConstants sc{int32_t(a.integration), a.tf == TransferOrder::Pre, a.interp == Interpolation::Screen,
+                         a.opacity == OpacityModel::Linear, int32_t(spec.optical_model.model),
+                         int32_t(spec.optical_model.glow), psiN, a.quantizeVertexColors, std::max(tauMax, 1e-30f)};
+  std::vector<vk::SpecializationMapEntry> entries;
+  for (uint32_t i = 0; i < 9; ++i) entries.emplace_back(i, 4 * i, 4);
+  vk::SpecializationInfo specInfo(uint32_t(entries.size()), entries.data(), sizeof(sc), &sc);
+
+  vk::raii::ShaderModule compModule = shaderModule(ctx, spirv::ktet_project_comp);
+  vk::raii::ShaderModule vertModule = shaderModule(ctx, spirv::kpt_vert);
+  vk::raii::ShaderModule fragModule = shaderModule(ctx, spirv::kpt_frag);
+  vk::raii::Pipeline computePipeline(dev, nullptr,
+      vk::ComputePipelineCreateInfo({}, {{}, vk::ShaderStageFlagBits::eCompute, *compModule, "main", &specInfo}, *layout));
+
+  vk::PipelineShaderStageCreateInfo stages[2] = {
+      {{}, vk::ShaderStageFlagBits::eVertex, *vertModule, "main", &specInfo},
+      {{}, vk::ShaderStageFlagBits::eFragment, *fragModule, "main", &specInfo}};
+  vk::PipelineVertexInputStateCreateInfo vertexInput;
+  vk::PipelineInputAssemblyStateCreateInfo assembly({}, vk::PrimitiveTopology::eTriangleList);
+  vk::Viewport viewport(0, 0, float(W), float(H), 0, 1);
+  vk::Rect2D scissor({0, 0}, {uint32_t(W), uint32_t(H)});
+  vk::PipelineViewportStateCreateInfo viewportState({}, viewport, scissor);
+  vk::PipelineRasterizationStateCreateInfo raster({}, false, false, vk::PolygonMode::eFill, vk::CullModeFlagBits::eNone,
+                                                  vk::FrontFace::eCounterClockwise, false, 0, 0, 0, 1.0f);
+  vk::PipelineMultisampleStateCreateInfo multisample({}, vk::SampleCountFlagBits::e1);
+  // Back to front: colour = src + src.a * dst, alpha (transmittance) = src.a * dst.
+  vk::PipelineColorBlendAttachmentState blend(true, vk::BlendFactor::eOne, vk::BlendFactor::eSrcAlpha, vk::BlendOp::eAdd,
+                                              vk::BlendFactor::eZero, vk::BlendFactor::eSrcAlpha, vk::BlendOp::eAdd,
+                                              vk::ColorComponentFlagBits::eR | vk::ColorComponentFlagBits::eG |
+                                                  vk::ColorComponentFlagBits::eB | vk::ColorComponentFlagBits::eA);
+  vk::PipelineColorBlendStateCreateInfo blendState({}, false, vk::LogicOp::eCopy, blend);
+  vk::raii::Pipeline graphicsPipeline(dev, nullptr,
+      vk::GraphicsPipelineCreateInfo({}, stages, &vertexInput, &assembly, nullptr, &viewportState, &raster, &multisample,
+                                     nullptr, &blendState, nullptr, *layout, *renderPass, 0));
+
+  PushConstants pc{};
+  pc.u = glm::vec4(glm::vec3(camera.u()), 0);
+  pc.v = glm::vec4(glm::vec3(camera.v()), 0);
+  pc.w = glm::vec4(glm::vec3(camera.w()), 0);
+  pc.window = glm::vec4(float(spec.view.left), float(spec.view.right), float(spec.view.bottom), float(spec.view.top));
+  pc.viewport = glm::vec4(float(W), float(H), float(0.5 - ox), float(0.5 - oy));
+  pc.depthRange = glm::vec4(float(spec.view.near), float(spec.view.far), float(spec.view.view_plane_distance),
+                            camera.perspective() ? 1.0f : 0.0f);
+  pc.counts = glm::uvec4(0, 0, uint32_t(spec.transfer_function.points.size()), 0);
+
+  const bool timestamps = ctx.physicalDevice().getProperties().limits.timestampComputeAndGraphics;
+  const uint32_t queries = 4 * std::max(chunks, 1u) + 2;
+  vk::raii::QueryPool queryPool(dev, vk::QueryPoolCreateInfo({}, vk::QueryType::eTimestamp, queries));
+  st.setupMs = msSince(t0);
+
+  const vk::ImageSubresourceRange range(vk::ImageAspectFlagBits::eColor, 0, 1, 0, 1);
+  const vk::BufferImageCopy copyRegion(0, 0, 0, {vk::ImageAspectFlagBits::eColor, 0, 0, 1}, {0, 0, 0},
+                                       vk::Extent3D(uint32_t(W), uint32_t(H), 1));
+  const auto t1 = Clock::now();
+  ctx.submitAndWait([&](const vk::raii::CommandBuffer& cb) {
+    cb.resetQueryPool(*queryPool, 0, queries);
+    vk::ImageMemoryBarrier toDst({}, vk::AccessFlagBits::eTransferWrite, vk::ImageLayout::eUndefined,
+                                 vk::ImageLayout::eTransferDstOptimal, VK_QUEUE_FAMILY_IGNORED, VK_QUEUE_FAMILY_IGNORED, *image, range);
+    cb.pipelineBarrier(vk::PipelineStageFlagBits::eTopOfPipe, vk::PipelineStageFlagBits::eTransfer, {}, {}, {}, toDst);
+    cb.copyBufferToImage(*pixels.buffer, *image, vk::ImageLayout::eTransferDstOptimal, copyRegion);
+    vk::ImageMemoryBarrier toColor(vk::AccessFlagBits::eTransferWrite,
+                                   vk::AccessFlagBits::eColorAttachmentRead | vk::AccessFlagBits::eColorAttachmentWrite,
+                                   vk::ImageLayout::eTransferDstOptimal, vk::ImageLayout::eColorAttachmentOptimal,
+                                   VK_QUEUE_FAMILY_IGNORED, VK_QUEUE_FAMILY_IGNORED, *image, range);
+    cb.pipelineBarrier(vk::PipelineStageFlagBits::eTransfer, vk::PipelineStageFlagBits::eColorAttachmentOutput, {}, {}, {}, toColor);
+    for (uint32_t c = 0; c < chunks; ++c) {
+      pc.counts.x = c * chunkTets;
+      pc.counts.y = std::min(chunkTets, nTets - c * chunkTets);
+      pc.counts.w = c;
+      cb.writeTimestamp(vk::PipelineStageFlagBits::eTopOfPipe, *queryPool, 4 * c);
+      cb.bindPipeline(vk::PipelineBindPoint::eCompute, *computePipeline);
+      cb.bindDescriptorSets(vk::PipelineBindPoint::eCompute, *layout, 0, {*sets[0]}, {});
+      cb.pushConstants<PushConstants>(*layout, allStages, 0, pc);
+      cb.dispatch((pc.counts.y + 63) / 64, 1, 1);
+      cb.writeTimestamp(vk::PipelineStageFlagBits::eComputeShader, *queryPool, 4 * c + 1);
+      vk::MemoryBarrier written(vk::AccessFlagBits::eShaderWrite,
+                                vk::AccessFlagBits::eShaderRead | vk::AccessFlagBits::eIndirectCommandRead);
+      cb.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader,
+                         vk::PipelineStageFlagBits::eDrawIndirect | vk::PipelineStageFlagBits::eVertexShader, {}, written, {}, {});
+      cb.writeTimestamp(vk::PipelineStageFlagBits::eTopOfPipe, *queryPool, 4 * c + 2);
+      cb.beginRenderPass(vk::RenderPassBeginInfo(*renderPass, *framebuffer, scissor), vk::SubpassContents::eInline);
+      cb.bindPipeline(vk::PipelineBindPoint::eGraphics, *graphicsPipeline);
+      cb.bindDescriptorSets(vk::PipelineBindPoint::eGraphics, *layout, 0, {*sets[0]}, {});
+      cb.drawIndirect(*indirectBuf.buffer, 16 * c, 1, 16);
+      cb.endRenderPass();
+      cb.writeTimestamp(vk::PipelineStageFlagBits::eColorAttachmentOutput, *queryPool, 4 * c + 3);
+      // The next chunk's classification overwrites the vertices this draw read.
+      vk::MemoryBarrier consumed(vk::AccessFlagBits::eShaderRead | vk::AccessFlagBits::eIndirectCommandRead,
+                                 vk::AccessFlagBits::eShaderWrite);
+      cb.pipelineBarrier(vk::PipelineStageFlagBits::eVertexShader | vk::PipelineStageFlagBits::eFragmentShader |
+                             vk::PipelineStageFlagBits::eDrawIndirect,
+                         vk::PipelineStageFlagBits::eComputeShader, {}, consumed, {}, {});
+    }
+    const uint32_t q = 4 * std::max(chunks, 1u);
+    cb.writeTimestamp(vk::PipelineStageFlagBits::eTopOfPipe, *queryPool, q);
+    vk::ImageMemoryBarrier toSrc(vk::AccessFlagBits::eColorAttachmentWrite, vk::AccessFlagBits::eTransferRead,
+                                 vk::ImageLayout::eColorAttachmentOptimal, vk::ImageLayout::eTransferSrcOptimal,
+                                 VK_QUEUE_FAMILY_IGNORED, VK_QUEUE_FAMILY_IGNORED, *image, range);
+    cb.pipelineBarrier(vk::PipelineStageFlagBits::eColorAttachmentOutput, vk::PipelineStageFlagBits::eTransfer, {}, {}, {}, toSrc);
+    cb.copyImageToBuffer(*image, vk::ImageLayout::eTransferSrcOptimal, *pixels.buffer, copyRegion);
+    vk::MemoryBarrier toHost(vk::AccessFlagBits::eTransferWrite, vk::AccessFlagBits::eHostRead);
+    cb.pipelineBarrier(vk::PipelineStageFlagBits::eTransfer, vk::PipelineStageFlagBits::eHost, {}, toHost, {}, {});
+    cb.writeTimestamp(vk::PipelineStageFlagBits::eTransfer, *queryPool, q + 1);
+  });
+  const double gpuMs = msSince(t1);
+
+  if (timestamps) {
+    const double period = ctx.physicalDevice().getProperties().limits.timestampPeriod * 1e-6;  // ms per tick
+    auto [res, ticks] = queryPool.getResults<uint64_t>(0, queries, sizeof(uint64_t) * queries, sizeof(uint64_t),
+                                                       vk::QueryResultFlagBits::e64 | vk::QueryResultFlagBits::eWait);
+    (void)res;
+    for (uint32_t c = 0; c < chunks; ++c) {
+      st.classifyMs += double(ticks[4 * c + 1] - ticks[4 * c]) * period;
+      st.rasterMs += double(ticks[4 * c + 3] - ticks[4 * c + 2]) * period;
+    }
+    const uint32_t q = 4 * std::max(chunks, 1u);
+    st.readbackMs = double(ticks[q + 1] - ticks[q]) * period;
+  } else {
+    st.rasterMs = gpuMs;
+  }
+
+  // Read back: alpha = 1 - transmittance; rows as the image origin says.
+  const auto t2 = Clock::now();
+  result.image = ImageRGBA(W, H);
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      const glm::vec4 c = readTexel(a.framebuffer, static_cast<const char*>(pixels.mapped) + texel * (size_t(y) * W + x));
+      float* out = result.image.at(x, storedRow(y));
+      out[0] = c.r;
+      out[1] = c.g;
+      out[2] = c.b;
+      out[3] = 1.0f - c.a;
+    }
+  st.readbackMs += msSince(t2);
+  st.totalMs = msSince(start);
+  return result;
+}
+
+std::string rendererAttribute(const Approximations& settings, const std::string& device, const std::string& version,
+                              const PtStats& stats) {
+  nlohmann::json j;
+  j["method"] = "pt";
+  j["approximations"] = toJson(settings);
+  j["device"] = device;
+  j["version"] = version;
+  j["tets"] = stats.tets;
+  j["visibility_cycles_broken"] = stats.cyclesBroken;
+  j["near_plane_clipped_tets"] = stats.clippedTets;
+  return j.dump();
+}
+
+}  // namespace vkvr::pt

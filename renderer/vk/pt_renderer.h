@@ -1,0 +1,60 @@
+// The Shirley-Tuchman projected-tetrahedra renderer in Vulkan (headless).
+// Named pipeline stages: visibility sort (CPU), classification (compute
+// shader tet_project.comp: project, classify, thick vertex, triangles),
+// rasterization (pt.vert + pt.frag: the segment integral per fragment,
+// fixed-function back-to-front blending), read-back. docs/pt.md describes
+// every approximation setting and what the exact defaults guarantee.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "image/image.h"
+#include "mesh/tet_mesh.h"
+#include "spec/spec.h"
+#include "vk/approximations.h"
+
+namespace vkvr::pt {
+
+class Context;
+
+struct PtStats {
+  int64_t tets = 0;             // tetrahedra submitted
+  int64_t cyclesBroken = 0;     // sort=mpvonc: visibility cycles found and broken
+  int64_t clippedTets = 0;      // tets crossing the near plane, drawn clipped
+  double sortMs = 0, classifyMs = 0, rasterMs = 0, readbackMs = 0, setupMs = 0, totalMs = 0;
+  uint64_t deviceBytes = 0;     // Vulkan buffers and images allocated for the frame
+};
+
+struct PtResult {
+  ImageRGBA image;
+  PtStats stats;
+};
+
+class PtRenderer {
+ public:
+  // device: as Context ("" = first usable, an index, or a name substring).
+  explicit PtRenderer(const std::string& device = "");
+  ~PtRenderer();
+
+  // Renders the volumes as the spec says, with the given settings. Throws
+  // InputError for what this renderer cannot draw (naming the spec key).
+  PtResult render(const Spec& spec, const std::vector<Volume>& volumes, const Approximations& settings);
+
+  std::string deviceName() const;
+  const Context& context() const { return *context_; }
+
+ private:
+  std::unique_ptr<Context> context_;
+};
+
+// The kRendererAttribute JSON: method pt, the resolved settings, device,
+// vkvr version, and the frame's statistics.
+std::string rendererAttribute(const Approximations& settings, const std::string& device,
+                              const std::string& version, const PtStats& stats);
+
+}  // namespace vkvr::pt

@@ -1,0 +1,143 @@
+#include "vk/visibility_sort.h"
+
+#include <algorithm>
+#include <cstring>
+#include <numeric>
+#include <queue>
+#include <thread>
+
+namespace vkvr::pt {
+
+std::vector<float> centroidDepths(const std::vector<glm::dvec3>& points,
+                                  const std::vector<std::array<int32_t, 4>>& tets, const Viewpoint& view) {
+  std::vector<float> keys(tets.size());
+  for (size_t t = 0; t < tets.size(); ++t) {
+    const auto& v = tets[t];
+    const glm::dvec3 c = 0.25 * (points[v[0]] + points[v[1]] + points[v[2]] + points[v[3]]);
+    keys[t] = float(glm::dot(c - view.eye, -view.toEye));
+  }
+  return keys;
+}
+
+std::vector<uint32_t> radixSortDescending(const std::vector<float>& keys) {
+  const size_t n = keys.size();
+  // Order-preserving map float -> uint32, inverted so that ascending bits = descending keys.
+  std::vector<uint32_t> bits(n);
+  for (size_t i = 0; i < n; ++i) {
+    uint32_t b;
+    std::memcpy(&b, &keys[i], 4);
+    b = (b & 0x80000000u) ? ~b : (b | 0x80000000u);
+    bits[i] = ~b;
+  }
+  std::vector<uint32_t> idx(n), tmp(n);
+  std::iota(idx.begin(), idx.end(), 0u);
+  const unsigned threads = std::max(1u, std::min(8u, std::thread::hardware_concurrency()));
+  const size_t block = (n + threads - 1) / threads;
+  std::vector<std::array<size_t, 256>> hist(threads);
+  for (int pass = 0; pass < 4; ++pass) {
+    const int shift = 8 * pass;
+    auto digit = [&](uint32_t i) { return (bits[i] >> shift) & 0xFFu; };
+    // Each thread counts its block; prefix sums over (digit, thread) keep the sort stable.
+    auto count = [&](unsigned t) {
+      hist[t].fill(0);
+      for (size_t i = t * block; i < std::min(n, (t + 1) * block); ++i) ++hist[t][digit(idx[i])];
+    };
+    std::vector<std::thread> pool;
+    for (unsigned t = 1; t < threads; ++t) pool.emplace_back(count, t);
+    count(0);
+    for (auto& th : pool) th.join();
+    size_t sum = 0;
+    for (int d = 0; d < 256; ++d)
+      for (unsigned t = 0; t < threads; ++t) {
+        const size_t c = hist[t][d];
+        hist[t][d] = sum;
+        sum += c;
+      }
+    auto scatter = [&](unsigned t) {
+      auto offsets = hist[t];
+      for (size_t i = t * block; i < std::min(n, (t + 1) * block); ++i) tmp[offsets[digit(idx[i])]++] = idx[i];
+    };
+    pool.clear();
+    for (unsigned t = 1; t < threads; ++t) pool.emplace_back(scatter, t);
+    scatter(0);
+    for (auto& th : pool) th.join();
+    idx.swap(tmp);
+  }
+  return idx;
+}
+
+namespace {
+
+SortResult mpvonc(const std::vector<glm::dvec3>& points, const std::vector<std::array<int32_t, 4>>& tets,
+                  const TetTopology& topology, const Viewpoint& view) {
+  const size_t n = tets.size();
+  const std::vector<float> depth = centroidDepths(points, tets, view);
+  // behind[t]: neighbours that must be drawn before t (they lie behind a shared face).
+  std::vector<int32_t> behind(n, 0);
+  // For face k of t, t is in front of its neighbour when the eye lies on t's side
+  // of the face plane, i.e. the outward normal of face k points away from the eye.
+  auto eyeSide = [&](size_t t, int k) {
+    const auto f = tetFace(tets[t], k);
+    const glm::dvec3 a = points[f[0]], b = points[f[1]], c = points[f[2]];
+    const glm::dvec3 normal = glm::cross(b - a, c - a);  // outward
+    return view.perspective ? glm::dot(normal, view.eye - a) : glm::dot(normal, view.toEye);
+  };
+  for (size_t t = 0; t < n; ++t)
+    for (int k = 0; k < 4; ++k)
+      // Negative: the eye is inside t's half-space, so the neighbour is behind t.
+      if (topology.neighbor[t][k] >= 0 && eyeSide(t, k) < 0) ++behind[t];
+
+  auto farther = [&](uint32_t x, uint32_t y) { return depth[x] < depth[y]; };  // max-heap on depth
+  std::priority_queue<uint32_t, std::vector<uint32_t>, decltype(farther)> ready(farther);
+  for (size_t t = 0; t < n; ++t)
+    if (behind[t] == 0) ready.push(uint32_t(t));
+
+  SortResult r;
+  r.order.reserve(n);
+  std::vector<char> done(n, 0);
+  // Stalled-cycle fallback: remaining cells by depth, farthest first.
+  std::vector<uint32_t> byDepth;
+  size_t fallback = 0;
+  while (r.order.size() < n) {
+    if (ready.empty()) {
+      if (byDepth.empty()) byDepth = radixSortDescending(depth);
+      while (done[byDepth[fallback]]) ++fallback;
+      ++r.cyclesBroken;
+      behind[byDepth[fallback]] = 0;
+      ready.push(byDepth[fallback]);
+    }
+    const uint32_t t = ready.top();
+    ready.pop();
+    if (done[t]) continue;
+    done[t] = 1;
+    r.order.push_back(t);
+    for (int k = 0; k < 4; ++k) {
+      const int32_t nb = topology.neighbor[t][k];
+      // t is behind nb when nb is in front of t across this face.
+      if (nb >= 0 && !done[nb] && eyeSide(t, k) > 0 && --behind[nb] == 0) ready.push(uint32_t(nb));
+    }
+  }
+  return r;
+}
+
+}  // namespace
+
+SortResult visibilityOrder(VisibilitySort sort, const std::vector<glm::dvec3>& points,
+                           const std::vector<std::array<int32_t, 4>>& tets, const TetTopology& topology,
+                           const Viewpoint& view) {
+  SortResult r;
+  switch (sort) {
+    case VisibilitySort::None:
+      r.order.resize(tets.size());
+      std::iota(r.order.begin(), r.order.end(), 0u);
+      return r;
+    case VisibilitySort::Centroid:
+      r.order = radixSortDescending(centroidDepths(points, tets, view));
+      return r;
+    case VisibilitySort::Mpvonc:
+      return mpvonc(points, tets, topology, view);
+  }
+  return r;
+}
+
+}  // namespace vkvr::pt

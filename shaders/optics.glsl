@@ -1,0 +1,115 @@
+// The GLSL twin of renderer/optics/optics.h (the segment integral of the
+// optical model, Williams & Max 1992, in the Psi form of Moreland & Angel
+// 2004), in float. tests/vk/optics_glsl_test.cpp proves it agrees with the
+// C++ integratePiece on a grid of segment parameters.
+//
+// A piece of ray of length L runs from its back end (away from the eye) to its
+// front end; tau and colour are linear in distance along it. The result is
+// vec4(emitted rgb, transmittance): light I entering the back leaves the front
+// as emitted + transmittance * I.
+
+const int kAbsorptionEmission = 0;
+const int kEmissionOnly = 1;
+const int kAbsorptionOnly = 2;
+const int kGlowWilliamsMax = 0;      // g = kappa * tau
+const int kGlowWilhelmsVanGelder = 1;  // g = c
+
+// exp(x^2) erfc(x) for x >= 0: the Numerical Recipes Chebyshev fit of erfc
+// with its exp(-x^2) factor left out (fractional error < 1.2e-7), so large x
+// neither underflows nor loses the ratio.
+float erfcxPos(float x) {
+  float t = 1.0 / (1.0 + 0.5 * x);
+  return t * exp(-1.26551223 + t * (1.00002368 + t * (0.37409196 + t * (0.09678418 +
+         t * (-0.18628806 + t * (0.27886807 + t * (-1.13520398 + t * (1.48851587 +
+         t * (-0.82215223 + t * 0.17087277)))))))));
+}
+
+// Dawson's integral F(x) = exp(-x^2) int_0^x exp(t^2) dt, Rybicki's method
+// (h = 0.4, six terms) with a Taylor series below 0.2 (error ~2e-7).
+float dawson(float x) {
+  const float H = 0.4;
+  float ax = abs(x);
+  if (ax < 0.2) {
+    float x2 = x * x;
+    return x * (1.0 - (2.0 / 3.0) * x2 * (1.0 - 0.4 * x2 * (1.0 - (2.0 / 7.0) * x2)));
+  }
+  float n0 = 2.0 * round(0.5 * ax / H);
+  float xp = ax - n0 * H;
+  float e1 = exp(2.0 * xp * H);
+  float e2 = e1 * e1;
+  float d1 = n0 + 1.0, d2 = d1 - 2.0, sum = 0.0;
+  for (int i = 0; i < 6; ++i) {
+    float c = exp(-((2.0 * float(i) + 1.0) * H) * ((2.0 * float(i) + 1.0) * H));
+    sum += c * (e1 / d1 + 1.0 / (d2 * e1));
+    d1 += 2.0;
+    d2 -= 2.0;
+    e1 *= e2;
+  }
+  return 0.5641895835 * sign(x) * exp(-xp * xp) * sum;
+}
+
+// int_0^1 exp(-m u) du = (1 - e^-m)/m, by its series where 1 - e^-m cancels.
+float psiHomogeneous(float m) {
+  if (m < 0.1) return 1.0 - m * (0.5 - m * (1.0 / 6.0 - m * (1.0 / 24.0 - m / 120.0)));
+  return (1.0 - exp(-m)) / m;
+}
+
+// K1(m) = int_0^1 u(1-u) e^{-mu} du and K2(m) = int_0^1 u^2(1-u)^2 e^{-mu} du:
+// the first two terms of Psi's expansion in d when tau is nearly constant.
+float psiK1(float m) {
+  if (m < 2.0) {
+    float term = 1.0, sum = 0.0;
+    for (int n = 0; n < 24; ++n) {
+      sum += term / (float(n + 2) * float(n + 3));
+      term *= -m / float(n + 1);
+    }
+    return sum;
+  }
+  float e = exp(-m);
+  return (1.0 - e * (1.0 + m)) / (m * m) - (2.0 - e * (m * m + 2.0 * m + 2.0)) / (m * m * m);
+}
+float psiK2(float m) {
+  if (m < 8.0) {
+    float term = 1.0, sum = 0.0;
+    for (int n = 0; n < 40; ++n) {
+      sum += 2.0 * term / (float(n + 3) * float(n + 4) * float(n + 5));
+      term *= -m / float(n + 1);
+    }
+    return sum;
+  }
+  float r = 1.0 / m;  // asymptotic; the e^-m terms are below 3.4e-4 relative
+  return r * r * r * (2.0 - r * (12.0 - 24.0 * r));
+}
+
+// Psi = int_0^1 exp(-b u + d u^2) du with a = tauBack*L, b = tauFront*L,
+// d = (b - a)/2 (u measured from the front): erfcx form when tau grows toward
+// the back, Dawson form when it shrinks, a series in d when nearly constant.
+float psi(float a, float b) {
+  float d = 0.5 * (b - a);
+  float m = 0.5 * (a + b);
+  if (abs(d) <= 0.01) return psiHomogeneous(m) - d * psiK1(m) + 0.5 * d * d * psiK2(m);
+  float T = exp(-m);
+  if (d < 0.0) {
+    float s = sqrt(-d);
+    float y0 = b / (2.0 * s);
+    return 0.88622692545 * (erfcxPos(y0) - T * erfcxPos(y0 + s)) / s;
+  }
+  float s = sqrt(d);
+  return (dawson(b / (2.0 * s)) - T * dawson(a / (2.0 * s))) / s;
+}
+
+vec4 integratePiece(float L, float tauFront, float tauBack, vec3 cFront, vec3 cBack, int model, int glow) {
+  if (model == kAbsorptionOnly) return vec4(0.0, 0.0, 0.0, exp(-0.5 * L * (tauFront + tauBack)));
+  if (model == kEmissionOnly) {
+    vec3 e = glow == kGlowWilliamsMax
+                 ? L * ((cBack * tauBack + cFront * tauFront) / 3.0 + (cBack * tauFront + cFront * tauBack) / 6.0)
+                 : L * 0.5 * (cFront + cBack);
+    return vec4(e, 1.0);
+  }
+  // Williams-Max glow: the emission kappa*tau integrates to
+  // c_f (1 - Psi) + c_b (Psi - T) (Moreland & Angel 2004).
+  float a = tauBack * L, b = tauFront * L;
+  float T = exp(-0.5 * (a + b));
+  float P = psi(a, b);
+  return vec4(cFront * (1.0 - P) + cBack * (P - T), T);
+}

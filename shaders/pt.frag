@@ -1,0 +1,89 @@
+#version 450
+// Integrates the ray segment of one tetrahedron per fragment and outputs
+// vec4(emitted, transmittance) for back-to-front blending
+// (dst = src + src.a * dst; alpha holds the transmittance product).
+#extension GL_GOOGLE_include_directive : require
+#include "pt_common.glsl"
+
+layout(location = 0) smooth in vec4 frontS;
+layout(location = 1) smooth in vec4 backS;
+layout(location = 2) noperspective in vec4 frontN;
+layout(location = 3) noperspective in vec4 backN;
+layout(location = 4) noperspective in float thicknessN;
+layout(location = 5) flat in uint tetIndex;
+layout(location = 6) flat in uint flags;
+
+layout(location = 0) out vec4 outColor;
+
+// The exact front and back of the tet along this pixel's ray, clipped to
+// [near, far]: the entry and exit of the ray through the four barycentric
+// planes. Returns false when the ray misses.
+bool reconstruct(out float L, out vec4 vf, out vec4 vb) {
+  vec2 px = gl_FragCoord.xy - cam.viewport.zw;
+  vec2 xy = vec2(cam.window.x + px.x * (cam.window.y - cam.window.x) / cam.viewport.x,
+                 cam.window.w - px.y * (cam.window.w - cam.window.z) / cam.viewport.y);
+  vec3 o, d;
+  if (cam.depthRange.w > 0.5) {
+    o = vec3(0.0);
+    d = normalize(-cam.depthRange.z * cam.w.xyz + xy.x * cam.u.xyz + xy.y * cam.v.xyz);
+  } else {
+    o = xy.x * cam.u.xyz + xy.y * cam.v.xyz;
+    d = -cam.w.xyz;
+  }
+  float depthPerT = dot(d, -cam.w.xyz);
+  float t0 = cam.depthRange.x / depthPerT, t1 = cam.depthRange.y / depthPerT;
+  Tet t = tets[tetIndex];
+  vec4 alpha, beta;  // lambda_k(t) = alpha_k + beta_k t
+  for (int k = 0; k < 4; ++k) {
+    alpha[k] = dot(t.plane[k].xyz, o) + t.plane[k].w;
+    beta[k] = dot(t.plane[k].xyz, d);
+    if (beta[k] > 0.0) t0 = max(t0, -alpha[k] / beta[k]);
+    else if (beta[k] < 0.0) t1 = min(t1, -alpha[k] / beta[k]);
+    else if (alpha[k] < 0.0) return false;
+  }
+  if (!(t1 > t0)) return false;
+  L = t1 - t0;
+  vec4 lf = max(alpha + beta * t0, 0.0), lb = max(alpha + beta * t1, 0.0);
+  lf /= lf.x + lf.y + lf.z + lf.w;
+  lb /= lb.x + lb.y + lb.z + lb.w;
+  if (kTfPre != 0) {
+    vf = vb = vec4(0.0);
+    for (int k = 0; k < 4; ++k) {
+      vec4 c = tfLookup(t.s[k]);
+      vf += lf[k] * c;
+      vb += lb[k] * c;
+    }
+  } else {
+    vf = vec4(dot(lf, t.s), 0.0, 0.0, 0.0);
+    vb = vec4(dot(lb, t.s), 0.0, 0.0, 0.0);
+  }
+  return true;
+}
+
+void main() {
+  bool clipped = (flags & kFlagClipped) != 0u;
+  if (kIntegration == 4 && !clipped) {
+    vec4 g = kInterpScreen != 0 ? frontN : frontS;  // rgb emitted, alpha
+    outColor = vec4(g.rgb, 1.0 - g.a);
+    return;
+  }
+  float L;
+  vec4 vf, vb;
+  if (kInterpScreen == 0 || clipped) {
+    if (!reconstruct(L, vf, vb)) discard;
+  } else {
+    L = thicknessN;
+    vf = frontN;
+    vb = backN;
+  }
+  vec4 seg;
+  if (kIntegration == 4) {  // gouraud on a clipped tet: the average of its exact segment
+    vec4 f = kTfPre != 0 ? vf : tfLookup(vf.x);
+    vec4 b = kTfPre != 0 ? vb : tfLookup(vb.x);
+    vec4 m = 0.5 * (f + b);
+    seg = piece(L, m.a, m.a, m.rgb, m.rgb);
+  } else {
+    seg = integrateSegment(L, vf, vb);
+  }
+  outColor = seg;
+}

@@ -1,0 +1,26 @@
+#version 450
+// Pulls the vertices tet_project.comp wrote and passes their values both
+// perspective-correct and screen-linear; pt.frag uses the pair the
+// interp setting asks for.
+#extension GL_GOOGLE_include_directive : require
+#include "pt_common.glsl"
+
+layout(std430, set = 0, binding = 2) readonly buffer Vertices { PtVertex verts[]; };
+
+layout(location = 0) smooth out vec4 frontS;
+layout(location = 1) smooth out vec4 backS;
+layout(location = 2) noperspective out vec4 frontN;
+layout(location = 3) noperspective out vec4 backN;
+layout(location = 4) noperspective out float thicknessN;
+layout(location = 5) flat out uint tetIndex;
+layout(location = 6) flat out uint flags;
+
+void main() {
+  PtVertex v = verts[gl_VertexIndex];
+  gl_Position = v.pos;
+  frontS = frontN = v.front;
+  backS = backN = v.back;
+  thicknessN = v.misc.x;
+  tetIndex = floatBitsToUint(v.misc.y);
+  flags = floatBitsToUint(v.misc.z);
+}

@@ -1,0 +1,154 @@
+// Shared declarations of the projected-tetrahedra stages (tet_project.comp,
+// pt.vert, pt.frag): the descriptor set, the push constants and the
+// transfer-function table, plus the segment integration that splits at the
+// table's breakpoints exactly as the CPU integrator does.
+#include "optics.glsl"
+
+// One tetrahedron: corners relative to the eye, the barycentric planes
+// lambda_k(q) = dot(plane[k].xyz, q) + plane[k].w (1 at corner k, 0 on the
+// opposite face), and the four corner scalars.
+struct Tet {
+  vec4 p[4];
+  vec4 plane[4];
+  vec4 s;
+};
+
+// What the classification writes per emitted vertex (vertex pulling).
+struct PtVertex {
+  vec4 pos;    // clip position
+  vec4 front;  // front value: scalar in .x (tf=post), rgb+tau (tf=pre), or gouraud rgb+alpha
+  vec4 back;
+  vec4 misc;   // thickness, tet index (bits), flags (bits), 0
+};
+
+const uint kFlagClipped = 1u;  // the tet crosses the near plane: drawn as a full-viewport quad
+
+layout(std430, set = 0, binding = 0) readonly buffer Tets { Tet tets[]; };
+layout(std430, set = 0, binding = 4) readonly buffer TransferTable { vec4 tf[]; };  // (s,0,0,0),(r,g,b,tau) per point
+layout(std430, set = 0, binding = 5) readonly buffer PsiTable { float psiTable[]; };
+
+layout(push_constant) uniform Camera {
+  vec4 u, v, w;      // camera frame (w toward the eye)
+  vec4 window;       // left, right, bottom, top on the view plane
+  vec4 viewport;     // width, height, pixel shift x, y (sample point convention)
+  vec4 depthRange;   // near, far, view plane distance, 1 = perspective
+  uvec4 counts;      // first tet of the chunk, tets in the chunk, TF points, chunk index
+} cam;
+
+// Settings (vk/pt_renderer.cpp sets them from the approximation settings).
+layout(constant_id = 0) const int kIntegration = 0;  // 0 exact, 1 psi, 2 preint (unused), 3 average, 4 gouraud
+layout(constant_id = 1) const int kTfPre = 0;
+layout(constant_id = 2) const int kInterpScreen = 0;
+layout(constant_id = 3) const int kOpacityLinear = 0;
+layout(constant_id = 4) const int kModel = 0;
+layout(constant_id = 5) const int kGlow = 0;
+layout(constant_id = 6) const int kPsiSize = 2;
+layout(constant_id = 7) const int kQuantize = 0;    // 8-bit vertex colours (preset=vtk)
+layout(constant_id = 8) const float kTauMax = 1.0;  // largest tau of the table, for 8-bit attenuation
+
+float tfS(int i) { return tf[2 * i].x; }
+vec4 tfValue(int i) { return tf[2 * i + 1]; }
+
+// The table's value in region k: k = -1 below the first point, k = n-1 above
+// the last, otherwise linear between points k and k+1 (two points with equal s
+// are a discontinuity: their zero-width region is never asked for).
+vec4 tfInRegion(int k, float s) {
+  int n = int(cam.counts.z);
+  if (k < 0) return tfValue(0);
+  if (k >= n - 1) return tfValue(n - 1);
+  float s0 = tfS(k), s1 = tfS(k + 1);
+  return mix(tfValue(k), tfValue(k + 1), clamp((s - s0) / (s1 - s0), 0.0, 1.0));
+}
+int tfRegion(float s) {
+  int n = int(cam.counts.z);
+  int k = -1;
+  for (int i = 0; i < n; ++i)
+    if (s >= tfS(i)) k = i;
+  return k;  // the largest k with s_k <= s, so a zero-width region is never chosen
+}
+vec4 tfLookup(float s) {
+  vec4 c = tfInRegion(tfRegion(s), s);
+  if (kQuantize != 0) {
+    c.rgb = round(clamp(c.rgb, 0.0, 1.0) * 255.0) / 255.0;
+    c.a = round(clamp(c.a / kTauMax, 0.0, 1.0) * 255.0) / 255.0 * kTauMax;
+  }
+  return c;
+}
+
+float psiFromTable(float a, float b) {
+  // gamma = x/(1+x) maps optical depth [0, inf) onto [0, 1) (Moreland 2004).
+  float n1 = float(kPsiSize - 1);
+  vec2 g = vec2(a / (1.0 + a), b / (1.0 + b)) * n1;
+  vec2 i0 = min(floor(g), vec2(n1 - 1.0));
+  vec2 f = g - i0;
+  int r = int(i0.x), c = int(i0.y);
+  float p00 = psiTable[r * kPsiSize + c], p01 = psiTable[r * kPsiSize + c + 1];
+  float p10 = psiTable[(r + 1) * kPsiSize + c], p11 = psiTable[(r + 1) * kPsiSize + c + 1];
+  return mix(mix(p00, p01, f.y), mix(p10, p11, f.y), f.x);
+}
+
+// One piece with the configured Psi (closed form or table) and opacity model.
+vec4 piece(float L, float tauF, float tauB, vec3 cF, vec3 cB) {
+  vec4 r;
+  if (kIntegration == 1 && kModel == kAbsorptionEmission && kGlow == kGlowWilliamsMax) {
+    float a = tauB * L, b = tauF * L;
+    float T = exp(-0.5 * (a + b));
+    float P = psiFromTable(a, b);
+    r = vec4(cF * (1.0 - P) + cB * (P - T), T);
+  } else {
+    r = integratePiece(L, tauF, tauB, cF, cB, kModel, kGlow);
+  }
+  if (kOpacityLinear != 0 && kModel != kEmissionOnly) {
+    // alpha = min(tau l, 1) instead of 1 - exp(-tau l); emission rescaled so a
+    // homogeneous piece still emits colour * alpha.
+    float x = 0.5 * L * (tauF + tauB);
+    float alpha = min(x, 1.0);
+    float expAlpha = 1.0 - r.a;
+    float scale = x < 1e-3 ? alpha * (1.0 + 0.5 * x) / max(x, 1e-30) : alpha / expAlpha;
+    if (x <= 0.0) scale = 1.0;
+    r = vec4(r.rgb * scale, 1.0 - alpha);
+  }
+  return r;
+}
+
+// Back-to-front composite of a later (nearer) piece over what lies behind it.
+vec4 over(vec4 nearer, vec4 behind) { return vec4(nearer.rgb + nearer.a * behind.rgb, nearer.a * behind.a); }
+
+// The segment of length L with front/back values (scalars for tf=post, rgb+tau
+// for tf=pre): vec4(emitted, transmittance).
+vec4 integrateSegment(float L, vec4 vf, vec4 vb) {
+  if (!(L > 0.0)) return vec4(0.0, 0.0, 0.0, 1.0);
+  if (kIntegration == 3) {  // average: constant tau and colour from the front/back means
+    vec4 f = kTfPre != 0 ? vf : tfLookup(vf.x);
+    vec4 b = kTfPre != 0 ? vb : tfLookup(vb.x);
+    vec4 m = 0.5 * (f + b);
+    return piece(L, m.a, m.a, m.rgb, m.rgb);
+  }
+  if (kTfPre != 0) return piece(L, vf.a, vb.a, vf.rgb, vb.rgb);
+  // tf=post, exact or psi: split at every breakpoint between the back and the
+  // front scalar, so that tau and colour are linear on each piece.
+  float sf = vf.x, sb = vb.x;
+  int n = int(cam.counts.z);
+  vec4 acc = vec4(0.0, 0.0, 0.0, 1.0);
+  if (sf == sb) {
+    vec4 c = tfLookup(sf);
+    return piece(L, c.a, c.a, c.rgb, c.rgb);
+  }
+  bool up = sf > sb;  // scalar increases from the back toward the front
+  float cur = sb;
+  for (int j = 0; j <= n; ++j) {
+    float next = sf;
+    if (j < n) {
+      float bp = tfS(up ? j : n - 1 - j);
+      if (up ? (bp <= cur || bp >= sf) : (bp >= cur || bp <= sf)) continue;
+      next = bp;
+    }
+    int k = tfRegion(0.5 * (cur + next));
+    vec4 cb = tfInRegion(k, cur), cf = tfInRegion(k, next);
+    float len = L * abs(next - cur) / abs(sf - sb);
+    acc = over(piece(len, cf.a, cb.a, cf.rgb, cb.rgb), acc);
+    cur = next;
+    if (j == n) break;
+  }
+  return acc;
+}

@@ -1,0 +1,266 @@
+// The projected-tetrahedra renderer against independently known images: the
+// closed form of a homogeneous cube (ray-box lengths), the exact CPU
+// integrator (renderer/exact) on convex meshes, and the expected direction
+// and size of every approximation's change.
+#include <cmath>
+#include <cstdio>
+
+#include <gtest/gtest.h>
+
+#include "camera/camera.h"
+#include "exact/exact_integrator.h"
+#include "pt_test_scenes.h"
+#include "util/error.h"
+#include "vk/approximations.h"
+
+namespace vkvr {
+namespace {
+
+using test::cubeSpec;
+using test::cubeVolume;
+using test::difference;
+using test::point;
+
+pt::Approximations approx(const std::map<std::string, std::string>& kv) { return pt::parseApproximations(kv); }
+
+ImageRGBA renderPt(const Spec& spec, const std::vector<Volume>& vols, const pt::Approximations& a = {}) {
+  return test::renderer()->render(spec, vols, a).image;
+}
+
+// Length of a ray inside the box [-h, h]^3 (slab method), clipped to [tMin, tMax].
+double boxLength(const Ray& r, double h) {
+  double t0 = r.tMin, t1 = r.tMax;
+  for (int k = 0; k < 3; ++k) {
+    if (r.direction[k] == 0) {
+      if (std::fabs(r.origin[k]) > h) return 0;
+      continue;
+    }
+    double a = (-h - r.origin[k]) / r.direction[k], b = (h - r.origin[k]) / r.direction[k];
+    if (a > b) std::swap(a, b);
+    t0 = std::max(t0, a);
+    t1 = std::min(t1, b);
+  }
+  return std::max(0.0, t1 - t0);
+}
+
+class HomogeneousCube : public ::testing::TestWithParam<Projection> {};
+
+TEST_P(HomogeneousCube, MatchesClosedForm) {
+  VKVR_REQUIRE_VULKAN();
+  Spec spec = cubeSpec(GetParam(), 64);
+  const glm::dvec3 c(0.9, 0.5, 0.2);
+  const double tau = 0.8;
+  spec.transfer_function.points = {point(0.0, c, tau)};
+  const std::vector<Volume> vols = {cubeVolume(3, [](const glm::dvec3&) { return 0.5; })};
+  const ImageRGBA img = renderPt(spec, vols);
+  const Camera cam(spec.view, spec.image);
+  double maxErr = 0;
+  int inside = 0, worstI = 0, worstJ = 0;
+  double worstL = 0;
+  for (int j = 0; j < 64; ++j)
+    for (int i = 0; i < 64; ++i) {
+      const glm::dvec2 s = cam.samplePosition(i, j);
+      const double L = boxLength(cam.rayThrough(s.x, s.y), 1.0);
+      const double T = std::exp(-tau * L);
+      const float* p = img.at(i, j);
+      double e = std::fabs(p[3] - (1 - T));
+      for (int k = 0; k < 3; ++k) e = std::max(e, std::fabs(p[k] - (c[k] * (1 - T) + spec.background.color[k] * T)));
+      if (e > maxErr) maxErr = e, worstI = i, worstJ = j, worstL = L;
+      inside += L > 0;
+    }
+  EXPECT_GT(inside, 1000);
+  EXPECT_LE(maxErr, 2e-5) << "at pixel " << worstI << "," << worstJ << " where L = " << worstL;
+}
+INSTANTIATE_TEST_SUITE_P(Projections, HomogeneousCube, ::testing::Values(Projection::Orthographic, Projection::Perspective));
+
+// A non-linear field and a transfer function with breakpoints (one of them a
+// discontinuity), so that the fragment stage must split segments as the CPU does.
+std::vector<Volume> bendingScene(int n = 4) {
+  return {cubeVolume(n, [](const glm::dvec3& p) { return 0.5 + 0.4 * std::sin(1.3 * p.x + 0.7 * p.y) * std::cos(0.9 * p.z); })};
+}
+void bendingTransfer(Spec& spec) {
+  spec.transfer_function.points = {point(0.2, {0.1, 0.2, 0.9}, 0.2), point(0.45, {0.9, 0.3, 0.1}, 2.5),
+                                   point(0.55, {0.2, 0.9, 0.3}, 0.4), point(0.55, {1.0, 1.0, 0.2}, 1.2),
+                                   point(0.8, {0.5, 0.1, 0.6}, 3.0)};
+}
+
+struct ExactCase {
+  Projection projection;
+  double distance;  // 0.5: the eye inside the cube, cells cross the near plane
+};
+class MatchesExact : public ::testing::TestWithParam<ExactCase> {};
+
+TEST_P(MatchesExact, AllExactSettingsAgreeWithTheCpuIntegrator) {
+  VKVR_REQUIRE_VULKAN();
+  Spec spec = cubeSpec(GetParam().projection, 48, GetParam().distance);
+  if (GetParam().distance < 1) spec.view.left = spec.view.bottom = -1.2, spec.view.right = spec.view.top = 1.2, spec.view.near = 0.05;
+  bendingTransfer(spec);
+  const auto vols = bendingScene();
+  const ImageRGBA pt = renderPt(spec, vols);
+  const ImageRGBA exact = renderExact(spec, vols, ExactOptions{});
+  const auto d = difference(pt, exact);
+  EXPECT_GT(d.pixels, 800);
+  EXPECT_LE(d.maxAbs, 1e-4) << "mean " << d.meanAbs;
+  std::printf("pt vs exact: max abs %.3g, mean abs %.3g over %lld non-background pixels\n", d.maxAbs, d.meanAbs,
+              (long long)d.pixels);
+}
+INSTANTIATE_TEST_SUITE_P(Views, MatchesExact,
+                         ::testing::Values(ExactCase{Projection::Orthographic, 5.0}, ExactCase{Projection::Perspective, 5.0},
+                                           ExactCase{Projection::Perspective, 0.5}));
+
+TEST(Approximations, Rgba8IsBoundedByTheEightBitStepPerComposite) {
+  VKVR_REQUIRE_VULKAN();
+  Spec spec = cubeSpec(Projection::Orthographic, 48);
+  bendingTransfer(spec);
+  const auto vols = bendingScene(3);
+  const auto d = difference(renderPt(spec, vols, approx({{"framebuffer", "rgba8"}})), renderPt(spec, vols));
+  // A ray crosses at most 3 cells per axis of the 3^3 grid times 6 tets' worth
+  // of faces; bound it by the cells a diagonal ray can meet (3 * 3 * 6 = 54)
+  // plus the background write: each composite rounds by at most half a step.
+  EXPECT_GT(d.maxAbs, 0.5 / 255);
+  EXPECT_LE(d.maxAbs, 55 * 0.5 / 255);
+}
+
+TEST(Approximations, Rgba16fIsCloseButNotExact) {
+  VKVR_REQUIRE_VULKAN();
+  Spec spec = cubeSpec(Projection::Orthographic, 48);
+  bendingTransfer(spec);
+  const auto vols = bendingScene(3);
+  const auto d = difference(renderPt(spec, vols, approx({{"framebuffer", "rgba16f"}})), renderPt(spec, vols));
+  EXPECT_GT(d.maxAbs, 1e-5);
+  EXPECT_LE(d.maxAbs, 55 * std::ldexp(1.0, -11));  // half a half-float ulp at 1 per composite
+}
+
+TEST(Approximations, SortNoneOnAShuffledMeshIsFarOff) {
+  VKVR_REQUIRE_VULKAN();
+  Spec spec = cubeSpec(Projection::Orthographic, 48);
+  bendingTransfer(spec);
+  const std::vector<Volume> vols = {test::shuffled(bendingScene(4)[0], 7)};
+  const auto sorted = renderPt(spec, vols);
+  const auto unsorted = difference(renderPt(spec, vols, approx({{"sort", "none"}})), sorted);
+  const auto centroid = difference(renderPt(spec, vols, approx({{"sort", "centroid"}})), sorted);
+  EXPECT_GT(unsorted.maxAbs, 0.1);
+  EXPECT_GT(unsorted.meanAbs, 0.01);
+  // Centroid order is exact-or-nearly on this regular grid: much closer than no order.
+  EXPECT_LT(centroid.meanAbs, 0.1 * unsorted.meanAbs);
+}
+
+TEST(Approximations, PsiTableErrorShrinksWithItsSize) {
+  VKVR_REQUIRE_VULKAN();
+  Spec spec = cubeSpec(Projection::Orthographic, 48);
+  bendingTransfer(spec);
+  const auto vols = bendingScene(3);
+  const auto exact = renderPt(spec, vols);
+  const auto coarse = difference(renderPt(spec, vols, approx({{"integration", "psi:8"}})), exact);
+  const auto fine = difference(renderPt(spec, vols, approx({{"integration", "psi:512"}})), exact);
+  EXPECT_GT(coarse.maxAbs, 4 * fine.maxAbs);
+  EXPECT_LE(fine.maxAbs, 1e-3);  // Moreland: table error seldom above 1e-3
+}
+
+TEST(Approximations, ScreenInterpolationIsExactInOrthographicAndNotInPerspective) {
+  VKVR_REQUIRE_VULKAN();
+  for (Projection p : {Projection::Orthographic, Projection::Perspective}) {
+    Spec spec = cubeSpec(p, 48, 2.5);
+    bendingTransfer(spec);
+    const auto vols = bendingScene(3);
+    const auto d = difference(renderPt(spec, vols, approx({{"interp", "screen"}})), renderPt(spec, vols));
+    if (p == Projection::Orthographic) EXPECT_LE(d.maxAbs, 2e-4);
+    else EXPECT_GT(d.maxAbs, 5e-3);
+  }
+}
+
+// Pre-classification interpolates colour and extinction, post the scalar: equal
+// for a transfer function linear over the data range, different where it bends.
+TEST(Approximations, PreClassificationDiffersOnlyWhereTheTransferFunctionBends) {
+  VKVR_REQUIRE_VULKAN();
+  Spec spec = cubeSpec(Projection::Orthographic, 48);
+  const auto vols = bendingScene(3);
+  spec.transfer_function.points = {point(0.0, {0.1, 0.2, 0.9}, 0.2), point(1.0, {0.9, 0.3, 0.1}, 2.5)};
+  const auto linear = difference(renderPt(spec, vols, approx({{"tf", "pre"}})), renderPt(spec, vols));
+  bendingTransfer(spec);
+  const auto bent = difference(renderPt(spec, vols, approx({{"tf", "pre"}})), renderPt(spec, vols));
+  EXPECT_LE(linear.maxAbs, 2e-4);
+  EXPECT_GT(bent.maxAbs, 0.02);
+}
+
+// Gouraud's error concentrates where the transfer function bends: an
+// optically thin volume (so opacity is nearly linear in thickness and only the
+// colour interpolation errs), a scalar ramp along x and a colour kink at
+// s = 0.5; columns near the kink versus far from it.
+TEST(Approximations, GouraudDiffersMostWhereTheTransferFunctionBends) {
+  VKVR_REQUIRE_VULKAN();
+  Spec spec = cubeSpec(Projection::Orthographic, 60);
+  spec.view.eye = {0.2, 0.1, 5};
+  spec.transfer_function.points = {point(0.0, {0.0, 0.0, 0.0}, 0.05), point(0.5, {1.0, 1.0, 1.0}, 0.05),
+                                   point(1.0, {0.0, 0.0, 0.0}, 0.05)};
+  const std::vector<Volume> vols = {cubeVolume(4, [](const glm::dvec3& p) { return 0.5 + 0.5 * p.x; })};
+  const auto exact = renderPt(spec, vols), gouraud = renderPt(spec, vols, approx({{"integration", "gouraud"}}));
+  const Camera cam(spec.view, spec.image);
+  double nearKink = 0, farFromKink = 0;
+  int nNear = 0, nFar = 0;
+  for (int j = 12; j < 48; ++j)
+    for (int i = 0; i < 60; ++i) {
+      const Ray r = cam.rayThrough(cam.samplePosition(i, j).x, cam.samplePosition(i, j).y);
+      const double x = r.origin.x + r.direction.x * (r.origin.z / -r.direction.z);  // where the ray meets z = 0
+      if (std::fabs(x) > 0.9) continue;
+      double e = 0;
+      for (int k = 0; k < 3; ++k) e += std::fabs(exact.at(i, j)[k] - gouraud.at(i, j)[k]);
+      if (std::fabs(x) < 0.25) nearKink += e, ++nNear;
+      else if (std::fabs(x) > 0.5) farFromKink += e, ++nFar;
+    }
+  ASSERT_GT(nNear, 0);
+  ASSERT_GT(nFar, 0);
+  EXPECT_GT(nearKink / nNear, 2 * farFromKink / nFar) << nearKink / nNear << " vs " << farFromKink / nFar;
+}
+
+TEST(Approximations, LinearOpacityIsNeverMoreTransparent) {
+  VKVR_REQUIRE_VULKAN();
+  Spec spec = cubeSpec(Projection::Orthographic, 32);
+  bendingTransfer(spec);
+  const auto vols = bendingScene(3);
+  const auto expImg = renderPt(spec, vols), linImg = renderPt(spec, vols, approx({{"opacity", "linear"}}));
+  double gain = 0, loss = 0;
+  for (size_t p = 3; p < expImg.rgba.size(); p += 4) {
+    gain = std::max(gain, double(linImg.rgba[p] - expImg.rgba[p]));
+    loss = std::max(loss, double(expImg.rgba[p] - linImg.rgba[p]));
+  }
+  EXPECT_GT(gain, 0.02);  // 1 - e^{-x} < min(x, 1)
+  EXPECT_LE(loss, 1e-5);
+}
+
+TEST(Approximations, AverageIsExactForAHomogeneousVolume) {
+  VKVR_REQUIRE_VULKAN();
+  Spec spec = cubeSpec(Projection::Perspective, 32);
+  spec.transfer_function.points = {point(0.0, {0.9, 0.5, 0.2}, 0.8)};
+  const std::vector<Volume> vols = {cubeVolume(2, [](const glm::dvec3&) { return 0.3; })};
+  EXPECT_LE(difference(renderPt(spec, vols, approx({{"integration", "average"}})), renderPt(spec, vols)).maxAbs, 1e-5);
+  bendingTransfer(spec);
+  const auto bent = bendingScene(3);
+  EXPECT_GT(difference(renderPt(spec, bent, approx({{"integration", "average"}})), renderPt(spec, bent)).maxAbs, 0.01);
+}
+
+TEST(Approximations, VtkPresetRendersAndDiffers) {
+  VKVR_REQUIRE_VULKAN();
+  Spec spec = cubeSpec(Projection::Perspective, 32);
+  bendingTransfer(spec);
+  const auto vols = bendingScene(3);
+  const auto d = difference(renderPt(spec, vols, approx({{"preset", "vtk"}})), renderPt(spec, vols));
+  EXPECT_GT(d.maxAbs, 0.01);
+  EXPECT_LT(d.maxAbs, 0.7);
+}
+
+TEST(PtRenderer, RefusesWhatItCannotDraw) {
+  VKVR_REQUIRE_VULKAN();
+  Spec spec = cubeSpec(Projection::Orthographic, 8);
+  bendingTransfer(spec);
+  const auto vols = bendingScene(1);
+  EXPECT_THROW(renderPt(spec, vols, approx({{"integration", "preint:64"}})), InputError);
+  spec.optical_model.glow = Glow::WilhelmsVanGelder;
+  EXPECT_THROW(renderPt(spec, vols), InputError);
+  spec.optical_model.glow = Glow::WilliamsMax;
+  spec.transfer_function.points.clear();
+  EXPECT_THROW(renderPt(spec, vols), InputError);
+}
+
+}  // namespace
+}  // namespace vkvr
