@@ -132,6 +132,11 @@ class VtkLegacyParser {
   enum class Section { None, Point, Cell } section_ = Section::None;
   size_t sectionCount_ = 0;
   std::vector<RawField> pointFields_, cellFields_;
+  struct SectionHeader {
+    Section section;
+    size_t count, pos;
+  };
+  std::vector<SectionHeader> sections_;
 };
 
 const VtkType& VtkLegacyParser::type(std::string_view name, size_t pos) {
@@ -415,6 +420,7 @@ TetMesh VtkLegacyParser::parse() {
     if (equalsIgnoreCase(kw, "POINT_DATA") || equalsIgnoreCase(kw, "CELL_DATA")) {
       section_ = equalsIgnoreCase(kw, "POINT_DATA") ? Section::Point : Section::Cell;
       sectionCount_ = countToken("attribute count");
+      sections_.push_back({section_, sectionCount_, kwPos});
     } else if (section_ != Section::None) {
       readAttribute(kw, kwPos);
     } else if (equalsIgnoreCase(kw, "POINTS") && dataset_ != Dataset::StructuredPoints &&
@@ -546,6 +552,13 @@ TetMesh VtkLegacyParser::build() {
   if (diag.skipped_cells > 0)
     diag.notes.push_back("skipped " + std::to_string(diag.skipped_cells) + " non-volume cells");
 
+  for (const SectionHeader& h : sections_) {
+    const bool point = h.section == Section::Point;
+    const size_t expected = point ? mesh.points.size() : sourceCells;
+    if (h.count != expected)
+      s_.fail(h.pos, std::string(point ? "POINT_DATA " : "CELL_DATA ") + std::to_string(h.count) + " for " +
+                         std::to_string(expected) + (point ? " points" : " cells"));
+  }
   for (RawField& f : pointFields_) {
     if (f.field.values.size() != mesh.points.size() * size_t(f.field.components))
       s_.fail(f.pos, "POINT_DATA '" + f.field.name + "' has " +
