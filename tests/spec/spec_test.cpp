@@ -3,6 +3,7 @@
 #include "spec/spec.h"
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -504,8 +505,9 @@ TEST(SpecError, NonFiniteNumbersAnywhere) {
 class SpecFiles : public testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("vkvr_spec_test_" + std::string(testing::UnitTest::GetInstance()->current_test_info()->name()));
+    // Unique per process too: several build folders may run their tests at once.
+    dir_ = fs::temp_directory_path() / ("vkvr_spec_test_" + std::to_string(getpid()) + "_" +
+                                        testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_ / "data");
   }
@@ -710,6 +712,51 @@ TEST(SpecExamples, EveryExampleParsesAndItsDataExist) {
       std::cout << "[ SKIPPED  ] data of " << entry.path().filename() << " not present\n";
   }
   EXPECT_GE(n, 6);
+}
+
+// Each example frames its data: the bounding box and scalar range stated in the
+// data's PROVENANCE.md project inside the window, lie in [near, far], and fall
+// within the transfer function's table; pixels are square.
+TEST(SpecExamples, ViewsFrameTheDataAndTablesCoverTheRange) {
+  struct Expected {
+    const char* spec;
+    glm::dvec3 lo, hi;
+    double sMin, sMax;
+  };
+  const Expected examples[] = {
+      {"spx.json", {-2.96967, -3.47329, -4.6975}, {2.96967, 3.47329, 4.6975}, 0.0, 2.254},
+      {"bluntfin.json", {-7.81575, 0, 0}, {14.3622, 8.32756, 5.72425}, 0.1926, 4.9775},
+      {"combustor.json", {0, -5.66214, 23.3312}, {16.51, 5.66214, 36.195}, 0.197813, 0.710419},
+      {"loxpost.json", {-14.9868, -14.9967, 0}, {15, 14.9967, 4.82053}, 0.0, 1.39144},
+      {"post.json", {-2.83993, -2.85685, 0}, {2.8625, 2.85685, 1.12555}, 0.355368, 1.64124},
+      {"torus.json", {-3.6, -3.58028, -0.99452}, {3.6, 3.58028, 0.99452}, -12.7313, 13.0111},
+  };
+  const fs::path specs = fs::path(VKVR_SOURCE_DIR) / "specs";
+  for (const Expected& x : examples) {
+    SCOPED_TRACE(x.spec);
+    std::ifstream in(specs / x.spec);
+    const Spec s = parseSpec(json::parse(in), specs, x.spec);
+    const ViewSpec& v = s.view;
+    ASSERT_EQ(v.projection, Projection::Orthographic);
+    const glm::dvec3 w = glm::normalize(v.eye - v.look_at);
+    const glm::dvec3 u = glm::normalize(glm::cross(v.up, w));
+    const glm::dvec3 vv = glm::cross(w, u);
+    for (int k = 0; k < 8; ++k) {
+      const glm::dvec3 p{k & 1 ? x.hi.x : x.lo.x, k & 2 ? x.hi.y : x.lo.y, k & 4 ? x.hi.z : x.lo.z};
+      const glm::dvec3 q = p - v.eye;
+      EXPECT_GT(glm::dot(q, u), v.left);
+      EXPECT_LT(glm::dot(q, u), v.right);
+      EXPECT_GT(glm::dot(q, vv), v.bottom);
+      EXPECT_LT(glm::dot(q, vv), v.top);
+      EXPECT_GT(glm::dot(q, -w), v.near);
+      EXPECT_LT(glm::dot(q, -w), v.far);
+    }
+    EXPECT_DOUBLE_EQ((v.right - v.left) / s.image.width, (v.top - v.bottom) / s.image.height);
+    const auto& pts = s.transfer_function.points;
+    EXPECT_LE(pts.front().s, x.sMin);
+    EXPECT_GE(pts.back().s, x.sMax);
+    EXPECT_GE(pts.size(), 3u);
+  }
 }
 
 // ---- the CLI ------------------------------------------------------------------
