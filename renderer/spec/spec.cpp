@@ -287,8 +287,13 @@ GridSpec readGrid(const Context& ctx, const json& j, const std::string& ptr) {
     fail(ctx, o.at("field"), "missing; expected the name of the scalar field (or a \"derived\" quantity)");
   }
   if (const json* v = o.get("location")) g.location = readEnum(ctx, *v, o.at("location"), kLocations);
-  if (const json* v = o.get("time_step"))
+  if (const json* v = o.get("time_step")) {
     g.time_step = int(readInteger(ctx, *v, o.at("time_step"), 0, std::numeric_limits<int>::max()));
+    // Stated, as the paper asks; every supported format holds a single step.
+    if (g.time_step != 0)
+      fail(ctx, o.at("time_step"), "expected 0: the supported formats hold a single time step, got " +
+                                       std::to_string(g.time_step));
+  }
   if (const json* v = o.get("transform")) g.transform = readTransform(ctx, *v, o.at("transform"));
   if (const json* v = o.get("symmetry")) {
     const json& a = readArray(ctx, *v, o.at("symmetry"));

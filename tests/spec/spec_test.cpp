@@ -208,7 +208,6 @@ TEST(Spec, TransformWritesBackRowMajor) {
 Spec everythingNonDefault() {
   json doc = fullDoc();
   doc["dataset"]["grids"][0]["location"] = "cell";
-  doc["dataset"]["grids"][0]["time_step"] = 3;
   doc["dataset"]["grids"][0]["transform"] = json::parse("[0.5,0,0,1.25, 0,0.25,0,-3, 0,0,2,0.1, 0,0,0,1]");
   doc["dataset"]["grids"][0]["symmetry"] = json::parse(R"([{"mirror": "y", "offset": 1.5}, {"mirror": "z"}])");
   doc["dataset"]["handedness"] = "left";
@@ -417,6 +416,8 @@ const ErrorCase kErrors[] = {
      "/dataset/grids/0/transform", "expected an affine transform (last row 0 0 0 1)"},
     {"TransformSingular", R"([{"op":"replace","path":"/dataset/grids/0/transform/10","value":0}])",
      "/dataset/grids/0/transform", "expected an invertible transform"},
+    {"TimeStepOther", R"([{"op":"replace","path":"/dataset/grids/0/time_step","value":3}])",
+     "/dataset/grids/0/time_step", "expected 0: the supported formats hold a single time step, got 3"},
     {"TimeStepNegative", R"([{"op":"replace","path":"/dataset/grids/0/time_step","value":-1}])",
      "/dataset/grids/0/time_step", "expected an integer >= 0"},
     {"NoGrids", R"([{"op":"replace","path":"/dataset/grids","value":[]}])", "/dataset/grids",
