@@ -25,20 +25,21 @@ namespace {
 
 struct UcdType {
   const char* name;
+  const char* vtkName;  // for diagnostics.source_cells, the same names as the VTK readers'
   int nodes;
   int vtkType;           // 0: not a volume cell (skipped)
   std::array<int, 8> toVtk;  // vtk vertex i = ucd vertex toVtk[i]
 };
 
 constexpr UcdType kUcdTypes[] = {
-    {"pt", 1, 0, {}},
-    {"line", 2, 0, {}},
-    {"tri", 3, 0, {}},
-    {"quad", 4, 0, {}},
-    {"tet", 4, 10, {0, 1, 3, 2}},
-    {"pyr", 5, 14, {1, 2, 3, 4, 0}},
-    {"prism", 6, 13, {3, 4, 5, 0, 1, 2}},
-    {"hex", 8, 12, {4, 5, 6, 7, 0, 1, 2, 3}},
+    {"pt", "vertex", 1, 0, {}},
+    {"line", "line", 2, 0, {}},
+    {"tri", "triangle", 3, 0, {}},
+    {"quad", "quad", 4, 0, {}},
+    {"tet", "tetra", 4, 10, {0, 1, 3, 2}},
+    {"pyr", "pyramid", 5, 14, {1, 2, 3, 4, 0}},
+    {"prism", "wedge", 6, 13, {3, 4, 5, 0, 1, 2}},
+    {"hex", "hexahedron", 8, 12, {4, 5, 6, 7, 0, 1, 2, 3}},
 };
 
 class UcdParser {
@@ -177,13 +178,12 @@ TetMesh UcdParser::parse() {
         s_.failAtLine(at, "cell id " + std::to_string(id) + ": unknown node id " + std::to_string(nid));
       ucd[k] = int32_t(it->second);
     }
+    ++diag.source_cells[type->vtkName];
     if (type->vtkType == 0) {
-      ++diag.source_cells[type->name];
       ++diag.skipped_cells;
       continue;
     }
     const CellType ct = static_cast<CellType>(type->vtkType);
-    ++diag.source_cells[cellTypeName(ct)];
     int32_t vtk[8];
     for (int k = 0; k < type->nodes; ++k) vtk[k] = ucd[type->toVtk[size_t(k)]];
     const int added = appendCellAsTets(ct, std::span<const int32_t>(vtk, size_t(type->nodes)), mesh.points,
