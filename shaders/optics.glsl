@@ -81,10 +81,27 @@ float psiK2(float m) {
   return r * r * r * (2.0 - r * (12.0 - 24.0 * r));
 }
 
+// 8-point Gauss-Legendre on [0, 1]. For optical depths up to 1 the integrand
+// exp(-O) is entire and tame, so the rule is exact to float precision and,
+// unlike the closed forms, nothing cancels (as in optics.cpp's small-depth regime).
+const float kGaussX[8] = float[](0.0198550718, 0.1016667613, 0.2372337950, 0.4082826788,
+                                 0.5917173212, 0.7627662050, 0.8983332387, 0.9801449282);
+const float kGaussW[8] = float[](0.0506142681, 0.1111905172, 0.1568533229, 0.1813418917,
+                                 0.1813418917, 0.1568533229, 0.1111905172, 0.0506142681);
+const float kSmallDepth = 1.0;
+
+// Optical depth from the front to x in [0, 1] (front = 0), a = tauBack*L, b = tauFront*L.
+float depthFromFront(float a, float b, float x) { return b * x + 0.5 * (a - b) * x * x; }
+
 // Psi = int_0^1 exp(-b u + d u^2) du with a = tauBack*L, b = tauFront*L,
 // d = (b - a)/2 (u measured from the front): erfcx form when tau grows toward
 // the back, Dawson form when it shrinks, a series in d when nearly constant.
 float psi(float a, float b) {
+  if (max(a, b) <= kSmallDepth) {
+    float sum = 0.0;
+    for (int i = 0; i < 8; ++i) sum += kGaussW[i] * exp(-depthFromFront(a, b, kGaussX[i]));
+    return sum;
+  }
   float d = 0.5 * (b - a);
   float m = 0.5 * (a + b);
   if (abs(d) <= 0.01) return psiHomogeneous(m) - d * psiK1(m) + 0.5 * d * d * psiK2(m);
@@ -110,6 +127,14 @@ vec4 integratePiece(float L, float tauFront, float tauBack, vec3 cFront, vec3 cB
   // c_f (1 - Psi) + c_b (Psi - T) (Moreland & Angel 2004).
   float a = tauBack * L, b = tauFront * L;
   float T = exp(-0.5 * (a + b));
+  if (max(a, b) <= kSmallDepth) {  // thin: integrate the emission itself, 1 - Psi would cancel
+    vec3 e = vec3(0.0);
+    for (int i = 0; i < 8; ++i) {
+      float x = kGaussX[i];
+      e += kGaussW[i] * mix(cFront, cBack, x) * mix(tauFront, tauBack, x) * exp(-depthFromFront(a, b, x));
+    }
+    return vec4(L * e, T);
+  }
   float P = psi(a, b);
   return vec4(cFront * (1.0 - P) + cBack * (P - T), T);
 }

@@ -1,0 +1,121 @@
+// shaders/optics.glsl (float, on the Vulkan device) against
+// renderer/optics/optics.cpp (double): the segment integral and Psi agree on
+// a grid of segment parameters spanning thin to opaque pieces, rising,
+// falling and constant extinction, for every optical model the PT renderer
+// draws.
+#include <cmath>
+#include <cstring>
+
+#include <gtest/gtest.h>
+
+#include "optics/optics.h"
+#include "pt_test_scenes.h"
+#include "spirv.h"
+#include "vk/context.h"
+
+namespace vkvr {
+namespace {
+
+struct Probe {
+  glm::vec4 lengthTau, cFront, cBack;
+};
+
+struct Case {
+  RayPiece piece;
+  OpticalModel model;
+  Glow glow;
+};
+
+// Runs optics_probe.comp over the cases: per case (emitted, transmittance) and psi.
+std::vector<glm::vec4> runProbe(const pt::Context& ctx, const std::vector<Case>& cases) {
+  const vk::raii::Device& dev = ctx.device();
+  std::vector<Probe> in;
+  for (const Case& c : cases)
+    in.push_back({glm::vec4(float(c.piece.length), float(c.piece.tauFront), float(c.piece.tauBack), float(int(c.model))),
+                  glm::vec4(glm::vec3(c.piece.colorFront), float(int(c.glow))), glm::vec4(glm::vec3(c.piece.colorBack), 0)});
+  pt::Buffer inBuf(ctx, sizeof(Probe) * in.size(), vk::BufferUsageFlagBits::eStorageBuffer, true);
+  std::memcpy(inBuf.mapped, in.data(), sizeof(Probe) * in.size());
+  pt::Buffer outBuf(ctx, 2 * sizeof(glm::vec4) * in.size(), vk::BufferUsageFlagBits::eStorageBuffer, true);
+
+  std::vector<vk::DescriptorSetLayoutBinding> bindings = {
+      {0, vk::DescriptorType::eStorageBuffer, 1, vk::ShaderStageFlagBits::eCompute},
+      {1, vk::DescriptorType::eStorageBuffer, 1, vk::ShaderStageFlagBits::eCompute}};
+  vk::raii::DescriptorSetLayout setLayout(dev, vk::DescriptorSetLayoutCreateInfo({}, bindings));
+  vk::DescriptorPoolSize poolSize(vk::DescriptorType::eStorageBuffer, 2);
+  vk::raii::DescriptorPool pool(dev, vk::DescriptorPoolCreateInfo(vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet, 1, poolSize));
+  vk::raii::DescriptorSets sets(dev, vk::DescriptorSetAllocateInfo(*pool, *setLayout));
+  vk::DescriptorBufferInfo i0(*inBuf.buffer, 0, VK_WHOLE_SIZE), i1(*outBuf.buffer, 0, VK_WHOLE_SIZE);
+  dev.updateDescriptorSets({vk::WriteDescriptorSet(*sets[0], 0, 0, vk::DescriptorType::eStorageBuffer, nullptr, i0),
+                            vk::WriteDescriptorSet(*sets[0], 1, 0, vk::DescriptorType::eStorageBuffer, nullptr, i1)},
+                           {});
+  vk::PushConstantRange range(vk::ShaderStageFlagBits::eCompute, 0, 4);
+  vk::raii::PipelineLayout layout(dev, vk::PipelineLayoutCreateInfo({}, *setLayout, range));
+  vk::raii::ShaderModule module = pt::shaderModule(ctx, spirv::koptics_probe_comp);
+  vk::raii::Pipeline pipeline(dev, nullptr,
+                              vk::ComputePipelineCreateInfo({}, {{}, vk::ShaderStageFlagBits::eCompute, *module, "main"}, *layout));
+  const uint32_t n = uint32_t(in.size());
+  ctx.submitAndWait([&](const vk::raii::CommandBuffer& cb) {
+    cb.bindPipeline(vk::PipelineBindPoint::eCompute, *pipeline);
+    cb.bindDescriptorSets(vk::PipelineBindPoint::eCompute, *layout, 0, {*sets[0]}, {});
+    cb.pushConstants<uint32_t>(*layout, vk::ShaderStageFlagBits::eCompute, 0, n);
+    cb.dispatch((n + 63) / 64, 1, 1);
+    vk::MemoryBarrier toHost(vk::AccessFlagBits::eShaderWrite, vk::AccessFlagBits::eHostRead);
+    cb.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader, vk::PipelineStageFlagBits::eHost, {}, toHost, {}, {});
+  });
+  const auto* out = outBuf.data<glm::vec4>();
+  return std::vector<glm::vec4>(out, out + 2 * n);
+}
+
+TEST(OpticsGlsl, SegmentIntegralAndPsiAgreeWithTheCppOptics) {
+  VKVR_REQUIRE_VULKAN();
+  const double lengths[] = {0.0, 1e-3, 0.05, 0.5, 1.0, 4.0};
+  const double taus[] = {0.0, 0.01, 0.2, 0.99, 1.0, 1.01, 3.0, 12.0, 60.0};
+  const struct {
+    OpticalModel model;
+    Glow glow;
+  } models[] = {{OpticalModel::AbsorptionEmission, Glow::WilliamsMax},
+                {OpticalModel::EmissionOnly, Glow::WilliamsMax},
+                {OpticalModel::EmissionOnly, Glow::WilhelmsVanGelder},
+                {OpticalModel::AbsorptionOnly, Glow::WilliamsMax}};
+  std::vector<Case> cases;
+  for (const auto& m : models)
+    for (double L : lengths)
+      for (double tf : taus)
+        for (double tb : taus) {
+          Case c;
+          c.piece.length = L;
+          c.piece.tauFront = tf;
+          c.piece.tauBack = tb;
+          c.piece.colorFront = {0.9, 0.4, 0.05};
+          c.piece.colorBack = {0.1, 0.6, 1.0};
+          c.model = m.model;
+          c.glow = m.glow;
+          cases.push_back(c);
+        }
+  const auto gpu = runProbe(test::renderer()->context(), cases);
+  double worstLight = 0, worstPsi = 0;
+  for (size_t i = 0; i < cases.size(); ++i) {
+    const Case& c = cases[i];
+    const PieceLight ref = integratePiece(c.piece, c.model, c.glow);
+    // Float: 1e-6 relative to 1 + the value (emission-only grows with L tau).
+    for (int k = 0; k < 3; ++k) {
+      const double err = std::fabs(gpu[2 * i][k] - ref.emitted[k]) / (1.0 + std::fabs(ref.emitted[k]));
+      worstLight = std::max(worstLight, err);
+      ASSERT_LE(err, 1e-6) << "case " << i << " L=" << c.piece.length << " tf=" << c.piece.tauFront
+                           << " tb=" << c.piece.tauBack << " model " << int(c.model) << " glow " << int(c.glow)
+                           << ": emitted " << gpu[2 * i][k] << " vs " << ref.emitted[k];
+    }
+    ASSERT_NEAR(gpu[2 * i].w, ref.transmittance, 1e-6) << "case " << i;
+    if (c.model == OpticalModel::AbsorptionEmission) {
+      const double p = psi(c.piece.tauBack * c.piece.length, c.piece.tauFront * c.piece.length);
+      worstPsi = std::max(worstPsi, std::fabs(gpu[2 * i + 1].x - p));
+      ASSERT_NEAR(gpu[2 * i + 1].x, p, 1e-6) << "psi, case " << i << " L=" << c.piece.length << " tf="
+                                             << c.piece.tauFront << " tb=" << c.piece.tauBack;
+    }
+  }
+  std::printf("GLSL vs C++ optics over %zu pieces: worst emitted error %.3g (relative to 1+|E|), worst psi error %.3g\n",
+              cases.size(), worstLight, worstPsi);
+}
+
+}  // namespace
+}  // namespace vkvr
