@@ -24,6 +24,7 @@
 #include <string>
 
 #include "camera/camera.h"
+#include "spec/spec.h"
 #include "transfer/transfer_function.h"
 #include "util/error.h"
 
@@ -557,6 +558,35 @@ TEST(ExactIntegrator, RefusesWhatItCannotIntegrate) {
   spec.lighting.model = "phong";
   EXPECT_THROW(render(spec, {}), InputError);
 }
+
+
+// ---- real data ----------------------------------------------------------------
+
+class RealData : public testing::TestWithParam<std::string> {};
+
+// The shipped example specs at a small size: no NaN/Inf, and the same bytes
+// from a repeated run with another thread count.
+TEST_P(RealData, RendersFiniteAndRepeatably) {
+  const std::filesystem::path file = std::filesystem::path(VKVR_SOURCE_DIR) / "specs" / (GetParam() + ".json");
+  Spec spec;
+  std::vector<Volume> volumes;
+  try {
+    spec = loadSpec(file);
+    volumes = loadVolumes(spec);
+  } catch (const InputError& e) {
+    GTEST_SKIP() << "data not available: " << e.what();
+  }
+  spec.image.width = 40;
+  spec.image.height = 32;
+  const ImageRGBA a = render(spec, volumes, 2), b = render(spec, volumes, 1);
+  double alphaSum = 0;
+  for (float v : a.rgba) ASSERT_TRUE(std::isfinite(v));
+  for (size_t i = 3; i < a.rgba.size(); i += 4) alphaSum += a.rgba[i];
+  EXPECT_GT(alphaSum, 0) << "the volume is not in view";
+  EXPECT_EQ(std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(float)), 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Specs, RealData, testing::Values("spx", "bluntfin", "loxpost"));
 
 }  // namespace
 }  // namespace vkvr
