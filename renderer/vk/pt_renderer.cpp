@@ -154,7 +154,82 @@ std::vector<float> psiTable(int n) {
   return t;
 }
 
+const vk::ShaderStageFlags kAllStages =
+    vk::ShaderStageFlagBits::eCompute | vk::ShaderStageFlagBits::eVertex | vk::ShaderStageFlagBits::eFragment;
+
 }  // namespace
+
+struct PtRenderer::Pipelines {
+  std::vector<char> key;  // specialization constants + framebuffer format
+  vk::raii::RenderPass renderPass{nullptr};
+  vk::raii::DescriptorSetLayout setLayout{nullptr};
+  vk::raii::PipelineLayout layout{nullptr};
+  vk::raii::Pipeline compute{nullptr}, graphics{nullptr};
+};
+
+const PtRenderer::Pipelines& PtRenderer::pipelinesFor(const void* specConstants, size_t size, int fb) {
+  std::vector<char> key(static_cast<const char*>(specConstants), static_cast<const char*>(specConstants) + size);
+  key.push_back(char(fb));
+  for (const auto& p : pipelines_)
+    if (p->key == key) return *p;
+  const vk::raii::Device& dev = context_->device();
+  auto p = std::make_unique<Pipelines>();
+  p->key = key;
+  const vk::Format format = formatOf(FramebufferFormat(fb));
+
+  // Render pass: load what is there (background, earlier chunks), keep it.
+  vk::AttachmentDescription attachment({}, format, vk::SampleCountFlagBits::e1, vk::AttachmentLoadOp::eLoad,
+                                       vk::AttachmentStoreOp::eStore, vk::AttachmentLoadOp::eDontCare,
+                                       vk::AttachmentStoreOp::eDontCare, vk::ImageLayout::eColorAttachmentOptimal,
+                                       vk::ImageLayout::eColorAttachmentOptimal);
+  vk::AttachmentReference colorRef(0, vk::ImageLayout::eColorAttachmentOptimal);
+  vk::SubpassDescription subpass({}, vk::PipelineBindPoint::eGraphics, {}, colorRef);
+  vk::SubpassDependency dependency(VK_SUBPASS_EXTERNAL, 0,
+                                   vk::PipelineStageFlagBits::eColorAttachmentOutput | vk::PipelineStageFlagBits::eTransfer,
+                                   vk::PipelineStageFlagBits::eColorAttachmentOutput,
+                                   vk::AccessFlagBits::eColorAttachmentWrite | vk::AccessFlagBits::eTransferWrite,
+                                   vk::AccessFlagBits::eColorAttachmentRead | vk::AccessFlagBits::eColorAttachmentWrite);
+  p->renderPass = vk::raii::RenderPass(dev, vk::RenderPassCreateInfo({}, attachment, subpass, dependency));
+
+  std::vector<vk::DescriptorSetLayoutBinding> bindings;
+  for (uint32_t b = 0; b < 6; ++b) bindings.emplace_back(b, vk::DescriptorType::eStorageBuffer, 1, kAllStages);
+  p->setLayout = vk::raii::DescriptorSetLayout(dev, vk::DescriptorSetLayoutCreateInfo({}, bindings));
+  vk::PushConstantRange pushRange(kAllStages, 0, sizeof(PushConstants));
+  p->layout = vk::raii::PipelineLayout(dev, vk::PipelineLayoutCreateInfo({}, *p->setLayout, pushRange));
+
+  std::vector<vk::SpecializationMapEntry> entries;
+  for (uint32_t i = 0; i < 9; ++i) entries.emplace_back(i, 4 * i, 4);
+  vk::SpecializationInfo specInfo(uint32_t(entries.size()), entries.data(), size, specConstants);
+  vk::raii::ShaderModule compModule = shaderModule(*context_, spirv::ktet_project_comp);
+  vk::raii::ShaderModule vertModule = shaderModule(*context_, spirv::kpt_vert);
+  vk::raii::ShaderModule fragModule = shaderModule(*context_, spirv::kpt_frag);
+  p->compute = vk::raii::Pipeline(dev, nullptr,
+      vk::ComputePipelineCreateInfo({}, {{}, vk::ShaderStageFlagBits::eCompute, *compModule, "main", &specInfo}, *p->layout));
+
+  vk::PipelineShaderStageCreateInfo stages[2] = {
+      {{}, vk::ShaderStageFlagBits::eVertex, *vertModule, "main", &specInfo},
+      {{}, vk::ShaderStageFlagBits::eFragment, *fragModule, "main", &specInfo}};
+  vk::PipelineVertexInputStateCreateInfo vertexInput;
+  vk::PipelineInputAssemblyStateCreateInfo assembly({}, vk::PrimitiveTopology::eTriangleList);
+  // Viewport and scissor are dynamic: one pipeline serves every image size.
+  vk::PipelineViewportStateCreateInfo viewportState({}, 1, nullptr, 1, nullptr);
+  const vk::DynamicState dynamicStates[2] = {vk::DynamicState::eViewport, vk::DynamicState::eScissor};
+  vk::PipelineDynamicStateCreateInfo dynamic({}, dynamicStates);
+  vk::PipelineRasterizationStateCreateInfo raster({}, false, false, vk::PolygonMode::eFill, vk::CullModeFlagBits::eNone,
+                                                  vk::FrontFace::eCounterClockwise, false, 0, 0, 0, 1.0f);
+  vk::PipelineMultisampleStateCreateInfo multisample({}, vk::SampleCountFlagBits::e1);
+  // Back to front: colour = src + src.a * dst, alpha (transmittance) = src.a * dst.
+  vk::PipelineColorBlendAttachmentState blend(true, vk::BlendFactor::eOne, vk::BlendFactor::eSrcAlpha, vk::BlendOp::eAdd,
+                                              vk::BlendFactor::eZero, vk::BlendFactor::eSrcAlpha, vk::BlendOp::eAdd,
+                                              vk::ColorComponentFlagBits::eR | vk::ColorComponentFlagBits::eG |
+                                                  vk::ColorComponentFlagBits::eB | vk::ColorComponentFlagBits::eA);
+  vk::PipelineColorBlendStateCreateInfo blendState({}, false, vk::LogicOp::eCopy, blend);
+  p->graphics = vk::raii::Pipeline(dev, nullptr,
+      vk::GraphicsPipelineCreateInfo({}, stages, &vertexInput, &assembly, nullptr, &viewportState, &raster, &multisample,
+                                     nullptr, &blendState, &dynamic, *p->layout, *p->renderPass, 0));
+  pipelines_.push_back(std::move(p));
+  return *pipelines_.back();
+}
 
 PtRenderer::PtRenderer(const std::string& device) : context_(std::make_unique<Context>(device)) {}
 PtRenderer::~PtRenderer() = default;
@@ -248,71 +323,28 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   st.deviceBytes = tetBuf.size + orderBuf.size + tfBuf.size + psiBuf.size + vertBuf.size + indirectBuf.size +
                    imageReq.size + pixels.size;
 
-  // Render pass: load what is there (background, earlier chunks), keep it.
-  vk::AttachmentDescription attachment({}, format, vk::SampleCountFlagBits::e1, vk::AttachmentLoadOp::eLoad,
-                                       vk::AttachmentStoreOp::eStore, vk::AttachmentLoadOp::eDontCare,
-                                       vk::AttachmentStoreOp::eDontCare, vk::ImageLayout::eColorAttachmentOptimal,
-                                       vk::ImageLayout::eColorAttachmentOptimal);
-  vk::AttachmentReference colorRef(0, vk::ImageLayout::eColorAttachmentOptimal);
-  vk::SubpassDescription subpass({}, vk::PipelineBindPoint::eGraphics, {}, colorRef);
-  vk::SubpassDependency dependency(VK_SUBPASS_EXTERNAL, 0,
-                                   vk::PipelineStageFlagBits::eColorAttachmentOutput | vk::PipelineStageFlagBits::eTransfer,
-                                   vk::PipelineStageFlagBits::eColorAttachmentOutput,
-                                   vk::AccessFlagBits::eColorAttachmentWrite | vk::AccessFlagBits::eTransferWrite,
-                                   vk::AccessFlagBits::eColorAttachmentRead | vk::AccessFlagBits::eColorAttachmentWrite);
-  vk::raii::RenderPass renderPass(dev, vk::RenderPassCreateInfo({}, attachment, subpass, dependency));
+  const SpecConstants sc{int32_t(a.integration), a.tf == TransferOrder::Pre, a.interp == Interpolation::Screen,
+                         a.opacity == OpacityModel::Linear, int32_t(spec.optical_model.model),
+                         int32_t(spec.optical_model.glow), psiN, a.quantizeVertexColors, std::max(tauMax, 1e-30f)};
+  const Pipelines& pipes = pipelinesFor(&sc, sizeof(sc), int(a.framebuffer));
+  const auto& renderPass = pipes.renderPass;
+  const auto& layout = pipes.layout;
+  const auto& computePipeline = pipes.compute;
+  const auto& graphicsPipeline = pipes.graphics;
+  const vk::ShaderStageFlags allStages = kAllStages;
+  const vk::Rect2D scissor({0, 0}, {uint32_t(W), uint32_t(H)});
   vk::raii::Framebuffer framebuffer(dev, vk::FramebufferCreateInfo({}, *renderPass, *view, uint32_t(W), uint32_t(H), 1));
 
   // Descriptors: one set for all three stages.
-  const auto allStages = vk::ShaderStageFlagBits::eCompute | vk::ShaderStageFlagBits::eVertex | vk::ShaderStageFlagBits::eFragment;
-  std::vector<vk::DescriptorSetLayoutBinding> bindings;
-  for (uint32_t b = 0; b < 6; ++b) bindings.emplace_back(b, vk::DescriptorType::eStorageBuffer, 1, allStages);
-  vk::raii::DescriptorSetLayout setLayout(dev, vk::DescriptorSetLayoutCreateInfo({}, bindings));
   vk::DescriptorPoolSize poolSize(vk::DescriptorType::eStorageBuffer, 6);
   vk::raii::DescriptorPool pool(dev, vk::DescriptorPoolCreateInfo(vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet, 1, poolSize));
-  vk::raii::DescriptorSets sets(dev, vk::DescriptorSetAllocateInfo(*pool, *setLayout));
+  vk::raii::DescriptorSets sets(dev, vk::DescriptorSetAllocateInfo(*pool, *pipes.setLayout));
   const vk::Buffer bufs[6] = {*tetBuf.buffer, *orderBuf.buffer, *vertBuf.buffer, *indirectBuf.buffer, *tfBuf.buffer, *psiBuf.buffer};
   std::vector<vk::DescriptorBufferInfo> infos;
   for (auto b : bufs) infos.emplace_back(b, 0, VK_WHOLE_SIZE);
   std::vector<vk::WriteDescriptorSet> writes;
   for (uint32_t b = 0; b < 6; ++b) writes.emplace_back(*sets[0], b, 0, vk::DescriptorType::eStorageBuffer, nullptr, infos[b]);
   dev.updateDescriptorSets(writes, {});
-  vk::PushConstantRange pushRange(allStages, 0, sizeof(PushConstants));
-  vk::raii::PipelineLayout layout(dev, vk::PipelineLayoutCreateInfo({}, *setLayout, pushRange));
-
-  const SpecConstants sc{int32_t(a.integration), a.tf == TransferOrder::Pre, a.interp == Interpolation::Screen,
-                         a.opacity == OpacityModel::Linear, int32_t(spec.optical_model.model),
-                         int32_t(spec.optical_model.glow), psiN, a.quantizeVertexColors, std::max(tauMax, 1e-30f)};
-  std::vector<vk::SpecializationMapEntry> entries;
-  for (uint32_t i = 0; i < 9; ++i) entries.emplace_back(i, 4 * i, 4);
-  vk::SpecializationInfo specInfo(uint32_t(entries.size()), entries.data(), sizeof(sc), &sc);
-
-  vk::raii::ShaderModule compModule = shaderModule(ctx, spirv::ktet_project_comp);
-  vk::raii::ShaderModule vertModule = shaderModule(ctx, spirv::kpt_vert);
-  vk::raii::ShaderModule fragModule = shaderModule(ctx, spirv::kpt_frag);
-  vk::raii::Pipeline computePipeline(dev, nullptr,
-      vk::ComputePipelineCreateInfo({}, {{}, vk::ShaderStageFlagBits::eCompute, *compModule, "main", &specInfo}, *layout));
-
-  vk::PipelineShaderStageCreateInfo stages[2] = {
-      {{}, vk::ShaderStageFlagBits::eVertex, *vertModule, "main", &specInfo},
-      {{}, vk::ShaderStageFlagBits::eFragment, *fragModule, "main", &specInfo}};
-  vk::PipelineVertexInputStateCreateInfo vertexInput;
-  vk::PipelineInputAssemblyStateCreateInfo assembly({}, vk::PrimitiveTopology::eTriangleList);
-  vk::Viewport viewport(0, 0, float(W), float(H), 0, 1);
-  vk::Rect2D scissor({0, 0}, {uint32_t(W), uint32_t(H)});
-  vk::PipelineViewportStateCreateInfo viewportState({}, viewport, scissor);
-  vk::PipelineRasterizationStateCreateInfo raster({}, false, false, vk::PolygonMode::eFill, vk::CullModeFlagBits::eNone,
-                                                  vk::FrontFace::eCounterClockwise, false, 0, 0, 0, 1.0f);
-  vk::PipelineMultisampleStateCreateInfo multisample({}, vk::SampleCountFlagBits::e1);
-  // Back to front: colour = src + src.a * dst, alpha (transmittance) = src.a * dst.
-  vk::PipelineColorBlendAttachmentState blend(true, vk::BlendFactor::eOne, vk::BlendFactor::eSrcAlpha, vk::BlendOp::eAdd,
-                                              vk::BlendFactor::eZero, vk::BlendFactor::eSrcAlpha, vk::BlendOp::eAdd,
-                                              vk::ColorComponentFlagBits::eR | vk::ColorComponentFlagBits::eG |
-                                                  vk::ColorComponentFlagBits::eB | vk::ColorComponentFlagBits::eA);
-  vk::PipelineColorBlendStateCreateInfo blendState({}, false, vk::LogicOp::eCopy, blend);
-  vk::raii::Pipeline graphicsPipeline(dev, nullptr,
-      vk::GraphicsPipelineCreateInfo({}, stages, &vertexInput, &assembly, nullptr, &viewportState, &raster, &multisample,
-                                     nullptr, &blendState, nullptr, *layout, *renderPass, 0));
 
   PushConstants pc{};
   pc.u = glm::vec4(glm::vec3(camera.u()), 0);
@@ -361,6 +393,8 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
       cb.writeTimestamp(vk::PipelineStageFlagBits::eTopOfPipe, *queryPool, 4 * c + 2);
       cb.beginRenderPass(vk::RenderPassBeginInfo(*renderPass, *framebuffer, scissor), vk::SubpassContents::eInline);
       cb.bindPipeline(vk::PipelineBindPoint::eGraphics, *graphicsPipeline);
+      cb.setViewport(0, vk::Viewport(0, 0, float(W), float(H), 0, 1));
+      cb.setScissor(0, scissor);
       cb.bindDescriptorSets(vk::PipelineBindPoint::eGraphics, *layout, 0, {*sets[0]}, {});
       cb.drawIndirect(*indirectBuf.buffer, 16 * c, 1, 16);
       cb.endRenderPass();

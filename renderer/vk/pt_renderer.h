@@ -50,6 +50,9 @@ class PtRenderer {
 
  private:
   std::unique_ptr<Context> context_;
+  struct Pipelines;  // compiled once per distinct setting (shader compilation dominates small frames)
+  std::vector<std::unique_ptr<Pipelines>> pipelines_;
+  const Pipelines& pipelinesFor(const void* specConstants, size_t size, int format);
 };
 
 // The kRendererAttribute JSON: method pt, the resolved settings, device,

@@ -108,7 +108,7 @@ INSTANTIATE_TEST_SUITE_P(Views, MatchesExact,
                          ::testing::Values(ExactCase{Projection::Orthographic, 5.0}, ExactCase{Projection::Perspective, 5.0},
                                            ExactCase{Projection::Perspective, 0.5}));
 
-TEST(Approximations, Rgba8IsBoundedByTheEightBitStepPerComposite) {
+TEST(PtApproximations, Rgba8IsBoundedByTheEightBitStepPerComposite) {
   VKVR_REQUIRE_VULKAN();
   Spec spec = cubeSpec(Projection::Orthographic, 48);
   bendingTransfer(spec);
@@ -121,7 +121,7 @@ TEST(Approximations, Rgba8IsBoundedByTheEightBitStepPerComposite) {
   EXPECT_LE(d.maxAbs, 55 * 0.5 / 255);
 }
 
-TEST(Approximations, Rgba16fIsCloseButNotExact) {
+TEST(PtApproximations, Rgba16fIsCloseButNotExact) {
   VKVR_REQUIRE_VULKAN();
   Spec spec = cubeSpec(Projection::Orthographic, 48);
   bendingTransfer(spec);
@@ -131,7 +131,7 @@ TEST(Approximations, Rgba16fIsCloseButNotExact) {
   EXPECT_LE(d.maxAbs, 55 * std::ldexp(1.0, -11));  // half a half-float ulp at 1 per composite
 }
 
-TEST(Approximations, SortNoneOnAShuffledMeshIsFarOff) {
+TEST(PtApproximations, SortNoneOnAShuffledMeshIsFarOff) {
   VKVR_REQUIRE_VULKAN();
   Spec spec = cubeSpec(Projection::Orthographic, 48);
   bendingTransfer(spec);
@@ -145,7 +145,7 @@ TEST(Approximations, SortNoneOnAShuffledMeshIsFarOff) {
   EXPECT_LT(centroid.meanAbs, 0.1 * unsorted.meanAbs);
 }
 
-TEST(Approximations, PsiTableErrorShrinksWithItsSize) {
+TEST(PtApproximations, PsiTableErrorShrinksWithItsSize) {
   VKVR_REQUIRE_VULKAN();
   Spec spec = cubeSpec(Projection::Orthographic, 48);
   bendingTransfer(spec);
@@ -157,7 +157,7 @@ TEST(Approximations, PsiTableErrorShrinksWithItsSize) {
   EXPECT_LE(fine.maxAbs, 1e-3);  // Moreland: table error seldom above 1e-3
 }
 
-TEST(Approximations, ScreenInterpolationIsExactInOrthographicAndNotInPerspective) {
+TEST(PtApproximations, ScreenInterpolationIsExactInOrthographicAndNotInPerspective) {
   VKVR_REQUIRE_VULKAN();
   for (Projection p : {Projection::Orthographic, Projection::Perspective}) {
     Spec spec = cubeSpec(p, 48, 2.5);
@@ -171,7 +171,7 @@ TEST(Approximations, ScreenInterpolationIsExactInOrthographicAndNotInPerspective
 
 // Pre-classification interpolates colour and extinction, post the scalar: equal
 // for a transfer function linear over the data range, different where it bends.
-TEST(Approximations, PreClassificationDiffersOnlyWhereTheTransferFunctionBends) {
+TEST(PtApproximations, PreClassificationDiffersOnlyWhereTheTransferFunctionBends) {
   VKVR_REQUIRE_VULKAN();
   Spec spec = cubeSpec(Projection::Orthographic, 48);
   const auto vols = bendingScene(3);
@@ -187,7 +187,7 @@ TEST(Approximations, PreClassificationDiffersOnlyWhereTheTransferFunctionBends) 
 // optically thin volume (so opacity is nearly linear in thickness and only the
 // colour interpolation errs), a scalar ramp along x and a colour kink at
 // s = 0.5; columns near the kink versus far from it.
-TEST(Approximations, GouraudDiffersMostWhereTheTransferFunctionBends) {
+TEST(PtApproximations, GouraudDiffersMostWhereTheTransferFunctionBends) {
   VKVR_REQUIRE_VULKAN();
   Spec spec = cubeSpec(Projection::Orthographic, 60);
   spec.view.eye = {0.2, 0.1, 5};
@@ -213,7 +213,7 @@ TEST(Approximations, GouraudDiffersMostWhereTheTransferFunctionBends) {
   EXPECT_GT(nearKink / nNear, 2 * farFromKink / nFar) << nearKink / nNear << " vs " << farFromKink / nFar;
 }
 
-TEST(Approximations, LinearOpacityIsNeverMoreTransparent) {
+TEST(PtApproximations, LinearOpacityIsNeverMoreTransparent) {
   VKVR_REQUIRE_VULKAN();
   Spec spec = cubeSpec(Projection::Orthographic, 32);
   bendingTransfer(spec);
@@ -228,7 +228,7 @@ TEST(Approximations, LinearOpacityIsNeverMoreTransparent) {
   EXPECT_LE(loss, 1e-5);
 }
 
-TEST(Approximations, AverageIsExactForAHomogeneousVolume) {
+TEST(PtApproximations, AverageIsExactForAHomogeneousVolume) {
   VKVR_REQUIRE_VULKAN();
   Spec spec = cubeSpec(Projection::Perspective, 32);
   spec.transfer_function.points = {point(0.0, {0.9, 0.5, 0.2}, 0.8)};
@@ -239,7 +239,7 @@ TEST(Approximations, AverageIsExactForAHomogeneousVolume) {
   EXPECT_GT(difference(renderPt(spec, bent, approx({{"integration", "average"}})), renderPt(spec, bent)).maxAbs, 0.01);
 }
 
-TEST(Approximations, VtkPresetRendersAndDiffers) {
+TEST(PtApproximations, VtkPresetRendersAndDiffers) {
   VKVR_REQUIRE_VULKAN();
   Spec spec = cubeSpec(Projection::Perspective, 32);
   bendingTransfer(spec);
