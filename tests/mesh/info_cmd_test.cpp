@@ -1,0 +1,84 @@
+// `vkvr info` end to end (the CLI binary of this build).
+#include <array>
+#include <cstdio>
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include "image/image.h"
+#include "mesh/mesh_test_util.h"
+
+namespace vkvr {
+namespace {
+
+struct CliResult {
+  int status;
+  std::string out;
+};
+
+CliResult vkvr(const std::string& args) {
+  const std::string cmd = std::string(VKVR_CLI) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) throw std::runtime_error("popen failed");
+  CliResult r{0, {}};
+  std::array<char, 4096> buf;
+  while (size_t n = fread(buf.data(), 1, buf.size(), p)) r.out.append(buf.data(), n);
+  const int st = pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+void expectLines(const std::string& out, std::initializer_list<std::string> lines) {
+  for (const auto& l : lines) EXPECT_NE(out.find(l + "\n"), std::string::npos) << "'" << l << "' not in:\n" << out;
+}
+
+TEST(InfoCommand, DescribesAMesh) {
+  const CliResult r = vkvr("info " + test::testData("mesh/mixed.vtk").string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  expectLines(r.out, {"format: vtk", "points: 12", "tets: 12",
+                      "source cells: hexahedron 1 pyramid 1 tetra 1 triangle 1 wedge 1",
+                      "bounds: x [0, 2] y [-0.5, 1] z [0, 1.5]", "volume: 1.75",
+                      "  s (vertex, 1 component) [0, 6]", "  v (vertex, 3 components) [0, 2] [-0.5, 1] [0, 1.5]",
+                      "  material (cell, 1 component) [0, 30]", "boundary faces: 20", "non-manifold faces: 0",
+                      "inverted cells: 0 (reoriented)", "skipped non-volume cells: 1"});
+}
+
+TEST(InfoCommand, FormatFromTheExtensionOrTheOption) {
+  expectLines(vkvr("info " + test::testData("mesh/mixed.inp").string()).out, {"format: ucd", "tets: 12"});
+  const CliResult off = vkvr("info " + test::testData("mesh/two_tets.off").string());
+  expectLines(off.out, {"format: off", "tets: 2", "inverted cells: 1 (reoriented)"});
+  const auto renamed = test::writeTemp("mesh.dat", test::readText(test::testData("mesh/two_tets.off")));
+  EXPECT_EQ(vkvr("info " + renamed.string()).status, 2);
+  expectLines(vkvr("info --format off " + renamed.string()).out, {"tets: 2"});
+}
+
+TEST(InfoCommand, ReportsDegenerateCells) {
+  const auto file = test::sharedData("torus_tets/torus.vtk");
+  if (!std::filesystem::exists(file)) GTEST_SKIP() << "no shared data " << file;
+  expectLines(vkvr("info " + file.string()).out,
+              {"tets: 9186", "source cells: tetra 9216", "degenerate cells: 30 (30 zero-volume tets dropped)",
+               "inverted cells: 4626 (reoriented)", "dropped cells: 30"});
+}
+
+TEST(InfoCommand, BadInputExitsTwoNamingFileAndLine) {
+  std::string t = test::readText(test::testData("mesh/mixed.vtk"));
+  t.replace(t.find("4 4 5 8 11"), 10, "4 4 5 8 99");
+  const auto file = test::writeTemp("bad.vtk", t);
+  const CliResult r = vkvr("info " + file.string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.out.find(file.string() + ": line 15: cell 3: point index 99 out of range"), std::string::npos) << r.out;
+}
+
+TEST(InfoCommand, DescribesAnExrAndItsSpecAttributes) {
+  ImageRGBA img(3, 2);
+  const auto file = std::filesystem::temp_directory_path() / ("vkvr_info_" + std::to_string(::getpid()) + ".exr");
+  writeExr(file, img, {{kSpecAttribute, "{\"spec_version\":1}"}, {kRendererAttribute, "exact"}, {"note", "x"}});
+  const CliResult r = vkvr("info " + file.string());
+  std::filesystem::remove(file);
+  ASSERT_EQ(r.status, 0) << r.out;
+  expectLines(r.out, {"format: exr", "size: 3 x 2", "vkvr.spec: {\"spec_version\":1}", "vkvr.renderer: exact",
+                      "attribute note: x"});
+}
+
+}  // namespace
+}  // namespace vkvr
