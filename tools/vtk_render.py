@@ -14,6 +14,8 @@ docs/peers.md documents the mapping.
 import argparse
 import json
 import os
+import shutil
+import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -29,7 +31,26 @@ def parse_args(argv, description):
     p.add_argument("--mapper", required=True, choices=vtk_scene.MAPPERS)
     p.add_argument("--integrator", choices=vtk_scene.INTEGRATORS,
                    help="ray integrator of the raycast and zsweep mappers (default: VTK's own choice)")
+    p.add_argument("--vkvr", default=os.environ.get("VKVR_CLI") or shutil.which("vkvr"),
+                   help="vkvr CLI, whose 'spec resolve' checks the spec and gives the stored spec "
+                        "(default: $VKVR_CLI, else vkvr on PATH; without it the spec is resolved here)")
     return p
+
+
+def resolved_spec_text(args, spec, prog):
+    """(JSON text for vkvr.spec, who resolved it): vkvr's own resolution where the CLI is at hand.
+
+    Storing exactly what vkvr stores lets the harness's spec diff show only
+    real parameter differences between a VTK image and a vkvr one.
+    """
+    if not args.vkvr:
+        return json.dumps(spec, sort_keys=True, separators=(",", ":")), "tools/vkvr_spec.py"
+    run = subprocess.run([args.vkvr, "spec", "resolve", args.spec], capture_output=True, text=True)
+    if run.returncode != 0:
+        sys.stderr.write("%s: %s: vkvr spec resolve refused it:\n%s" % (prog, args.spec, run.stderr))
+        sys.exit(2)
+    doc = json.loads(run.stdout)
+    return json.dumps(doc, sort_keys=True, separators=(",", ":"), ensure_ascii=False), "vkvr spec resolve"
 
 
 def prepare(args, prog):
@@ -61,11 +82,13 @@ def main(argv):
     parser.add_argument("-o", "--output", required=True, help="output EXR file")
     args = parser.parse_args(argv)
     spec = prepare(args, "vtk_render")
+    spec_text, resolver = resolved_spec_text(args, spec, "vtk_render")
     scene = build_scene(spec, args, "vtk_render")
     scene.render()
+    settings = dict(scene.settings(), spec_resolved_by=resolver)
     attributes = {
-        "vkvr.spec": json.dumps(spec, sort_keys=True, separators=(",", ":")),
-        "vkvr.renderer": json.dumps(scene.settings(), sort_keys=True, separators=(",", ":")),
+        "vkvr.spec": spec_text,
+        "vkvr.renderer": json.dumps(settings, sort_keys=True, separators=(",", ":")),
     }
     write_exr(args.output, scene.pixels(), attributes)
     return 0
