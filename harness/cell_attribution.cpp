@@ -1,0 +1,93 @@
+#include "cell_attribution.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "mesh_overlay.h"
+
+namespace vkvr::harness {
+namespace {
+
+double cross(const glm::dvec2& o, const glm::dvec2& a, const glm::dvec2& b) {
+  return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
+}
+
+// Convex hull of up to four points (Andrew's monotone chain), counter-clockwise
+// in (column, row) coordinates; collinear points dropped.
+std::vector<glm::dvec2> hull(std::array<glm::dvec2, 4> p) {
+  std::sort(p.begin(), p.end(), [](const glm::dvec2& a, const glm::dvec2& b) {
+    return a.x < b.x || (a.x == b.x && a.y < b.y);
+  });
+  std::vector<glm::dvec2> h(8);
+  size_t k = 0;
+  for (size_t i = 0; i < 4; ++i) {
+    while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  for (size_t i = 3, t = k + 1; i-- > 0;) {
+    while (k >= t && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  h.resize(k > 1 ? k - 1 : k);
+  return h;
+}
+
+bool inside(const std::vector<glm::dvec2>& h, const glm::dvec2& q) {
+  if (h.size() < 3) return false;  // an edge-on tet covers no area
+  for (size_t i = 0; i < h.size(); ++i)
+    if (cross(h[i], h[(i + 1) % h.size()], q) < 0) return false;
+  return true;
+}
+
+}  // namespace
+
+std::vector<std::vector<CellRef>> attributeCells(const Camera& camera, const std::vector<Volume>& volumes,
+                                                 const cv::Mat& labels, int blobCount) {
+  CV_Assert(labels.type() == CV_32S && labels.cols == camera.width() && labels.rows == camera.height());
+  std::vector<std::vector<CellRef>> result(static_cast<size_t>(std::max(blobCount, 0)));
+  // The last tet added to each blob, so a tet covering many pixels of one
+  // blob is listed once without a set per blob.
+  std::vector<CellRef> last(result.size(), CellRef{-1, -1});
+  const double near = camera.view().near, far = camera.view().far;
+  for (size_t v = 0; v < volumes.size(); ++v) {
+    const TetMesh& mesh = volumes[v].mesh;
+    for (size_t t = 0; t < mesh.tets.size(); ++t) {
+      std::array<glm::dvec2, 4> p;
+      bool inRange = true;
+      for (int k = 0; k < 4; ++k) {
+        const glm::dvec3 q = camera.project(mesh.points[mesh.tets[t][k]]);
+        inRange = inRange && q.z >= near && q.z <= far;
+        p[k] = storedPixel(camera, q);
+      }
+      if (!inRange) continue;
+      const std::vector<glm::dvec2> h = hull(p);
+      double x0 = h[0].x, x1 = h[0].x, y0 = h[0].y, y1 = h[0].y;
+      for (const auto& q : h) x0 = std::min(x0, q.x), x1 = std::max(x1, q.x), y0 = std::min(y0, q.y), y1 = std::max(y1, q.y);
+      const int i0 = std::max(0, int(std::ceil(x0))), i1 = std::min(labels.cols - 1, int(std::floor(x1)));
+      const int j0 = std::max(0, int(std::ceil(y0))), j1 = std::min(labels.rows - 1, int(std::floor(y1)));
+      const CellRef cell{int32_t(v), int32_t(t)};
+      for (int j = j0; j <= j1; ++j) {
+        const int32_t* l = labels.ptr<int32_t>(j);
+        for (int i = i0; i <= i1; ++i) {
+          const int32_t k = l[i] - 1;
+          if (k < 0 || k >= blobCount || last[k] == cell || !inside(h, {i, j})) continue;
+          result[k].push_back(cell);
+          last[k] = cell;
+        }
+      }
+    }
+  }
+  for (auto& cells : result) std::sort(cells.begin(), cells.end());
+  return result;
+}
+
+nlohmann::json cellsJson(const std::vector<CellRef>& cells, const std::vector<Volume>& volumes) {
+  std::vector<int64_t> first(volumes.size(), 0);
+  for (size_t v = 1; v < volumes.size(); ++v) first[v] = first[v - 1] + int64_t(volumes[v - 1].mesh.tets.size());
+  nlohmann::json ids = nlohmann::json::array();
+  for (const CellRef& c : cells) ids.push_back(first[size_t(c.volume)] + c.tet);
+  return {{"count", cells.size()}, {"ids", std::move(ids)}};
+}
+
+}  // namespace vkvr::harness

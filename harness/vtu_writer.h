@@ -1,0 +1,23 @@
+// --cells-out FILE.vtu: the cells attributed to each blob, as a VTK XML
+// UnstructuredGrid (ascii) that ParaView opens, so the user can look at the
+// cells behind a structured difference. One VTK_TETRA per (blob, cell) pair,
+// so thresholding on "blob" shows each blob's cells whole even where blobs
+// share cells. Cell data: blob (1-based label), cell_id (the id of
+// cellsJson), volume (grid index), tet (index within the grid), and the
+// scalar when it lives on cells; point data: the scalar when it lives on
+// vertices. Written atomically (renderer/util/atomic_file.h).
+#pragma once
+
+#include <filesystem>
+#include <vector>
+
+#include "cell_attribution.h"
+#include "mesh/tet_mesh.h"
+
+namespace vkvr::harness {
+
+// blobCells[k] are the cells of blob k + 1 (attributeCells' result).
+void writeCellsVtu(const std::filesystem::path& file, const std::vector<Volume>& volumes,
+                   const std::vector<std::vector<CellRef>>& blobCells);
+
+}  // namespace vkvr::harness

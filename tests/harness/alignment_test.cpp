@@ -1,0 +1,268 @@
+// Alignment classification on constructed structured-difference images whose
+// alignment is known by construction (issue 6): lines drawn along projected
+// mesh edges (grid), rows and columns (view), round blobs (unaligned), bands
+// on a breakpoint iso-contour (tf), a silhouette ring and checkerboard edges
+// (background), nothing (none). The pictures are drawn here from the camera
+// and closed-form geometry, independently of the masks under test.
+#include "alignment.h"
+
+#include <cmath>
+#include <iostream>
+#include <random>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include "constructed_scene.h"
+
+namespace vkvr::harness {
+namespace {
+
+using vkvr::testing::kuhnBox;
+using vkvr::testing::orthographicSpec;
+
+constexpr int kSize = 640;
+
+// The convex hull of the projected corners of the box [0, side]^3 (pixel
+// centres, top-left origin): the volume's footprint, and that hull's corners.
+std::vector<cv::Point> footprintHull(const Camera& camera, double side) {
+  std::vector<cv::Point> corners, hull;
+  for (int c = 0; c < 8; ++c) {
+    const glm::dvec3 q = camera.project(side * glm::dvec3(c & 1, (c >> 1) & 1, (c >> 2) & 1));
+    corners.emplace_back(int(std::lround(q.x - 0.5)), int(std::lround(q.y - 0.5)));
+  }
+  cv::convexHull(corners, hull);
+  return hull;
+}
+
+cv::Mat footprint(const Camera& camera, double side) {
+  cv::Mat m = cv::Mat::zeros(camera.height(), camera.width(), CV_8U);
+  cv::fillConvexPoly(m, footprintHull(camera, side), 255);
+  return m;
+}
+
+// The box [0,2]^3 of 2^3 cubes (48 tets), seen obliquely so that no family of
+// projected edges runs along rows or columns; s = x + 2y.
+struct ObliqueBox : ::testing::Test {
+  Spec spec = orthographicSpec({1, 1, 1}, {0.9, 0.55, 1.7}, 2.0, kSize, kSize, {0.2, 1, 0});
+  Camera camera{spec.view, spec.image};
+  std::vector<Volume> volumes{kuhnBox(2, [](const glm::dvec3& p) { return p.x + 2 * p.y; })};
+  cv::Mat nonBackground;
+  AlignmentMasks masks;
+
+  ObliqueBox() {
+    spec.transfer_function.points = {{-10.0, {0, 0, 0}, 0.0}, {10.0, {1, 1, 1}, 1.0}};  // no contour inside
+    nonBackground = footprint(camera, 2.0);
+    masks = alignmentMasks(spec, volumes, nonBackground);
+  }
+  // Stored pixel of a world point (pixel centres, top-left origin).
+  cv::Point2d pixel(const glm::dvec3& p) const {
+    const glm::dvec3 q = camera.project(p);
+    return {q.x - 0.5, q.y - 0.5};
+  }
+  // A weak even floor of |SD| over the footprint, as a real difference has.
+  cv::Mat floorImage(float level = 0.004f) const {
+    cv::Mat sd = cv::Mat::zeros(kSize, kSize, CV_32F);
+    sd.setTo(level, nonBackground);
+    return sd;
+  }
+  Alignment classify(const cv::Mat& sd) const {
+    cv::Mat masked = cv::Mat::zeros(sd.size(), CV_32F);
+    sd.copyTo(masked, nonBackground);
+    const Alignment a = classifyAlignment(masked, nonBackground, masks);
+    std::cout << "  label " << toString(a.label) << "  grid " << a.scores.grid << " view " << a.scores.view
+              << " background " << a.scores.background << " tf " << a.scores.tf << "  coverage grid "
+              << a.coverage.grid << " background " << a.coverage.background << "\n";
+    return a;
+  }
+  std::vector<Alignment> blobs(const cv::Mat& sd, float threshold, int& count) const {
+    cv::Mat labels, stats, centroids;
+    count = cv::connectedComponentsWithStats(sd >= threshold, labels, stats, centroids, 8, CV_32S) - 1;
+    return classifyBlobs(sd, labels, count, nonBackground, masks);
+  }
+};
+
+TEST_F(ObliqueBox, LinesAlongProjectedEdgesAreGridAligned) {
+  // Every fifth interior edge of the tets' edge lists (edges on the box's
+  // surface would be silhouette too), drawn with its true endpoints.
+  cv::Mat sd = floorImage();
+  const auto& p = volumes[0].mesh.points;
+  auto onSurface = [](const glm::dvec3& u, const glm::dvec3& v) {
+    for (int axis = 0; axis < 3; ++axis)
+      for (double side : {0.0, 2.0})
+        if (u[axis] == side && v[axis] == side) return true;
+    return false;
+  };
+  int drawn = 0, e = 0;
+  for (const auto& tet : volumes[0].mesh.tets)
+    for (int a = 0; a < 4; ++a)
+      for (int b = a + 1; b < 4; ++b)
+        if (!onSurface(p[tet[a]], p[tet[b]]) && ++e % 5 == 0) {
+          const cv::Point2d u = pixel(p[tet[a]]), v = pixel(p[tet[b]]);
+          cv::line(sd, {int(std::lround(u.x)), int(std::lround(u.y))}, {int(std::lround(v.x)), int(std::lround(v.y))},
+                   0.5, 1);
+          ++drawn;
+        }
+  ASSERT_GT(drawn, 20);
+  const Alignment a = classify(sd);
+  EXPECT_LT(a.coverage.grid, 0.5);
+  EXPECT_GT(a.scores.grid, AlignmentOptions{}.ratioThreshold);
+  EXPECT_LT(a.scores.view, 2.0);
+  EXPECT_EQ(a.label, AlignmentLabel::Grid);
+  int count = 0;
+  const auto labels = blobs(sd, 0.25f, count);
+  ASSERT_GT(count, 0);
+  int grid = 0;
+  for (const Alignment& b : labels) grid += b.label == AlignmentLabel::Grid;
+  EXPECT_EQ(grid, count);
+}
+
+TEST_F(ObliqueBox, RowsAndColumnsAreViewAligned) {
+  cv::Mat sd = floorImage();
+  for (int row : {120, 190, 250}) sd.row(row).setTo(0.5);
+  for (int col : {150, 230}) sd.col(col).setTo(0.5);
+  const Alignment a = classify(sd);
+  EXPECT_GT(a.scores.view, 4.0);
+  EXPECT_LT(a.scores.grid, 1.5);
+  EXPECT_EQ(a.label, AlignmentLabel::View);
+  // One row alone, as a blob.
+  cv::Mat one = floorImage();
+  one.row(200).setTo(0.5);
+  cv::Mat masked = cv::Mat::zeros(one.size(), CV_32F);
+  one.copyTo(masked, nonBackground);
+  int count = 0;
+  const auto labels = blobs(masked, 0.25f, count);
+  ASSERT_EQ(count, 1);
+  EXPECT_EQ(labels[0].label, AlignmentLabel::View);
+}
+
+TEST_F(ObliqueBox, RoundBlobsAreUnaligned) {
+  cv::Mat sd = floorImage();
+  const cv::Point2d centre = pixel({1, 1, 1});
+  const cv::Point2d offsets[] = {{0, 0}, {-55, -25}, {50, -40}, {-30, 60}, {45, 45}};
+  for (const auto& o : offsets) {
+    const cv::Point2d c = centre + o;
+    for (int j = 0; j < kSize; ++j)
+      for (int i = 0; i < kSize; ++i) {
+        const double r2 = (i - c.x) * (i - c.x) + (j - c.y) * (j - c.y);
+        sd.at<float>(j, i) += float(0.5 * std::exp(-r2 / (2 * 12.0 * 12.0)));
+      }
+  }
+  const Alignment a = classify(sd);
+  EXPECT_LT(a.scores.grid, 1.5);
+  EXPECT_LT(a.scores.view, 2.0);
+  EXPECT_LT(a.scores.background, 1.5);
+  EXPECT_EQ(a.label, AlignmentLabel::Unaligned);
+  int count = 0;
+  const auto labels = blobs(sd, 0.2f, count);
+  ASSERT_EQ(count, 5);
+  for (const Alignment& b : labels) {
+    std::cout << "  blob grid " << b.scores.grid << " view " << b.scores.view << " background "
+              << b.scores.background << "\n";
+    EXPECT_EQ(b.label, AlignmentLabel::Unaligned);
+  }
+}
+
+TEST_F(ObliqueBox, SilhouetteRingIsBackgroundAligned) {
+  // The footprint's outline, drawn from the projected corners' hull.
+  cv::Mat sd = floorImage();
+  cv::polylines(sd, footprintHull(camera, 2.0), true, 0.5, 2);
+  const Alignment a = classify(sd);
+  EXPECT_GT(a.scores.background, 4.0);
+  EXPECT_EQ(a.label, AlignmentLabel::Background);
+}
+
+TEST_F(ObliqueBox, CheckerboardSquareEdgesAreBackgroundAligned) {
+  spec.background.type = BackgroundType::Checkerboard;
+  spec.background.square_size = 48;
+  masks = alignmentMasks(spec, volumes, nonBackground);
+  cv::Mat sd = floorImage();
+  for (int k = 48; k < kSize; k += 48) {
+    sd.row(k).setTo(0.5);
+    sd.col(k).setTo(0.5);
+  }
+  const Alignment a = classify(sd);
+  EXPECT_GT(a.scores.background, 2.0);
+  EXPECT_EQ(a.label, AlignmentLabel::Background);
+}
+
+TEST_F(ObliqueBox, NothingToSpeakOfIsNone) {
+  EXPECT_EQ(classify(cv::Mat::zeros(kSize, kSize, CV_32F)).label, AlignmentLabel::None);
+  // Lines on edges, but at an RMS far below the floor (1e-3).
+  cv::Mat sd = floorImage(1e-5f);
+  cv::line(sd, pixel({0, 0, 0}), pixel({2, 0, 0}), 1e-4, 1);
+  EXPECT_EQ(classify(sd).label, AlignmentLabel::None);
+  // No non-background pixel at all.
+  const Alignment empty = classifyAlignment(cv::Mat::zeros(kSize, kSize, CV_32F), cv::Mat::zeros(kSize, kSize, CV_8U),
+                                            masks);
+  EXPECT_EQ(empty.label, AlignmentLabel::None);
+}
+
+TEST(Alignment, BandOnABreakpointContourIsTfAligned) {
+  // Seen down z, s = x + 2y has the iso-line x + 2y = c in the image; the
+  // band follows it (Gaussian across, 2 px sigma), away from any mesh edge
+  // direction (edges project to x, y and x - y = const).
+  constexpr int n = 256;
+  Spec spec = orthographicSpec({1, 1, 1}, {0, 0, 1}, 1.25, n, n);  // 102.4 px per unit
+  const double c = 2.7;
+  spec.transfer_function.points = {{0.0, {0, 0, 0}, 0.0}, {c, {1, 1, 1}, 1.0}, {c, {0, 0, 0}, 0.0}, {9, {0, 0, 0}, 0.0}};
+  const std::vector<Volume> volumes{kuhnBox(2, [](const glm::dvec3& p) { return p.x + 2 * p.y; })};
+  const double ppu = n / 2.5;
+  auto world = [&](int i, int j) { return glm::dvec2((i + 0.5) / ppu - 0.25, 2.25 - (j + 0.5) / ppu); };
+  cv::Mat nonBackground = cv::Mat::zeros(n, n, CV_8U);
+  cv::Mat sd = cv::Mat::zeros(n, n, CV_32F);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const glm::dvec2 w = world(i, j);
+      if (w.x < 0 || w.x > 2 || w.y < 0 || w.y > 2) continue;
+      nonBackground.at<uint8_t>(j, i) = 255;
+      const double d = std::abs(w.x + 2 * w.y - c) / std::sqrt(5.0) * ppu;  // pixels from the line
+      sd.at<float>(j, i) = float(0.01 + 0.5 * std::exp(-d * d / (2 * 2.0 * 2.0)));
+    }
+  const AlignmentMasks masks = alignmentMasks(spec, volumes, nonBackground);
+  const Alignment a = classifyAlignment(sd, nonBackground, masks);
+  std::cout << "  tf " << a.scores.tf << " grid " << a.scores.grid << " view " << a.scores.view << " coverage tf "
+            << a.coverage.tf << "\n";
+  EXPECT_GT(a.scores.tf, 4.0);
+  EXPECT_EQ(a.label, AlignmentLabel::Tf);
+  // Without the breakpoint the same band has nothing to align with.
+  spec.transfer_function.points = {{0.0, {0, 0, 0}, 0.0}, {9, {0, 0, 0}, 1.0}};
+  const Alignment b = classifyAlignment(sd, nonBackground, alignmentMasks(spec, volumes, nonBackground));
+  EXPECT_EQ(b.label, AlignmentLabel::Unaligned);
+}
+
+TEST(Alignment, DenseMeshMakesTheGridScoreUninformative) {
+  // 8^3 cubes in 96 x 96 pixels: the edge mask covers nearly everything, so
+  // even |SD| exactly on the edges cannot be told from |SD| everywhere.
+  constexpr int n = 96;
+  const Spec spec = orthographicSpec({4, 4, 4}, {0.9, 0.55, 1.7}, 8.0, n, n, {0.2, 1, 0});
+  const std::vector<Volume> volumes{kuhnBox(8, [](const glm::dvec3& p) { return p.x; })};
+  const cv::Mat nonBackground = footprint(Camera(spec.view, spec.image), 8.0);
+  const AlignmentMasks masks = alignmentMasks(spec, volumes, nonBackground);
+  cv::Mat sd = cv::Mat::zeros(n, n, CV_32F);
+  sd.setTo(0.5, masks.grid);
+  const Alignment a = classifyAlignment(sd, nonBackground, masks);
+  EXPECT_GT(a.coverage.grid, 0.5);
+  EXPECT_LE(a.scores.grid, 1.0 / a.coverage.grid + 1e-9);
+  EXPECT_NE(a.label, AlignmentLabel::Grid);
+}
+
+TEST(Alignment, JsonHasTheDocumentedKeys) {
+  Alignment a;
+  a.label = AlignmentLabel::Tf;
+  a.scores = {1.0, 2.0, 3.0, 4.0};
+  a.coverage = {0.1, 0.2, 0.3};
+  const nlohmann::json j = toJson(a);
+  EXPECT_EQ(j.at("label"), "tf");
+  EXPECT_EQ(j.at("scores").at("grid"), 1.0);
+  EXPECT_EQ(j.at("scores").at("view"), 2.0);
+  EXPECT_EQ(j.at("scores").at("background"), 3.0);
+  EXPECT_EQ(j.at("scores").at("tf"), 4.0);
+  EXPECT_EQ(j.at("coverage").at("tf"), 0.3);
+  for (auto l : {AlignmentLabel::Grid, AlignmentLabel::View, AlignmentLabel::Background, AlignmentLabel::Unaligned,
+                 AlignmentLabel::None})
+    EXPECT_STRNE(toString(l), "");
+}
+
+}  // namespace
+}  // namespace vkvr::harness

@@ -1,0 +1,200 @@
+// The feature masks, checked against geometry known in closed form: a tet
+// seen straight down the z axis, the plane x + 2y = c as the iso-surface of a
+// linear field, a disc's boundary, checkerboard squares.
+#include "mesh_overlay.h"
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include "constructed_scene.h"
+
+namespace vkvr::harness {
+namespace {
+
+using vkvr::testing::kuhnBox;
+using vkvr::testing::orthographicSpec;
+
+TEST(StoredPixel, SamplePointsMapToTheirIndicesForBothOriginsAndSamplePoints) {
+  for (ImageOrigin origin : {ImageOrigin::TopLeft, ImageOrigin::BottomLeft})
+    for (SamplePoint sample : {SamplePoint::Center, SamplePoint::Corner}) {
+      Spec spec = orthographicSpec({0, 0, 0}, {0, 0, 1}, 1.0, 16, 8);
+      spec.image.origin = origin;
+      spec.image.sample = sample;
+      const Camera camera(spec.view, spec.image);
+      for (auto [i, j] : {std::pair{0, 0}, {3, 5}, {15, 7}}) {
+        // The world point on the ray of stored pixel (i, j) (camera.h's own convention).
+        const glm::dvec2 s = camera.samplePosition(i, j);
+        const Ray ray = camera.rayThrough(s.x, s.y);
+        const glm::dvec2 p = storedPixel(camera, camera.project(ray.origin + 3.0 * ray.direction));
+        EXPECT_NEAR(p.x, i, 1e-9);
+        EXPECT_NEAR(p.y, j, 1e-9);
+      }
+    }
+}
+
+// One tet whose projection down z is the triangle (0,0), (2,0), (0,2) plus an
+// apex above (0.5, 0.5); 64 x 64 pixels, 16 px per unit, placed so that
+// world (x, y) falls on stored pixel (16x + 24, 40 - 16y).
+struct TopDownTet : ::testing::Test {
+  Spec spec = orthographicSpec({0.5 - 1.0 / 32, 0.5 + 1.0 / 32, 0}, {0, 0, 1}, 2.0, 64, 64);
+  Camera camera{spec.view, spec.image};
+  std::vector<Volume> volumes{1};
+  TopDownTet() {
+    volumes[0].mesh.points = {{0, 0, 0}, {2, 0, 0}, {0, 2, 0}, {0.5, 0.5, 1}};
+    volumes[0].mesh.tets = {{0, 1, 2, 3}};
+    volumes[0].scalar = {0, 0, 0, 1};
+  }
+  cv::Point pixel(double x, double y) const { return {int(std::lround(16 * x + 24)), int(std::lround(40 - 16 * y))}; }
+};
+
+TEST_F(TopDownTet, EdgesAreDrawnAndNothingElse) {
+  const cv::Mat lines = projectedEdgeLines(camera, volumes);
+  ASSERT_EQ(lines.size(), cv::Size(64, 64));
+  const glm::dvec2 v[4] = {{0, 0}, {2, 0}, {0, 2}, {0.5, 0.5}};
+  const int edges[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
+  for (const auto& e : edges)
+    for (double t : {0.0, 0.25, 0.5, 0.75, 1.0}) {
+      const glm::dvec2 q = v[e[0]] + t * (v[e[1]] - v[e[0]]);
+      EXPECT_TRUE(dilateLines(lines, 1).at<uint8_t>(pixel(q.x, q.y)) != 0) << q.x << "," << q.y;
+    }
+  // Inside the big triangle, away from every edge; and outside the triangle.
+  EXPECT_EQ(dilateLines(lines, 2).at<uint8_t>(pixel(0.8, 0.8)), 0);
+  EXPECT_EQ(lines.at<uint8_t>(pixel(2.0, 2.0)), 0);
+  // One pixel wide: the edge y = 0 from x = 0 to 2 spans 33 pixels of one row.
+  EXPECT_EQ(cv::countNonZero(lines.row(pixel(1, 0).y)), 33);
+}
+
+TEST_F(TopDownTet, BottomLeftOriginFlipsRows) {
+  Spec flipped = spec;
+  flipped.image.origin = ImageOrigin::BottomLeft;
+  cv::Mat expected;
+  cv::flip(projectedEdgeLines(camera, volumes), expected, 0);
+  const cv::Mat lines = projectedEdgeLines(Camera(flipped.view, flipped.image), volumes);
+  EXPECT_EQ(cv::countNonZero(lines != expected), 0);
+}
+
+TEST(ProjectedEdges, PerspectiveClipsAtTheNearPlane) {
+  // An edge from behind the eye to in front of it: only the part in front is drawn,
+  // so the picture is a segment ending where the edge reaches depth near.
+  Spec spec = orthographicSpec({0, 0, 0}, {0, 0, 1}, 1.0, 64, 64);
+  spec.view.projection = Projection::Perspective;
+  spec.view.eye = {0, 0, 2};
+  spec.view.near = 1.0;
+  const Camera camera(spec.view, spec.image);
+  std::vector<Volume> volumes(1);
+  volumes[0].mesh.points = {{0.5, 0, 3}, {0.5, 0, -2}, {0.5, 0.5, -2}, {0, 0.5, -2}};
+  volumes[0].mesh.tets = {{0, 1, 2, 3}};
+  const cv::Mat lines = projectedEdgeLines(camera, volumes);
+  // The edge 0-1 (x = 0.5, y = 0) projects onto stored row 31.5 from window
+  // x = 0.5/1 (depth 1) to 0.5/4 (depth 4): columns 32(x + 1) - 0.5 = 47.5 to
+  // 35.5. Unclipped, the end behind the eye would land on column 15.5.
+  int first = 64, last = -1;
+  for (int i = 0; i < 64; ++i)
+    if (lines.at<uint8_t>(31, i) || lines.at<uint8_t>(32, i)) first = std::min(first, i), last = std::max(last, i);
+  EXPECT_NEAR(first, 35.5, 1.5);
+  EXPECT_NEAR(last, 47.5, 1.5);
+}
+
+TEST(TransferBreakpoints, DistinctSortedS) {
+  TransferFunctionSpec tf;
+  for (double s : {0.5, 0.0, 0.5, 1.0}) tf.points.push_back({s, {1, 1, 1}, 1.0});
+  EXPECT_EQ(transferBreakpoints(tf), (std::vector<double>{0.0, 0.5, 1.0}));
+}
+
+TEST(IsoContours, LinearFieldGivesTheProjectedIsoPlane) {
+  // s = x + 2y on [0,2]^3; seen down z, the iso-surface s = c is the plane
+  // x + 2y = c, which projects onto the image line x + 2y = c.
+  const Spec spec = orthographicSpec({1, 1, 1}, {0, 0, 1}, 1.25, 80, 80);  // 32 px per unit
+  const Camera camera(spec.view, spec.image);
+  const std::vector<Volume> volumes{kuhnBox(2, [](const glm::dvec3& p) { return p.x + 2 * p.y; })};
+  const double c = 2.7;
+  const cv::Mat lines = isoContourLines(camera, volumes, {-5.0, c, 50.0});
+  auto world = [](int i, int j) { return glm::dvec2((i + 0.5) / 32.0 - 0.25, 2.25 - (j + 0.5) / 32.0); };
+  int marked = 0;
+  for (int j = 0; j < 80; ++j)
+    for (int i = 0; i < 80; ++i)
+      if (lines.at<uint8_t>(j, i)) {
+        ++marked;
+        const glm::dvec2 w = world(i, j);
+        // Within a pixel of the line: distance |x + 2y - c| / sqrt(5) <= 1/32.
+        EXPECT_LE(std::abs(w.x + 2 * w.y - c) / std::sqrt(5.0), 1.0 / 32) << i << "," << j;
+      }
+  // The line crosses the box from (0, 1.35) to (2, 0.35); drawn 8-connected,
+  // its pixel count is its larger extent, 2 units = 64 px (a little more where
+  // the per-face pieces round differently).
+  EXPECT_GE(marked, 64);
+  EXPECT_LE(marked, 80);
+  // A breakpoint outside the scalar range draws nothing.
+  EXPECT_EQ(cv::countNonZero(isoContourLines(camera, volumes, {-1.0, 7.0})), 0);
+}
+
+TEST(IsoContours, CellDataDrawsFacesBetweenCellsOnOppositeSides) {
+  const Spec spec = orthographicSpec({0, 0, 0}, {0.3, 0.2, 1}, 1.5, 64, 64);
+  const Camera camera(spec.view, spec.image);
+  std::vector<Volume> volumes(1);
+  // Two tets sharing the face (1, 2, 3).
+  volumes[0].mesh.points = {{-1, 0, 0}, {0, -1, -0.5}, {0, 1, -0.5}, {0, 0, 1}, {1, 0, 0}};
+  volumes[0].mesh.tets = {{0, 1, 2, 3}, {4, 2, 1, 3}};
+  volumes[0].location = FieldLocation::Cell;
+  volumes[0].scalar = {0.0, 1.0};
+  volumes[0].topology = buildTopology(volumes[0].mesh);
+  const cv::Mat lines = isoContourLines(camera, volumes, {0.5});
+  // Exactly the shared triangle's edges.
+  std::vector<Volume> face(1);
+  face[0].mesh.points = volumes[0].mesh.points;
+  face[0].mesh.tets = {{1, 2, 3, 3}};  // its edges: 1-2, 1-3, 2-3 (and a zero-length 3-3)
+  EXPECT_EQ(cv::countNonZero(lines != projectedEdgeLines(camera, face)), 0);
+  EXPECT_GT(cv::countNonZero(lines), 0);
+  EXPECT_EQ(cv::countNonZero(isoContourLines(camera, volumes, {2.0})), 0);
+}
+
+TEST(Silhouette, BoundaryOfADiscNotTheImageBorder) {
+  cv::Mat mask = cv::Mat::zeros(64, 64, CV_8U);
+  cv::circle(mask, {32, 32}, 20, 255, cv::FILLED);
+  const cv::Mat s = silhouetteLines(mask);
+  EXPECT_EQ(s.at<uint8_t>(32, 12), 255);  // leftmost pixel of the disc
+  EXPECT_EQ(s.at<uint8_t>(32, 32), 0);    // centre
+  EXPECT_EQ(s.at<uint8_t>(32, 11), 0);    // just outside
+  // Every marked pixel is a disc pixel with an outside 4-neighbour.
+  for (int j = 1; j < 63; ++j)
+    for (int i = 1; i < 63; ++i) {
+      const bool boundary = mask.at<uint8_t>(j, i) &&
+                            (!mask.at<uint8_t>(j - 1, i) || !mask.at<uint8_t>(j + 1, i) ||
+                             !mask.at<uint8_t>(j, i - 1) || !mask.at<uint8_t>(j, i + 1));
+      EXPECT_EQ(s.at<uint8_t>(j, i) != 0, boundary);
+    }
+  EXPECT_EQ(cv::countNonZero(silhouetteLines(cv::Mat(16, 16, CV_8U, cv::Scalar(255)))), 0);
+}
+
+TEST(Checkerboard, FirstRowAndColumnOfEverySquareButTheFirst) {
+  BackgroundSpec bg;
+  bg.type = BackgroundType::Checkerboard;
+  bg.square_size = 4;
+  const cv::Mat m = checkerboardEdgeLines(bg, 12, 10);
+  for (int j = 0; j < 10; ++j)
+    for (int i = 0; i < 12; ++i) {
+      // backgroundColor changes between pixel i - 1 and i exactly where these are marked.
+      const bool edge = (i > 0 && backgroundColor(bg, i, j) != backgroundColor(bg, i - 1, j)) ||
+                        (j > 0 && backgroundColor(bg, i, j) != backgroundColor(bg, i, j - 1));
+      EXPECT_EQ(m.at<uint8_t>(j, i) != 0, edge) << i << "," << j;
+    }
+  bg.type = BackgroundType::Solid;
+  EXPECT_EQ(cv::countNonZero(checkerboardEdgeLines(bg, 12, 10)), 0);
+}
+
+TEST(Overlay, GreyDifferenceWithColouredLines) {
+  cv::Mat sd = cv::Mat::zeros(8, 8, CV_32F);
+  sd.at<float>(2, 2) = 2.0f;
+  cv::Mat edges = cv::Mat::zeros(8, 8, CV_8U), iso = edges.clone();
+  edges.at<uint8_t>(5, 5) = 255;
+  iso.at<uint8_t>(6, 6) = 255;
+  const cv::Mat p = overlayPicture(sd, edges, iso);
+  ASSERT_EQ(p.type(), CV_8UC3);
+  EXPECT_EQ(p.at<cv::Vec3b>(2, 2), cv::Vec3b(255, 255, 255));
+  EXPECT_EQ(p.at<cv::Vec3b>(5, 5), cv::Vec3b(0, 100, 0));
+  EXPECT_EQ(p.at<cv::Vec3b>(6, 6), cv::Vec3b(127, 0, 127));
+  EXPECT_EQ(p.at<cv::Vec3b>(0, 0), cv::Vec3b(0, 0, 0));
+}
+
+}  // namespace
+}  // namespace vkvr::harness
