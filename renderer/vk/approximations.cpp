@@ -13,7 +13,7 @@ const std::vector<ApproximationKey>& approximationKeys() {
   static const std::vector<ApproximationKey> keys = {
       {"integration", "exact|psi:N|preint:N|average|gouraud",
        "segment integral: closed form per fragment; Moreland-Angel Psi table NxN; full pre-integration "
-       "table NxNxN (Roettger); constant tau and colour from front/back means; Shirley-Tuchman colour and "
+       "table (Roettger; accepted but refused by method pt in this version); constant tau and colour from front/back means; Shirley-Tuchman colour and "
        "opacity at the thick vertex"},
       {"tf", "post|pre", "transfer function applied after interpolating the scalar, or to the vertices"},
       {"interp", "perspective|screen", "front/back values reconstructed per fragment, or screen-linear"},
