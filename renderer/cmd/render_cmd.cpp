@@ -1,5 +1,6 @@
 // vkvr render SPEC -o OUT.exr [--method exact|pt] [--threads N]
 //                 [--width W --height H] [--png PREVIEW.png]
+//                 [--approx key=value,...] [--device SELECTOR]   (pt only)
 // Renders a generation spec. The method comes from --method, else from the
 // spec's renderer.method; every method returns an image and its renderer
 // header, and the writing (EXR with the resolved spec, optional PNG) is shared.
@@ -18,12 +19,15 @@
 #include "spec/spec.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
+#include "vk/approximations.h"
+#include "vk/pt_renderer.h"
 
 namespace vkvr::cmd {
 namespace {
 
 struct RenderOptions {
   std::string spec, out, method, png;
+  std::string approx, device;  // pt: approximation overrides, Vulkan device
   int threads = 0;
   std::optional<int> width, height;
 };
@@ -45,8 +49,23 @@ Rendered renderExactMethod(const Spec& spec, const std::vector<Volume>& volumes,
                 {"version", VKVR_VERSION},
                 {"integration", "closed-form piece integrals, split at every transfer-function breakpoint"},
                 {"samples_per_pixel", spec.image.samples_per_pixel}};
-  r.summary = std::to_string(stats.rays) + " rays, " + std::to_string(stats.steps) + " tet steps, " +
-              std::to_string(stats.seconds) + " s";
+  r.summary = std::to_string(stats.rays) + " rays, " + std::to_string(stats.steps) + " tet steps (" +
+              std::to_string(stats.degenerateSteps) + " in a face plane), " + std::to_string(stats.seconds) + " s";
+  return r;
+}
+
+Rendered renderPtMethod(const Spec& spec, const std::vector<Volume>& volumes, const RenderOptions& o) {
+  const pt::Approximations settings = pt::parseApproximations(spec.renderer.approximations, o.spec);
+  pt::PtRenderer renderer(o.device);
+  const pt::PtResult result = renderer.render(spec, volumes, settings);
+  const pt::PtStats& s = result.stats;
+  Rendered r;
+  r.image = result.image;
+  r.renderer = nlohmann::json::parse(pt::rendererAttribute(settings, renderer.deviceName(), VKVR_VERSION, s));
+  r.summary = std::to_string(s.tets) + " tets on " + renderer.deviceName() + ": sort " + std::to_string(s.sortMs) +
+              " ms, classify " + std::to_string(s.classifyMs) + " ms, rasterize " + std::to_string(s.rasterMs) +
+              " ms, read-back " + std::to_string(s.readbackMs) + " ms" +
+              (s.cyclesBroken ? ", " + std::to_string(s.cyclesBroken) + " visibility cycles broken" : "");
   return r;
 }
 
@@ -54,6 +73,7 @@ Rendered renderExactMethod(const Spec& spec, const std::vector<Volume>& volumes,
 Rendered renderWithMethod(const std::string& method, const Spec& spec, const std::vector<Volume>& volumes,
                           const RenderOptions& o) {
   if (method == "exact") return renderExactMethod(spec, volumes, o);
+  if (method == "pt") return renderPtMethod(spec, volumes, o);
   throw InputError(o.spec, "--method", "unknown or unavailable method '" + method + "' (expected exact or pt)");
 }
 
@@ -64,6 +84,9 @@ void run(const RenderOptions& o) {
   if (int64_t(spec.image.width) * spec.image.height > spec.limits.max_pixels)
     throw InputError("", "--width/--height", "more pixels than limits.max_pixels allows");
   spec.renderer.method = o.method.empty() ? spec.renderer.method : o.method;
+  // --approx overrides the spec's settings key by key; the EXR's spec records the result.
+  for (const auto& [key, value] : pt::splitApproximationList(o.approx)) spec.renderer.approximations[key] = value;
+  if (spec.renderer.method == "pt") pt::parseApproximations(spec.renderer.approximations, o.spec);  // fail before loading
   checkWritable(o.out);
   if (!o.png.empty()) checkWritable(o.png);
 
@@ -88,6 +111,10 @@ void registerRenderCommand(CLI::App& app) {
   cmd->add_option("--width", o->width, "Override image.width")->check(CLI::PositiveNumber);
   cmd->add_option("--height", o->height, "Override image.height")->check(CLI::PositiveNumber);
   cmd->add_option("--png", o->png, "Also write an 8-bit PNG preview (clamped; never compared)");
+  cmd->add_option("--approx", o->approx,
+                  "pt: approximation settings key=value,... (override the spec's renderer.approximations):\n" +
+                      pt::approximationHelp());
+  cmd->add_option("--device", o->device, "pt: Vulkan device (index or name substring; see vkvr devices)");
   cmd->callback([o] { run(*o); });
 }
 
