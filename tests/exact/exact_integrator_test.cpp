@@ -586,7 +586,8 @@ TEST_P(RealData, RendersFiniteAndRepeatably) {
   EXPECT_EQ(std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(float)), 0);
 }
 
-INSTANTIATE_TEST_SUITE_P(Specs, RealData, testing::Values("spx", "bluntfin", "loxpost"));
+INSTANTIATE_TEST_SUITE_P(Specs, RealData, testing::Values("spx", "bluntfin", "loxpost"),
+                         [](const testing::TestParamInfo<std::string>& info) { return info.param; });
 
 }  // namespace
 }  // namespace vkvr
