@@ -8,9 +8,10 @@
 // regimes, each chosen where the others lose digits:
 //   small depth, max(a, b) <= 1: the closed forms cancel (erfcx(y0) and
 //     T erfcx(y1) agree to many digits); e^{-O} is entire with |O| <= 1, and
-//     an 8-point Gauss-Legendre rule integrates it with error below
-//     (8!)^4 / (17 (16!)^3) * max|d^16/dx^16 (p e^{-O})| < 1e-20 (p the Bernstein
-//     polynomial) -- exact to double precision;
+//     an 8-point Gauss-Legendre rule integrates it with error
+//     (8!)^4 / (17 (16!)^3) * |d^16/dx^16 (p e^{-O})| ~ 1.7e-23 * O(1e6) (p the
+//     Bernstein polynomial; 1e6 is the Hermite growth of e^{-c x^2/2} for
+//     |c| <= 1), i.e. below double rounding;
 //   near-equal ends, |c| <= kNearEqual * max(a, b): the moment recurrences
 //     below divide by c; instead expand e^{-c x^2/2} about the homogeneous
 //     front: M_n = sum_j (-c/2)^j / j! E_{n+2j}(a), E_k(a) = int_0^1 x^k e^{-ax};
