@@ -210,10 +210,11 @@ std::optional<Layout> fitSolution(const std::vector<uint8_t>& bytes, const Varia
   Layout layout{v, {}, {}, {}, 0};
   bool ok = w.readDims(layout.dims);
   if (ok && layout.dims != gridDims) {
-    std::string d;
+    std::string what = "solution dimensions";
     for (const auto& g : layout.dims)
-      d += " " + std::to_string(g[0]) + "x" + std::to_string(g[1]) + "x" + std::to_string(g[2]);
-    ok = w.fail(0, "solution dimensions" + d + " do not match the grid file's");
+      what.append(" ").append(std::to_string(g[0])).append("x").append(std::to_string(g[1])).append("x").append(
+          std::to_string(g[2]));
+    ok = w.fail(0, what.append(" do not match the grid file's"));
   }
   for (size_t g = 0; ok && g < layout.dims.size(); ++g) {
     const size_t header = 4 * size_t(v.realSize);

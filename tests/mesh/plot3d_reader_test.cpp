@@ -329,7 +329,7 @@ TEST(Plot3dReader, TruncatedSolutionNamesFileAndEndByte) {
   const auto grids = gridsFor(kBigStream);
   const fs::path xyz = writeTemp("ts.xyz", gridFile(kBigStream, grids));
   std::vector<uint8_t> q = solutionFile(kBigStream, grids, 1.4);
-  q.resize(q.size() - 7);
+  q.erase(q.end() - 7, q.end());
   const fs::path qp = writeTemp("ts.q", q);
   expectInputError([&] { readPlot3d(xyz, qp, {}); }, qp, "byte " + std::to_string(q.size()));
 }
