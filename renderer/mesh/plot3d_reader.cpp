@@ -6,7 +6,9 @@
 // float32/float64} is tried, and the one whose dimensions are plausible and
 // whose sizes account for the file exactly (trailing zero bytes allowed, e.g.
 // the blunt-fin q file's 484) is taken. Two exact fits are an ambiguity the
-// user resolves with the options "iblank"/"multigrid".
+// user resolves with the options "iblank"/"multigrid". The solution file is
+// read with the grid's byte order, record markers and multigrid setting; only
+// its precision is detected.
 //
 // IBLANK: only 0 is a hole. Negative values mark overset fringe points whose
 // solution was interpolated from grid |iblank| (the LOx post's j = 0, 74, 75

@@ -553,7 +553,7 @@ TEST(Plot3dRealData, BluntFin) {
   expectPositiveTets(m);
   const double v = meshVolume(m);
   EXPECT_NEAR(v, blockBoundaryVolume(m.points, dims), 1e-9 * v);
-  EXPECT_NEAR(v, fineHexVolume(m.points, dims), 1e-3 * v);
+  EXPECT_NEAR(v, fineHexVolume(m.points, dims), 1e-5 * v);
   expectRange(field(m, "density"), 0.1926, 4.9775, 1e-4);
   expectRange(field(m, "energy"), 0.768957, 25.161, 1e-3);
   expectRange(field(m, "momentum"), -2.1835, 5.7903, 1e-4, 0);
@@ -590,7 +590,7 @@ TEST(Plot3dRealData, Combustor) {
   expectPositiveTets(m);
   const double v = meshVolume(m);
   EXPECT_NEAR(v, blockBoundaryVolume(m.points, dims), 1e-9 * v);
-  EXPECT_NEAR(v, fineHexVolume(m.points, dims), 1e-3 * v);
+  EXPECT_NEAR(v, fineHexVolume(m.points, dims), 1e-5 * v);
   expectRange(field(m, "density"), 0.197813, 0.710419, 1e-6);
   expectRange(field(m, "velocity_magnitude"), 0.0, 1528.94, 1e-2);
   // Energy is all 0 in this file: pressure <= 0, so Mach is undefined (NaN).
@@ -619,7 +619,7 @@ TEST(Plot3dRealData, LoxPostKeepsNegativeIblankFringePoints) {
   // boundary integral.
   const double v = meshVolume(m);
   EXPECT_NEAR(v, blockBoundaryVolume(m.points, dims), 1e-9 * v);
-  EXPECT_NEAR(v, fineHexVolume(m.points, dims), 1e-3 * v);
+  EXPECT_NEAR(v, fineHexVolume(m.points, dims), 1e-5 * v);
   expectRange(field(m, "density"), 1.0, 1.0, 1e-6);
   expectRange(field(m, "velocity_magnitude"), 0.0, 1.39144, 1e-5);
   expectRange(field(m, "pressure"), -0.216618, 1.75833, 1e-5);
