@@ -304,6 +304,25 @@ TEST(Plot3dReader, OptionsOverrideDetectionAndAreValidated) {
   expectInputError([&] { readPlot3d(xyz, {}, {{"gamma", "1"}}); }, xyz, "reader option 'gamma'");
 }
 
+// 28 bytes that are both a 1x1x1 single grid with iblank and a one-grid
+// multigrid file without: detection refuses to guess; the options decide.
+TEST(Plot3dReader, AmbiguousLayoutNeedsAnOption) {
+  Writer w(kBigStream);
+  for (int32_t v : {1, 1, 1, 1}) w.put<int32_t>(v);
+  for (float v : {2.0f, 3.0f, 4.0f}) w.put<float>(v);
+  const fs::path p = writeTemp("ambiguous.xyz", w.bytes);
+  try {
+    readPlot3d(p, {}, {});
+    ADD_FAILURE() << "ambiguity not reported";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("ambiguous"), std::string::npos) << e.what();
+  }
+  const TetMesh multi = readPlot3d(p, {}, {{"multigrid", "yes"}});
+  ASSERT_EQ(multi.points.size(), 1u);
+  EXPECT_EQ(multi.points[0], glm::dvec3(2, 3, 4));
+  EXPECT_EQ(readPlot3d(p, {}, {{"multigrid", "no"}}).findField("iblank")->values.size(), 1u);
+}
+
 TEST(Plot3dReader, GammaOptionChangesPressure) {
   const auto grids = gridsFor(kBigStream);
   const double gamma = 1.67;
