@@ -404,7 +404,7 @@ struct VtuFile {
       uint64_t compressedTotal = 0;
       for (uint64_t b = 0; b < nblocks; ++b) {
         const uint64_t csize = headerValue(h + (3 + b) * hs);
-        if (csize > payload.capacity())
+        if (csize > payload.capacity() - compressedTotal)
           throw InputError(path, where, "compressed block " + std::to_string(b) + " claims " + std::to_string(csize) +
                                             " bytes, more than the data can hold");
         compressedTotal += csize;
@@ -412,10 +412,10 @@ struct VtuFile {
       // zlib cannot expand more than ~1032:1; refuse absurd sizes before allocating.
       const uint64_t bound = 1032 * compressedTotal + 1024;
       // (VTK writes its block size, 32768, even for one short block.)
-      if (compressedTotal > payload.capacity() || (nblocks > 1 && blockSize > bound) || lastSize > blockSize)
-        throw InputError(path, where, "compression header inconsistent (compressed sizes total " +
-                                          std::to_string(compressedTotal) + ", block size " + std::to_string(blockSize) +
-                                          ", last block " + std::to_string(lastSize) + ")");
+      if ((nblocks > 1 && blockSize > bound) || lastSize > blockSize)
+        throw InputError(path, where, "compression header inconsistent (block size " + std::to_string(blockSize) +
+                                          ", last block " + std::to_string(lastSize) + ", compressed total " +
+                                          std::to_string(compressedTotal) + ")");
       nbytes = nblocks == 0 ? 0 : (nblocks - 1) * blockSize + (lastSize != 0 ? lastSize : blockSize);
       if ((expected >= 0 && nbytes != uint64_t(expected) * type.size) || nbytes > bound)
         throw InputError(path, where, "compression header gives " + std::to_string(nbytes) + " bytes, expected " +
