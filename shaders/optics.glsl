@@ -38,9 +38,10 @@ float dawson(float x) {
   float e1 = exp(2.0 * xp * H);
   float e2 = e1 * e1;
   float d1 = n0 + 1.0, d2 = d1 - 2.0, sum = 0.0;
+  // exp(-((2i + 1) h)^2), i = 0..5
+  const float c[6] = float[](0.852143789, 0.236927759, 0.0183156389, 0.000393669041, 2.3525752e-06, 3.90893843e-09);
   for (int i = 0; i < 6; ++i) {
-    float c = exp(-((2.0 * float(i) + 1.0) * H) * ((2.0 * float(i) + 1.0) * H));
-    sum += c * (e1 / d1 + 1.0 / (d2 * e1));
+    sum += c[i] * (e1 / d1 + 1.0 / (d2 * e1));
     d1 += 2.0;
     d2 -= 2.0;
     e1 *= e2;
