@@ -33,6 +33,19 @@ def write_png(path, rgb):
     writer.Write()
 
 
+def read_png(path):
+    """H x W x 3 floats in [0, 1], row 0 at the top."""
+    reader = vtk.vtkPNGReader()
+    reader.SetFileName(path)
+    reader.Update()
+    image = reader.GetOutput()
+    w, h, _ = image.GetDimensions()
+    pixels = numpy_support.vtk_to_numpy(image.GetPointData().GetScalars()).reshape(h, w, -1)[::-1]
+    if pixels.shape[2] < 3:  # grey (+ alpha)
+        pixels = np.repeat(pixels[:, :, :1], 3, axis=2)
+    return pixels[:, :, :3].astype(np.float32) / 255.0
+
+
 def main(argv):
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("input")

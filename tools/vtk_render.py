@@ -31,10 +31,15 @@ def parse_args(argv, description):
     p.add_argument("--mapper", required=True, choices=vtk_scene.MAPPERS)
     p.add_argument("--integrator", choices=vtk_scene.INTEGRATORS,
                    help="ray integrator of the raycast and zsweep mappers (default: VTK's own choice)")
-    p.add_argument("--vkvr", default=os.environ.get("VKVR_CLI") or shutil.which("vkvr"),
+    p.add_argument("--vkvr", default=default_vkvr(),
                    help="vkvr CLI, whose 'spec resolve' checks the spec and gives the stored spec "
-                        "(default: $VKVR_CLI, else vkvr on PATH; without it the spec is resolved here)")
+                        "(default: $VKVR_CLI if built, else vkvr on PATH; without it the spec is resolved here)")
     return p
+
+
+def default_vkvr():
+    cli = os.environ.get("VKVR_CLI")
+    return cli if cli and os.path.isfile(cli) else shutil.which("vkvr")
 
 
 def resolved_spec_text(args, spec, prog):
@@ -45,7 +50,11 @@ def resolved_spec_text(args, spec, prog):
     """
     if not args.vkvr:
         return json.dumps(spec, sort_keys=True, separators=(",", ":")), "tools/vkvr_spec.py"
-    run = subprocess.run([args.vkvr, "spec", "resolve", args.spec], capture_output=True, text=True)
+    try:
+        run = subprocess.run([args.vkvr, "spec", "resolve", args.spec], capture_output=True, text=True)
+    except OSError as e:
+        sys.stderr.write("%s: --vkvr %s: %s\n" % (prog, args.vkvr, e.strerror))
+        sys.exit(2)
     if run.returncode != 0:
         sys.stderr.write("%s: %s: vkvr spec resolve refused it:\n%s" % (prog, args.spec, run.stderr))
         sys.exit(2)

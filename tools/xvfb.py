@@ -7,7 +7,9 @@ DISPLAY at it. By default the server runs with -terminate: it exits when
 its last client disconnects, i.e. when VTK's window closes or this process
 ends (killing it from atexit would pull the display from under VTK's
 windows, which close later). A process that opens and closes many windows
-(the tests) asks for a persistent server and calls stop() itself.
+(the tests) asks for a persistent server and calls stop() itself; it runs
+with -noreset, since a window opened while the server was resetting after
+its last client left once failed to connect.
 """
 
 import os
@@ -27,7 +29,7 @@ def start(persistent=False):
     read_fd, write_fd = os.pipe()
     try:
         server = subprocess.Popen(["Xvfb", "-displayfd", str(write_fd), "-screen", "0", SCREEN,
-                                   "-nolisten", "tcp"] + ([] if persistent else ["-terminate"]),
+                                   "-nolisten", "tcp"] + (["-noreset"] if persistent else ["-terminate"]),
                                   pass_fds=(write_fd,),
                                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     except FileNotFoundError:
