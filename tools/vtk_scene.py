@@ -8,7 +8,7 @@ docs/peers.md states the mapping and its assumptions; in short:
   attenuation opacity / U equals tau;
 - colour kappa (williams_max) -> VTK colour: VTK emits colour x attenuation;
 - window -> parallel scale / view angle plus vtkCamera window centre;
-- near/far -> the clipping range (both are depths along the view direction).
+- near/far -> the clipping range, and refused where they cut the data.
 """
 
 import math
@@ -124,6 +124,8 @@ def _cells_by_type(data, path):
     offsets = numpy_support.vtk_to_numpy(cells.GetOffsetsArray()).astype(np.int64)
     conn = numpy_support.vtk_to_numpy(cells.GetConnectivityArray()).astype(np.int64)
     types = numpy_support.vtk_to_numpy(data.GetCellTypesArray())
+    iblank = data.GetPointData().GetArray("IBlank")  # VTK's PLOT3D reader with IBlanking on
+    hole = None if iblank is None else numpy_support.vtk_to_numpy(iblank) == 0
     out = {}
     for t in np.unique(types):
         rows = np.nonzero(types == t)[0]
@@ -133,7 +135,11 @@ def _cells_by_type(data, path):
             raise Refusal(path + "/path", "%d cells of VTK type %d, which vkvr does not split into tets"
                           % (len(rows), t))
         n = tet_split.VERTEX_COUNT[t]
-        out[int(t)] = (conn[offsets[rows][:, None] + np.arange(n)], rows)
+        ids = conn[offsets[rows][:, None] + np.arange(n)]
+        if hole is not None:  # as vkvr: only IBLANK 0 is a hole; cells touching one are left out
+            keep = ~hole[ids].any(axis=1)
+            ids, rows = ids[keep], rows[keep]
+        out[int(t)] = (ids, rows)
     return out
 
 
