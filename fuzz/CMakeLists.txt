@@ -36,9 +36,13 @@ vkvr_fuzz_target(fuzz_off SOURCES fuzz_mesh_readers.cpp
 vkvr_fuzz_target(fuzz_ucd SOURCES fuzz_mesh_readers.cpp
   DEFINES VKVR_FUZZ_READER=readUcd VKVR_FUZZ_EXT="inp"
   SEEDS "${seeds_mesh}/*.inp" "${shared}/spx/spx.inp")
-vkvr_fuzz_target(fuzz_plot3d SOURCES fuzz_mesh_readers.cpp
-  DEFINES VKVR_FUZZ_PLOT3D
-  SEEDS "${CMAKE_SOURCE_DIR}/tests/data/plot3d/*.bin")
+set(p3d ${CMAKE_SOURCE_DIR}/tests/data/plot3d)
+vkvr_fuzz_target(fuzz_plot3d_grid SOURCES fuzz_mesh_readers.cpp
+  DEFINES VKVR_FUZZ_PLOT3D_GRID
+  SEEDS "${p3d}/*.xyz" "${shared}/bluntfin_plot3d/bluntfinxyz.bin")
+vkvr_fuzz_target(fuzz_plot3d_solution SOURCES fuzz_mesh_readers.cpp
+  DEFINES VKVR_FUZZ_PLOT3D_SOLUTION="${p3d}/single_be_f64.xyz"
+  SEEDS "${p3d}/single_be_f64.q")
 vkvr_fuzz_target(fuzz_spec SOURCES fuzz_spec.cpp
   SEEDS "${CMAKE_SOURCE_DIR}/specs/*.json" "${CMAKE_SOURCE_DIR}/tests/data/spec/*.json")
 vkvr_fuzz_target(fuzz_exr SOURCES fuzz_exr.cpp

@@ -9,13 +9,17 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace vkvr;
-#if defined(VKVR_FUZZ_PLOT3D)
-  // The first half of the input is the grid file, the rest the solution.
-  const size_t half = size / 2;
-  const auto xyz = fuzz::writeInput(data, half, "grid.xyz");
-  const auto q = fuzz::writeInput(data + half, size - half, "solution.q");
+#if defined(VKVR_FUZZ_PLOT3D_SOLUTION)
+  // A fixed valid grid with a fuzzed solution file.
+  const auto q = fuzz::writeInput(data, size, "solution.q");
   try {
-    readPlot3d(xyz, q, {});
+    readPlot3d(VKVR_FUZZ_PLOT3D_SOLUTION, q, {});
+  } catch (const InputError&) {
+  }
+#elif defined(VKVR_FUZZ_PLOT3D_GRID)
+  const auto xyz = fuzz::writeInput(data, size, "grid.xyz");
+  try {
+    readPlot3d(xyz, {}, {});
   } catch (const InputError&) {
   }
 #else

@@ -1,7 +1,8 @@
 # Unit tests mirror the source tree: renderer/<area>/x.cpp <-> tests/<area>/x_test.cpp.
 # Every tests/<area>/*_test.cpp is its own GoogleTest executable (so one area's
 # build break does not stop another's tests); gtest_discover_tests registers
-# each case with ctest, labelled "unit;<area>". An area may add a
+# each case with ctest, labelled "unit_<area>" (one label: gtest_discover_tests
+# cannot pass a list; `ctest -L unit` matches every area, `-L unit_mesh` one). An area may add a
 # CMakeLists.txt of its own for anything else (regression tests, CLI tests).
 find_package(GTest REQUIRED)
 include(GoogleTest)
@@ -27,7 +28,7 @@ foreach(area util spec mesh image camera transfer optics exact vk harness cli to
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/*_test.cpp)
   foreach(src ${sources})
     get_filename_component(name ${src} NAME_WE)
-    vkvr_add_test(${name} SOURCES ${src} LABELS "unit;${area}")
+    vkvr_add_test(${name} SOURCES ${src} LABELS unit_${area})
   endforeach()
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})

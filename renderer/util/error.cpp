@@ -3,10 +3,12 @@
 namespace vkvr {
 namespace {
 std::string format(const std::string& file, const std::string& where, const std::string& what) {
-  std::string m;
-  if (!file.empty()) m += file;
-  if (!where.empty()) m += (m.empty() ? "" : ": ") + where;
-  m += (m.empty() ? "" : ": ") + what;
+  std::string m = file;
+  for (const std::string* part : {&where, &what}) {
+    if (part->empty()) continue;
+    if (!m.empty()) m.append(": ");
+    m.append(*part);
+  }
   return m;
 }
 }  // namespace
