@@ -5,6 +5,6 @@ add_test(NAME tools.vtk_render
          COMMAND /usr/bin/python3 -m unittest -v test_tet_split test_vtk_render
          WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 set_tests_properties(tools.vtk_render PROPERTIES
-  LABELS "unit;tools"
+  LABELS unit_tools  # the unit_<area> convention of tests/CMakeLists.txt
   TIMEOUT 300
   ENVIRONMENT "VKVR_CLI=$<TARGET_FILE:vkvr>;PYTHONDONTWRITEBYTECODE=1")
