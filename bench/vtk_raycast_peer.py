@@ -26,8 +26,29 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 TOOLS = os.path.join(HERE, "..", "tools")
 
 
+def as_structured_grid(path, folder):
+    """STRUCTURED_POINTS as an explicit STRUCTURED_GRID file (same points, same
+    field), which tools/vtk_scene.py reads; both renderers then split the
+    same hexahedra by the same rule."""
+    import vtk
+    reader = vtk.vtkStructuredPointsReader()
+    reader.SetFileName(path)
+    if not reader.IsFileStructuredPoints():
+        return path
+    grid = vtk.vtkImageDataToPointSet()
+    grid.SetInputConnection(reader.GetOutputPort())
+    out = os.path.join(folder, os.path.splitext(os.path.basename(path))[0] + "_grid.vtk")
+    writer = vtk.vtkStructuredGridWriter()
+    writer.SetInputConnection(grid.GetOutputPort())
+    writer.SetFileTypeToBinary()
+    writer.SetFileName(out)
+    writer.Write()
+    return out
+
+
 def sized_spec(spec_file, size, folder):
-    """A copy of the spec at size x size with its data paths made absolute."""
+    """A copy of the spec at size x size with its data paths made absolute
+    (and structured points made explicit, see as_structured_grid)."""
     with open(spec_file) as f:
         doc = json.load(f)
     base = os.path.dirname(os.path.abspath(spec_file))
@@ -35,6 +56,8 @@ def sized_spec(spec_file, size, folder):
         for key in ("path", "solution"):
             if key in grid:
                 grid[key] = os.path.normpath(os.path.join(base, grid[key]))
+        if grid.get("format") == "vtk":
+            grid["path"] = as_structured_grid(grid["path"], folder)
     doc["image"]["width"] = doc["image"]["height"] = size
     out = os.path.join(folder, "%s_%d.json" % (os.path.splitext(os.path.basename(spec_file))[0], size))
     with open(out, "w") as f:
