@@ -301,8 +301,8 @@ def check_depth_range(spec, mesh):
 # the pixel's centre (x right, y up). OpenGL rasterisation (projected
 # tetrahedra) and ZSweep sample the centre; VTK 9.1's ray caster samples the
 # lower-left corner (tests/tools: CameraMappingTest measures the centroid of
-# a box's coverage; its image is also blurred by up to a pixel, which is
-# VTK's and is not corrected).
+# a box's coverage; its silhouettes are also blurred over about a pixel,
+# which is VTK's and is not corrected).
 SAMPLE_OFFSET = {"projected": (0.0, 0.0), "zsweep": (0.0, 0.0), "raycast": (-0.5, -0.5)}
 
 

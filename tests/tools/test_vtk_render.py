@@ -244,8 +244,8 @@ class CameraMappingTest(unittest.TestCase):
     Projected tetrahedra are rasterised by OpenGL at pixel centres, so they
     are held to the pixel: a box whose sides pass a quarter pixel outside a
     rectangle of sample points must cover exactly those pixels. VTK's ray
-    casters (raycast, zsweep) show their image through a texture, which
-    blurs its edges by about a pixel; for them the test asks that the
+    casters (raycast, zsweep) blur silhouettes over about a pixel (measured:
+    partial coverage at every edge pixel); for them the test asks that the
     coverage's centroid lies within 0.25 px of the spec's (this measured
     the ray caster's half-pixel offset that vtk_scene.SAMPLE_OFFSET
     corrects) and that pixels two or more pixels inside the box match the
@@ -343,7 +343,7 @@ class CameraMappingTest(unittest.TestCase):
         """A wide thin slab seen at an angle, orthographic and perspective: every ray's chord L / cos(theta).
 
         The ray casters scatter by a few levels around the closed form here
-        (their per-cell intersections in float; face-on they are exact), so
+        (face-on they are exact; the cause is not established), so
         the test asks for no bias (mean error within 1/255) and bounds the
         scatter by 10/255 (measured: up to 5.5/255 raycast, 7.5/255 zsweep).
         ZSweep in perspective is biased (measured mean +2.35/255 on this
