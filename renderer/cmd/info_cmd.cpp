@@ -1,6 +1,7 @@
 // vkvr info FILE: what a mesh holds (counts, bounds, fields and their ranges,
 // boundary faces, degenerate / inverted / blanked cells), or an EXR image's
 // size and its vkvr.spec / vkvr.renderer header attributes.
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <limits>
@@ -81,11 +82,15 @@ void printMesh(const InfoOptions& o, const std::string& format) {
     std::cout << "bounds: x [" << lo.x << ", " << hi.x << "] y [" << lo.y << ", " << hi.y << "] z [" << lo.z
               << ", " << hi.z << "]\n";
   }
-  double volume = 0;
-  for (const auto& t : mesh.tets)
-    volume += signedVolume(mesh.points[size_t(t[0])], mesh.points[size_t(t[1])], mesh.points[size_t(t[2])],
-                           mesh.points[size_t(t[3])]);
-  std::cout << "volume: " << volume << "\nfields:" << (mesh.fields.empty() ? " none" : "") << "\n";
+  double volume = 0, smallest = std::numeric_limits<double>::infinity();
+  for (const auto& t : mesh.tets) {
+    const double v = signedVolume(mesh.points[size_t(t[0])], mesh.points[size_t(t[1])], mesh.points[size_t(t[2])],
+                                  mesh.points[size_t(t[3])]);
+    volume += v;
+    smallest = std::min(smallest, v);
+  }
+  std::cout << "volume: " << volume << "\nsmallest tet volume: " << smallest
+            << "\nfields:" << (mesh.fields.empty() ? " none" : "") << "\n";
   for (const MeshField& f : mesh.fields) {
     std::cout << "  " << f.name << " (" << (f.location == FieldLocation::Vertex ? "vertex" : "cell") << ", "
               << f.components << (f.components == 1 ? " component)" : " components)");

@@ -13,8 +13,12 @@
 
 namespace vkvr {
 
-// VTK legacy: UNSTRUCTURED_GRID, STRUCTURED_GRID (and STRUCTURED_POINTS),
-// ASCII and BINARY (big-endian), POINT_DATA/CELL_DATA SCALARS and FIELD arrays.
+// VTK legacy: UNSTRUCTURED_GRID, STRUCTURED_GRID (and STRUCTURED_POINTS,
+// RECTILINEAR_GRID), ASCII and BINARY (big-endian), classic and 5.x
+// OFFSETS/CONNECTIVITY cells; every POINT_DATA/CELL_DATA attribute (SCALARS,
+// VECTORS, FIELD arrays, ...) becomes a field. Non-volume cells (vertices,
+// lines, triangles, quads) are skipped and counted; a file without volume
+// cells is an error.
 TetMesh readVtkLegacy(const std::filesystem::path& file);
 
 // VTK XML UnstructuredGrid (.vtu): ascii, base64 binary, appended raw;
@@ -25,7 +29,8 @@ TetMesh readVtu(const std::filesystem::path& file);
 // "x y z scalar" per vertex, then four indices per tet. Field name "scalar".
 TetMesh readOff(const std::filesystem::path& file);
 
-// AVS UCD ASCII (.inp): nodes, cells (tet, hex, prism, pyr), node/cell data.
+// AVS UCD ASCII (.inp): nodes, cells (tet, hex, prism, pyr; pt, line, tri,
+// quad skipped), node/cell data. Node and cell ids are labels (any order).
 TetMesh readUcd(const std::filesystem::path& file);
 
 // PLOT3D grid (xyz) and optional solution (q) files: single or multiple

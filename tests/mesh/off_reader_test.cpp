@@ -33,6 +33,8 @@ struct OffCorruption {
   std::vector<std::string> expect;
 };
 
+void PrintTo(const OffCorruption& c, std::ostream* os) { *os << c.name; }
+
 class OffCorrupt : public testing::TestWithParam<OffCorruption> {};
 
 TEST_P(OffCorrupt, FailsWithFileAndLine) {

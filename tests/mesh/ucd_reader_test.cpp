@@ -32,6 +32,8 @@ struct UcdCorruption {
   std::string from, to, line, what;
 };
 
+void PrintTo(const UcdCorruption& c, std::ostream* os) { *os << c.name; }
+
 class UcdCorrupt : public testing::TestWithParam<UcdCorruption> {};
 
 TEST_P(UcdCorrupt, FailsWithFileAndLine) {

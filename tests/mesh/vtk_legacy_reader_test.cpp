@@ -188,6 +188,8 @@ struct Corruption {
   bool truncate = false;  // and cut the file there
 };
 
+void PrintTo(const Corruption& c, std::ostream* os) { *os << c.name; }
+
 class VtkLegacyCorrupt : public testing::TestWithParam<Corruption> {};
 
 TEST_P(VtkLegacyCorrupt, FailsWithFileAndLine) {
