@@ -216,7 +216,7 @@ def _resolve_view_and_image(spec):
         raise Refusal("/image", "%d x %d pixels exceed /limits/max_pixels" % (image["width"], image["height"]))
 
 
-def check_vtk_representable(spec, mapper):
+def check_vtk_representable(spec):
     """Refuses what VTK's unstructured-grid volume mappers cannot draw as specified."""
     om = spec["optical_model"]
     _choice(om["model"], "/optical_model/model", ["absorption_emission", "emission_only", "absorption_only"])
@@ -271,9 +271,6 @@ def check_vtk_representable(spec, mapper):
         path = "/dataset/grids/%d" % i
         if grid["time_step"] != 0:
             raise Refusal(path + "/time_step", "only time step 0 is mapped")
-        if grid["location"] == "cell" and mapper == "zsweep":
-            raise Refusal(path + "/location", "cell-located data: VTK's ZSweep mapper reads point "
-                          "scalars only")
         if grid["format"] == "plot3d" and grid["solution"] is None:
             raise Refusal(path + "/solution", "a PLOT3D grid needs its solution (q) file for a field")
         if grid["format"] != "plot3d" and grid["derived"] is not None:

@@ -68,7 +68,7 @@ def prepare(args, prog):
         if args.mapper == "projected" and args.integrator is not None:
             raise vkvr_spec.Refusal("--integrator", "the projected mapper has no ray integrator")
         spec = vkvr_spec.load(args.spec)
-        vkvr_spec.check_vtk_representable(spec, args.mapper)
+        vkvr_spec.check_vtk_representable(spec)
         return spec
     except vkvr_spec.Refusal as e:
         sys.stderr.write("%s: %s: %s\n" % (prog, args.spec, e))

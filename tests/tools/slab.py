@@ -18,13 +18,13 @@ _CORNERS = [(x, y, z) for z in (0, 1) for y in (0, 1) for x in (0, 1)]  # index 
 _TETS = [(0, 3, 6, 5), (1, 0, 5, 3), (2, 0, 3, 6), (4, 0, 6, 5), (7, 3, 5, 6)]  # positive volumes
 
 
-def write_slab_vtk(path, half_width, z0, thickness, scalar=0.5, center=(0.013, 0.037)):
+def write_slab_vtk(path, half_width, z0, thickness, scalar=0.5, center=(0.013, 0.037), cell_data=False):
     write_box_vtk(path, (center[0] - half_width, center[1] - half_width, z0),
-                  (center[0] + half_width, center[1] + half_width, z0 + thickness), scalar)
+                  (center[0] + half_width, center[1] + half_width, z0 + thickness), scalar, cell_data)
 
 
-def write_box_vtk(path, lo, hi, scalar=0.5):
-    """The box [lo, hi] as five tets with one vertex scalar everywhere."""
+def write_box_vtk(path, lo, hi, scalar=0.5, cell_data=False):
+    """The box [lo, hi] as five tets with one scalar everywhere (per vertex, or per cell)."""
     lines = ["# vtk DataFile Version 3.0", "homogeneous box", "ASCII", "DATASET UNSTRUCTURED_GRID",
              "POINTS 8 double"]
     for corner in _CORNERS:
@@ -34,8 +34,10 @@ def write_box_vtk(path, lo, hi, scalar=0.5):
     lines += ["4 %d %d %d %d" % tuple(t) for t in tets]
     lines.append("CELL_TYPES %d" % len(tets))
     lines += ["10"] * len(tets)
-    lines += ["POINT_DATA 8", "SCALARS s double 1", "LOOKUP_TABLE default"]
-    lines += ["%.17g" % scalar] * 8
+    count = len(tets) if cell_data else 8
+    lines += ["%s %d" % ("CELL_DATA" if cell_data else "POINT_DATA", count), "SCALARS s double 1",
+              "LOOKUP_TABLE default"]
+    lines += ["%.17g" % scalar] * count
     with open(path, "w") as f:
         f.write("\n".join(lines) + "\n")
 

@@ -78,7 +78,7 @@ def render(spec_dict, folder, mapper, integrator=None):
     spec_file = os.path.join(folder, "spec.json")
     slab.write_spec(spec_file, spec_dict)
     spec = vkvr_spec.load(spec_file)
-    vkvr_spec.check_vtk_representable(spec, mapper)
+    vkvr_spec.check_vtk_representable(spec)
     scene = vtk_scene.Scene(spec, mapper, integrator)
     scene.render()
     return scene.pixels(), scene
@@ -212,6 +212,27 @@ class SlabMappingTest(unittest.TestCase):
                         image, _ = render(spec, tmp, mapper, integrator)
                         err = np.abs(image[:, :, :3] - expected).max()
                         self.assertLessEqual(err, 1.5 * BYTE, "max error %.2f/255" % (err * 255))
+
+    def test_cell_located_field(self):
+        """Cell scalars, constant per tet: every mapper (the ray casters' default is homogeneous)."""
+        color, tau, tau_max, length, bg = (0.9, 0.5, 0.2), 0.6, 0.8, 1.5, (0.1, 0.2, 0.3)
+        T = math.exp(-tau * length)
+        expected = np.array(color) * (1 - T) + np.array(bg) * T
+        with tempfile.TemporaryDirectory() as tmp:
+            mesh = os.path.join(tmp, "slab.vtk")
+            slab.write_slab_vtk(mesh, 1.0, -0.5 * length, length, cell_data=True)
+            spec = slab.slab_spec(mesh, color, tau_max, bg)
+            spec["dataset"]["grids"][0]["location"] = "cell"
+            spec["transfer_function"]["points"][0]["extinction"] = 2 * tau - tau_max
+            for mapper, integrator in (("projected", None), ("raycast", None), ("raycast", "linear"),
+                                       ("zsweep", None)):
+                with self.subTest(mapper=mapper, integrator=integrator):
+                    image, scene = render(spec, tmp, mapper, integrator)
+                    tol = 1.5 * BYTE
+                    if mapper == "projected":
+                        tol += pt_opacity_tolerance(length, tau, tau_max, color, bg)
+                    err = np.abs(image[:, :, :3] - expected).max()
+                    self.assertLessEqual(err, tol, "max error %.2f/255" % (err * 255))
 
     def test_absorption_only_emits_nothing(self):
         tau, length, bg = 0.7, 1.5, (0.2, 0.6, 1.0)
@@ -399,10 +420,6 @@ class RefusalTest(unittest.TestCase):
     def test_checkerboard_background(self):
         self.refuse(lambda s: s.update(background={"type": "checkerboard", "color": [0, 0, 0],
                                                    "color2": [1, 1, 1], "square_size": 8}), "/background/type")
-
-    def test_cell_data_for_zsweep(self):
-        self.refuse(lambda s: s["dataset"]["grids"][0].update(location="cell"), "/dataset/grids/0/location",
-                    mapper="zsweep")
 
     def test_non_square_pixels(self):
         self.refuse(lambda s: s["view"]["window"].update(right=2.0), "/view/window")
