@@ -52,13 +52,23 @@ double decodeBigEndian(const VtkType& t, const char* p) {
   }
 }
 
+// An integer read as a double, without undefined behaviour for garbage:
+// anything beyond +-2^62 becomes INT64_MIN, which every range check rejects.
+int64_t asInteger(double v) {
+  return std::abs(v) < 4.6e18 ? int64_t(v) : std::numeric_limits<int64_t>::min();
+}
+
 // An array as read, with where each value came from (for messages).
 struct Located {
   std::vector<double> values;
   size_t start = 0;               // byte offset of a binary block
   int elemSize = 0;               // 0 for ASCII (then asciiPos holds each value's offset)
   std::vector<size_t> asciiPos;
-  size_t at(size_t i) const { return elemSize ? start + i * size_t(elemSize) : asciiPos[i]; }
+  // Past the end (an empty or short array in a message) gives the last value's place.
+  size_t at(size_t i) const {
+    if (elemSize) return start + i * size_t(elemSize);
+    return asciiPos.empty() ? start : asciiPos[std::min(i, asciiPos.size() - 1)];
+  }
 };
 
 struct RawField {
@@ -222,11 +232,13 @@ void VtkLegacyParser::readCells(size_t tokenPos) {
     cellOffsets_.resize(n);
     cellPos_.resize(n ? n - 1 : 0);
     for (size_t i = 0; i < n; ++i) {
-      cellOffsets_[i] = int64_t(off.values[i]);
-      if (i > 0 && cellOffsets_[i] < cellOffsets_[i - 1]) s_.fail(off.at(i), "OFFSETS decrease");
+      cellOffsets_[i] = asInteger(off.values[i]);
+      if (cellOffsets_[i] < 0 || (i > 0 && cellOffsets_[i] < cellOffsets_[i - 1]))
+        s_.fail(off.at(i), "OFFSETS must not decrease");
       if (i + 1 < n) cellPos_[i] = off.at(i);
     }
-    cellConn_.assign(conn.values.begin(), conn.values.end());
+    cellConn_.resize(conn.values.size());
+    std::transform(conn.values.begin(), conn.values.end(), cellConn_.begin(), asInteger);
     return;
   }
   // Classic layout: per cell its point count, then its point ids.
@@ -245,7 +257,7 @@ void VtkLegacyParser::readCells(size_t tokenPos) {
       s_.fail(raw.at(i), "cell " + std::to_string(c) + ": point count " + std::to_string(int64_t(k)) +
                              " runs past the CELLS size " + std::to_string(size));
     cellPos_.push_back(raw.at(i));
-    for (size_t j = 0; j < size_t(k); ++j) cellConn_.push_back(int64_t(raw.values[i + 1 + j]));
+    for (size_t j = 0; j < size_t(k); ++j) cellConn_.push_back(asInteger(raw.values[i + 1 + j]));
     i += 1 + size_t(k);
     cellOffsets_.push_back(int64_t(cellConn_.size()));
   }
@@ -479,7 +491,7 @@ TetMesh VtkLegacyParser::build() {
     const int64_t np = int64_t(mesh.points.size());
     std::vector<int32_t> ids;
     for (size_t c = 0; c < sourceCells; ++c) {
-      const int64_t t = int64_t(cellTypes_.values[c]);
+      const int64_t t = asInteger(cellTypes_.values[c]);
       const char* name = vtkCellName(t);
       if (!name)
         s_.fail(cellTypes_.at(c), "cell " + std::to_string(c) + ": unsupported cell type " + std::to_string(t) +
