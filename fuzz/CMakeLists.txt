@@ -1,7 +1,8 @@
 # libFuzzer targets (clang only; configure with -DVKVR_FUZZ=ON, usually together
 # with -DVKVR_SANITIZE=ON). Each target gets a ctest entry labelled "fuzz" that
 # runs it for VKVR_FUZZ_SECONDS on a corpus seeded from tests/data and the real
-# data; a crash fails the test and leaves the input in build/fuzz/artifacts/.
+# data (fuzz/seeds/small.exr: an 8 x 8 `vkvr render` output with its header
+# attributes); a crash fails the test and leaves the input in build/fuzz/artifacts/.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "VKVR_FUZZ needs clang (CC=clang CXX=clang++)")
 endif()
@@ -12,6 +13,9 @@ set(shared ${CMAKE_SOURCE_DIR}/../shared/data)
 
 function(vkvr_fuzz_target name)
   cmake_parse_arguments(F "" "" "SOURCES;DEFINES;SEEDS" ${ARGN})
+  # The inputs of past crashes (tests/data/regressions/<name without fuzz_>_*) seed their target too.
+  string(REGEX REPLACE "^fuzz_" "" reader ${name})
+  list(APPEND F_SEEDS "${CMAKE_SOURCE_DIR}/tests/data/regressions/${reader}_*")
   add_executable(${name} ${F_SOURCES})
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
@@ -44,6 +48,6 @@ vkvr_fuzz_target(fuzz_plot3d_solution SOURCES fuzz_mesh_readers.cpp
   DEFINES VKVR_FUZZ_PLOT3D_SOLUTION="${p3d}/single_be_f64.xyz"
   SEEDS "${p3d}/single_be_f64.q")
 vkvr_fuzz_target(fuzz_spec SOURCES fuzz_spec.cpp
-  SEEDS "${CMAKE_SOURCE_DIR}/specs/*.json" "${CMAKE_SOURCE_DIR}/tests/data/spec/*.json")
+  SEEDS "${CMAKE_SOURCE_DIR}/specs/*.json")
 vkvr_fuzz_target(fuzz_exr SOURCES fuzz_exr.cpp
-  SEEDS "${CMAKE_SOURCE_DIR}/tests/data/image/*.exr")
+  SEEDS "${CMAKE_CURRENT_SOURCE_DIR}/seeds/*.exr")
