@@ -1,0 +1,68 @@
+// Full harness analysis (all stages, default filters, no report) of two
+// 2048² RGBA float images: a smooth benchmark and a copy with noise, bias and
+// blobs added. Prints the median wall time of --runs runs (default 5) after
+// one warm-up run.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <opencv2/imgproc.hpp>
+#include <random>
+#include <vector>
+
+#include "analysis.h"
+
+using namespace vkvr::harness;
+
+namespace {
+LoadedImage makeImage(int size, bool perturbed) {
+  std::mt19937 rng(5);
+  std::normal_distribution<float> g(0.0f, 0.02f);
+  LoadedImage img;
+  img.file = perturbed ? "A" : "B";
+  for (int k = 0; k < 4; ++k) img.planes.push_back(cv::Mat::zeros(size, size, CV_32F));
+  img.planes[3].setTo(1.0);
+  const double c = 0.5 * size, r = 0.45 * size;
+  for (int y = 0; y < size; ++y)
+    for (int x = 0; x < size; ++x) {
+      const double u = (x - c) / r, v = (y - c) / r, r2 = u * u + v * v;
+      if (r2 >= 1) continue;
+      for (int k = 0; k < 3; ++k) {
+        float value = float(0.2 + 0.5 * std::exp(-3 * r2) + 0.1 * std::sin(4 * u + k));
+        if (perturbed) value += 0.01f + g(rng);
+        img.planes[size_t(k)].at<float>(y, x) = value;
+      }
+    }
+  if (perturbed)
+    for (int i = 0; i < 20; ++i)
+      for (int k = 0; k < 3; ++k)
+        cv::circle(img.planes[size_t(k)], {size / 4 + (i % 5) * size / 10, size / 3 + (i / 5) * size / 10}, 12,
+                   0.9, cv::FILLED);
+  return img;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  int runs = 5, size = 2048;
+  for (int i = 1; i + 1 < argc; ++i) {
+    if (!std::strcmp(argv[i], "--runs")) runs = std::atoi(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--size")) size = std::atoi(argv[i + 1]);
+  }
+  const LoadedImage a = makeImage(size, true), b = makeImage(size, false);
+  std::vector<double> seconds;
+  for (int i = 0; i <= runs; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const Comparison c = compareImages(a, b, CompareOptions{});
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (i > 0) seconds.push_back(s);  // run 0 warms caches and the thread pool
+    if (i == 0)
+      std::printf("%dx%d RGBA float, %zu non-background pixels, filters %s, %d OpenCV threads\n", size, size,
+                  c.nonbackgroundPixels, toString(c.options.cascade).c_str(), cv::getNumThreads());
+  }
+  std::sort(seconds.begin(), seconds.end());
+  std::printf("harness full analysis: median %.3f s, min %.3f s, max %.3f s over %d runs\n",
+              seconds[seconds.size() / 2], seconds.front(), seconds.back(), runs);
+  return 0;
+}

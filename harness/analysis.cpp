@@ -1,0 +1,63 @@
+#include "analysis.h"
+
+#include "difference.h"
+#include "util/error.h"
+
+namespace vkvr::harness {
+
+ChannelAnalysis analyzeChannel(const std::string& name, const cv::Mat& a, const cv::Mat& b, const cv::Mat& mask,
+                               const CompareOptions& options) {
+  ChannelAnalysis c;
+  c.name = name;
+  c.a = a;
+  c.b = b;
+  c.D = difference(a, b);
+  c.aggregate = aggregateMetrics(c.D, mask);
+  c.differenceHistogram = histogram(maskedValues(c.D, mask), 64);
+  c.NF = noiseFilteredDifference(c.D, mask, options.cascade);
+  c.X = noiseImage(c.D, c.NF);
+  c.M_noise = M_noise(c.X, mask);
+  c.snr = signalToNoise(b, mask, c.M_noise);
+  c.noiseDistribution = noiseDistribution(c.X, mask);
+  c.noiseTiles = noiseTiles(c.X, mask, options.noiseTiles);
+  c.bias = biasMetrics(b, c.NF, mask);
+  c.nfHistogram = histogram(maskedValues(c.NF, mask), 64);
+  c.SD = structuredDifference(c.NF, mask, c.bias.M_bias);
+  c.structured = structuredMetrics(c.SD, mask);
+  c.blobs = findBlobs(c.SD, mask, options.thresholds, options.minBlobPixels);
+  c.verdict = classifyDifference(c.M_noise, c.bias.M_bias_overall, c.structured.M_struc);
+  return c;
+}
+
+Comparison compareImages(const LoadedImage& a, const LoadedImage& b, const CompareOptions& options) {
+  if (a.size() != b.size())
+    throw InputError(a.file.string(), "",
+                     "size " + std::to_string(a.size().width) + "x" + std::to_string(a.size().height) +
+                         " differs from " + b.file.string() + "'s " + std::to_string(b.size().width) + "x" +
+                         std::to_string(b.size().height) + " (expected equal sizes)");
+  Comparison r;
+  r.fileA = a.file.string();
+  r.fileB = b.file.string();
+  r.size = a.size();
+  r.options = options;
+  r.mask = nonBackgroundMask(a.planes, b.planes, backgroundPlanes(r.size, options.background),
+                             options.backgroundTolerance);
+  r.nonbackgroundPixels = size_t(cv::countNonZero(r.mask));
+  const cv::Mat ca = combinedChannel(a.planes), cb = combinedChannel(b.planes);
+  // Channels are independent: two at a time on two cores. Nested
+  // parallel_for_ calls (inside the filters) then run serially in each.
+  cv::parallel_for_(cv::Range(0, 4), [&](const cv::Range& range) {
+    for (int k = range.start; k < range.end; ++k)
+      r.channels[size_t(k)] = k < 3 ? analyzeChannel(kChannelNames[size_t(k)], a.planes[size_t(k)],
+                                                     b.planes[size_t(k)], r.mask, options)
+                                    : analyzeChannel("combined", ca, cb, r.mask, options);
+  }, 4);
+  const ColorNorms norms = colorNorms(a.planes, b.planes);
+  r.l2 = aggregateMetrics(norms.l2, r.mask);
+  r.linf = aggregateMetrics(norms.linf, r.mask);
+  r.deltaE = aggregateMetrics(norms.deltaE, r.mask);
+  r.specDiff = specDiff(a.attributes, b.attributes);
+  return r;
+}
+
+}  // namespace vkvr::harness

@@ -1,0 +1,24 @@
+// The HTML report: one self-contained folder (index.html plus PNGs, no
+// external resources) with A, B, the difference displays, the noise,
+// noise-filtered and structured images, histograms drawn as PNG plots, blob
+// overlays, the metric tables with one plain sentence per metric, and the
+// parameter differences between the two images' specs.
+#pragma once
+
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "analysis.h"
+
+namespace vkvr::harness {
+
+// Writes the folder atomically: everything goes to a temporary folder beside
+// `dir`, which then replaces `dir`. Throws InputError if it cannot be written.
+void writeReport(const std::filesystem::path& dir, const Comparison& comparison, const nlohmann::json& json);
+
+// A histogram drawn as a bar plot (BGR, 8-bit), with an optional normal
+// density of the given mean and std overlaid.
+cv::Mat plotHistogram(const Histogram& h, const std::string& title, double normalMean = 0, double normalStd = 0);
+
+}  // namespace vkvr::harness
