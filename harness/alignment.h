@@ -94,5 +94,4 @@ std::vector<Alignment> classifyBlobs(const cv::Mat& absStructured, const cv::Mat
 // {"label": ..., "scores": {"grid", "view", "background", "tf"},
 //  "coverage": {"grid", "background", "tf"}}: the value of structured.alignment.
 nlohmann::json toJson(const Alignment& alignment);
-
 }  // namespace vkvr::harness

@@ -82,12 +82,14 @@ std::vector<std::vector<CellRef>> attributeCells(const Camera& camera, const std
   return result;
 }
 
-nlohmann::json cellsJson(const std::vector<CellRef>& cells, const std::vector<Volume>& volumes) {
+nlohmann::json cellsJson(const std::vector<CellRef>& cells, const std::vector<Volume>& volumes, size_t maxIds) {
   std::vector<int64_t> first(volumes.size(), 0);
   for (size_t v = 1; v < volumes.size(); ++v) first[v] = first[v - 1] + int64_t(volumes[v - 1].mesh.tets.size());
   nlohmann::json ids = nlohmann::json::array();
-  for (const CellRef& c : cells) ids.push_back(first[size_t(c.volume)] + c.tet);
-  return {{"count", cells.size()}, {"ids", std::move(ids)}};
+  for (size_t i = 0; i < cells.size() && i < maxIds; ++i) ids.push_back(first[size_t(cells[i].volume)] + cells[i].tet);
+  nlohmann::json out = {{"count", cells.size()}, {"ids", std::move(ids)}};
+  if (cells.size() > maxIds) out["ids_truncated"] = true;
+  return out;
 }
 
 }  // namespace vkvr::harness

@@ -31,7 +31,11 @@ std::vector<std::vector<CellRef>> attributeCells(const Camera& camera, const std
                                                  const cv::Mat& labels, int blobCount);
 
 // {"count": n, "ids": [...]}: ids number the tets of all grids in order (grid
-// 0's tets first, then grid 1's, ...), so one integer names one cell.
-nlohmann::json cellsJson(const std::vector<CellRef>& cells, const std::vector<Volume>& volumes);
+// 0's tets first, then grid 1's, ...), so one integer names one cell. At most
+// maxIds are listed (the smallest), with "ids_truncated": true when more
+// exist, so a blob over a whole large mesh does not swell the JSON; the
+// --cells-out file holds them all.
+nlohmann::json cellsJson(const std::vector<CellRef>& cells, const std::vector<Volume>& volumes,
+                         size_t maxIds = 1000);
 
 }  // namespace vkvr::harness

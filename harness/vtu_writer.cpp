@@ -30,18 +30,19 @@ void dataArray(std::ostream& out, const char* type, const char* name, int compon
 }  // namespace
 
 void writeCellsVtu(const std::filesystem::path& file, const std::vector<Volume>& volumes,
-                   const std::vector<std::vector<CellRef>>& blobCells) {
+                   const std::vector<BlobCells>& blobs) {
   struct Cell {
     int32_t blob;
+    double threshold;
     CellRef ref;
   };
   std::vector<Cell> cells;
-  for (size_t k = 0; k < blobCells.size(); ++k)
-    for (const CellRef& c : blobCells[k]) {
+  for (const BlobCells& b : blobs)
+    for (const CellRef& c : b.cells) {
       if (c.volume < 0 || size_t(c.volume) >= volumes.size() || c.tet < 0 ||
           size_t(c.tet) >= volumes[size_t(c.volume)].mesh.tets.size())
-        throw std::out_of_range("writeCellsVtu: blob " + std::to_string(k + 1) + " names a cell outside the grids");
-      cells.push_back({int32_t(k + 1), c});
+        throw std::out_of_range("writeCellsVtu: blob " + std::to_string(b.blob) + " names a cell outside the grids");
+      cells.push_back({int32_t(b.blob), b.threshold, c});
     }
 
   // Only the points the cells use, numbered in first-use order.
@@ -77,6 +78,7 @@ void writeCellsVtu(const std::filesystem::path& file, const std::vector<Volume>&
               [&](std::ostream& o, const auto& p) { o << volumes[size_t(p.first)].scalar[size_t(p.second)]; });
   out << "</PointData>\n<CellData>\n";
   dataArray(out, "Int32", "blob", 1, cells, [](std::ostream& o, const Cell& c) { o << c.blob; });
+  dataArray(out, "Float64", "threshold", 1, cells, [](std::ostream& o, const Cell& c) { o << c.threshold; });
   dataArray(out, "Int64", "cell_id", 1, cells,
             [&](std::ostream& o, const Cell& c) { o << firstTet[size_t(c.ref.volume)] + c.ref.tet; });
   dataArray(out, "Int32", "volume", 1, cells, [](std::ostream& o, const Cell& c) { o << c.ref.volume; });

@@ -8,7 +8,6 @@
 
 #include <cmath>
 #include <iostream>
-#include <random>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
@@ -263,6 +262,7 @@ TEST(Alignment, JsonHasTheDocumentedKeys) {
                  AlignmentLabel::None})
     EXPECT_STRNE(toString(l), "");
 }
+
 
 }  // namespace
 }  // namespace vkvr::harness

@@ -107,6 +107,11 @@ TEST(Attribution, JsonIdsNumberAllGridsInOrder) {
   const nlohmann::json j = cellsJson({{0, 4}, {1, 0}, {1, 2}}, volumes);
   EXPECT_EQ(j.at("count"), 3);
   EXPECT_EQ(j.at("ids"), nlohmann::json::array({4, 5, 7}));
+  EXPECT_FALSE(j.contains("ids_truncated"));
+  const nlohmann::json capped = cellsJson({{0, 4}, {1, 0}, {1, 2}}, volumes, 2);
+  EXPECT_EQ(capped.at("count"), 3);
+  EXPECT_EQ(capped.at("ids"), nlohmann::json::array({4, 5}));
+  EXPECT_EQ(capped.at("ids_truncated"), true);
 }
 
 }  // namespace

@@ -50,7 +50,7 @@ TEST(VtuWriter, VtkReadsBackCellsPointsAndArrays) {
   const fs::path file = fs::temp_directory_path() / "vkvr_vtu_writer_test.vtu";
   const std::vector<Volume> volumes = twoVolumes();
   // Blob 1: tets 0 and 1 of grid 0; blob 2: tet 1 of grid 0 and tet 0 of grid 1.
-  writeCellsVtu(file, volumes, {{{0, 0}, {0, 1}}, {{0, 1}, {1, 0}}});
+  writeCellsVtu(file, volumes, {{1, 0.05, {{0, 0}, {0, 1}}}, {2, 0.1, {{0, 1}, {1, 0}}}});
   const std::string script =
       "import vtkmodules.vtkIOXML as x\n"
       "from vtkmodules.util.numpy_support import vtk_to_numpy as n\n"
@@ -58,7 +58,7 @@ TEST(VtuWriter, VtkReadsBackCellsPointsAndArrays) {
       "g = r.GetOutput()\n"
       "print(g.GetNumberOfCells(), g.GetNumberOfPoints())\n"
       "print(*[g.GetCellType(i) for i in range(g.GetNumberOfCells())])\n"
-      "for a in ('blob', 'cell_id', 'volume', 'tet'): print(*n(g.GetCellData().GetArray(a)))\n"
+      "for a in ('blob', 'threshold', 'cell_id', 'volume', 'tet'): print(*n(g.GetCellData().GetArray(a)))\n"
       "for c in range(g.GetNumberOfCells()):\n"
       "  ids = g.GetCell(c).GetPointIds()\n"
       "  print(*['%g' % v for i in range(4) for v in g.GetPoint(ids.GetId(i))])\n"
@@ -73,6 +73,8 @@ TEST(VtuWriter, VtkReadsBackCellsPointsAndArrays) {
   EXPECT_EQ(line, "10 10 10 10");  // VTK_TETRA
   std::getline(out, line);
   EXPECT_EQ(line, "1 1 2 2");
+  std::getline(out, line);
+  EXPECT_EQ(line, "0.05 0.05 0.1 0.1");
   std::getline(out, line);
   EXPECT_EQ(line, "0 1 1 2");  // grid 1's tet 0 follows grid 0's two tets
   std::getline(out, line);
@@ -100,7 +102,7 @@ TEST(VtuWriter, VtkReadsBackCellsPointsAndArrays) {
 
 TEST(VtuWriter, UnwritableTargetFailsCleanlyAndLeavesNothing) {
   const fs::path file = fs::temp_directory_path() / "vkvr_no_such_folder" / "cells.vtu";
-  EXPECT_THROW(writeCellsVtu(file, twoVolumes(), {{{0, 0}}}), InputError);
+  EXPECT_THROW(writeCellsVtu(file, twoVolumes(), {{1, 0.05, {{0, 0}}}}), InputError);
   EXPECT_FALSE(fs::exists(file.parent_path()));
 }
 
