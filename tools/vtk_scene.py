@@ -281,7 +281,8 @@ def check_depth_range(spec, mesh):
 
     VTK's clipping range cannot stand for them: its ray casters ignore it,
     its projected-tetrahedra mapper drops every cell with a vertex in front
-    of the near plane, and mapper clipping planes (tried) blank the image.
+    of the near plane (per its source), and mapper clipping planes (tried)
+    blank the image.
     The depth dot(p - eye, -w) of the mesh points bounds every cell's.
     """
     view = spec["view"]
