@@ -27,7 +27,7 @@ struct MeshField {
 // What a reader found and did, for `vkvr info` and for honest reporting.
 struct MeshDiagnostics {
   std::map<std::string, int64_t> source_cells;  // cell type name -> count as read
-  int64_t degenerate_cells = 0;  // zero volume (relative to the mesh scale); dropped
+  int64_t degenerate_cells = 0;  // cells with zero-volume tets (relative to the cell's size); those dropped
   int64_t inverted_cells = 0;    // negative orientation; reoriented
   int64_t blanked_points = 0;    // PLOT3D iblank == 0 points
   int64_t dropped_cells = 0;     // cells not kept (blanked, degenerate)
