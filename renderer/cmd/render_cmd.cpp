@@ -85,7 +85,9 @@ void run(const RenderOptions& o) {
     throw InputError("", "--width/--height", "more pixels than limits.max_pixels allows");
   spec.renderer.method = o.method.empty() ? spec.renderer.method : o.method;
   // --approx overrides the spec's settings key by key; the EXR's spec records the result.
-  for (const auto& [key, value] : pt::splitApproximationList(o.approx)) spec.renderer.approximations[key] = value;
+  const auto overrides = pt::splitApproximationList(o.approx);
+  pt::parseApproximations(overrides, "--approx");  // errors name the command line, not the spec
+  for (const auto& [key, value] : overrides) spec.renderer.approximations[key] = value;
   if (spec.renderer.method == "pt") pt::parseApproximations(spec.renderer.approximations, o.spec);  // fail before loading
   checkWritable(o.out);
   if (!o.png.empty()) checkWritable(o.png);
