@@ -164,8 +164,10 @@ RayPiece pieceOf(const PieceCase& c) {
   return p;
 }
 
-TEST_P(PieceVersusQuadrature, EmissionAndTransmittanceMatchToRelative1e9) {
-  const RayPiece p = pieceOf(GetParam());
+// One ctest entry per grid point (three checks each) keeps the suite's
+// process count, and so its run time, small.
+void checkEmissionAndTransmittance(const PieceCase& c) {
+  const RayPiece p = pieceOf(c);
   for (Glow glow : {Glow::WilliamsMax, Glow::WilhelmsVanGelder})
     for (OpticalModel model :
          {OpticalModel::AbsorptionEmission, OpticalModel::EmissionOnly, OpticalModel::AbsorptionOnly}) {
@@ -179,16 +181,15 @@ TEST_P(PieceVersusQuadrature, EmissionAndTransmittanceMatchToRelative1e9) {
     }
 }
 
-TEST_P(PieceVersusQuadrature, PsiIsTheMeanTransmittanceToTheFront) {
-  const PieceCase c = GetParam();
+// psi is the mean transmittance to the front end.
+void checkPsi(const PieceCase& c) {
   const Ld a = Ld(c.tauFront) * c.length, b = Ld(c.tauBack) * c.length;
   const Ld want = integrate([&](Ld x) { return std::exp(-(a * x + (b - a) * x * x / 2)); }, 0, 1);
   expectRelative(psi(c.tauBack * c.length, c.tauFront * c.length), want, 1e-9, "psi");
 }
 
 // Overlapping materials: the summed glow sum_i kappa_i tau_i is quadratic.
-TEST_P(PieceVersusQuadrature, QuadraticGlowOfTwoOverlappingMaterials) {
-  const PieceCase c = GetParam();
+void checkQuadraticGlowOfTwoMaterials(const PieceCase& c) {
   const double t2f = 0.25 * c.tauBack, t2b = 0.5 * c.tauFront;  // a second material
   const RayPiece p1 = pieceOf(c);
   RayPiece p2;
@@ -217,6 +218,12 @@ TEST_P(PieceVersusQuadrature, QuadraticGlowOfTwoOverlappingMaterials) {
         0, L);
     expectRelative(got.emitted[ch], want, 1e-9, "channel " + std::to_string(ch));
   }
+}
+
+TEST_P(PieceVersusQuadrature, EmissionTransmittancePsiAndOverlapMatchToRelative1e9) {
+  checkEmissionAndTransmittance(GetParam());
+  checkPsi(GetParam());
+  checkQuadraticGlowOfTwoMaterials(GetParam());
 }
 
 INSTANTIATE_TEST_SUITE_P(Grid, PieceVersusQuadrature, testing::ValuesIn(pieceCases()),
