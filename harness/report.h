@@ -5,6 +5,7 @@
 // parameter differences between the two images' specs.
 #pragma once
 
+#include <array>
 #include <filesystem>
 
 #include <nlohmann/json.hpp>
@@ -15,7 +16,10 @@ namespace vkvr::harness {
 
 // Writes the folder atomically: everything goes to a temporary folder beside
 // `dir`, which then replaces `dir`. Throws InputError if it cannot be written.
-void writeReport(const std::filesystem::path& dir, const Comparison& comparison, const nlohmann::json& json);
+// alignmentOverlays (per channel, optional): |SD| with the projected mesh
+// edges and breakpoint contours (alignment_stage.h).
+void writeReport(const std::filesystem::path& dir, const Comparison& comparison, const nlohmann::json& json,
+                 const std::array<cv::Mat, 4>& alignmentOverlays = {});
 
 // A histogram drawn as a bar plot (BGR, 8-bit), with an optional normal
 // density of the given mean and std overlaid.

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "alignment_stage.h"
 #include "analysis.h"
 #include "gates.h"
 #include "json_output.h"
@@ -40,14 +41,17 @@ int main(int argc, char** argv) {
   CLI::App app{"harness: Williams-Uselton (1996) difference classification of volume-rendered images"};
   app.require_subcommand(1);
   CLI::App* compare = app.add_subcommand("compare", "classify diff(A, B) into noise, bias and structured difference");
-  std::string fileA, fileB, specFile, jsonFile, reportDir, filters;
+  std::string fileA, fileB, specFile, jsonFile, reportDir, filters, cellsOut;
   std::vector<std::string> maxes;
   std::vector<double> thresholds = kDefaultBlobThresholds;
   int minBlobPixels = kDefaultMinBlobPixels;
   double tolerance = 0.0;
   compare->add_option("A", fileA, "image under test (EXR, PNG or TIFF)")->required();
   compare->add_option("B", fileB, "benchmark image")->required();
-  compare->add_option("--spec", specFile, "generation spec whose background defines background pixels (default black)");
+  compare->add_option("--spec", specFile,
+                      "the benchmark's generation spec: its background defines background pixels (default black); "
+                      "its mesh and camera give the alignment classification (docs/alignment.md)");
+  compare->add_option("--cells-out", cellsOut, "with --spec: write the cells under the combined channel's blobs (.vtu)");
   compare->add_option("--json", jsonFile, "write the results as JSON here");
   compare->add_option("--report", reportDir, "write an HTML report folder here");
   compare->add_option("--max", maxes, "gate KEY=VALUE on a JSON key (repeatable); exit 1 when exceeded");
@@ -73,14 +77,26 @@ int main(int argc, char** argv) {
     options.thresholds = thresholds;
     options.minBlobPixels = minBlobPixels;
     options.backgroundTolerance = tolerance;
-    if (!specFile.empty()) options.background = vkvr::loadSpec(specFile).background;
+    std::optional<vkvr::Spec> spec;
+    if (!specFile.empty()) spec = vkvr::loadSpec(specFile), options.background = spec->background;
+    if (!cellsOut.empty() && !spec) throw vkvr::InputError("", "--cells-out", "--spec (the cells come from its mesh)");
+    if (!cellsOut.empty()) vkvr::checkWritable(cellsOut);
     std::vector<Gate> gates;
     for (const std::string& m : maxes) gates.push_back(parseGate(m));
     if (!jsonFile.empty()) vkvr::checkWritable(jsonFile);
 
     const LoadedImage a = loadImage(fileA), b = loadImage(fileB);
     const Comparison result = compareImages(a, b, options);
-    const nlohmann::json json = toJson(result);
+    nlohmann::json json = toJson(result);
+    std::vector<vkvr::Volume> volumes;
+    std::optional<ComparisonAlignment> alignment;
+    std::array<cv::Mat, 4> overlays;
+    if (spec) {
+      volumes = vkvr::loadVolumes(*spec);
+      alignment = alignComparison(result, *spec, volumes);
+      addAlignmentJson(json, *alignment, volumes);
+      overlays = alignmentOverlays(*alignment, result);
+    }
     // Gates are resolved before anything is written, so a bad key writes nothing.
     const std::vector<GateResult> outcomes = evaluateGates(json, gates);
     if (!jsonFile.empty())
@@ -89,8 +105,10 @@ int main(int argc, char** argv) {
         out << json.dump(2) << '\n';
         if (!out) throw vkvr::InputError(jsonFile, "", "cannot write JSON");
       });
-    if (!reportDir.empty()) writeReport(reportDir, result, json);
+    if (!reportDir.empty()) writeReport(reportDir, result, json, overlays);
+    if (!cellsOut.empty()) writeCellsVtu(cellsOut, volumes, combinedBlobCells(*alignment, result));
     printSummary(result);
+    if (alignment) std::printf("alignment (combined): %s\n", toString(alignment->channels[3].label));
     if (!reportDir.empty()) std::printf("report: %s/index.html\n", reportDir.c_str());
     bool exceeded = false;
     for (const GateResult& g : outcomes) {

@@ -1,0 +1,45 @@
+// The alignment stage of `harness compare --spec` (docs/alignment.md): runs
+// alignment.h's classification on every channel and listed blob of a
+// Comparison, attributes cells to the blobs, and adds the results to the
+// JSON, the report and --cells-out.
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+
+#include "alignment.h"
+#include "analysis.h"
+#include "cell_attribution.h"
+#include "vtu_writer.h"
+
+namespace vkvr::harness {
+
+// The alignment stage of `harness compare --spec`: every channel's SD and
+// every listed blob region (of every threshold level) labelled, and the cells
+// under each region. Indices follow the Comparison: [channel][level][region].
+struct ComparisonAlignment {
+  AlignmentMasks masks;
+  std::array<Alignment, 4> channels;
+  std::array<std::vector<std::vector<Alignment>>, 4> blobs;
+  std::array<std::vector<std::vector<std::vector<CellRef>>>, 4> cells;
+};
+
+// The spec's camera is used at the images' resolution (its view window kept),
+// as `vkvr render --width --height` would render it.
+ComparisonAlignment alignComparison(const Comparison& comparison, const Spec& spec,
+                                    const std::vector<Volume>& volumes, const AlignmentOptions& options = {});
+
+// Fills channels.*.structured.alignment and each blob region's "alignment"
+// label and "cells" in the JSON of json_output.h.
+void addAlignmentJson(nlohmann::json& json, const ComparisonAlignment& alignment, const std::vector<Volume>& volumes);
+
+// The combined channel's listed blobs of every level, for --cells-out.
+std::vector<BlobCells> combinedBlobCells(const ComparisonAlignment& alignment, const Comparison& comparison);
+
+// Per channel: |SD| with the projected mesh edges and breakpoint contours.
+std::array<cv::Mat, 4> alignmentOverlays(const ComparisonAlignment& alignment, const Comparison& comparison);
+
+}  // namespace vkvr::harness
