@@ -1,13 +1,16 @@
 // Full harness analysis (all stages, default filters, no report) of two
 // 2048² RGBA float images: a smooth benchmark and a copy with noise, bias and
 // blobs added. Prints the median wall time of --runs runs (default 5) after
-// one warm-up run.
+// one warm-up run, and the process CPU time per run (user + system, all
+// threads): on a machine shared with other jobs, wall time measures the
+// load, CPU time / cores is what an idle machine would take.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <opencv2/imgproc.hpp>
 #include <random>
 #include <vector>
@@ -51,18 +54,22 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[i], "--size")) size = std::atoi(argv[i + 1]);
   }
   const LoadedImage a = makeImage(size, true), b = makeImage(size, false);
-  std::vector<double> seconds;
+  std::vector<double> seconds, cpu;
   for (int i = 0; i <= runs; ++i) {
     const auto t0 = std::chrono::steady_clock::now();
+    const std::clock_t c0 = std::clock();
     const Comparison c = compareImages(a, b, CompareOptions{});
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (i > 0) seconds.push_back(s);  // run 0 warms caches and the thread pool
+    const double cs = double(std::clock() - c0) / CLOCKS_PER_SEC;
+    if (i > 0) seconds.push_back(s), cpu.push_back(cs);  // run 0 warms caches and the thread pool
     if (i == 0)
       std::printf("%dx%d RGBA float, %zu non-background pixels, filters %s, %d OpenCV threads\n", size, size,
                   c.nonbackgroundPixels, toString(c.options.cascade).c_str(), cv::getNumThreads());
   }
   std::sort(seconds.begin(), seconds.end());
+  std::sort(cpu.begin(), cpu.end());
   std::printf("harness full analysis: median %.3f s, min %.3f s, max %.3f s over %d runs\n",
               seconds[seconds.size() / 2], seconds.front(), seconds.back(), runs);
+  std::printf("harness full analysis: median CPU time %.3f s per run (all threads)\n", cpu[cpu.size() / 2]);
   return 0;
 }

@@ -162,6 +162,7 @@ cv::Mat applyFilter(const cv::Mat& image, const cv::Mat& mask, const FilterStep&
     std::vector<float> planes(size_t(n) * W);
     std::vector<uchar> full(W);
     std::vector<float> local(n);
+    std::vector<double> sum(W);
     for (int y = rows.start; y < rows.end; ++y) {
       // Gather the window's shifted rows into planes; full[x] says whether all
       // n samples of x's window are valid (inside and non-background).
@@ -196,11 +197,29 @@ cv::Mat applyFilter(const cv::Mat& image, const cv::Mat& mask, const FilterStep&
       const float* src = image.ptr<float>(y);
       const uchar* m = mask.ptr<uchar>(y);
       float* dst = out.ptr<float>(y);
+      // Full windows of the median (odd n) and the alpha-trimmed mean: the
+      // statistic straight from the sorted planes, a whole row at a time.
+      bool rowDone = false;
+      if (step.kind == FilterKind::Median && n % 2) {
+        std::copy_n(&planes[size_t(n / 2) * W], W, dst);
+        rowDone = true;
+      } else if (step.kind == FilterKind::AlphaTrimmed) {
+        const int trim = std::min(int(std::floor(step.alpha * n / 2.0)), (n - 1) / 2);
+        std::fill(sum.begin(), sum.end(), 0.0);
+        for (int j = trim; j < n - trim; ++j) {
+          const float* p = &planes[size_t(j) * W];
+          for (int x = 0; x < W; ++x) sum[size_t(x)] += p[x];
+        }
+        const double kept = n - 2 * trim;  // divide like windowStatistic, so both paths agree bit for bit
+        for (int x = 0; x < W; ++x) dst[x] = float(sum[size_t(x)] / kept);
+        rowDone = true;
+      }
       for (int x = 0; x < W; ++x) {
         if (!m[x]) {
           dst[x] = src[x];
           continue;
         }
+        if (full[x] && rowDone) continue;
         int count = 0;
         if (full[x]) {
           for (int j = 0; j < n; ++j) local[count++] = planes[size_t(j) * W + x];
