@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
+#include <fstream>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
@@ -63,10 +64,58 @@ void writeExr(const std::filesystem::path& file, const ImageRGBA& image,
   });
 }
 
+namespace {
+
+// Walks the EXR header(s) before OpenEXR does: OpenEXR 3.1 allocates whatever
+// size an attribute claims, so a 1 KB file claiming a 2 GB string would be a
+// 2 GB allocation. Each attribute must fit in the file.
+void checkExrHeader(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  const uint64_t fileSize = std::filesystem::file_size(file);
+  auto fail = [&](uint64_t at, const std::string& what) {
+    throw InputError(file.string(), "byte " + std::to_string(at), what);
+  };
+  auto readLe32 = [&] {  // EXR is little-endian
+    unsigned char b[4] = {0, 0, 0, 0};
+    in.read(reinterpret_cast<char*>(b), 4);
+    return uint32_t(b[0]) | uint32_t(b[1]) << 8 | uint32_t(b[2]) << 16 | uint32_t(b[3]) << 24;
+  };
+  const uint32_t magic = readLe32(), version = readLe32();
+  if (!in || magic != 20000630) fail(0, "not an OpenEXR file (magic number 20000630 expected)");
+  auto readName = [&](const char* what) {
+    std::string name;
+    for (char c; in.get(c) && c != '\0';)
+      if (name.size() == 255) fail(uint64_t(in.tellg()), std::string(what) + " longer than 255 bytes");
+      else name += c;
+    if (!in) fail(fileSize, std::string("file ends inside an attribute ") + what);
+    return name;
+  };
+  const bool multipart = version & 0x1000;
+  for (bool more = true; more;) {  // one header, or a NUL-terminated list of them when multipart
+    int attributes = 0;
+    while (true) {
+      const uint64_t at = uint64_t(in.tellg());
+      if (readName("name").empty()) break;
+      readName("type");
+      const auto size = int32_t(readLe32());
+      const uint64_t value = uint64_t(in.tellg());
+      if (!in || size < 0 || uint64_t(size) > fileSize - value)
+        fail(at, "attribute size " + std::to_string(size) + " runs past the end of the file (" +
+                     std::to_string(fileSize) + " bytes)");
+      in.seekg(std::streamoff(value + uint64_t(size)));
+      ++attributes;
+    }
+    more = multipart && attributes > 0;
+  }
+}
+
+}  // namespace
+
 ImageFile readExr(const std::filesystem::path& file) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(file, ec))
     throw InputError(file.string(), "", "no such image file");
+  checkExrHeader(file);
   ImageFile result;
   try {
     Imf::InputFile in(file.c_str());
