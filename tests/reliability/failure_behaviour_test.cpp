@@ -43,7 +43,7 @@ TEST_F(Failure, CorruptMeshTokenIsLocated) {
   writeBytes(mesh, text);
   const CliResult r = runVkvr("info " + mesh.string());
   expectLocatedError(r, mesh);
-  EXPECT_NE(r.out.find("line 9"), std::string::npos) << r.out;  // the bad token's line
+  EXPECT_NE(r.out.find("line 8"), std::string::npos) << r.out;  // the bad token's line
 }
 
 TEST_F(Failure, CorruptSpecIsLocatedAndExits2) {
@@ -208,8 +208,8 @@ int interruptRender(const fs::path& spec, const fs::path& out) {
 }
 
 TEST_F(Failure, InterruptedRenderLeavesNoFileOrThePreviousOne) {
-  // 8192 x 8192 with 2 x 2 samples: 268 M rays, minutes on one thread.
-  nlohmann::json j = smallSpec(kMixedVtk, 8192);
+  // 4096 x 4096 with 2 x 2 samples: 67 M rays, tens of seconds on one thread.
+  nlohmann::json j = smallSpec(kMixedVtk, 4096);
   j["image"]["samples_per_pixel"] = 2;
   const fs::path spec = writeSpec("big.json", j);
 

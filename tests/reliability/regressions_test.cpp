@@ -46,6 +46,7 @@ TEST_P(Regression, RefusedWithAnInputErrorNamingTheFile) {
     ADD_FAILURE() << "accepted";
   } catch (const InputError& e) {
     EXPECT_EQ(e.file(), file.string()) << e.what();
+    EXPECT_FALSE(e.where().empty()) << "no position in: " << e.what();
   }
 }
 
