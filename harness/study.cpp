@@ -1,0 +1,247 @@
+#include "study.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "alignment_stage.h"
+#include "analysis.h"
+#include "exact/exact_integrator.h"
+#include "image/image.h"
+#include "json_output.h"
+#include "mesh/tet_mesh.h"
+#include "report.h"
+#include "util/atomic_file.h"
+#include "util/error.h"
+#include "vk/approximations.h"
+#include "vk/pt_renderer.h"
+
+namespace vkvr::harness {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+// File-system-safe name of a variant (psi:16 -> psi-16).
+std::string slug(const std::string& s) {
+  std::string out;
+  for (char c : s) out += std::isalnum(static_cast<unsigned char>(c)) ? c : '-';
+  return out;
+}
+
+void writeText(const fs::path& file, const std::string& text) {
+  writeAtomically(file, [&](const fs::path& tmp) {
+    std::ofstream out(tmp);
+    out << text;
+    if (!out) throw InputError(file.string(), "", "cannot write");
+  });
+}
+
+// A bar chart of one metric over the variants of one sweep (log scale when
+// the values span more than two decades, since approximations differ by
+// orders of magnitude).
+cv::Mat plotBars(const std::string& title, const std::vector<std::string>& labels, const std::vector<double>& values,
+                 const std::vector<std::string>& notes) {
+  const int w = 100 + 90 * int(labels.size()), h = 300, left = 70, top = 40, bottom = 60;
+  cv::Mat img(h, w, CV_8UC3, cv::Scalar(255, 255, 255));
+  double vmax = 0, vminPos = 0;
+  for (double v : values) {
+    vmax = std::max(vmax, std::abs(v));
+    if (std::abs(v) > 0) vminPos = vminPos == 0 ? std::abs(v) : std::min(vminPos, std::abs(v));
+  }
+  const bool logScale = vminPos > 0 && vmax / vminPos > 100;
+  const double lo = logScale ? std::log10(vminPos) - 0.5 : 0, hi = logScale ? std::log10(vmax) + 0.1 : vmax * 1.1;
+  auto y = [&](double v) {
+    const double t = logScale ? (std::abs(v) > 0 ? (std::log10(std::abs(v)) - lo) / (hi - lo) : 0) : std::abs(v) / (hi > 0 ? hi : 1);
+    return int(h - bottom - t * (h - top - bottom));
+  };
+  cv::putText(img, title + (logScale ? " (log scale)" : ""), {10, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.55, {0, 0, 0}, 1, cv::LINE_AA);
+  cv::line(img, {left, top}, {left, h - bottom}, {0, 0, 0});
+  cv::line(img, {left, h - bottom}, {w - 10, h - bottom}, {0, 0, 0});
+  for (size_t i = 0; i < labels.size(); ++i) {
+    const int x0 = left + 15 + 90 * int(i), x1 = x0 + 60;
+    const cv::Scalar colour = values[i] < 0 ? cv::Scalar(60, 60, 220) : cv::Scalar(200, 120, 40);
+    cv::rectangle(img, {x0, y(values[i])}, {x1, h - bottom}, colour, cv::FILLED);
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.3g", values[i]);
+    cv::putText(img, buf, {x0, y(values[i]) - 4}, cv::FONT_HERSHEY_SIMPLEX, 0.38, {0, 0, 0}, 1, cv::LINE_AA);
+    cv::putText(img, labels[i].substr(0, 12), {x0 - 5, h - bottom + 18}, cv::FONT_HERSHEY_SIMPLEX, 0.4, {0, 0, 0}, 1, cv::LINE_AA);
+    if (i < notes.size())
+      cv::putText(img, notes[i].substr(0, 12), {x0 - 5, h - bottom + 36}, cv::FONT_HERSHEY_SIMPLEX, 0.38, {90, 90, 90}, 1, cv::LINE_AA);
+  }
+  return img;
+}
+
+void writePng(const fs::path& file, const cv::Mat& img) {
+  writeAtomically(file, [&](const fs::path& tmp) {
+    if (!cv::imwrite(tmp.string(), img)) throw InputError(file.string(), "", "cannot write PNG");
+  });
+}
+
+std::string csvField(const std::string& s) {
+  return s.find_first_of(",\"") == std::string::npos ? s : "\"" + s + "\"";
+}
+
+}  // namespace
+
+Sweep parseSweep(const std::string& text) {
+  const size_t eq = text.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == text.size())
+    throw InputError("", "--sweep " + text, "expected KEY=v1,v2,...");
+  Sweep s{text.substr(0, eq), {}};
+  std::stringstream values(text.substr(eq + 1));
+  for (std::string v; std::getline(values, v, ',');)
+    if (!v.empty()) s.values.push_back(v);
+  // Every value must be a valid setting before anything renders.
+  for (const std::string& v : s.values) pt::parseApproximations({{s.key, v}}, "--sweep");
+  return s;
+}
+
+std::vector<StudyRow> runStudy(const fs::path& specFile, const StudyOptions& options, const fs::path& outDir) {
+  const Spec spec = loadSpec(specFile);
+  if (options.sweeps.empty()) throw InputError("", "--sweep", "at least one sweep is needed");
+  fs::create_directories(outDir / "variants");
+  checkWritable(outDir / "index.html");
+  const std::vector<Volume> volumes = loadVolumes(spec);
+  auto note = [&](const std::string& line) {
+    if (options.progress) std::fprintf(stderr, "study: %s\n", line.c_str());
+  };
+
+  // The benchmark.
+  Spec exactSpec = spec;
+  exactSpec.renderer.method = "exact";
+  exactSpec.renderer.approximations.clear();
+  ExactOptions exactOptions;
+  exactOptions.threads = options.threads;
+  ExactStats exactStats;
+  note("exact benchmark");
+  const ImageRGBA benchmark = renderExact(exactSpec, volumes, exactOptions, &exactStats);
+  const fs::path benchmarkFile = outDir / "benchmark.exr";
+  writeExr(benchmarkFile, benchmark,
+           {{kSpecAttribute, toJsonString(exactSpec)},
+            {kRendererAttribute, json{{"method", "exact"}, {"seconds", exactStats.seconds}}.dump()}});
+  writePngPreview(outDir / "benchmark.png", benchmark);
+  const LoadedImage loadedBenchmark = loadImage(benchmarkFile);
+
+  CompareOptions compareOptions;
+  compareOptions.background = spec.background;
+  pt::PtRenderer renderer(options.device);
+  std::vector<StudyRow> rows;
+  for (const Sweep& sweep : options.sweeps) {
+    for (const std::string& value : sweep.values) {
+      StudyRow row;
+      row.key = sweep.key;
+      row.value = value;
+      row.label = sweep.key + "=" + value;
+      Spec variant = spec;
+      variant.renderer.method = "pt";
+      variant.renderer.approximations = {{sweep.key, value}};
+      const pt::Approximations settings = pt::parseApproximations(variant.renderer.approximations, row.label);
+      note(row.label);
+      const pt::PtResult result = renderer.render(variant, volumes, settings);
+      row.frameMs = result.stats.classifyMs + result.stats.sortMs + result.stats.rasterMs + result.stats.readbackMs;
+      const std::string name = slug(sweep.key) + "_" + slug(value);
+      const fs::path dir = outDir / "variants" / name;
+      fs::create_directories(dir);
+      writeExr(dir / "image.exr", result.image,
+               {{kSpecAttribute, toJsonString(variant)},
+                {kRendererAttribute, pt::rendererAttribute(settings, renderer.deviceName(), VKVR_VERSION, result.stats)}});
+      writePngPreview(dir / "image.png", result.image);
+      const Comparison c = compareImages(loadImage(dir / "image.exr"), loadedBenchmark, compareOptions);
+      json j = toJson(c);
+      const ComparisonAlignment alignment = alignComparison(c, spec, volumes);
+      addAlignmentJson(j, alignment, volumes);
+      writeReport(dir / "report", c, j, alignmentOverlays(alignment, c));
+      writeText(dir / "compare.json", j.dump(2) + "\n");
+      row.combined = j["channels"]["combined"];
+      row.dominant = row.combined.value("dominant", "");
+      const json& label = row.combined["structured"]["alignment"];
+      row.alignment = label.is_object() ? label.value("label", "") : "";
+      row.report = "variants/" + name + "/report/index.html";
+      rows.push_back(std::move(row));
+    }
+  }
+
+  // Table.
+  std::string csv = "key,value,frame_ms,rms,max,M_noise,M_bias,M_bias_overall,M_struc,dominant,alignment\n";
+  json table = json::array();
+  for (const StudyRow& r : rows) {
+    const json& c = r.combined;
+    const double rms = c["aggregate"]["rms"], mx = c["aggregate"]["max"], noise = c["noise"]["M_noise"],
+                 bias = c["bias"]["M_bias"], biasAll = c["bias"]["M_bias_overall"], struc = c["structured"]["M_struc"];
+    char buf[512];
+    std::snprintf(buf, sizeof buf, "%s,%s,%.3f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%s,%s\n", csvField(r.key).c_str(),
+                  csvField(r.value).c_str(), r.frameMs, rms, mx, noise, bias, biasAll, struc, r.dominant.c_str(),
+                  r.alignment.c_str());
+    csv += buf;
+    table.push_back({{"key", r.key}, {"value", r.value}, {"frame_ms", r.frameMs}, {"rms", rms}, {"max", mx},
+                     {"M_noise", noise}, {"M_bias", bias}, {"M_bias_overall", biasAll}, {"M_struc", struc},
+                     {"dominant", r.dominant}, {"alignment", r.alignment}, {"report", r.report}});
+  }
+  writeText(outDir / "table.csv", csv);
+  writeText(outDir / "table.json",
+            json{{"spec", fs::absolute(specFile).string()}, {"benchmark_seconds", exactStats.seconds},
+                 {"variants", table}}
+                    .dump(2) + "\n");
+
+  // Plots: per sweep, each metric against the swept value.
+  std::string html =
+      "<!doctype html><html><head><meta charset=\"utf-8\"><title>vkvr study</title><style>"
+      "body{font-family:sans-serif;margin:2em}table{border-collapse:collapse}td,th{border:1px solid #ccc;"
+      "padding:3px 8px;text-align:right}img{margin:4px;vertical-align:top}</style></head><body>"
+      "<h1>Approximation study: " + specFile.filename().string() + "</h1>"
+      "<p>Each variant is the projected-tetrahedra renderer with one setting changed from the all-exact "
+      "default, compared by the harness with the exact benchmark (combined channel). M_noise: the sum of "
+      "the isolated, pixel-to-pixel part of the difference; M_bias_overall: the median shift times the "
+      "number of pixels; M_struc: the sum of the coherent remainder (shapes, bands, edges). The alignment "
+      "says where the structured difference lies.</p><p><img src=\"benchmark.png\" width=256> benchmark "
+      "(exact integrator)</p>";
+  for (const Sweep& sweep : options.sweeps) {
+    std::vector<std::string> labels, notes;
+    std::vector<double> noise, bias, struc, frame;
+    for (const StudyRow& r : rows)
+      if (r.key == sweep.key) {
+        labels.push_back(r.value);
+        notes.push_back(r.alignment.empty() ? r.dominant : r.alignment);
+        noise.push_back(r.combined["noise"]["M_noise"]);
+        bias.push_back(r.combined["bias"]["M_bias_overall"]);
+        struc.push_back(r.combined["structured"]["M_struc"]);
+        frame.push_back(r.frameMs);
+      }
+    html += "<h2>" + sweep.key + "</h2><p>";
+    for (auto [metric, values] : {std::pair{"M_noise", &noise}, {"M_bias_overall", &bias}, {"M_struc", &struc},
+                                  {"frame_ms", &frame}}) {
+      const std::string png = "plot_" + slug(sweep.key) + "_" + metric + ".png";
+      writePng(outDir / png, plotBars(sweep.key + ": " + metric, labels, *values, notes));
+      html += "<img src=\"" + png + "\">";
+    }
+    html += "</p><p>";
+    for (const StudyRow& r : rows)
+      if (r.key == sweep.key)
+        html += "<a href=\"" + r.report + "\"><img src=\"variants/" + slug(r.key) + "_" + slug(r.value) +
+                "/image.png\" width=160 title=\"" + r.label + "\"></a>";
+    html += "</p>";
+  }
+  html += "<h2>Table</h2><table><tr><th>setting</th><th>frame ms</th><th>rms</th><th>max</th><th>M_noise</th>"
+          "<th>M_bias_overall</th><th>M_struc</th><th>dominant</th><th>alignment</th><th>report</th></tr>";
+  for (const json& t : table) {
+    char buf[640];
+    std::snprintf(buf, sizeof buf,
+                  "<tr><td>%s=%s</td><td>%.1f</td><td>%.3g</td><td>%.3g</td><td>%.3g</td><td>%.3g</td><td>%.3g</td>"
+                  "<td>%s</td><td>%s</td><td><a href=\"%s\">report</a></td></tr>",
+                  t["key"].get<std::string>().c_str(), t["value"].get<std::string>().c_str(), t["frame_ms"].get<double>(),
+                  t["rms"].get<double>(), t["max"].get<double>(), t["M_noise"].get<double>(),
+                  t["M_bias_overall"].get<double>(), t["M_struc"].get<double>(), t["dominant"].get<std::string>().c_str(),
+                  t["alignment"].get<std::string>().c_str(), t["report"].get<std::string>().c_str());
+    html += buf;
+  }
+  html += "</table><p>Table as <a href=\"table.csv\">CSV</a> and <a href=\"table.json\">JSON</a>.</p></body></html>\n";
+  writeText(outDir / "index.html", html);
+  return rows;
+}
+
+}  // namespace vkvr::harness

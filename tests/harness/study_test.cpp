@@ -1,0 +1,53 @@
+#include "study.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "util/error.h"
+#include "vk/context.h"
+
+namespace vkvr::harness {
+namespace {
+namespace fs = std::filesystem;
+
+TEST(Study, ParsesSweepsAndRefusesBadOnes) {
+  const Sweep s = parseSweep("integration=exact,psi:16,gouraud");
+  EXPECT_EQ(s.key, "integration");
+  EXPECT_EQ(s.values, (std::vector<std::string>{"exact", "psi:16", "gouraud"}));
+  EXPECT_THROW(parseSweep("integration"), InputError);
+  EXPECT_THROW(parseSweep("=exact"), InputError);
+  EXPECT_THROW(parseSweep("integration=bogus"), InputError);  // validated before rendering
+  EXPECT_THROW(parseSweep("colour=red"), InputError);
+}
+
+TEST(Study, ClassifiesEachVariantAgainstTheExactBenchmark) {
+  try {
+    pt::Context probe("");
+  } catch (const std::exception& e) {
+    GTEST_SKIP() << "no Vulkan device: " << e.what();
+  }
+  const fs::path out = fs::temp_directory_path() / ("vkvr-study-test-" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  StudyOptions options;
+  options.sweeps = {parseSweep("integration=exact,psi:64,gouraud")};
+  const auto rows = runStudy(fs::path(VKVR_TEST_DATA) / "regression/cube_ortho.json", options, out);
+  ASSERT_EQ(rows.size(), 3u);
+  auto struc = [&](size_t i) { return rows[i].combined["structured"]["M_struc"].get<double>(); };
+  auto maxDiff = [&](size_t i) { return rows[i].combined["aggregate"]["max"].get<double>(); };
+  // All-exact PT agrees with the exact integrator to the issue-4 bound; a
+  // fine Psi table is close; Gouraud colour interpolation is far off and
+  // its difference is structured (it follows the mesh, not pixel noise).
+  EXPECT_LE(maxDiff(0), 1e-4);
+  EXPECT_EQ(rows[0].alignment, "none");
+  EXPECT_LT(struc(1), 0.1 * struc(2));
+  EXPECT_GT(maxDiff(2), 0.05);
+  EXPECT_EQ(rows[2].dominant, "structured");
+  for (const char* f : {"index.html", "table.csv", "table.json", "benchmark.exr", "plot_integration_M_struc.png"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  for (const auto& r : rows) EXPECT_TRUE(fs::exists(out / r.report)) << r.report;
+  fs::remove_all(out);
+}
+
+}  // namespace
+}  // namespace vkvr::harness

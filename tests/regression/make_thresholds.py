@@ -1,0 +1,131 @@
+#!/usr/bin/env python3
+"""Measures every (scene, setting) pair and writes tests/thresholds.json.
+
+    python3 tests/regression/make_thresholds.py BUILD_DIR [--jobs 2]
+
+For each scene it renders the exact benchmark at the scene's test size, then the
+projected-tetrahedra image for each setting, runs `harness compare` and reads the
+combined-channel metrics. Each gate is set to MARGIN times the measured value, but
+never below the floor for that metric (the level below which a difference means
+nothing: float32 round-off for the all-exact setting). The file records the measured
+value beside every threshold, so a reviewer sees the margin.
+"""
+import argparse
+import concurrent.futures
+import json
+import pathlib
+import subprocess
+import sys
+import tempfile
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+
+# Test sizes keep the whole regression suite to a few minutes on 2 cores.
+SCENES = {
+    "spx": ("specs/spx.json", 128),
+    "bluntfin": ("specs/bluntfin.json", 96),
+    "loxpost": ("specs/loxpost.json", 96),
+    "post": ("specs/post.json", 128),
+    "torus": ("specs/torus.json", 128),
+    "cube_ortho": ("tests/data/regression/cube_ortho.json", 128),
+    "cube_persp": ("tests/data/regression/cube_persp.json", 128),
+}
+
+# One approximation at a time against the all-exact default, plus VTK's combination.
+SETTINGS = {
+    "exact": "",
+    "psi16": "integration=psi:16",
+    "psi64": "integration=psi:64",
+    "average": "integration=average",
+    "gouraud": "integration=gouraud",
+    "tf_pre": "tf=pre",
+    "interp_screen": "interp=screen",
+    "rgba16f": "framebuffer=rgba16f",
+    "rgba8": "framebuffer=rgba8",
+    "opacity_linear": "opacity=linear",
+    "sort_centroid": "sort=centroid",
+    "sort_none": "sort=none",
+    "vtk": "preset=vtk",
+}
+
+MARGIN = 1.25
+# Floors per gated metric of the combined channel, per non-background pixel where the
+# metric is a sum (scaled by the pixel count). 1e-4 is the PT-vs-exact bound of issue 4.
+FLOORS = {"aggregate.max": 1e-4, "aggregate.rms": 1e-5, "noise.M_noise": 1e-5, "structured.M_struc": 1e-5}
+SUMS = {"noise.M_noise", "structured.M_struc"}
+
+
+def run(cmd):
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    if r.returncode not in (0, 1):
+        sys.exit(f"failed ({r.returncode}): {' '.join(map(str, cmd))}\n{r.stderr}")
+    return r
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("build", type=pathlib.Path)
+    ap.add_argument("--jobs", type=int, default=2)
+    args = ap.parse_args()
+    vkvr = args.build / "renderer/cmd/vkvr"
+    harness = args.build / "harness/harness"
+    tmp = pathlib.Path(tempfile.mkdtemp(prefix="vkvr-thresholds-"))
+
+    def bench(scene):
+        spec, size = SCENES[scene]
+        out = tmp / f"{scene}_benchmark.exr"
+        run([vkvr, "render", ROOT / spec, "-o", out, "--method", "exact", "--width", str(size), "--height", str(size)])
+        return out
+
+    def case(scene, setting):
+        spec, size = SCENES[scene]
+        img = tmp / f"{scene}_{setting}.exr"
+        cmd = [vkvr, "render", ROOT / spec, "-o", img, "--method", "pt", "--width", str(size), "--height", str(size)]
+        if SETTINGS[setting]:
+            cmd += ["--approx", SETTINGS[setting]]
+        run(cmd)
+        js = tmp / f"{scene}_{setting}.json"
+        run([harness, "compare", img, tmp / f"{scene}_benchmark.exr", "--spec", ROOT / spec, "--json", js])
+        d = json.loads(js.read_text())
+        c = d["channels"]["combined"]
+        measured = {k: c[k.split(".")[0]][k.split(".")[1]] for k in FLOORS}
+        label = c["structured"].get("alignment", {}).get("label") if isinstance(c["structured"].get("alignment"), dict) else None
+        return scene, setting, d["nonbackground_pixels"], measured, c["dominant"], label
+
+    with concurrent.futures.ThreadPoolExecutor(args.jobs) as ex:
+        list(ex.map(bench, SCENES))
+        results = list(ex.map(lambda p: case(*p), [(s, t) for s in SCENES for t in SETTINGS]))
+
+    cases = []
+    for scene, setting, n, measured, dominant, label in results:
+        gates, why = {}, []
+        for key, value in measured.items():
+            floor = FLOORS[key] * (n if key in SUMS else 1)
+            gate = max(MARGIN * value, floor)
+            gates[f"channels.combined.{key}"] = float(f"{gate:.3g}")
+            why.append(f"{key} measured {value:.3g}" + (" (floor)" if gate == floor else ""))
+        cases.append({"scene": scene, "setting": setting, "max": gates,
+                      "measured": {k: float(f"{v:.4g}") for k, v in measured.items()},
+                      "dominant": dominant if isinstance(dominant, str) else dominant.get("class", str(dominant)),
+                      "alignment": label,
+                      "why": f"{MARGIN}x the value measured by make_thresholds.py, floors {FLOORS} "
+                             f"(sums scaled by the {n} non-background pixels): " + "; ".join(why)})
+        print(f"{scene:11s} {setting:15s} " + " ".join(f"{k}={v:.3g}" for k, v in measured.items()))
+
+    doc = {
+        "about": "Regression thresholds: ctest renders each scene's exact benchmark and each setting's "
+                 "projected-tetrahedra image, then gates `harness compare` on these combined-channel "
+                 "metrics. Regenerate with tests/regression/make_thresholds.py BUILD_DIR after an "
+                 "intended change, and review the diff.",
+        "margin": MARGIN,
+        "floors": FLOORS,
+        "scenes": {k: {"spec": v[0], "size": v[1]} for k, v in SCENES.items()},
+        "settings": SETTINGS,
+        "cases": cases,
+    }
+    (ROOT / "tests/thresholds.json").write_text(json.dumps(doc, indent=1) + "\n")
+    print(f"wrote {ROOT / 'tests/thresholds.json'} ({len(cases)} cases)")
+
+
+if __name__ == "__main__":
+    main()
