@@ -32,8 +32,11 @@ TEST(Approximations, EachKeyChangesOnlyItself) {
     const nlohmann::json j = toJson(parseApproximations(kv));
     const auto& [key, value] = *kv.begin();
     EXPECT_EQ(j[key], value);
-    for (const auto& [k, v] : baseJson.items())
-      if (k != key) EXPECT_EQ(j[k], v) << key << "=" << value << " changed " << k;
+    for (const auto& [k, v] : baseJson.items()) {
+      if (k != key) {
+        EXPECT_EQ(j[k], v) << key << "=" << value << " changed " << k;
+      }
+    }
   }
   EXPECT_EQ(parseApproximations({{"integration", "psi:64"}}).tableSize, 64);
 }

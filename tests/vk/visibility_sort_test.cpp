@@ -97,8 +97,11 @@ TEST(VisibilitySort, RadixSortEqualsAStableSortDescending) {
   ASSERT_EQ(got.size(), expect.size());
   for (size_t i = 0; i < got.size(); ++i) ASSERT_EQ(keys[got[i]], keys[expect[i]]) << i;
   // Stable: equal keys keep their input order.
-  for (size_t i = 1; i < got.size(); ++i)
-    if (keys[got[i]] == keys[got[i - 1]] && !(keys[got[i]] == 0.0f)) ASSERT_LT(got[i - 1], got[i]);
+  for (size_t i = 1; i < got.size(); ++i) {
+    if (keys[got[i]] == keys[got[i - 1]] && !(keys[got[i]] == 0.0f)) {
+      ASSERT_LT(got[i - 1], got[i]);
+    }
+  }
 }
 
 TEST(VisibilitySort, CentroidIsFarthestFirst) {
