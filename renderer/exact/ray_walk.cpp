@@ -127,12 +127,15 @@ void RayWalker::segments(const Ray& ray, double px, double py, Scratch& sc, std:
   });
   // A volume's tets do not overlap, so an entry before the last walk's exit is
   // the same entry seen again through another face (a ray through a boundary
-  // edge or vertex). An entry exactly at the exit is a real re-entry (blocks
-  // that touch without sharing vertices).
+  // edge or vertex). An entry at the exit is a real re-entry (blocks that
+  // touch without sharing vertices, faces with hanging vertices): computed
+  // from another face's edges, its t can fall a few ulps before the exit, so
+  // entries within a relative 1e-9 of the exit count as re-entries.
   double exitedAt = -INFINITY;
   for (const Scratch::Hit& hit : sc.hits) {
     if (hit.t > ray.tMax) break;
-    if (hit.t < exitedAt || sc.stamp[size_t(hit.tet)] == sc.ray) continue;
+    const double tolerance = 1e-9 * std::max(1.0, std::abs(exitedAt));
+    if (hit.t < exitedAt - tolerance || sc.stamp[size_t(hit.tet)] == sc.ray) continue;
     const size_t first = out.size();
     walk(ray, hit, sc, out, counters);
     if (out.size() > first) exitedAt = std::max(exitedAt, out.back().tBack);

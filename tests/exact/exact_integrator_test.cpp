@@ -380,6 +380,31 @@ TEST(ExactIntegrator, RaysThroughEdgesAndVerticesAreNeitherLostNorCountedTwice) 
   }
 }
 
+// A non-conforming mesh: a fine block under a coarse one, touching at z = 0
+// without sharing vertices, so every interface face of one block hangs over
+// several of the other's (as in VTK's post.vtk). A ray leaves the lower block
+// and re-enters the upper one at the same depth, computed from different
+// triangles, which can differ by a few ulps; none of it may be lost.
+TEST(ExactIntegrator, RaysCrossingHangingFacesAreNotLost) {
+  Spec spec = baseSpec(40, 36);
+  spec.view.eye = {1.1, 0.7, 5};
+  const double tau = 0.9;
+  spec.transfer_function.points = {{0.0, {1, 1, 1}, tau}};
+  MeshBuilder b;
+  b.grid({7, 7, 2}, {-3, -3, -0.5}, {3, 3, 0}, smoothField);
+  b.grid({3, 3, 1}, {-3, -3, 0}, {3, 3, 0.5}, smoothField);
+  const ImageRGBA image = render(spec, {b.volume()});
+  const Camera cam(spec.view, spec.image);
+  double worst = 0;
+  for (int j = 0; j < image.height; ++j)
+    for (int i = 0; i < image.width; ++i) {
+      const glm::dvec2 p = cam.samplePosition(i, j);
+      const double t = std::exp(-tau * 1.0 / std::fabs(cam.rayThrough(p.x, p.y).direction.z));
+      worst = std::max(worst, std::fabs(image.at(i, j)[3] - (1 - t)));
+    }
+  EXPECT_LT(worst, 1e-6);
+}
+
 // Constant table on a rotated, jittered-free cube: the chord length through
 // the cube comes from the slab method in the cube's own frame.
 TEST(ExactIntegrator, ConstantTransferFunctionGivesTheChordLengthClosedForm) {
