@@ -20,11 +20,9 @@ $vkvr render specs/spx.json -o "$out/spx_pt.exr" --method pt --png "$out/spx_pt.
 echo "== harness: PT against the benchmark"
 $harness compare "$out/spx_pt.exr" "$out/spx_exact.exr" --spec specs/spx.json \
   --json "$out/compare.json" --report "$out/report"
-if $vkvr study --help >/dev/null 2>&1; then
-  echo "== approximation study on SPX"
-  $vkvr study specs/spx.json --sweep integration=exact,psi:16,psi:64,preint:64,average,gouraud \
-    --sweep framebuffer=rgba32f,rgba16f,rgba8 --sweep sort=mpvonc,centroid \
-    --out "$out/study"
-  echo "study index: $(realpath "$out/study/index.html")"
-fi
+echo "== approximation study on SPX"
+$vkvr study specs/spx.json --sweep integration=exact,psi:16,psi:64,average,gouraud \
+  --sweep tf=pre --sweep interp=screen --sweep framebuffer=rgba16f,rgba8 --sweep opacity=linear \
+  --sweep sort=centroid,none --sweep preset=vtk --out "$out/study"
+echo "study index: $(realpath "$out/study/index.html")"
 echo "harness report: $(realpath "$out/report/index.html")"
