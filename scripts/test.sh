@@ -20,9 +20,14 @@ CC=clang CXX=clang++ cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWit
 cmake --build build-asan -j"$jobs"
 # Under the sanitizers: every unit test except unit_tools (Python + VTK: none
 # of our C++ runs in it beyond the vkvr CLI, which the other areas cover).
-# Leaks inside Mesa/LLVM/the Vulkan loader are suppressed by library name only.
-export ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:halt_on_error=1:detect_stack_use_after_return=1
+# The Vulkan loader dlcloses the (uninstrumented) lavapipe driver at exit, which
+# turns the driver's still-referenced allocations into "leaks" from an unknown
+# module; preloading the driver keeps it mapped, so they stay reachable (and
+# attributable: tests/reliability/lsan_suppressions.txt names Mesa/LLVM/loader
+# libraries only, never our code).
+lvp=$(ls /usr/lib/*/libvulkan_lvp.so 2>/dev/null | head -n 1 || true)
+export ASAN_OPTIONS=detect_leaks=1:halt_on_error=1:detect_stack_use_after_return=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 export LSAN_OPTIONS=suppressions=$PWD/tests/reliability/lsan_suppressions.txt:print_suppressions=0
-ctest --test-dir build-asan --output-on-failure -j"$jobs" -L unit -LE unit_tools
+LD_PRELOAD=$lvp ctest --test-dir build-asan --output-on-failure -j"$jobs" -L unit -LE unit_tools
 ctest --test-dir build-asan --output-on-failure -j"$jobs" -L fuzz
