@@ -21,7 +21,7 @@ for pattern in "$@"; do
 done
 echo "$name: $n seed files, $seconds s"
 "$fuzzer" "$corpus" -max_total_time="$seconds" -max_len=65536 -timeout=10 -rss_limit_mb=2048 \
-  -print_final_stats=1 -artifact_prefix="$work/artifacts/$name-" 2>&1 | tee "$work/$name.log" | tail -n 25
+  -seed=1 -print_final_stats=1 -artifact_prefix="$work/artifacts/$name-" 2>&1 | tee "$work/$name.log" | tail -n 25
 status=${PIPESTATUS[0]}
 grep -E "^stat::number_of_executed_units" "$work/$name.log" | sed "s/^/$name: /"
 exit "$status"

@@ -8,6 +8,8 @@
 #include <ImfStringAttribute.h>
 
 #include <algorithm>
+#include <iterator>
+#include <vector>
 #include <cmath>
 #include <exception>
 #include <fstream>
@@ -90,22 +92,66 @@ void checkExrHeader(const std::filesystem::path& file) {
     if (!in) fail(fileSize, std::string("file ends inside an attribute ") + what);
     return name;
   };
-  const bool multipart = version & 0x1000;
+  const bool multipart = version & 0x1000, tiled = version & 0x200;
+  int32_t yMin = 0, yMax = -1;
+  int compression = -1;
   for (bool more = true; more;) {  // one header, or a NUL-terminated list of them when multipart
     int attributes = 0;
     while (true) {
       const uint64_t at = uint64_t(in.tellg());
-      if (readName("name").empty()) break;
-      readName("type");
+      const std::string name = readName("name");
+      if (name.empty()) break;
+      const std::string type = readName("type");
       const auto size = int32_t(readLe32());
       const uint64_t value = uint64_t(in.tellg());
       if (!in || size < 0 || uint64_t(size) > fileSize - value)
         fail(at, "attribute size " + std::to_string(size) + " runs past the end of the file (" +
                      std::to_string(fileSize) + " bytes)");
+      if (name == "dataWindow" && size == 16) {
+        readLe32();
+        yMin = int32_t(readLe32());
+        readLe32();
+        yMax = int32_t(readLe32());
+      } else if (name == "compression" && size == 1) {
+        compression = in.get();
+      } else if (type == "chlist") {
+        // OpenEXR reads a channel list up to its terminating NUL, not up to
+        // the attribute's size: the two must agree, or it reads on into the
+        // next attribute and takes text for sizes.
+        std::string v(size_t(size), '\0');
+        in.read(v.data(), size);
+        size_t p = 0;
+        while (p < v.size() && v[p] != '\0') {
+          p = v.find('\0', p);
+          if (p == std::string::npos) break;
+          p += 1 + 16;  // name NUL, then type, pLinear + reserved, xSampling, ySampling
+        }
+        if (p == std::string::npos || p + 1 != v.size())
+          fail(at, "channel list does not end where its attribute size says");
+      }
       in.seekg(std::streamoff(value + uint64_t(size)));
       ++attributes;
     }
     more = multipart && attributes > 0;
+  }
+  if (multipart || tiled || yMax < yMin || compression < 0) return;  // OpenEXR checks the rest
+  // Single-part scanline file: OpenEXR 3.1 also allocates whatever size a
+  // chunk claims, so every chunk of the offset table must fit in the file.
+  static const int kLinesPerChunk[] = {1, 1, 1, 16, 32, 16, 32, 32, 32, 256};  // by compression id
+  if (compression >= int(std::size(kLinesPerChunk))) fail(uint64_t(in.tellg()), "unknown compression");
+  const int64_t chunks = (int64_t(yMax) - yMin) / kLinesPerChunk[compression] + 1;
+  const uint64_t table = uint64_t(in.tellg());
+  if (!in || uint64_t(chunks) > (fileSize - table) / 8)
+    fail(table, "offset table of " + std::to_string(chunks) + " chunks runs past the end of the file");
+  std::vector<uint64_t> offsets(static_cast<size_t>(chunks));
+  for (auto& o : offsets) o = uint64_t(readLe32()) | uint64_t(readLe32()) << 32;
+  for (size_t i = 0; i < offsets.size(); ++i) {
+    const uint64_t o = offsets[i];
+    if (o > fileSize - 8) fail(table + 8 * i, "chunk " + std::to_string(i) + " starts past the end of the file");
+    in.seekg(std::streamoff(o + 4));
+    const auto size = int32_t(readLe32());
+    if (!in || size < 0 || uint64_t(size) > fileSize - o - 8)
+      fail(o, "chunk " + std::to_string(i) + " claims " + std::to_string(size) + " bytes, past the end of the file");
   }
 }
 
@@ -129,6 +175,7 @@ ImageFile readExr(const std::filesystem::path& file) {
     if (w <= 0 || h <= 0 || w * h > (int64_t(1) << 28))
       throw InputError(file.string(), "dataWindow",
                        "implausible image size " + std::to_string(w) + "x" + std::to_string(h));
+
     if (!in.isComplete())
       throw InputError(file.string(), "pixel data", "file is truncated or incomplete");
     result.image = ImageRGBA(int(w), int(h));
