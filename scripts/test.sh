@@ -30,4 +30,4 @@ export ASAN_OPTIONS=detect_leaks=1:halt_on_error=1:detect_stack_use_after_return
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 export LSAN_OPTIONS=suppressions=$PWD/tests/reliability/lsan_suppressions.txt:print_suppressions=0
 LD_PRELOAD=$lvp ctest --test-dir build-asan --output-on-failure -j"$jobs" -L unit -LE unit_tools
-ctest --test-dir build-asan --output-on-failure -j"$jobs" -L fuzz
+ctest --test-dir build-asan --output-on-failure -j"$jobs" -L '^fuzz$'

@@ -108,10 +108,15 @@ void checkExrHeader(const std::filesystem::path& file) {
         fail(at, "attribute size " + std::to_string(size) + " runs past the end of the file (" +
                      std::to_string(fileSize) + " bytes)");
       if (name == "dataWindow" && size == 16) {
-        readLe32();
+        const auto xMin = int32_t(readLe32());
         yMin = int32_t(readLe32());
-        readLe32();
+        const auto xMax = int32_t(readLe32());
         yMax = int32_t(readLe32());
+        // OpenEXR sizes its line buffers and offset table from the window
+        // before reading any pixel: refuse absurd windows here.
+        const int64_t w = int64_t(xMax) - xMin + 1, h = int64_t(yMax) - yMin + 1;
+        if (w <= 0 || h <= 0 || w > (int64_t(1) << 16) || h > (int64_t(1) << 16))
+          fail(value, "implausible dataWindow " + std::to_string(w) + "x" + std::to_string(h));
       } else if (name == "compression" && size == 1) {
         compression = in.get();
       } else if (type == "chlist") {
