@@ -24,5 +24,4 @@ echo "== approximation study on SPX"
 $vkvr study specs/spx.json --sweep integration=exact,psi:16,psi:64,average,gouraud \
   --sweep tf=pre --sweep interp=screen --sweep framebuffer=rgba16f,rgba8 --sweep opacity=linear \
   --sweep sort=centroid,none --sweep preset=vtk --out "$out/study"
-echo "study index: $(realpath "$out/study/index.html")"
 echo "harness report: $(realpath "$out/report/index.html")"
