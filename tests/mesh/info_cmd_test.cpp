@@ -7,26 +7,14 @@
 
 #include "image/image.h"
 #include "mesh/mesh_test_util.h"
+#include "reliability/reliability_util.h"
 
 namespace vkvr {
 namespace {
 
-struct CliResult {
-  int status;
-  std::string out;
-};
+using test::CliResult;
 
-CliResult vkvr(const std::string& args) {
-  const std::string cmd = std::string(VKVR_CLI) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) throw std::runtime_error("popen failed");
-  CliResult r{0, {}};
-  std::array<char, 4096> buf;
-  while (size_t n = fread(buf.data(), 1, buf.size(), p)) r.out.append(buf.data(), n);
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+CliResult vkvr(const std::string& args) { return test::runVkvr(args); }
 
 void expectLines(const std::string& out, std::initializer_list<std::string> lines) {
   for (const auto& l : lines) EXPECT_NE(out.find(l + "\n"), std::string::npos) << "'" << l << "' not in:\n" << out;
