@@ -99,6 +99,23 @@ class RayIntegrator {
   void integrateUnion(ThreadState& ts) const {
     auto& pieces = ts.pieces;
     ts.lights.clear();
+    // One volume's walks give pieces in depth order that touch end to end:
+    // each is then an interval of its own, integrated directly (the same
+    // numbers the general sweep below would add up, without its sorting).
+    bool disjoint = true;
+    for (size_t i = 1; i < pieces.size() && disjoint; ++i) disjoint = pieces[i].t0 >= pieces[i - 1].t1;
+    if (disjoint) {
+      for (const Piece& p : pieces) {
+        RayPiece rp;
+        rp.length = p.t1 - p.t0;
+        rp.tauFront = p.tau0;
+        rp.tauBack = p.tau1;
+        rp.colorFront = p.c0;
+        rp.colorBack = p.c1;
+        ts.lights.push_back(integrateGlowPiece(glowPieceOf(rp, glow_), model_));
+      }
+      return;
+    }
     std::stable_sort(pieces.begin(), pieces.end(), [](const Piece& a, const Piece& b) { return a.t0 < b.t0; });
     ts.events.clear();
     for (const Piece& p : pieces) {

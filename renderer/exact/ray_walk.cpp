@@ -29,7 +29,13 @@ struct SortedFace {
 };
 SortedFace sortedFace(const std::array<int32_t, 4>& v, int k) {
   SortedFace f{{kFace[k][0], kFace[k][1], kFace[k][2]}, windingParity(v[kFace[k][0]], v[kFace[k][1]], v[kFace[k][2]])};
-  std::sort(f.l, f.l + 3, [&](int x, int y) { return v[x] < v[y]; });
+  // Three compare-swaps: this runs up to three times per tet step.
+  auto order = [&](int& x, int& y) {
+    if (v[y] < v[x]) std::swap(x, y);
+  };
+  order(f.l[0], f.l[1]);
+  order(f.l[1], f.l[2]);
+  order(f.l[0], f.l[1]);
   return f;
 }
 
