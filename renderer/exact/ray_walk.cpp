@@ -160,15 +160,38 @@ void RayWalker::walk(const Ray& ray, const Scratch::Hit& entry, Scratch& sc, std
   int kin = entry.face;
   double tIn = entry.t, sIn = entry.s;
   ++counters.walks;
+  // The face just crossed, carried into the next tet (Plücker-style walks
+  // compute only the three edges to the new corner): its corners' ids,
+  // positions relative to the origin, and the ray's side of its edges. The
+  // carried values are the ones recomputing would give, bit for bit.
+  int32_t carriedId[3] = {-1, -1, -1};
+  glm::dvec3 carriedQ[3];
+  double carriedE[3][3] = {};
   for (;;) {
     sc.stamp[size_t(tet)] = sc.ray;
     ++counters.steps;
+    // The next tet is one of these three; fetching them now overlaps the
+    // cache misses of a large mesh with this step's arithmetic.
+    for (int k = 0; k < 4; ++k) {
+      const int32_t n = neighbor[size_t(tet)][size_t(k)];
+      if (k == kin || n < 0) continue;
+      __builtin_prefetch(&neighbor[size_t(n)]);
+      __builtin_prefetch(&tets[size_t(n)]);
+      __builtin_prefetch(&sc.stamp[size_t(n)]);
+    }
     const auto& v = tets[size_t(tet)];
+    int from[4] = {-1, -1, -1, -1};  // carried slot of each corner
+    for (int i = 0; i < 4; ++i)
+      for (int c = 0; c < 3; ++c)
+        if (v[i] == carriedId[c]) from[i] = c;
     glm::dvec3 q[4];
-    for (int i = 0; i < 4; ++i) q[i] = pts[size_t(v[i])] - ray.origin;
+    for (int i = 0; i < 4; ++i) q[i] = from[i] >= 0 ? carriedQ[from[i]] : pts[size_t(v[i])] - ray.origin;
     double e[4][4];
     for (int i = 0; i < 4; ++i)
-      for (int j = i + 1; j < 4; ++j) e[i][j] = e[j][i] = v[i] < v[j] ? edgeSide(d, q[i], q[j]) : edgeSide(d, q[j], q[i]);
+      for (int j = i + 1; j < 4; ++j)
+        e[i][j] = e[j][i] = from[i] >= 0 && from[j] >= 0 ? carriedE[from[i]][from[j]]
+                            : v[i] < v[j]                 ? edgeSide(d, q[i], q[j])
+                                                          : edgeSide(d, q[j], q[i]);
 
     // Exit face: the one (not the entry) the ray leaves through; strict
     // inside beats a tie on an edge, and among ties the lowest face wins.
@@ -227,6 +250,11 @@ void RayWalker::walk(const Ray& ray, const Scratch::Hit& entry, Scratch& sc, std
     for (int k = 0; k < 4; ++k)
       if (neighbor[size_t(next)][size_t(k)] == tet) kin = k;
     if (kin < 0) return;
+    for (int a = 0; a < 3; ++a) {
+      carriedId[a] = v[exitSf.l[a]];
+      carriedQ[a] = q[exitSf.l[a]];
+      for (int b = 0; b < 3; ++b) carriedE[a][b] = e[exitSf.l[a]][exitSf.l[b]];
+    }
     tet = next;
     tIn = tOut;
     sIn = sOut;
