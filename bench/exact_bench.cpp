@@ -5,7 +5,7 @@
 //
 //   exact_bench SPEC [--size N] [--repeat R] [--threads T]
 //
-// bench/vtk_raycast_peer.py alternates it with VTK's ray-cast mapper.
+// bench/vtk_peer.py --method exact alternates it with VTK's ray-cast mapper.
 #include <sys/resource.h>
 
 #include <chrono>

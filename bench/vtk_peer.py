@@ -1,0 +1,134 @@
+#!/usr/bin/python3
+"""vkvr's renderers against VTK's mappers on the same machine, run alternately.
+
+    /usr/bin/python3 bench/vtk_peer.py --method exact --bench BUILD/bench/exact_bench \\
+        [--sizes 512 1024] [--rounds 3] SPEC...
+    /usr/bin/python3 bench/vtk_peer.py --method pt --bench BUILD/bench/pt_bench \\
+        [--sizes 512 1024] [--rounds 3] SPEC...
+
+For every spec and size it alternates, --rounds times, one vkvr frame and one
+VTK frame, and prints the medians as one JSON line:
+  exact: bench/exact_bench (all threads) against vtkUnstructuredGridVolumeRayCastMapper
+    with vtkUnstructuredGridLinearRayIntegrator; vkvr's time includes building its
+    boundary-face grid;
+  pt: bench/pt_bench (one warm-up frame for pipeline compilation, then one timed
+    frame: sort, classification, rasterization, read-back) against
+    vtkProjectedTetrahedraMapper on Mesa llvmpipe.
+VTK runs through tools/vtk_time.py on the same tets (tools/tet_split.py), view
+and size, offscreen on a private Xvfb; its warm-up frame (which builds its
+tables) is not timed. Needs Debian's python3-vtk9 (/usr/bin/python3).
+"""
+
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+TOOLS = os.path.join(HERE, "..", "tools")
+
+
+def as_structured_grid(path, folder):
+    """STRUCTURED_POINTS as an explicit STRUCTURED_GRID file (same points, same
+    field), which tools/vtk_scene.py reads; both renderers then split the
+    same hexahedra by the same rule."""
+    import vtk
+    reader = vtk.vtkStructuredPointsReader()
+    reader.SetFileName(path)
+    if not reader.IsFileStructuredPoints():
+        return path
+    grid = vtk.vtkImageDataToPointSet()
+    grid.SetInputConnection(reader.GetOutputPort())
+    out = os.path.join(folder, os.path.splitext(os.path.basename(path))[0] + "_grid.vtk")
+    writer = vtk.vtkStructuredGridWriter()
+    writer.SetInputConnection(grid.GetOutputPort())
+    writer.SetFileTypeToBinary()
+    writer.SetFileName(out)
+    writer.Write()
+    return out
+
+
+def sized_spec(spec_file, size, folder):
+    """A copy of the spec at size x size with its data paths made absolute
+    (and structured points made explicit, see as_structured_grid)."""
+    with open(spec_file) as f:
+        doc = json.load(f)
+    base = os.path.dirname(os.path.abspath(spec_file))
+    for grid in doc["dataset"]["grids"]:
+        for key in ("path", "solution"):
+            if key in grid:
+                grid[key] = os.path.normpath(os.path.join(base, grid[key]))
+        if grid.get("format") == "vtk":
+            grid["path"] = as_structured_grid(grid["path"], folder)
+    doc["image"]["width"] = doc["image"]["height"] = size
+    out = os.path.join(folder, "%s_%d.json" % (os.path.splitext(os.path.basename(spec_file))[0], size))
+    with open(out, "w") as f:
+        json.dump(doc, f)
+    return out
+
+
+def run_json(cmd):
+    run = subprocess.run(cmd, capture_output=True, text=True)
+    if run.returncode != 0:
+        sys.stderr.write("failed: %s\n%s" % (" ".join(cmd), run.stderr))
+        sys.exit(1)
+    return [json.loads(line) for line in run.stdout.splitlines() if line.startswith("{")]
+
+
+def vkvr_frame(method, bench, spec, size):
+    """One timed vkvr frame: {"seconds", "cpu_seconds" (exact only), "peak_rss_mb", "tets"}."""
+    if method == "exact":
+        return run_json([bench, spec, "--repeat", "1"])[0]
+    run = subprocess.run([bench, "--runs", "1", "--sizes", str(size), spec], capture_output=True, text=True)
+    if run.returncode != 0:
+        sys.stderr.write("failed: %s\n%s" % (bench, run.stderr))
+        sys.exit(1)
+    # pt_bench's row: spec size tets frame_ms tets/s sort classify raster readback dev_MiB rss_MiB
+    row = run.stdout.splitlines()[-1].split()
+    return {"seconds": float(row[3]) * 1e-3, "tets": int(row[2]), "peak_rss_mb": float(row[10])}
+
+
+def main(argv):
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("specs", nargs="+")
+    p.add_argument("--method", choices=["exact", "pt"], required=True)
+    p.add_argument("--bench", required=True, help="bench/exact_bench or bench/pt_bench of a Release build")
+    p.add_argument("--sizes", type=int, nargs="+", default=[512, 1024])
+    p.add_argument("--rounds", type=int, default=3)
+    args = p.parse_args(argv)
+    vtk_mapper = ["--mapper", "raycast", "--integrator", "linear"] if args.method == "exact" else ["--mapper", "projected"]
+    with tempfile.TemporaryDirectory() as folder:
+        for spec_file in args.specs:
+            for size in args.sizes:
+                spec = sized_spec(spec_file, size, folder)
+                vkvr, vtk = [], []
+                for _ in range(args.rounds):
+                    vkvr.append(vkvr_frame(args.method, args.bench, spec, size))
+                    vtk += run_json(["/usr/bin/python3", os.path.join(TOOLS, "vtk_time.py"), spec] + vtk_mapper +
+                                    ["--repeat", "1"])
+                    print("  round: vkvr %.3f s, VTK %.3f s" % (vkvr[-1]["seconds"], vtk[-1]["seconds"]),
+                          file=sys.stderr, flush=True)
+                med = lambda rows, key: statistics.median(r[key] for r in rows)
+                rays = size * size
+                out = {"method": args.method, "spec": os.path.basename(spec_file), "size": size,
+                       "rounds": args.rounds, "tets_vkvr": vkvr[0]["tets"], "tets_vtk": vtk[0]["tets"],
+                       "vkvr_seconds": med(vkvr, "seconds"),
+                       "vkvr_peak_rss_mb": max(r["peak_rss_mb"] for r in vkvr),
+                       "vtk_seconds": med(vtk, "seconds"),
+                       "vtk_over_vkvr": med(vtk, "seconds") / med(vkvr, "seconds")}
+                if args.method == "exact":
+                    out["vkvr_cpu_seconds"] = med(vkvr, "cpu_seconds")
+                    out["vkvr_mrays_per_s"] = rays / med(vkvr, "seconds") * 1e-6
+                    out["vtk_mrays_per_s"] = rays / med(vtk, "seconds") * 1e-6
+                else:
+                    out["vkvr_tets_per_s"] = vkvr[0]["tets"] / med(vkvr, "seconds")
+                    out["vtk_tets_per_s"] = vtk[0]["tets"] / med(vtk, "seconds")
+                print(json.dumps(out), flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
