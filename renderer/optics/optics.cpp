@@ -11,7 +11,8 @@
 //     an 8-point Gauss-Legendre rule integrates it with error
 //     (8!)^4 / (17 (16!)^3) * |d^16/dx^16 (p e^{-O})| ~ 1.7e-23 * O(1e6) (p the
 //     Bernstein polynomial; 1e6 is the Hermite growth of e^{-c x^2/2} for
-//     |c| <= 1), i.e. below double rounding;
+//     |c| <= 1), i.e. below double rounding; 6 and 5 nodes suffice for
+//     max(a, b) <= 1/8 and 1/64;
 //   near-equal ends, |c| <= kNearEqual * max(a, b): the moment recurrences
 //     below divide by c; instead expand e^{-c x^2/2} about the homogeneous
 //     front: M_n = sum_j (-c/2)^j / j! E_{n+2j}(a), E_k(a) = int_0^1 x^k e^{-ax};
@@ -35,10 +36,11 @@ constexpr double kSqrtPi = 1.7724538509055160273;
 
 // Gauss-Legendre nodes and weights on [0, 1], by Newton's method on P_n in
 // long double (computed once rather than typed in, so no digit can be wrong).
-struct GaussLegendre8 {
-  static constexpr int n = 8;
+template <int N>
+struct GaussLegendre {
+  static constexpr int n = N;
   std::array<double, n> x{}, w{};
-  GaussLegendre8() {
+  GaussLegendre() {
     for (int i = 0; i < n; ++i) {
       long double z = std::cos(3.14159265358979323846264L * (i + 0.75L) / (n + 0.5L)), dp = 0;
       for (int it = 0; it < 100; ++it) {
@@ -90,10 +92,11 @@ TransmittanceMoments fromPowerMoments(double m0, double m1, double m2, double t)
   return r;
 }
 
-TransmittanceMoments smallDepth(double a, double b) {
-  static const GaussLegendre8 gl;
+template <int N>
+TransmittanceMoments gaussMoments(double a, double b) {
+  static const GaussLegendre<N> gl;
   TransmittanceMoments r;
-  for (int i = 0; i < GaussLegendre8::n; ++i) {
+  for (int i = 0; i < N; ++i) {
     const double x = gl.x[i], y = 1 - x;
     // O = a x (1 - x/2) + b x^2/2: two non-negative terms.
     const double f = gl.w[i] * std::exp(-(a * x * (1 - 0.5 * x) + 0.5 * b * x * x));
@@ -103,6 +106,16 @@ TransmittanceMoments smallDepth(double a, double b) {
   }
   r.transmittance = std::exp(-0.5 * (a + b));
   return r;
+}
+
+// Thinner pieces need fewer nodes for the same (rounding-level) error: the
+// rule's error falls with the depth's derivatives (measured against a
+// 30-point rule over the whole regime: below 1e-14 relative at each tier).
+TransmittanceMoments smallDepth(double a, double b) {
+  const double m = std::max(a, b);
+  if (m <= 1.0 / 64) return gaussMoments<5>(a, b);
+  if (m <= 1.0 / 8) return gaussMoments<6>(a, b);
+  return gaussMoments<8>(a, b);
 }
 
 TransmittanceMoments nearEqual(double a, double b) {
