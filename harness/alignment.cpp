@@ -13,7 +13,7 @@ namespace vkvr::harness {
 namespace {
 
 struct Ratio {
-  double score = 0.0, coverage = 0.0;
+  double score = 0.0, coverage = 0.0, concentration = 0.0;
 };
 
 // weights spread evenly over the counted pixels of each window (a box mean):
@@ -46,6 +46,8 @@ Ratio maskRatio(const cv::Mat& weights, const cv::Mat& spread, const cv::Mat& ma
   Ratio ratio;
   if (sum > 0.0) ratio.coverage = covered / sum;
   if (expected > 0.0) ratio.score = on / expected;
+  // The share of the excess the mask leaves room for: 0 spread, 1 all on it.
+  if (sum > expected) ratio.concentration = (on - expected) / (sum - expected);
   return ratio;
 }
 
@@ -111,23 +113,26 @@ struct Profiles {
 AlignmentLabel decide(const Alignment& a, const AlignmentOptions& o) {
   // The feature masks name a specific cause, rows and columns a generic one
   // (checkerboard edges and the edges of a grid seen face-on are rows and
-  // columns too). So: among the mask scores that clearly exceed 1, where the
-  // mask leaves room to tell, the one exceeding its threshold by the largest
-  // factor; failing that, view; failing that, unaligned.
+  // columns too). So: among the masks whose ratio clearly exceeds 1 where the
+  // coverage leaves it room, or whose concentration is high where the ratio
+  // has no room but the excess still has, the one exceeding its threshold by
+  // the largest factor; failing that, view; failing that, unaligned.
   struct Candidate {
     AlignmentLabel label;
-    double score, coverage;
+    double score, coverage, concentration;
   };
   const Candidate candidates[] = {
-      {AlignmentLabel::Grid, a.scores.grid, a.coverage.grid},
-      {AlignmentLabel::Background, a.scores.background, a.coverage.background},
-      {AlignmentLabel::Tf, a.scores.tf, a.coverage.tf},
+      {AlignmentLabel::Grid, a.scores.grid, a.coverage.grid, a.concentration.grid},
+      {AlignmentLabel::Background, a.scores.background, a.coverage.background, a.concentration.background},
+      {AlignmentLabel::Tf, a.scores.tf, a.coverage.tf, a.concentration.tf},
   };
   AlignmentLabel best = AlignmentLabel::Unaligned;
   double bestFactor = 1.0;
   for (const Candidate& c : candidates) {
-    if (c.coverage > o.maxCoverage) continue;
-    const double factor = c.score / o.ratioThreshold;
+    double factor = 0.0;
+    if (c.coverage <= o.maxCoverage) factor = c.score / o.ratioThreshold;
+    if (c.coverage <= o.maxConcentrationCoverage)
+      factor = std::max(factor, c.concentration / o.concentrationThreshold);
     if (factor > bestFactor) best = c.label, bestFactor = factor;
   }
   if (best == AlignmentLabel::Unaligned && a.scores.view > o.viewThreshold) best = AlignmentLabel::View;
@@ -177,8 +182,9 @@ AlignmentMasks alignmentMasks(const Spec& spec, const std::vector<Volume>& volum
   return masks;
 }
 
-Alignment classifyAlignment(const cv::Mat& absSD, const cv::Mat& nonBackground, const AlignmentMasks& masks,
-                            const AlignmentOptions& options) {
+Alignment classifyAlignment(const cv::Mat& sd, const cv::Mat& nonBackground, const AlignmentMasks& masks,
+                            double benchmarkRms, const AlignmentOptions& options) {
+  const cv::Mat absSD = cv::abs(sd);
   checkInputs(absSD, nonBackground, masks);
   Alignment a;
   a.label = AlignmentLabel::None;
@@ -204,13 +210,30 @@ Alignment classifyAlignment(const cv::Mat& absSD, const cv::Mat& nonBackground, 
   const Ratio grid = maskRatio(weights, spread, masks.grid, masks.gridCoverage);
   const Ratio background = maskRatio(weights, spread, masks.background, masks.backgroundCoverage);
   const Ratio tf = maskRatio(weights, spread, masks.tf, masks.tfCoverage);
-  a.scores = {grid.score, 0.0, background.score, tf.score};
+  // Where SD is not locally linear, on pixels whose 3 x 3 neighbourhood is all
+  // volume (SD's step to the background at the silhouette is not a kink).
+  cv::Mat laplacian, interior;
+  cv::Laplacian(sd, laplacian, CV_32F, 1, 1.0, 0.0, cv::BORDER_REPLICATE);
+  cv::erode(region, interior, cv::Mat::ones(3, 3, CV_8U), {-1, -1}, 1, cv::BORDER_CONSTANT, 0);
+  cv::Mat kinks = cv::Mat::zeros(absSD.size(), CV_32F);
+  cv::Mat(cv::abs(laplacian)).copyTo(kinks, interior);
+  const cv::Mat kinkSpread = spreadLocally(kinks, region, options.windowPx);
+  const Ratio gridKink = maskRatio(kinks, kinkSpread, masks.grid, masks.gridCoverage);
+  const Ratio tfKink = maskRatio(kinks, kinkSpread, masks.tf, masks.tfCoverage);
+  a.ratios = {grid.score, gridKink.score, tf.score, tfKink.score};
+  // The larger ratio speaks for the feature, with its own weight's coverage.
+  const Ratio& gridBest = gridKink.score > grid.score ? gridKink : grid;
+  const Ratio& tfBest = tfKink.score > tf.score ? tfKink : tf;
+  a.scores = {gridBest.score, 0.0, background.score, tfBest.score};
   // Normalised by the non-background region's own anisotropy, so that |SD|
   // spread evenly over a wide or tall volume scores 1.
   const double supportAnisotropy = support.anisotropy();
   if (supportAnisotropy > 0.0) a.scores.view = weighted.anisotropy() / supportAnisotropy;
-  a.coverage = {grid.coverage, background.coverage, tf.coverage};
-  if (std::sqrt(sumSquares / double(n)) < options.noneRms) return a;
+  a.coverage = {gridBest.coverage, background.coverage, tfBest.coverage};
+  a.concentration = {gridBest.concentration, background.concentration, tfBest.concentration};
+  const double rms = std::sqrt(sumSquares / double(n));
+  a.relativeRms = benchmarkRms > 0.0 ? rms / benchmarkRms : (rms > 0.0 ? HUGE_VAL : 0.0);
+  if (!(a.relativeRms >= options.noneRelativeRms)) return a;
   a.label = decide(a, options);
   return a;
 }
@@ -260,6 +283,7 @@ std::vector<Alignment> classifyBlobs(const cv::Mat& absSD, const cv::Mat& labels
     Alignment& a = result[size_t(k)];
     a.scores = {grid.score, profile.anisotropy(), background.score, tf.score};
     a.coverage = {grid.coverage, background.coverage, tf.coverage};
+    a.concentration = {grid.concentration, background.concentration, tf.concentration};
     a.label = decide(a, options);
   }
   return result;
@@ -269,7 +293,12 @@ nlohmann::json toJson(const Alignment& a) {
   return {{"label", toString(a.label)},
           {"scores", {{"grid", a.scores.grid}, {"view", a.scores.view}, {"background", a.scores.background},
                       {"tf", a.scores.tf}}},
-          {"coverage", {{"grid", a.coverage.grid}, {"background", a.coverage.background}, {"tf", a.coverage.tf}}}};
+          {"coverage", {{"grid", a.coverage.grid}, {"background", a.coverage.background}, {"tf", a.coverage.tf}}},
+          {"concentration",
+           {{"grid", a.concentration.grid}, {"background", a.concentration.background}, {"tf", a.concentration.tf}}},
+          {"ratios", {{"grid_value", a.ratios.gridValue}, {"grid_kink", a.ratios.gridKink},
+                      {"tf_value", a.ratios.tfValue}, {"tf_kink", a.ratios.tfKink}}},
+          {"relative_rms", a.relativeRms}};
 }
 
 }  // namespace vkvr::harness

@@ -34,6 +34,15 @@ struct AlignmentScores {
   double grid = 0.0, view = 0.0, background = 0.0, tf = 0.0;
 };
 
+// The grid and tf ratios computed on |SD| itself (a difference lying on the
+// feature: lines, bands) and on |Laplacian SD| (a difference that is smooth
+// between the feature's lines and bends or steps on them: the pieces of a
+// projected-triangle interpolation, a missorted cell's patch). scores.grid and
+// scores.tf are the larger of the two.
+struct AlignmentRatios {
+  double gridValue = 0.0, gridKink = 0.0, tfValue = 0.0, tfKink = 0.0;
+};
+
 // The mask's local coverage c averaged with weight |SD|: the share of the
 // difference's surroundings that the mask covers. A ratio score cannot exceed
 // 1/coverage, so a mask covering most of it (a dense mesh) leaves the score
@@ -42,10 +51,19 @@ struct AlignmentCoverage {
   double grid = 0.0, background = 0.0, tf = 0.0;
 };
 
+// How much of the excess over an even spread that the mask leaves room for is
+// found on it: (on - expected) / (total - expected), 0 for |SD| that ignores
+// the mask, 1 for |SD| wholly on it, at any coverage.
+using AlignmentConcentration = AlignmentCoverage;
+
 struct Alignment {
   AlignmentLabel label = AlignmentLabel::None;
   AlignmentScores scores;
   AlignmentCoverage coverage;
+  AlignmentConcentration concentration;
+  AlignmentRatios ratios;  // image level only
+  // RMS(SD) / RMS(B) over non-background pixels (image level only).
+  double relativeRms = 0.0;
 };
 
 struct AlignmentOptions {
@@ -57,9 +75,18 @@ struct AlignmentOptions {
   double viewThreshold = 2.0;
   // Coverage above this leaves a ratio at most 2: too little room to tell.
   double maxCoverage = 0.5;
-  // No structured difference to speak of: RMS of SD over non-background pixels
-  // below this (about the RMS error of 8-bit quantisation, 1/255/sqrt(12)).
-  double noneRms = 1e-3;
+  // Where the ratio has too little room (a mesh dense at this resolution),
+  // the concentration still tells: most of the possible excess on the mask.
+  // Real renders' off-feature differences reach 0.44, a missorted cell's
+  // patches 0.86 and more (docs/alignment.md).
+  double concentrationThreshold = 0.6;
+  // Above this the mask leaves no room at all (the excess is 0 / 0).
+  double maxConcentrationCoverage = 0.9;
+  // No structured difference to speak of: RMS(SD) / RMS(B) over
+  // non-background pixels below this (docs/alignment.md: the real renders'
+  // all-exact floating-point differences against the smallest real
+  // approximation errors).
+  double noneRelativeRms = 1e-5;
   int lineRadiusPx = 1;  // "within about a pixel" of an edge
   int windowPx = 31;     // the neighbourhood of the local coverage c
 };
@@ -79,10 +106,12 @@ struct AlignmentMasks {
 AlignmentMasks alignmentMasks(const Spec& spec, const std::vector<Volume>& volumes,
                               const cv::Mat& nonBackground, const AlignmentOptions& options = {});
 
-// The whole structured-difference image of one channel: absStructured = |SD|
-// (CV_32F), nonBackground CV_8U (non-zero = counts).
-Alignment classifyAlignment(const cv::Mat& absStructured, const cv::Mat& nonBackground,
-                            const AlignmentMasks& masks, const AlignmentOptions& options = {});
+// The whole structured-difference image of one channel: structured = SD
+// (signed, CV_32F), nonBackground CV_8U (non-zero = counts), benchmarkRms the
+// RMS of the benchmark channel B over non-background pixels (the signal the
+// none floor is relative to).
+Alignment classifyAlignment(const cv::Mat& structured, const cv::Mat& nonBackground, const AlignmentMasks& masks,
+                            double benchmarkRms, const AlignmentOptions& options = {});
 
 // One label per blob of a cv::connectedComponentsWithStats label image
 // (CV_32S, 0 = no blob): result[k] for blob label k + 1, scored on the blob's
@@ -92,6 +121,8 @@ std::vector<Alignment> classifyBlobs(const cv::Mat& absStructured, const cv::Mat
                                      const AlignmentOptions& options = {});
 
 // {"label": ..., "scores": {"grid", "view", "background", "tf"},
-//  "coverage": {"grid", "background", "tf"}}: the value of structured.alignment.
+//  "coverage": {"grid", "background", "tf"}, "ratios": {"grid_value",
+//  "grid_kink", "tf_value", "tf_kink"}, "relative_rms"}: the value of
+// structured.alignment.
 nlohmann::json toJson(const Alignment& alignment);
 }  // namespace vkvr::harness

@@ -1,5 +1,7 @@
 #include "alignment_stage.h"
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 
 #include <opencv2/imgproc.hpp>
@@ -50,7 +52,10 @@ ComparisonAlignment alignComparison(const Comparison& c, const Spec& benchmarkSp
   for (size_t k = 0; k < c.channels.size(); ++k) {
     const ChannelAnalysis& ch = c.channels[k];
     const cv::Mat absSD = cv::abs(ch.SD);
-    a.channels[k] = classifyAlignment(absSD, c.mask, a.masks, options);
+    // The none floor is relative to the benchmark's signal over the volume.
+    const double benchmarkRms =
+        cv::norm(ch.b, cv::NORM_L2, c.mask) / std::sqrt(std::max(1.0, double(cv::countNonZero(c.mask))));
+    a.channels[k] = classifyAlignment(ch.SD, c.mask, a.masks, benchmarkRms, options);
     for (const BlobLevel& level : ch.blobs) {
       const cv::Mat labels = listedLabels(ch.SD, c.mask, level);
       const int listed = int(level.regions.size());

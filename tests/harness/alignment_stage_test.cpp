@@ -17,22 +17,28 @@ namespace vkvr::harness {
 namespace {
 
 // Real renders (issue 6): the projected-tetrahedra renderer against the
-// exact integrator on SPX, the seed paper's data set, rendered at test time
-// with the vkvr CLI and compared with the harness pipeline. Only the all-exact
-// case is asserted: at the spec's 256 x 256 the SPX edge mask covers every
-// pixel (coverage 0.99997), so grid scores are uninformative there, and
-// psi:16 differs by an RMS of 1.5e-5 only (docs/alignment.md, Known limits).
+// exact integrator, rendered at test time with the vkvr CLI and compared with
+// the harness pipeline. On SPX, the seed paper's data set, at the spec's
+// 256 x 256 the edge mask covers every pixel (coverage 1.00), so only the
+// all-exact case is asserted there; on the 160-tet tetraMesh at 256 x 256
+// edges are sparse enough (coverage 0.85) for the concentration to tell
+// (docs/alignment.md, Real renders).
 class RealRenders : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    specFile = std::filesystem::path(VKVR_SOURCE_DIR) / "specs" / "spx.json";
     dir = std::filesystem::temp_directory_path() / ("vkvr_alignment_" + std::to_string(::getpid()));
     std::filesystem::create_directories(dir);
   }
   static void TearDownTestSuite() { std::filesystem::remove_all(dir); }
 
-  // Renders with `args` into dir/name.exr; false (with the command's output) on failure.
-  static bool render(const std::string& name, const std::string& args, std::string& log) {
+  static std::filesystem::path spx() { return std::filesystem::path(VKVR_SOURCE_DIR) / "specs" / "spx.json"; }
+  static std::filesystem::path tetraMesh() {
+    return std::filesystem::path(VKVR_TEST_DATA) / "alignment" / "tetramesh.json";
+  }
+
+  // Renders specFile with `args` into dir/name.exr; false (with the command's output) on failure.
+  static bool render(const std::filesystem::path& specFile, const std::string& name, const std::string& args,
+                     std::string& log) {
     const std::string cmd = std::string(VKVR_CLI) + " render " + specFile.string() + " -o " +
                             (dir / (name + ".exr")).string() + " " + args + " > " + (dir / (name + ".log")).string() +
                             " 2>&1";
@@ -42,15 +48,18 @@ class RealRenders : public ::testing::Test {
     return ok;
   }
 
-  static Alignment alignmentOf(const std::string& approx) {
+  // The combined channel's alignment of PT with `approx` against exact;
+  // images are dir/<spec stem>_<approx>.exr and dir/<spec stem>_exact.exr.
+  static Alignment alignmentOf(const std::filesystem::path& specFile, const std::string& approx) {
     std::string log;
-    if (!std::filesystem::exists(dir / "exact.exr") && !render("exact", "--method exact", log))
+    const std::string stem = specFile.stem().string();
+    if (!std::filesystem::exists(dir / (stem + "_exact.exr")) &&
+        !render(specFile, stem + "_exact", "--method exact", log))
       ADD_FAILURE() << "exact render failed: " << log;
-    const std::string name = approx.empty() ? "pt_all_exact" : approx;
-    std::string safe = name;
+    std::string safe = stem + "_" + (approx.empty() ? "pt_all_exact" : approx);
     for (char& ch : safe)
       if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-    if (!render(safe, "--method pt" + (approx.empty() ? std::string() : " --approx " + approx), log)) {
+    if (!render(specFile, safe, "--method pt" + (approx.empty() ? std::string() : " --approx " + approx), log)) {
       skipReason = "the PT renderer cannot run here: " + log;
       return {};
     }
@@ -58,33 +67,51 @@ class RealRenders : public ::testing::Test {
     CompareOptions options;
     options.background = spec.background;
     const Comparison c =
-        compareImages(loadImage(dir / (safe + ".exr")), loadImage(dir / "exact.exr"), options);
+        compareImages(loadImage(dir / (safe + ".exr")), loadImage(dir / (stem + "_exact.exr")), options);
     const ComparisonAlignment a = alignComparison(c, spec, loadVolumes(spec));
     const Alignment& combined = a.channels[3];
-    std::cout << "  " << name << ": label " << toString(combined.label) << "  grid " << combined.scores.grid
+    std::cout << "  " << safe << ": label " << toString(combined.label) << "  grid " << combined.scores.grid
               << " view " << combined.scores.view << " background " << combined.scores.background << " tf "
               << combined.scores.tf << "  coverage grid " << combined.coverage.grid << " tf " << combined.coverage.tf
-              << "  rms(SD) " << c.channels[3].structured.rms << "\n";
+              << "  concentration grid " << combined.concentration.grid << " tf " << combined.concentration.tf
+              << "  RMS(SD)/RMS(B) " << combined.relativeRms << "\n";
     return combined;
   }
 
-  static inline std::filesystem::path specFile, dir;
+  static inline std::filesystem::path dir;
   static inline std::string skipReason;
 };
 
 TEST_F(RealRenders, AllExactIsNone) {
-  const Alignment a = alignmentOf("");
+  // The PT renderer's float32 arithmetic against the exact integrator's
+  // doubles: RMS(SD)/RMS(B) about 1.5e-6, below the 1e-5 floor.
+  for (const std::filesystem::path& specFile : {spx(), tetraMesh()}) {
+    const Alignment a = alignmentOf(specFile, "");
+    if (!skipReason.empty()) GTEST_SKIP() << skipReason;
+    EXPECT_EQ(a.label, AlignmentLabel::None) << specFile;
+    EXPECT_LT(a.relativeRms, AlignmentOptions().noneRelativeRms) << specFile;
+  }
+}
+
+TEST_F(RealRenders, CentroidSortIsGridAligned) {
+  // Centroid depth is not a visibility order: where two cells are drawn in the
+  // wrong order the difference covers the patch where their projections
+  // overlap, bounded by projected edges. Measured: concentration grid 0.96
+  // (coverage 0.85) against tf 0.35, RMS(SD)/RMS(B) 4.6e-4.
+  const Alignment a = alignmentOf(tetraMesh(), "sort=centroid");
   if (!skipReason.empty()) GTEST_SKIP() << skipReason;
-  EXPECT_EQ(a.label, AlignmentLabel::None);
+  EXPECT_GT(a.relativeRms, 10 * AlignmentOptions().noneRelativeRms);
+  EXPECT_GT(a.concentration.grid, AlignmentOptions().concentrationThreshold);
+  EXPECT_EQ(a.label, AlignmentLabel::Grid);
 }
 
 #ifdef VKVR_HARNESS_CLI
 TEST_F(RealRenders, CliWritesAlignmentJsonAndCells) {
-  const Alignment a = alignmentOf("integration=gouraud");
+  const Alignment a = alignmentOf(spx(), "integration=gouraud");
   if (!skipReason.empty()) GTEST_SKIP() << skipReason;
   const std::filesystem::path json = dir / "gouraud.json", cells = dir / "gouraud.vtu";
-  const std::string cmd = std::string(VKVR_HARNESS_CLI) + " compare " + (dir / "integration_gouraud.exr").string() +
-                          " " + (dir / "exact.exr").string() + " --spec " + specFile.string() + " --json " +
+  const std::string cmd = std::string(VKVR_HARNESS_CLI) + " compare " + (dir / "spx_integration_gouraud.exr").string() +
+                          " " + (dir / "spx_exact.exr").string() + " --spec " + spx().string() + " --json " +
                           json.string() + " --cells-out " + cells.string() + " > /dev/null";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   std::ifstream in(json);

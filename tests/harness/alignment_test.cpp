@@ -21,6 +21,9 @@ using vkvr::testing::kuhnBox;
 using vkvr::testing::orthographicSpec;
 
 constexpr int kSize = 640;
+// The constructed cases' benchmark signal: RMS(B) over the volume, against
+// which the none floor is relative.
+constexpr double kBenchmarkRms = 0.3;
 
 // The convex hull of the projected corners of the box [0, side]^3 (pixel
 // centres, top-left origin): the volume's footprint, and that hull's corners.
@@ -68,10 +71,12 @@ struct ObliqueBox : ::testing::Test {
   Alignment classify(const cv::Mat& sd) const {
     cv::Mat masked = cv::Mat::zeros(sd.size(), CV_32F);
     sd.copyTo(masked, nonBackground);
-    const Alignment a = classifyAlignment(masked, nonBackground, masks);
+    const Alignment a = classifyAlignment(masked, nonBackground, masks, kBenchmarkRms);
     std::cout << "  label " << toString(a.label) << "  grid " << a.scores.grid << " view " << a.scores.view
               << " background " << a.scores.background << " tf " << a.scores.tf << "  coverage grid "
-              << a.coverage.grid << " background " << a.coverage.background << "\n";
+              << a.coverage.grid << " background " << a.coverage.background << "  concentration grid "
+              << a.concentration.grid << " background " << a.concentration.background << " tf " << a.concentration.tf
+              << "\n";
     return a;
   }
   std::vector<Alignment> blobs(const cv::Mat& sd, float threshold, int& count) const {
@@ -187,13 +192,13 @@ TEST_F(ObliqueBox, CheckerboardSquareEdgesAreBackgroundAligned) {
 
 TEST_F(ObliqueBox, NothingToSpeakOfIsNone) {
   EXPECT_EQ(classify(cv::Mat::zeros(kSize, kSize, CV_32F)).label, AlignmentLabel::None);
-  // Lines on edges, but at an RMS far below the floor (1e-3).
-  cv::Mat sd = floorImage(1e-5f);
-  cv::line(sd, pixel({0, 0, 0}), pixel({2, 0, 0}), 1e-4, 1);
+  // Lines on edges, but at an RMS far below the floor (1e-5 of RMS(B)).
+  cv::Mat sd = floorImage(1e-7f);
+  cv::line(sd, pixel({0, 0, 0}), pixel({2, 0, 0}), 1e-6, 1);
   EXPECT_EQ(classify(sd).label, AlignmentLabel::None);
   // No non-background pixel at all.
   const Alignment empty = classifyAlignment(cv::Mat::zeros(kSize, kSize, CV_32F), cv::Mat::zeros(kSize, kSize, CV_8U),
-                                            masks);
+                                            masks, kBenchmarkRms);
   EXPECT_EQ(empty.label, AlignmentLabel::None);
 }
 
@@ -219,14 +224,15 @@ TEST(Alignment, BandOnABreakpointContourIsTfAligned) {
       sd.at<float>(j, i) = float(0.01 + 0.5 * std::exp(-d * d / (2 * 2.0 * 2.0)));
     }
   const AlignmentMasks masks = alignmentMasks(spec, volumes, nonBackground);
-  const Alignment a = classifyAlignment(sd, nonBackground, masks);
+  const Alignment a = classifyAlignment(sd, nonBackground, masks, kBenchmarkRms);
   std::cout << "  tf " << a.scores.tf << " grid " << a.scores.grid << " view " << a.scores.view << " coverage tf "
-            << a.coverage.tf << "\n";
+            << a.coverage.tf << " concentration tf " << a.concentration.tf << " grid " << a.concentration.grid << "\n";
   EXPECT_GT(a.scores.tf, 4.0);
   EXPECT_EQ(a.label, AlignmentLabel::Tf);
   // Without the breakpoint the same band has nothing to align with.
   spec.transfer_function.points = {{0.0, {0, 0, 0}, 0.0}, {9, {0, 0, 0}, 1.0}};
-  const Alignment b = classifyAlignment(sd, nonBackground, alignmentMasks(spec, volumes, nonBackground));
+  const Alignment b =
+      classifyAlignment(sd, nonBackground, alignmentMasks(spec, volumes, nonBackground), kBenchmarkRms);
   EXPECT_EQ(b.label, AlignmentLabel::Unaligned);
 }
 
@@ -240,7 +246,8 @@ TEST(Alignment, DenseMeshMakesTheGridScoreUninformative) {
   const AlignmentMasks masks = alignmentMasks(spec, volumes, nonBackground);
   cv::Mat sd = cv::Mat::zeros(n, n, CV_32F);
   sd.setTo(0.5, masks.grid);
-  const Alignment a = classifyAlignment(sd, nonBackground, masks);
+  const Alignment a = classifyAlignment(sd, nonBackground, masks, kBenchmarkRms);
+  std::cout << "  coverage grid " << a.coverage.grid << " concentration " << a.concentration.grid << "\n";
   EXPECT_GT(a.coverage.grid, 0.5);
   EXPECT_LE(a.scores.grid, 1.0 / a.coverage.grid + 1e-9);
   EXPECT_NE(a.label, AlignmentLabel::Grid);
