@@ -90,6 +90,7 @@ const float kGaussX[8] = float[](0.0198550718, 0.1016667613, 0.2372337950, 0.408
 const float kGaussW[8] = float[](0.0506142681, 0.1111905172, 0.1568533229, 0.1813418917,
                                  0.1813418917, 0.1568533229, 0.1111905172, 0.0506142681);
 const float kSmallDepth = 1.0;
+const float kGaussDepthWvg = 8.0;
 
 // Optical depth from the front to x in [0, 1] (front = 0), a = tauBack*L, b = tauFront*L.
 float depthFromFront(float a, float b, float x) { return b * x + 0.5 * (a - b) * x * x; }
@@ -116,6 +117,48 @@ float psi(float a, float b) {
   return (dawson(b / (2.0 * s)) - T * dawson(a / (2.0 * s))) / s;
 }
 
+// The power moments M0 = int_0^1 e^{-O}, M1 = int_0^1 x e^{-O} (x from the
+// front) for optical depths A = tauFront*L, B = tauBack*L of a thick piece,
+// in optics.cpp's two thick regimes. Near-equal ends, |B - A| <= 0.125 max:
+// e^{-(B-A) x^2/2} expanded about the homogeneous front, M_n = sum_j h^j/j!
+// E_{n+2j}(A) with h = (A - B)/2 and E_k(A) = int_0^1 x^k e^{-Ax} (upward
+// recurrence where it is stable, A >= K; else the positive series for E_K and
+// the downward recurrence); |h| <= A/14 there, so 17 terms reach float
+// precision (tests/vk/optics_glsl_test.cpp). Otherwise M0 = Psi (closed form)
+// and M1 from A M0 + (B - A) M1 = 1 - T.
+vec2 powerMoments(float A, float B, float T) {
+  float c = B - A;
+  if (abs(c) > 0.125 * max(A, B)) {
+    float m0 = psi(B, A);
+    return vec2(m0, (1.0 - T - A * m0) / c);
+  }
+  const int J = 16;
+  const int K = 2 * J + 1;
+  float e[K + 1];
+  float ea = exp(-A);
+  if (A >= float(K)) {
+    e[0] = (1.0 - ea) / A;
+    for (int k = 1; k <= K; ++k) e[k] = (float(k) * e[k - 1] - ea) / A;
+  } else {
+    float term = 1.0 / float(K + 1), sum = term;
+    for (int i = 1; i < 256 && term > 1e-9 * sum; ++i) {
+      term *= A / float(K + 1 + i);
+      sum += term;
+    }
+    e[K] = ea * sum;
+    for (int k = K; k >= 1; --k) e[k - 1] = (A * e[k] + ea) / float(k);
+  }
+  float h = -0.5 * c, coef = 1.0;
+  vec2 m = vec2(0.0);
+  for (int j = 0; j <= J; ++j) {
+    vec2 term = coef * vec2(e[2 * j], e[2 * j + 1]);
+    m += term;
+    if (abs(term.x) < 1e-9 * m.x && abs(term.y) < 1e-9 * m.y) break;
+    coef *= h / float(j + 1);
+  }
+  return m;
+}
+
 vec4 integratePiece(float L, float tauFront, float tauBack, vec3 cFront, vec3 cBack, int model, int glow) {
   if (model == kAbsorptionOnly) return vec4(0.0, 0.0, 0.0, exp(-0.5 * L * (tauFront + tauBack)));
   if (model == kEmissionOnly) {
@@ -124,18 +167,28 @@ vec4 integratePiece(float L, float tauFront, float tauBack, vec3 cFront, vec3 cB
                  : L * 0.5 * (cFront + cBack);
     return vec4(e, 1.0);
   }
-  // Williams-Max glow: the emission kappa*tau integrates to
-  // c_f (1 - Psi) + c_b (Psi - T) (Moreland & Angel 2004).
   float a = tauBack * L, b = tauFront * L;
   float T = exp(-0.5 * (a + b));
-  if (max(a, b) <= kSmallDepth) {  // thin: integrate the emission itself, 1 - Psi would cancel
+  // Thin: integrate the emission itself, 1 - Psi would cancel. For g = c the
+  // rule also serves up to depth 8 (error 1.7e-23 * 8^16 ~ 5e-9, optics.cpp's
+  // bound), where powerMoments' recurrence would lose max(A,B)/|B-A| in float.
+  if (max(a, b) <= (glow == kGlowWilliamsMax ? kSmallDepth : kGaussDepthWvg)) {
     vec3 e = vec3(0.0);
     for (int i = 0; i < 8; ++i) {
       float x = kGaussX[i];
-      e += kGaussW[i] * mix(cFront, cBack, x) * mix(tauFront, tauBack, x) * exp(-depthFromFront(a, b, x));
+      vec3 g = glow == kGlowWilliamsMax ? mix(cFront, cBack, x) * mix(tauFront, tauBack, x) : mix(cFront, cBack, x);
+      e += kGaussW[i] * g * exp(-depthFromFront(a, b, x));
     }
     return vec4(L * e, T);
   }
+  if (glow == kGlowWilhelmsVanGelder) {
+    // g = c linear: L (c_f (M0 - M1) + c_b M1), two non-negative terms (e^{-O}
+    // falls with x, so M1 <= M0 / 2).
+    vec2 m = powerMoments(b, a, T);
+    return vec4(L * (cFront * (m.x - m.y) + cBack * m.y), T);
+  }
+  // Williams-Max glow: the emission kappa*tau integrates to
+  // c_f (1 - Psi) + c_b (Psi - T) (Moreland & Angel 2004).
   float P = psi(a, b);
   return vec4(cFront * (1.0 - P) + cBack * (P - T), T);
 }

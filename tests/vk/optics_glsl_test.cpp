@@ -1,8 +1,8 @@
 // shaders/optics.glsl (float, on the Vulkan device) against
 // renderer/optics/optics.cpp (double): the segment integral and Psi agree on
 // a grid of segment parameters spanning thin to opaque pieces, rising,
-// falling and constant extinction, for every optical model the PT renderer
-// draws.
+// falling and constant extinction, for every optical model and glow the PT
+// renderer draws, plus Wilhelms-Van Gelder pieces at the GLSL regime boundaries.
 #include <cmath>
 #include <cstring>
 
@@ -74,6 +74,7 @@ TEST(OpticsGlsl, SegmentIntegralAndPsiAgreeWithTheCppOptics) {
     OpticalModel model;
     Glow glow;
   } models[] = {{OpticalModel::AbsorptionEmission, Glow::WilliamsMax},
+                {OpticalModel::AbsorptionEmission, Glow::WilhelmsVanGelder},
                 {OpticalModel::EmissionOnly, Glow::WilliamsMax},
                 {OpticalModel::EmissionOnly, Glow::WilhelmsVanGelder},
                 {OpticalModel::AbsorptionOnly, Glow::WilliamsMax}};
@@ -92,6 +93,23 @@ TEST(OpticsGlsl, SegmentIntegralAndPsiAgreeWithTheCppOptics) {
           c.glow = m.glow;
           cases.push_back(c);
         }
+  // Wilhelms-Van Gelder absorption-emission across optics.glsl's regime
+  // boundaries: depth 8 (Gauss / thick), back/front extinction ratios around
+  // 1 +- 12.5% (series / closed form), depth 33 (the series' recurrences).
+  for (double depth : {1.01, 3.0, 7.9, 8.1, 12.0, 20.0, 32.9, 33.1, 60.0, 200.0})
+    for (double ratio : {0.3, 0.85, 0.874, 0.876, 0.9, 0.99, 1.0, 1.05, 1.14, 1.143, 1.15, 1.3, 3.0}) {
+      Case c;
+      c.piece.length = 2.0;
+      c.piece.tauFront = depth / 2.0;
+      c.piece.tauBack = depth * ratio / 2.0;
+      c.piece.colorFront = {0.9, 0.4, 0.05};
+      c.piece.colorBack = {0.1, 0.6, 1.0};
+      c.model = OpticalModel::AbsorptionEmission;
+      c.glow = Glow::WilhelmsVanGelder;
+      cases.push_back(c);
+      std::swap(c.piece.tauFront, c.piece.tauBack);
+      cases.push_back(c);
+    }
   const auto gpu = runProbe(test::renderer()->context(), cases);
   double worstLight = 0, worstPsi = 0;
   for (size_t i = 0; i < cases.size(); ++i) {
