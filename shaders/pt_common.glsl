@@ -25,7 +25,10 @@ const uint kFlagClipped = 1u;  // the tet crosses the near plane: drawn as a ful
 
 layout(std430, set = 0, binding = 0) readonly buffer Tets { Tet tets[]; };
 layout(std430, set = 0, binding = 4) readonly buffer TransferTable { vec4 tf[]; };  // (s,0,0,0),(r,g,b,tau) per point
+// The integration table: Psi (psi:N, N x N) or pre-integrated (preint:N, preint.glsl).
 layout(std430, set = 0, binding = 5) readonly buffer PsiTable { float psiTable[]; };
+
+#include "preint.glsl"
 
 layout(push_constant) uniform Camera {
   vec4 u, v, w;      // camera frame (w toward the eye)
@@ -36,7 +39,7 @@ layout(push_constant) uniform Camera {
 } cam;
 
 // Settings (vk/pt_renderer.cpp sets them from the approximation settings).
-layout(constant_id = 0) const int kIntegration = 0;  // 0 exact, 1 psi, 2 preint (unused), 3 average, 4 gouraud
+layout(constant_id = 0) const int kIntegration = 0;  // 0 exact, 1 psi, 2 preint, 3 average, 4 gouraud
 layout(constant_id = 1) const int kTfPre = 0;
 layout(constant_id = 2) const int kInterpScreen = 0;
 layout(constant_id = 3) const int kOpacityLinear = 0;
@@ -118,6 +121,7 @@ vec4 over(vec4 nearer, vec4 behind) { return vec4(nearer.rgb + nearer.a * behind
 // for tf=pre): vec4(emitted, transmittance).
 vec4 integrateSegment(float L, vec4 vf, vec4 vb) {
   if (!(L > 0.0)) return vec4(0.0, 0.0, 0.0, 1.0);
+  if (kIntegration == 2) return preintLookup(vf.x, vb.x, L);  // tf=post only (pt_renderer.cpp)
   if (kIntegration == 3) {  // average: constant tau and colour from the front/back means
     vec4 f = kTfPre != 0 ? vf : tfLookup(vf.x);
     vec4 b = kTfPre != 0 ? vb : tfLookup(vb.x);

@@ -12,9 +12,9 @@ namespace vkvr::pt {
 const std::vector<ApproximationKey>& approximationKeys() {
   static const std::vector<ApproximationKey> keys = {
       {"integration", "exact|psi:N|preint:N|average|gouraud",
-       "segment integral: closed form per fragment; Moreland-Angel Psi table NxN; full pre-integration "
-       "table (Roettger; accepted but refused by method pt in this version); constant tau and colour from front/back means; Shirley-Tuchman colour and "
-       "opacity at the thick vertex"},
+       "segment integral: closed form per fragment; Moreland-Angel Psi table NxN (N<=4096); full pre-integration "
+       "table (Roettger) of NxNxN front scalar x back scalar x length samples, N<=128, tf=post and opacity=exp only; "
+       "constant tau and colour from front/back means; Shirley-Tuchman colour and opacity at the thick vertex"},
       {"tf", "post|pre", "transfer function applied after interpolating the scalar, or to the vertices"},
       {"interp", "perspective|screen", "front/back values reconstructed per fragment, or screen-linear"},
       {"framebuffer", "rgba32f|rgba16f|rgba8", "compositing framebuffer format"},
@@ -41,14 +41,15 @@ namespace {
   throw InputError(source, key, "unknown key");  // unreachable: keys are checked first
 }
 
-// "psi:64" -> 64; N must be an integer in [2, 4096].
-int tableSize(const std::string& source, const std::string& value, size_t colon) {
+// "psi:64" -> 64; N must be an integer in [2, max] (psi: 4096; preint: 128,
+// its N^3 table of four floats is then 32 MiB).
+int tableSize(const std::string& source, const std::string& value, size_t colon, int max) {
   const std::string n = value.substr(colon + 1);
   int v = 0;
   const auto [p, ec] = std::from_chars(n.data(), n.data() + n.size(), v);
-  if (ec != std::errc() || p != n.data() + n.size() || v < 2 || v > 4096)
+  if (ec != std::errc() || p != n.data() + n.size() || v < 2 || v > max)
     throw InputError(source, "integration",
-                     "table size in '" + value + "' must be an integer from 2 to 4096");
+                     "table size in '" + value + "' must be an integer from 2 to " + std::to_string(max));
   return v;
 }
 
@@ -84,9 +85,9 @@ Approximations parseApproximations(const std::map<std::string, std::string>& set
       if (value == "exact") a.integration = Integration::Exact;
       else if (value == "average") a.integration = Integration::Average;
       else if (value == "gouraud") a.integration = Integration::Gouraud;
-      else if (value.rfind("psi:", 0) == 0) a.integration = Integration::Psi, a.tableSize = tableSize(source, value, 3);
+      else if (value.rfind("psi:", 0) == 0) a.integration = Integration::Psi, a.tableSize = tableSize(source, value, 3, 4096);
       else if (value.rfind("preint:", 0) == 0)
-        a.integration = Integration::PreIntegrated, a.tableSize = tableSize(source, value, 6);
+        a.integration = Integration::PreIntegrated, a.tableSize = tableSize(source, value, 6, 128);
       else badValue(source, key, value);
     } else if (key == "tf") {
       if (value == "post") a.tf = TransferOrder::Post;

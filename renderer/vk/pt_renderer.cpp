@@ -10,7 +10,9 @@
 
 #include "camera/camera.h"
 #include "optics/optics.h"
+#include "optics/preintegration_table.h"
 #include "spirv.h"
+#include "transfer/transfer_function.h"
 #include "util/error.h"
 #include "vk/context.h"
 #include "vk/visibility_sort.h"
@@ -76,13 +78,13 @@ void checkSupported(const Spec& spec, const Approximations& a) {
   const std::string src = spec.source.string();
   if (spec.transfer_function.points.empty())
     throw InputError(src, "/transfer_function/points", "the projected-tetrahedra renderer needs at least one point");
-  if (spec.optical_model.model == OpticalModel::AbsorptionEmission && spec.optical_model.glow == Glow::WilhelmsVanGelder)
-    throw InputError(src, "/optical_model/glow",
-                     "method pt integrates absorption_emission with glow williams_max only (wilhelms_van_gelder: "
-                     "use emission_only/absorption_only or method exact)");
-  if (a.integration == Integration::PreIntegrated)
-    throw InputError(src, "/renderer/approximations/integration",
-                     "preint:N is not implemented by method pt yet; valid now: exact, psi:N, average, gouraud");
+  if (a.integration == Integration::PreIntegrated && a.tf == TransferOrder::Pre)
+    throw InputError(src, "/renderer/approximations/tf",
+                     "preint:N indexes its table by the scalar and needs tf=post; with tf=pre use integration=exact, "
+                     "psi:N, average or gouraud");
+  if (a.integration == Integration::PreIntegrated && a.opacity == OpacityModel::Linear)
+    throw InputError(src, "/renderer/approximations/opacity",
+                     "preint:N tabulates the exp opacity model; use opacity=exp with preint:N");
   if (a.integration == Integration::Psi &&
       !(spec.optical_model.model == OpticalModel::AbsorptionEmission && spec.optical_model.glow == Glow::WilliamsMax))
     throw InputError(src, "/renderer/approximations/integration",
@@ -152,6 +154,25 @@ std::vector<float> psiTable(int n) {
   for (int r = 0; r < n - 1; ++r)  // the last row and column (infinite depth) stay 0
     for (int c = 0; c < n - 1; ++c) t[size_t(r) * n + c] = float(psi(depth(r), depth(c)));
   return t;
+}
+
+// preint:N: the table spans the mesh's scalars and lengths up to its longest
+// tet edge (a tet's diameter: no segment through it is longer).
+std::vector<float> preintegrated(const Spec& spec, const MergedMesh& mesh, int n) {
+  float sMin = 0, sMax = 0;
+  double lengthMax = 0;
+  for (size_t t = 0; t < mesh.tets.size(); ++t) {
+    const glm::vec4 s = mesh.cornerScalars[t];
+    const float lo = std::min(std::min(s.x, s.y), std::min(s.z, s.w)), hi = std::max(std::max(s.x, s.y), std::max(s.z, s.w));
+    sMin = t ? std::min(sMin, lo) : lo;
+    sMax = t ? std::max(sMax, hi) : hi;
+    for (int i = 0; i < 4; ++i)
+      for (int j = i + 1; j < 4; ++j)
+        lengthMax = std::max(lengthMax, glm::distance(mesh.points[size_t(mesh.tets[t][i])], mesh.points[size_t(mesh.tets[t][j])]));
+  }
+  return buildPreintegrationTable(TransferFunction(spec.transfer_function), spec.optical_model.model,
+                                  spec.optical_model.glow, sMin, sMax, lengthMax, n)
+      .packed();
 }
 
 const vk::ShaderStageFlags kAllStages =
@@ -280,7 +301,8 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
     tauMax = std::max(tauMax, float(pt.extinction));
   }
   const int psiN = a.integration == Integration::Psi ? a.tableSize : 2;
-  const std::vector<float> psiValues = psiTable(psiN);
+  const std::vector<float> psiValues = a.integration == Integration::PreIntegrated ? preintegrated(spec, mesh, a.tableSize)
+                                                                                   : psiTable(psiN);
 
   const auto storage = vk::BufferUsageFlagBits::eStorageBuffer;
   Buffer tetBuf(ctx, sizeof(GpuTet) * gpuTets.size(), storage, true);

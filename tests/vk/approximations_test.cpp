@@ -67,8 +67,10 @@ TEST(Approximations, UnknownKeysAndValuesNameTheValidOnes) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("rgba32f|rgba16f|rgba8"), std::string::npos) << e.what();
   }
-  for (const char* bad : {"psi:", "psi:1", "psi:x", "psi:64x", "preint:99999", "exactly"})
+  for (const char* bad : {"psi:", "psi:1", "psi:x", "psi:64x", "preint:99999", "preint:129", "exactly"})
     EXPECT_THROW(parseApproximations({{"integration", bad}}), InputError) << bad;
+  EXPECT_EQ(parseApproximations({{"integration", "preint:128"}}).tableSize, 128);
+  EXPECT_EQ(parseApproximations({{"integration", "psi:4096"}}).tableSize, 4096);
   EXPECT_THROW(parseApproximations({{"preset", "paraview"}}), InputError);
 }
 

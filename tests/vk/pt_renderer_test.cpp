@@ -104,6 +104,21 @@ TEST_P(MatchesExact, AllExactSettingsAgreeWithTheCpuIntegrator) {
   std::printf("pt vs exact: max abs %.3g, mean abs %.3g over %lld non-background pixels\n", d.maxAbs, d.meanAbs,
               (long long)d.pixels);
 }
+// Wilhelms-Van Gelder glow (g = colour) with absorption and emission: the
+// GLSL moments (optics.glsl powerMoments) in the full pipeline.
+TEST_P(MatchesExact, WilhelmsVanGelderGlowAgreesWithTheCpuIntegrator) {
+  VKVR_REQUIRE_VULKAN();
+  Spec spec = cubeSpec(GetParam().projection, 48, GetParam().distance);
+  if (GetParam().distance < 1) spec.view.left = spec.view.bottom = -1.2, spec.view.right = spec.view.top = 1.2, spec.view.near = 0.05;
+  bendingTransfer(spec);
+  spec.optical_model.glow = Glow::WilhelmsVanGelder;
+  const auto vols = bendingScene();
+  const auto d = difference(renderPt(spec, vols), renderExact(spec, vols, ExactOptions{}));
+  EXPECT_GT(d.pixels, 800);
+  EXPECT_LE(d.maxAbs, 1e-4) << "mean " << d.meanAbs;
+  std::printf("pt vs exact, wilhelms_van_gelder: max abs %.3g, mean abs %.3g over %lld non-background pixels\n",
+              d.maxAbs, d.meanAbs, (long long)d.pixels);
+}
 INSTANTIATE_TEST_SUITE_P(Views, MatchesExact,
                          ::testing::Values(ExactCase{Projection::Orthographic, 5.0}, ExactCase{Projection::Perspective, 5.0},
                                            ExactCase{Projection::Perspective, 0.5}));
@@ -155,6 +170,45 @@ TEST(PtApproximations, PsiTableErrorShrinksWithItsSize) {
   const auto fine = difference(renderPt(spec, vols, approx({{"integration", "psi:512"}})), exact);
   EXPECT_GT(coarse.maxAbs, 4 * fine.maxAbs);
   EXPECT_LE(fine.maxAbs, 1e-3);  // Moreland: table error seldom above 1e-3
+}
+
+// preint:N looks the whole segment up in an N^3 table of exact segment
+// integrals: its error against the exact image is the table's interpolation
+// error. With a continuous transfer function it shrinks everywhere as N grows
+// (O(h) where a segment end crosses a breakpoint, the entries' kinks); with a
+// discontinuity the segments whose ends both lie near it stay wrong at any N
+// (their entries jump across s_f = s_b), so there only the mean shrinks.
+TEST(PtApproximations, PreintegrationConvergesToTheExactImage) {
+  VKVR_REQUIRE_VULKAN();
+  Spec spec = cubeSpec(Projection::Perspective, 48);
+  const auto vols = bendingScene(3);
+  for (Glow glow : {Glow::WilliamsMax, Glow::WilhelmsVanGelder}) {
+    spec.optical_model.glow = glow;
+    spec.transfer_function.points = {point(0.2, {0.1, 0.2, 0.9}, 0.2), point(0.45, {0.9, 0.3, 0.1}, 2.5),
+                                     point(0.55, {0.2, 0.9, 0.3}, 0.4), point(0.8, {0.5, 0.1, 0.6}, 3.0)};
+    const ImageRGBA exact = renderExact(spec, vols, ExactOptions{});
+    test::Difference d[3];
+    const int sizes[3] = {8, 64, 128};
+    for (int i = 0; i < 3; ++i) {
+      d[i] = difference(renderPt(spec, vols, approx({{"integration", "preint:" + std::to_string(sizes[i])}})), exact);
+      std::printf("glow %d, continuous TF, preint:%d vs exact: max abs %.3g, mean abs %.3g\n", int(glow), sizes[i],
+                  d[i].maxAbs, d[i].meanAbs);
+    }
+    // Measured (lavapipe): max 0.155 / 9.3e-3 / 2.3e-3 (williams_max) and
+    // 0.108 / 0.0175 / 4.5e-3 (wilhelms_van_gelder) at N = 8 / 64 / 128.
+    EXPECT_LT(d[1].maxAbs, d[0].maxAbs / 4) << "glow " << int(glow);
+    EXPECT_LT(d[2].maxAbs, d[1].maxAbs / 2) << "glow " << int(glow);
+    EXPECT_LE(d[2].maxAbs, 7e-3) << "glow " << int(glow);
+    EXPECT_LE(d[2].meanAbs, 1e-4) << "glow " << int(glow);
+
+    bendingTransfer(spec);  // with a discontinuity at 0.55
+    const ImageRGBA exactBending = renderExact(spec, vols, ExactOptions{});
+    const auto coarse = difference(renderPt(spec, vols, approx({{"integration", "preint:8"}})), exactBending);
+    const auto fine = difference(renderPt(spec, vols, approx({{"integration", "preint:64"}})), exactBending);
+    std::printf("glow %d, discontinuous TF: preint:8 mean abs %.3g (max %.3g), preint:64 mean abs %.3g (max %.3g)\n",
+                int(glow), coarse.meanAbs, coarse.maxAbs, fine.meanAbs, fine.maxAbs);
+    EXPECT_LT(fine.meanAbs, coarse.meanAbs / 8) << "glow " << int(glow);
+  }
 }
 
 TEST(PtApproximations, ScreenInterpolationIsExactInOrthographicAndNotInPerspective) {
@@ -254,10 +308,8 @@ TEST(PtRenderer, RefusesWhatItCannotDraw) {
   Spec spec = cubeSpec(Projection::Orthographic, 8);
   bendingTransfer(spec);
   const auto vols = bendingScene(1);
-  EXPECT_THROW(renderPt(spec, vols, approx({{"integration", "preint:64"}})), InputError);
-  spec.optical_model.glow = Glow::WilhelmsVanGelder;
-  EXPECT_THROW(renderPt(spec, vols), InputError);
-  spec.optical_model.glow = Glow::WilliamsMax;
+  EXPECT_THROW(renderPt(spec, vols, approx({{"integration", "preint:64"}, {"tf", "pre"}})), InputError);
+  EXPECT_THROW(renderPt(spec, vols, approx({{"integration", "preint:64"}, {"opacity", "linear"}})), InputError);
   spec.transfer_function.points.clear();
   EXPECT_THROW(renderPt(spec, vols), InputError);
 }
