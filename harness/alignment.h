@@ -77,10 +77,11 @@ struct AlignmentOptions {
   double maxCoverage = 0.5;
   // Where the ratio has too little room (a mesh dense at this resolution),
   // the concentration still tells: most of the possible excess on the mask.
-  // Real renders' off-feature differences reach 0.44, a missorted cell's
-  // patches 0.86 and more (docs/alignment.md).
-  double concentrationThreshold = 0.6;
-  // Above this the mask leaves no room at all (the excess is 0 / 0).
+  // In the real renders of docs/alignment.md differences with no cause on a
+  // mask reach 0.59 on it, those with one 0.83 and more.
+  double concentrationThreshold = 0.7;
+  // Above this the excess is too small to measure (0 / 0): the real renders
+  // scatter from -2 to 1 at coverage 0.97 and more, and separate at 0.85.
   double maxConcentrationCoverage = 0.9;
   // No structured difference to speak of: RMS(SD) / RMS(B) over
   // non-background pixels below this (docs/alignment.md: the real renders'

@@ -105,6 +105,20 @@ TEST_F(RealRenders, CentroidSortIsGridAligned) {
   EXPECT_EQ(a.label, AlignmentLabel::Grid);
 }
 
+TEST_F(RealRenders, PreClassificationIsTfAlignedOnSpx) {
+  // tf=pre interpolates the corners' colours and extinctions without
+  // splitting at breakpoints: the error sits in the cells a breakpoint
+  // crosses, around its iso-contours. Measured on SPX at 256 x 256:
+  // concentration tf 0.83 (coverage 0.78), RMS(SD)/RMS(B) 2.3e-2; grid
+  // coverage 1.00 leaves the grid no say. (Scene-dependent: 0.65 at 512 x 512,
+  // 0.18 to 0.50 on tetraMesh, post and torus; docs/alignment.md.)
+  const Alignment a = alignmentOf(spx(), "tf=pre");
+  if (!skipReason.empty()) GTEST_SKIP() << skipReason;
+  EXPECT_GT(a.coverage.grid, AlignmentOptions().maxConcentrationCoverage);
+  EXPECT_GT(a.concentration.tf, AlignmentOptions().concentrationThreshold);
+  EXPECT_EQ(a.label, AlignmentLabel::Tf);
+}
+
 #ifdef VKVR_HARNESS_CLI
 TEST_F(RealRenders, CliWritesAlignmentJsonAndCells) {
   const Alignment a = alignmentOf(spx(), "integration=gouraud");
