@@ -51,7 +51,3 @@ vkvr_fuzz_target(fuzz_spec SOURCES fuzz_spec.cpp
   SEEDS "${CMAKE_SOURCE_DIR}/specs/*.json")
 vkvr_fuzz_target(fuzz_exr SOURCES fuzz_exr.cpp
   SEEDS "${CMAKE_CURRENT_SOURCE_DIR}/seeds/*.exr")
-# fuzz_exr still finds inputs that make OpenEXR 3.1 allocate gigabytes inside
-# its InputFile constructor (docs/reliability.md, "Open"): labelled apart so the
-# CI fuzz stage stays a gate; run it with `ctest -L fuzz_open`.
-set_tests_properties(fuzz.fuzz_exr PROPERTIES LABELS fuzz_open)
