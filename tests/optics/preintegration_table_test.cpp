@@ -137,7 +137,9 @@ TEST(PreintegrationTable, InterpolationErrorShrinksWithN) {
   for (int n : {8, 16, 32, 64}) {
     const LookupError es = interpolationError(smooth, n), ek = interpolationError(kinked, n);
     std::printf("N=%d: max lookup error smooth TF %.3g, kinked TF %.3g\n", n, es.max, ek.max);
-    if (n > 8) EXPECT_LT(es.max, previousSmooth.max / 3) << "N=" << n;  // ~4x per halving of h
+    if (n > 8) {
+      EXPECT_LT(es.max, previousSmooth.max / 3) << "N=" << n;  // ~4x per halving of h
+    }
     if (n == 8) kinked8 = ek;
     if (n == 64) {
       EXPECT_LT(ek.max, previousKinked.max / 2);
