@@ -13,6 +13,9 @@
 //         1 for |SD| constant over the volume;
 //   view: anisotropy of |SD| towards image rows and columns (effective number
 //         of lines it occupies at oblique angles over that at 0 and 90 degrees).
+// grid and tf are also scored on |Laplacian SD| (where SD bends or steps), and
+// each mask's concentration (the share of the possible excess found on it)
+// decides where the mesh is too dense at this resolution for the ratio.
 #pragma once
 
 #include <string>
