@@ -83,7 +83,7 @@ void main() {
     vec4 m = 0.5 * (f + b);
     seg = piece(L, m.a, m.a, m.rgb, m.rgb);
   } else {
-    seg = integrateSegment(L, vf, vb);
+    seg = integrateSegment(L, vf, vb, (flags & kFlagSplits) != 0u);
   }
   outColor = seg;
 }

@@ -22,6 +22,7 @@ struct PtVertex {
 };
 
 const uint kFlagClipped = 1u;  // the tet crosses the near plane: drawn as a full-viewport quad
+const uint kFlagSplits = 2u;   // a transfer-function point lies within the tet's corner scalars
 
 layout(std430, set = 0, binding = 0) readonly buffer Tets { Tet tets[]; };
 layout(std430, set = 0, binding = 4) readonly buffer TransferTable { vec4 tf[]; };  // (s,0,0,0),(r,g,b,tau) per point
@@ -117,9 +118,29 @@ vec4 piece(float L, float tauF, float tauB, vec3 cF, vec3 cB) {
 // Back-to-front composite of a later (nearer) piece over what lies behind it.
 vec4 over(vec4 nearer, vec4 behind) { return vec4(nearer.rgb + nearer.a * behind.rgb, nearer.a * behind.a); }
 
+// The nearest breakpoint strictly between cur and sf, or sf.
+float nextBreakpoint(float cur, float sf) {
+  bool up = sf > cur;  // scalar increases from the back toward the front
+  float next = sf;
+  for (int i = 0; i < int(cam.counts.z); ++i) {
+    float bp = tfS(i);
+    if (up ? (bp > cur && bp < next) : (bp < cur && bp > next)) next = bp;
+  }
+  return next;
+}
+
+// The piece of the segment between scalars s0 (back) and s1 (front), both in
+// one region of the table, so that tau and colour are linear on it.
+vec4 regionPiece(float L, float sf, float sb, float s0, float s1) {
+  int k = tfRegion(0.5 * (s0 + s1));
+  vec4 cb = tfInRegion(k, s0), cf = tfInRegion(k, s1);
+  return piece(L * abs(s1 - s0) / abs(sf - sb), cf.a, cb.a, cf.rgb, cb.rgb);
+}
+
 // The segment of length L with front/back values (scalars for tf=post, rgb+tau
-// for tf=pre): vec4(emitted, transmittance).
-vec4 integrateSegment(float L, vec4 vf, vec4 vb) {
+// for tf=pre): vec4(emitted, transmittance). splits = false promises that no
+// table point lies within the scalars of the segment (kFlagSplits).
+vec4 integrateSegment(float L, vec4 vf, vec4 vb, bool splits) {
   if (!(L > 0.0)) return vec4(0.0, 0.0, 0.0, 1.0);
   if (kIntegration == 2) return preintLookup(vf.x, vb.x, L);  // tf=post only (pt_renderer.cpp)
   if (kIntegration == 3) {  // average: constant tau and colour from the front/back means
@@ -132,27 +153,19 @@ vec4 integrateSegment(float L, vec4 vf, vec4 vb) {
   // tf=post, exact or psi: split at every breakpoint between the back and the
   // front scalar, so that tau and colour are linear on each piece.
   float sf = vf.x, sb = vb.x;
-  int n = int(cam.counts.z);
-  vec4 acc = vec4(0.0, 0.0, 0.0, 1.0);
   if (sf == sb) {
     vec4 c = tfLookup(sf);
     return piece(L, c.a, c.a, c.rgb, c.rgb);
   }
-  bool up = sf > sb;  // scalar increases from the back toward the front
-  float cur = sb;
-  for (int j = 0; j <= n; ++j) {
-    float next = sf;
-    if (j < n) {
-      float bp = tfS(up ? j : n - 1 - j);
-      if (up ? (bp <= cur || bp >= sf) : (bp >= cur || bp <= sf)) continue;
-      next = bp;
-    }
-    int k = tfRegion(0.5 * (cur + next));
-    vec4 cb = tfInRegion(k, cur), cf = tfInRegion(k, next);
-    float len = L * abs(next - cur) / abs(sf - sb);
-    acc = over(piece(len, cf.a, cb.a, cf.rgb, cb.rgb), acc);
-    cur = next;
-    if (j == n) break;
+  // Most tets (three in four on SPX) hold no table point: one piece, no walk
+  // of the breakpoints (on lavapipe the walk cost more than the integral).
+  if (!splits) return regionPiece(L, sf, sb, sb, sf);
+  float next = nextBreakpoint(sb, sf);
+  vec4 acc = regionPiece(L, sf, sb, sb, next);
+  for (int j = 0; j < int(cam.counts.z) && next != sf; ++j) {
+    float cur = next;
+    next = nextBreakpoint(cur, sf);
+    acc = over(regionPiece(L, sf, sb, cur, next), acc);
   }
   return acc;
 }

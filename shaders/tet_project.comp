@@ -18,6 +18,7 @@ vec2 S[4];   // framebuffer positions
 float Z[4];  // depths
 vec4 V[4];   // corner values: scalar (post) or rgb+tau (pre)
 uint tetIndex;
+uint tetSplits;  // kFlagSplits or 0
 uint base;
 
 vec2 screenOf(vec3 q, float z) {
@@ -52,7 +53,7 @@ void emit(uint slot, vec2 s, float z, vec4 f, vec4 b, float thickness, uint flag
   if (kIntegration == 4 && flags == 0u) f = b = gouraud(f, b, thickness);
   o.front = f;
   o.back = b;
-  o.misc = vec4(thickness, uintBitsToFloat(tetIndex), uintBitsToFloat(flags), 0.0);
+  o.misc = vec4(thickness, uintBitsToFloat(tetIndex), uintBitsToFloat(flags | tetSplits), 0.0);
   verts[base + slot] = o;
 }
 vec2 Sd[4];  // corners as drawn (dilated when the fragment stage reconstructs)
@@ -125,7 +126,10 @@ void main() {
   Tet t = tets[tetIndex];
 
   PtVertex culled;
-  culled.pos = vec4(-10.0, -10.0, 0.0, 1.0);
+  // Unused slots collapse to one point inside the view volume: setup drops the
+  // zero-area triangles, while a vertex outside it sends every triangle
+  // through lavapipe's much slower clipping path.
+  culled.pos = vec4(0.0, 0.0, 0.5, 1.0);
   culled.front = culled.back = culled.misc = vec4(0.0);
   for (uint i = 0u; i < 12u; ++i) verts[base + i] = culled;
 
@@ -139,6 +143,12 @@ void main() {
     V[k] = kTfPre != 0 ? tfLookup(t.s[k]) : vec4(t.s[k], 0.0, 0.0, 0.0);
   }
   if (behindNear == 4 || beyondFar == 4) return;
+  // Every scalar along a ray through the tet lies within its corner scalars:
+  // when no table point does, the fragments integrate one piece each.
+  float sMin = min(min(t.s.x, t.s.y), min(t.s.z, t.s.w)), sMax = max(max(t.s.x, t.s.y), max(t.s.z, t.s.w));
+  tetSplits = 0u;
+  for (int i = 0; i < int(cam.counts.z); ++i)
+    if (tfS(i) >= sMin && tfS(i) <= sMax) tetSplits = kFlagSplits;
   if (behindNear > 0) {
     // Crossing the near plane: cover the viewport; the fragment stage clips the
     // ray segment to [near, far] (VTK drops such cells).
@@ -148,7 +158,7 @@ void main() {
       PtVertex o;
       o.pos = vec4(2.0 * c[q[i]] / cam.viewport.xy - 1.0, 0.5, 1.0);
       o.front = o.back = vec4(0.0);
-      o.misc = vec4(0.0, uintBitsToFloat(tetIndex), uintBitsToFloat(kFlagClipped), 0.0);
+      o.misc = vec4(0.0, uintBitsToFloat(tetIndex), uintBitsToFloat(kFlagClipped | tetSplits), 0.0);
       verts[base + i] = o;
     }
     return;
