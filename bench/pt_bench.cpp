@@ -1,6 +1,6 @@
 // Projected-tetrahedra frame times: per spec and image size, the median over
 // --runs frames of the whole frame and of its stages (sort, classification,
-// rasterization, read-back), tets/s, device memory and peak RSS; with
+// rasterization, read-back), its CPU time (all threads), tets/s, device memory and peak RSS; with
 // --compare, the agreement with the exact CPU integrator (max and mean abs per
 // channel over non-background pixels) at the first size.
 //
@@ -27,6 +27,14 @@ namespace {
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.empty() ? 0 : v[v.size() / 2];
+}
+
+// CPU time of all threads of the process (llvmpipe's rasterizer threads
+// included): on a shared machine it varies less with load than the frame time.
+double cpuMs() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return (u.ru_utime.tv_sec + u.ru_stime.tv_sec) * 1e3 + (u.ru_utime.tv_usec + u.ru_stime.tv_usec) * 1e-3;
 }
 
 double peakRssMiB() {
@@ -66,7 +74,7 @@ int main(int argc, char** argv) {
     const pt::Approximations settings = pt::parseApproximations(pt::splitApproximationList(approx));
     pt::PtRenderer renderer;
     std::printf("device: %s; settings: %s\n", renderer.deviceName().c_str(), approx.empty() ? "all exact" : approx.c_str());
-    std::printf("%-14s %5s %9s %10s %10s %8s %9s %9s %9s %9s %9s\n", "spec", "size", "tets", "frame_ms", "tets/s",
+    std::printf("%-14s %5s %9s %10s %8s %10s %8s %9s %9s %9s %9s %9s\n", "spec", "size", "tets", "frame_ms", "cpu_ms", "tets/s",
                 "sort_ms", "classify", "raster", "readback", "dev_MiB", "rss_MiB");
     for (const std::string& file : specs) {
       Spec spec = loadSpec(file);
@@ -76,10 +84,12 @@ int main(int argc, char** argv) {
       for (size_t si = 0; si < sizes.size(); ++si) {
         spec.image.width = spec.image.height = sizes[si];
         renderer.render(spec, volumes, settings);  // warm-up: pipeline compilation
-        std::vector<double> total, sort, classify, raster, readback;
+        std::vector<double> total, cpu, sort, classify, raster, readback;
         pt::PtResult last;
         for (int r = 0; r < runs; ++r) {
+          const double cpu0 = cpuMs();
           last = renderer.render(spec, volumes, settings);
+          cpu.push_back(cpuMs() - cpu0);
           total.push_back(last.stats.totalMs);
           sort.push_back(last.stats.sortMs);
           classify.push_back(last.stats.classifyMs);
@@ -87,8 +97,8 @@ int main(int argc, char** argv) {
           readback.push_back(last.stats.readbackMs);
         }
         const double frame = median(total);
-        std::printf("%-14s %5d %9lld %10.1f %10.3g %8.1f %9.1f %9.1f %9.1f %9.1f %9.1f\n", name.c_str(), sizes[si],
-                    (long long)last.stats.tets, frame, last.stats.tets / (frame * 1e-3), median(sort), median(classify),
+        std::printf("%-14s %5d %9lld %10.1f %8.1f %10.3g %8.1f %9.1f %9.1f %9.1f %9.1f %9.1f\n", name.c_str(), sizes[si],
+                    (long long)last.stats.tets, frame, median(cpu), last.stats.tets / (frame * 1e-3), median(sort), median(classify),
                     median(raster), median(readback), last.stats.deviceBytes / 1048576.0, peakRssMiB());
         if (last.stats.cyclesBroken) std::printf("  (%lld visibility cycles broken)\n", (long long)last.stats.cyclesBroken);
         if (compare && si == 0) {
