@@ -253,6 +253,66 @@ TEST(Alignment, DenseMeshMakesTheGridScoreUninformative) {
   EXPECT_NE(a.label, AlignmentLabel::Grid);
 }
 
+TEST_F(ObliqueBox, RampBendingOnAnInteriorEdgeIsGridAlignedByItsKink) {
+  // SD = floor + k max(0, d), d the signed distance (px) from the projected
+  // interior edge x = y = 1 of the box: linear on both sides, bending only on
+  // the edge's line. Its value is not on the edge (a ramp away from it); its
+  // Laplacian is nowhere else.
+  cv::Mat sd = floorImage();
+  const cv::Point2d u = pixel({1, 1, 0}), v = pixel({1, 1, 2});
+  const cv::Point2d n = cv::Point2d(v.y - u.y, u.x - v.x) / cv::norm(v - u);
+  for (int j = 0; j < kSize; ++j)
+    for (int i = 0; i < kSize; ++i) sd.at<float>(j, i) += float(1e-3 * std::max(0.0, (cv::Point2d(i, j) - u).dot(n)));
+  const Alignment a = classify(sd);
+  std::cout << "  value " << a.ratios.gridValue << " kink " << a.ratios.gridKink << " concentration "
+            << a.concentration.grid << "\n";
+  EXPECT_LT(a.ratios.gridValue, 1.2);
+  EXPECT_GT(a.ratios.gridKink, AlignmentOptions{}.ratioThreshold);
+  EXPECT_EQ(a.scores.grid, a.ratios.gridKink);
+  EXPECT_EQ(a.label, AlignmentLabel::Grid);
+}
+
+TEST_F(ObliqueBox, NoneFloorIsRelativeToTheBenchmark) {
+  // The same lines on edges: structure against a faint benchmark, none
+  // against one 1000 times brighter (RMS(SD)/RMS(B) from 3e-4 to 3e-7).
+  cv::Mat sd = cv::Mat::zeros(kSize, kSize, CV_32F);
+  cv::line(sd, pixel({0, 0, 1}), pixel({2, 2, 1}), 1e-3, 1);
+  const Alignment faint = classifyAlignment(sd, nonBackground, masks, kBenchmarkRms);
+  const Alignment bright = classifyAlignment(sd, nonBackground, masks, 1000 * kBenchmarkRms);
+  EXPECT_NEAR(faint.relativeRms, 1000 * bright.relativeRms, 1e-9 * faint.relativeRms);
+  EXPECT_GT(faint.relativeRms, 10 * AlignmentOptions{}.noneRelativeRms);
+  EXPECT_NE(faint.label, AlignmentLabel::None);
+  EXPECT_EQ(bright.label, AlignmentLabel::None);
+  // A signed SD counts by its magnitude.
+  EXPECT_EQ(classifyAlignment(-sd, nonBackground, masks, kBenchmarkRms).label, faint.label);
+}
+
+TEST(Alignment, ConcentrationTellsWhereTheRatioHasNoRoom) {
+  // 4^3 cubes in 320 x 320 pixels: the edge mask covers between half and 90 %
+  // of each window, so |SD| wholly on the edges scores a ratio below 1.5 but a
+  // concentration near 1; |SD| spread evenly has concentration 0.
+  constexpr int n = 320;
+  const Spec spec = orthographicSpec({2, 2, 2}, {0.9, 0.55, 1.7}, 4.0, n, n, {0.2, 1, 0});
+  const std::vector<Volume> volumes{kuhnBox(4, [](const glm::dvec3& p) { return p.x; })};
+  const cv::Mat nonBackground = footprint(Camera(spec.view, spec.image), 4.0);
+  const AlignmentMasks masks = alignmentMasks(spec, volumes, nonBackground);
+  cv::Mat sd = cv::Mat::zeros(n, n, CV_32F);
+  sd.setTo(0.5, masks.grid & nonBackground);
+  const Alignment on = classifyAlignment(sd, nonBackground, masks, kBenchmarkRms);
+  std::cout << "  coverage " << on.coverage.grid << " ratio " << on.scores.grid << " concentration "
+            << on.concentration.grid << "\n";
+  ASSERT_GT(on.coverage.grid, AlignmentOptions{}.maxCoverage);
+  ASSERT_LT(on.coverage.grid, AlignmentOptions{}.maxConcentrationCoverage);
+  EXPECT_LT(on.scores.grid, AlignmentOptions{}.ratioThreshold * 1.5);
+  EXPECT_GT(on.concentration.grid, 0.95);
+  EXPECT_EQ(on.label, AlignmentLabel::Grid);
+  cv::Mat even = cv::Mat::zeros(n, n, CV_32F);
+  even.setTo(0.5, nonBackground);
+  const Alignment spread = classifyAlignment(even, nonBackground, masks, kBenchmarkRms);
+  EXPECT_NEAR(spread.concentration.grid, 0.0, 0.05);
+  EXPECT_NE(spread.label, AlignmentLabel::Grid);
+}
+
 TEST(Alignment, JsonHasTheDocumentedKeys) {
   Alignment a;
   a.label = AlignmentLabel::Tf;
@@ -265,6 +325,9 @@ TEST(Alignment, JsonHasTheDocumentedKeys) {
   EXPECT_EQ(j.at("scores").at("background"), 3.0);
   EXPECT_EQ(j.at("scores").at("tf"), 4.0);
   EXPECT_EQ(j.at("coverage").at("tf"), 0.3);
+  for (const char* key : {"grid_value", "grid_kink", "tf_value", "tf_kink"}) EXPECT_TRUE(j.at("ratios").contains(key));
+  for (const char* key : {"grid", "background", "tf"}) EXPECT_TRUE(j.at("concentration").contains(key));
+  EXPECT_TRUE(j.contains("relative_rms"));
   for (auto l : {AlignmentLabel::Grid, AlignmentLabel::View, AlignmentLabel::Background, AlignmentLabel::Unaligned,
                  AlignmentLabel::None})
     EXPECT_STRNE(toString(l), "");
