@@ -4,6 +4,8 @@
 // one warm-up run, and the process CPU time per run (user + system, all
 // threads): on a machine shared with other jobs, wall time measures the
 // load, CPU time / cores is what an idle machine would take.
+// --stages also prints each stage's thread CPU time, run once serially on one
+// channel (R) as analyzeChannel runs it, and the whole-image stages.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -11,11 +13,13 @@
 #include <cstdlib>
 #include <cstring>
 #include <ctime>
+#include <functional>
 #include <opencv2/imgproc.hpp>
 #include <random>
 #include <vector>
 
 #include "analysis.h"
+#include "difference.h"
 
 using namespace vkvr::harness;
 
@@ -45,15 +49,65 @@ LoadedImage makeImage(int size, bool perturbed) {
                    0.9, cv::FILLED);
   return img;
 }
+
+double threadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
+// Thread CPU time of each stage, single-threaded (cv::setNumThreads(1)), so the
+// figures add up to the serial cost of one channel.
+void printStages(const LoadedImage& a, const LoadedImage& b) {
+  const int threads = cv::getNumThreads();
+  cv::setNumThreads(1);
+  const CompareOptions o;
+  auto time = [](const char* name, const std::function<void()>& stage) {
+    const double t0 = threadCpuSeconds();
+    stage();
+    std::printf("  %-28s %7.1f ms\n", name, 1e3 * (threadCpuSeconds() - t0));
+  };
+  cv::Mat mask, D, NF, X, SD;
+  ChannelAnalysis c;
+  std::printf("stages (thread CPU time, 1 thread):\n");
+  time("nonBackgroundMask", [&] { mask = nonBackgroundMask(a.planes, b.planes, backgroundPlanes(a.size(), {}), 0.0); });
+  time("combinedChannel x2", [&] { (void)combinedChannel(a.planes), (void)combinedChannel(b.planes); });
+  time("colorNorms", [&] { (void)colorNorms(a.planes, b.planes); });
+  const cv::Mat &ca = a.planes[0], &cb = b.planes[0];
+  std::printf("one channel (R):\n");
+  time("difference", [&] { D = difference(ca, cb); });
+  time("aggregateMetrics", [&] { c.aggregate = aggregateMetrics(D, mask); });
+  time("difference histogram", [&] { c.differenceHistogram = histogram(maskedValues(D, mask), 64); });
+  time("noiseFilteredDifference", [&] { NF = noiseFilteredDifference(D, mask, o.cascade); });
+  time("noiseImage + M_noise + SNR", [&] {
+    X = noiseImage(D, NF);
+    c.M_noise = M_noise(X, mask);
+    c.snr = signalToNoise(cb, mask, c.M_noise);
+  });
+  time("noiseDistribution", [&] { c.noiseDistribution = noiseDistribution(X, mask); });
+  time("noiseTiles", [&] { c.noiseTiles = noiseTiles(X, mask, o.noiseTiles); });
+  time("biasMetrics", [&] { c.bias = biasMetrics(cb, NF, mask); });
+  time("NF histogram", [&] { c.nfHistogram = histogram(maskedValues(NF, mask), 64); });
+  time("structuredDifference+metrics", [&] {
+    SD = structuredDifference(NF, mask, c.bias.M_bias);
+    c.structured = structuredMetrics(SD, mask);
+  });
+  time("findBlobs", [&] { c.blobs = findBlobs(SD, mask, o.thresholds, o.minBlobPixels); });
+  time("analyzeChannel (all above)", [&] { (void)analyzeChannel("R", ca, cb, mask, o); });
+  cv::setNumThreads(threads);
+}
 }  // namespace
 
 int main(int argc, char** argv) {
   int runs = 5, size = 2048;
+  bool stages = false;
+  for (int i = 1; i < argc; ++i) stages |= !std::strcmp(argv[i], "--stages");
   for (int i = 1; i + 1 < argc; ++i) {
     if (!std::strcmp(argv[i], "--runs")) runs = std::atoi(argv[i + 1]);
     if (!std::strcmp(argv[i], "--size")) size = std::atoi(argv[i + 1]);
   }
   const LoadedImage a = makeImage(size, true), b = makeImage(size, false);
+  if (stages) printStages(a, b);
   std::vector<double> seconds, cpu;
   for (int i = 0; i <= runs; ++i) {
     const auto t0 = std::chrono::steady_clock::now();

@@ -1,5 +1,8 @@
 #include "difference.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "camera/camera.h"
 
 namespace vkvr::harness {
@@ -23,14 +26,21 @@ std::vector<cv::Mat> backgroundPlanes(cv::Size size, const std::optional<Backgro
 
 cv::Mat nonBackgroundMask(const std::vector<cv::Mat>& a, const std::vector<cv::Mat>& b,
                           const std::vector<cv::Mat>& background, double tolerance) {
-  cv::Mat mask = cv::Mat::zeros(a[0].size(), CV_8U);
-  for (int k = 0; k < 3; ++k) {
-    cv::Mat da, db;
-    cv::absdiff(a[k], background[k], da);
-    cv::absdiff(b[k], background[k], db);
-    mask |= (da > tolerance);
-    mask |= (db > tolerance);
-  }
+  cv::Mat mask(a[0].size(), CV_8U);
+  // |a - background| > tolerance in float, as cv::compare does with a float
+  // image and a scalar (it converts the scalar to float).
+  const float tol = float(tolerance);
+  cv::parallel_for_(cv::Range(0, mask.rows), [&](const cv::Range& rows) {
+    for (int y = rows.start; y < rows.end; ++y) {
+      uchar* m = mask.ptr<uchar>(y);
+      std::fill(m, m + mask.cols, uchar(0));
+      for (int k = 0; k < 3; ++k) {
+        const float *pa = a[k].ptr<float>(y), *pb = b[k].ptr<float>(y), *bg = background[k].ptr<float>(y);
+        for (int x = 0; x < mask.cols; ++x)
+          if (std::abs(pa[x] - bg[x]) > tol || std::abs(pb[x] - bg[x]) > tol) m[x] = 255;
+      }
+    }
+  });
   return mask;
 }
 

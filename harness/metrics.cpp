@@ -87,22 +87,49 @@ Histogram histogram(const std::vector<float>& values, int bins) {
 }
 
 ColorNorms colorNorms(const std::vector<cv::Mat>& a, const std::vector<cv::Mat>& b) {
-  ColorNorms c;
-  cv::Mat d0 = a[0] - b[0], d1 = a[1] - b[1], d2 = a[2] - b[2];
-  cv::sqrt(d0.mul(d0) + d1.mul(d1) + d2.mul(d2), c.l2);
-  const cv::Mat a0 = cv::abs(d0), a1 = cv::abs(d1), a2 = cv::abs(d2);
-  c.linf = cv::max(cv::max(a0, a1), a2);
-  auto lab = [](const std::vector<cv::Mat>& p) {
-    cv::Mat rgb, out;
-    cv::merge(std::vector<cv::Mat>{p[0], p[1], p[2]}, rgb);
-    rgb = cv::max(cv::min(rgb, 1.0), 0.0);
-    cv::cvtColor(rgb, out, cv::COLOR_RGB2Lab);
-    return out;
-  };
-  cv::Mat la = lab(a), lb = lab(b), dl = la - lb;
-  std::vector<cv::Mat> ch;
-  cv::split(dl, ch);
-  cv::sqrt(ch[0].mul(ch[0]) + ch[1].mul(ch[1]) + ch[2].mul(ch[2]), c.deltaE);
+  const cv::Size size = a[0].size();
+  ColorNorms c{cv::Mat(size, CV_32F), cv::Mat(size, CV_32F), cv::Mat(size, CV_32F)};
+  // Bands of rows, in parallel, so that the CIELAB planes of a band stay in
+  // cache. cvtColor converts each row on its own, so the values are those of
+  // one conversion of the whole image; the float arithmetic is the one the
+  // whole-image matrix expressions did, in the same order.
+  constexpr int kBand = 16;
+  cv::parallel_for_(cv::Range(0, (size.height + kBand - 1) / kBand), [&](const cv::Range& bands) {
+    cv::Mat rgbA, rgbB, labA, labB;
+    for (int band = bands.start; band < bands.end; ++band) {
+      const int y0 = band * kBand, rows = std::min(kBand, size.height - y0);
+      rgbA.create(rows, size.width, CV_32FC3);
+      rgbB.create(rows, size.width, CV_32FC3);
+      for (int r = 0; r < rows; ++r) {
+        const int y = y0 + r;
+        const float *a0 = a[0].ptr<float>(y), *a1 = a[1].ptr<float>(y), *a2 = a[2].ptr<float>(y);
+        const float *b0 = b[0].ptr<float>(y), *b1 = b[1].ptr<float>(y), *b2 = b[2].ptr<float>(y);
+        float *l2 = c.l2.ptr<float>(y), *linf = c.linf.ptr<float>(y);
+        float *pa = rgbA.ptr<float>(r), *pb = rgbB.ptr<float>(r);
+        for (int x = 0; x < size.width; ++x) {
+          const float d0 = a0[x] - b0[x], d1 = a1[x] - b1[x], d2 = a2[x] - b2[x];
+          l2[x] = std::sqrt(d0 * d0 + d1 * d1 + d2 * d2);
+          linf[x] = std::max(std::max(std::abs(d0), std::abs(d1)), std::abs(d2));
+          const float va[3] = {a0[x], a1[x], a2[x]}, vb[3] = {b0[x], b1[x], b2[x]};
+          for (int k = 0; k < 3; ++k) {
+            pa[3 * x + k] = std::max(std::min(va[k], 1.0f), 0.0f);
+            pb[3 * x + k] = std::max(std::min(vb[k], 1.0f), 0.0f);
+          }
+        }
+      }
+      cv::cvtColor(rgbA, labA, cv::COLOR_RGB2Lab);
+      cv::cvtColor(rgbB, labB, cv::COLOR_RGB2Lab);
+      for (int r = 0; r < rows; ++r) {
+        const float *la = labA.ptr<float>(r), *lb = labB.ptr<float>(r);
+        float* dE = c.deltaE.ptr<float>(y0 + r);
+        for (int x = 0; x < size.width; ++x) {
+          const float dl = la[3 * x] - lb[3 * x], da = la[3 * x + 1] - lb[3 * x + 1],
+                      db = la[3 * x + 2] - lb[3 * x + 2];
+          dE[x] = std::sqrt(dl * dl + da * da + db * db);
+        }
+      }
+    }
+  });
   return c;
 }
 
