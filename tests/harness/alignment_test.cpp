@@ -257,7 +257,8 @@ TEST_F(ObliqueBox, RampBendingOnAnInteriorEdgeIsGridAlignedByItsKink) {
   // SD = floor + k max(0, d), d the signed distance (px) from the projected
   // interior edge x = y = 1 of the box: linear on both sides, bending only on
   // the edge's line. Its value is not on the edge (a ramp away from it); its
-  // Laplacian is nowhere else.
+  // Laplacian is nowhere else. The line runs on past the edge's ends, off the
+  // mask, so the kink ratio is 1.58 (concentration 0.21), not more.
   cv::Mat sd = floorImage();
   const cv::Point2d u = pixel({1, 1, 0}), v = pixel({1, 1, 2});
   const cv::Point2d n = cv::Point2d(v.y - u.y, u.x - v.x) / cv::norm(v - u);
@@ -309,6 +310,7 @@ TEST(Alignment, ConcentrationTellsWhereTheRatioHasNoRoom) {
   cv::Mat even = cv::Mat::zeros(n, n, CV_32F);
   even.setTo(0.5, nonBackground);
   const Alignment spread = classifyAlignment(even, nonBackground, masks, kBenchmarkRms);
+  std::cout << "  even: concentration " << spread.concentration.grid << "\n";
   EXPECT_NEAR(spread.concentration.grid, 0.0, 0.05);
   EXPECT_NE(spread.label, AlignmentLabel::Grid);
 }
