@@ -3,8 +3,9 @@
 // projection (Shirley & Tuchman 1990: class 1, one corner inside the triangle
 // of the other three, three triangles fanned from it; class 2, two edges
 // crossing, four triangles around the crossing point), compute the thick
-// vertex's front and back depth and values, and write the triangles (12
-// vertex slots per tet, unused ones culled) for one indirect draw.
+// vertex's front and back depth and values, and write five vertices per tet:
+// the thick vertex and the hull ring (class 1 repeats its first corner), which
+// a fixed index buffer fans into four triangles, for one indexed indirect draw.
 #extension GL_GOOGLE_include_directive : require
 #include "pt_common.glsl"
 
@@ -56,6 +57,18 @@ void emit(uint slot, vec2 s, float z, vec4 f, vec4 b, float thickness, uint flag
   o.misc = vec4(thickness, uintBitsToFloat(tetIndex), uintBitsToFloat(flags | tetSplits), 0.0);
   verts[base + slot] = o;
 }
+const uint kSlots = 5u;  // vertices per tet; vk/pt_renderer.cpp's index buffer fans them
+
+// Unused slots (from `first` on) collapse to one point inside the view volume:
+// setup drops the zero-area triangles, while a vertex outside it sends every
+// triangle through lavapipe's much slower clipping path.
+void cull(uint first) {
+  PtVertex culled;
+  culled.pos = vec4(0.0, 0.0, 0.5, 1.0);
+  culled.front = culled.back = culled.misc = vec4(0.0);
+  for (uint i = first; i < kSlots; ++i) verts[base + i] = culled;
+}
+
 vec2 Sd[4];  // corners as drawn (dilated when the fragment stage reconstructs)
 void emitCorner(uint slot, int k) { emit(slot, Sd[k], Z[k], V[k], V[k], 0.0, 0u); }
 
@@ -115,23 +128,17 @@ void main() {
   uint gid = gl_GlobalInvocationID.x;
   if (gid == 0u) {  // one draw of every slot of the chunk
     uint c = cam.counts.w;
-    indirect[4u * c + 0u] = 12u * cam.counts.y;
-    indirect[4u * c + 1u] = 1u;
-    indirect[4u * c + 2u] = 0u;
-    indirect[4u * c + 3u] = 0u;
+    indirect[5u * c + 0u] = 12u * cam.counts.y;  // indices
+    indirect[5u * c + 1u] = 1u;
+    indirect[5u * c + 2u] = 0u;
+    indirect[5u * c + 3u] = 0u;
+    indirect[5u * c + 4u] = 0u;
   }
   if (gid >= cam.counts.y) return;
-  base = 12u * gid;
+  base = kSlots * gid;
   tetIndex = order[cam.counts.x + gid];
   Tet t = tets[tetIndex];
 
-  PtVertex culled;
-  // Unused slots collapse to one point inside the view volume: setup drops the
-  // zero-area triangles, while a vertex outside it sends every triangle
-  // through lavapipe's much slower clipping path.
-  culled.pos = vec4(0.0, 0.0, 0.5, 1.0);
-  culled.front = culled.back = culled.misc = vec4(0.0);
-  for (uint i = 0u; i < 12u; ++i) verts[base + i] = culled;
 
   float near = cam.depthRange.x, far = cam.depthRange.y;
   int behindNear = 0, beyondFar = 0;
@@ -142,7 +149,10 @@ void main() {
     beyondFar += Z[k] > far ? 1 : 0;
     V[k] = kTfPre != 0 ? tfLookup(t.s[k]) : vec4(t.s[k], 0.0, 0.0, 0.0);
   }
-  if (behindNear == 4 || beyondFar == 4) return;
+  if (behindNear == 4 || beyondFar == 4) {
+    cull(0u);
+    return;
+  }
   // Every scalar along a ray through the tet lies within its corner scalars:
   // when no table point does, the fragments integrate one piece each.
   float sMin = min(min(t.s.x, t.s.y), min(t.s.z, t.s.w)), sMax = max(max(t.s.x, t.s.y), max(t.s.z, t.s.w));
@@ -151,12 +161,12 @@ void main() {
     if (tfS(i) >= sMin && tfS(i) <= sMax) tetSplits = kFlagSplits;
   if (behindNear > 0) {
     // Crossing the near plane: cover the viewport; the fragment stage clips the
-    // ray segment to [near, far] (VTK drops such cells).
-    vec2 c[4] = vec2[](vec2(0.0), vec2(cam.viewport.x, 0.0), vec2(0.0, cam.viewport.y), cam.viewport.xy);
-    uint q[6] = uint[](0u, 1u, 2u, 2u, 1u, 3u);
-    for (uint i = 0u; i < 6u; ++i) {
+    // ray segment to [near, far] (VTK drops such cells). Two of the four fan
+    // triangles have zero area.
+    vec2 c[4] = vec2[](vec2(0.0), vec2(cam.viewport.x, 0.0), cam.viewport.xy, vec2(0.0, cam.viewport.y));
+    for (uint i = 0u; i < kSlots; ++i) {
       PtVertex o;
-      o.pos = vec4(2.0 * c[q[i]] / cam.viewport.xy - 1.0, 0.5, 1.0);
+      o.pos = vec4(2.0 * c[i % 4u] / cam.viewport.xy - 1.0, 0.5, 1.0);
       o.front = o.back = vec4(0.0);
       o.misc = vec4(0.0, uintBitsToFloat(tetIndex), uintBitsToFloat(kFlagClipped | tetSplits), 0.0);
       verts[base + i] = o;
@@ -192,11 +202,8 @@ void main() {
     corner[i] = 1.0;
     dilateHull(int[](a, b, c, c), 3);
     emitThick(0u, S[i], corner, perspectiveWeights(max(innerMu, 0.0) / dot(max(innerMu, 0.0), vec4(1.0))));
-    emitCorner(1u, a); emitCorner(2u, b);
-    verts[base + 3u] = verts[base + 0u];
-    emitCorner(4u, b); emitCorner(5u, c);
-    verts[base + 6u] = verts[base + 0u];
-    emitCorner(7u, c); emitCorner(8u, a);
+    emitCorner(1u, a); emitCorner(2u, b); emitCorner(3u, c);
+    verts[base + 4u] = verts[base + 1u];  // the fourth triangle has zero area
     return;
   }
   // Class 2: the two edges whose projections cross (the hull is a
@@ -222,12 +229,9 @@ void main() {
     int ring[4] = int[](a, c, b, d);
     dilateHull(ring, 4);
     emitThick(0u, S[a] + mu * (S[b] - S[a]), perspectiveWeights(m1), perspectiveWeights(m2));
-    for (int r = 0; r < 4; ++r) {
-      if (r > 0) verts[base + 3u * uint(r)] = verts[base];
-      emitCorner(3u * uint(r) + 1u, ring[r]);
-      emitCorner(3u * uint(r) + 2u, ring[(r + 1) % 4]);
-    }
+    for (int r = 0; r < 4; ++r) emitCorner(uint(r) + 1u, ring[r]);
     return;
   }
   // Otherwise the projection has no area (all corners on a line): nothing to draw.
+  cull(0u);
 }

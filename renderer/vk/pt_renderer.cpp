@@ -41,7 +41,8 @@ struct SpecConstants {
   float tauMax;
 };
 
-constexpr uint32_t kSlotsPerTet = 12;
+constexpr uint32_t kSlotsPerTet = 5;  // thick vertex + hull ring (tet_project.comp)
+constexpr uint32_t kIndicesPerTet = 12;  // four triangles fanned from the thick vertex
 constexpr uint32_t kChunkTets = 1u << 17;  // vertex buffer of 96 MiB per chunk
 
 // All volumes of the spec as one mesh: points, tets, corner scalars, topology.
@@ -316,7 +317,14 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   const uint32_t chunkTets = std::max(1u, std::min(nTets, kChunkTets));
   const uint32_t chunks = (nTets + chunkTets - 1) / chunkTets;
   Buffer vertBuf(ctx, sizeof(GpuVertex) * kSlotsPerTet * chunkTets, storage, false);
-  Buffer indirectBuf(ctx, 16 * std::max(chunks, 1u), storage | vk::BufferUsageFlagBits::eIndirectBuffer, false);
+  Buffer indirectBuf(ctx, 20 * std::max(chunks, 1u), storage | vk::BufferUsageFlagBits::eIndirectBuffer, false);
+  // Indexed: lavapipe shades each of a tet's five vertices once, not once per triangle.
+  Buffer indexBuf(ctx, 4 * kIndicesPerTet * chunkTets, vk::BufferUsageFlagBits::eIndexBuffer, true);
+  for (uint32_t t = 0; t < chunkTets; ++t) {
+    const uint32_t fan[kIndicesPerTet] = {0, 1, 2, 0, 2, 3, 0, 3, 4, 0, 4, 1};
+    for (uint32_t i = 0; i < kIndicesPerTet; ++i)
+      static_cast<uint32_t*>(indexBuf.mapped)[kIndicesPerTet * t + i] = kSlotsPerTet * t + fan[i];
+  }
 
   // Framebuffer: the background goes in first (copied per pixel, alpha holds
   // the transmittance, 1), the tets blend over it.
@@ -342,7 +350,7 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
     for (int x = 0; x < W; ++x)
       writeTexel(a.framebuffer, static_cast<char*>(pixels.mapped) + texel * (size_t(y) * W + x),
                  glm::vec4(glm::vec3(backgroundColor(spec.background, x, storedRow(y))), 1.0f));
-  st.deviceBytes = tetBuf.size + orderBuf.size + tfBuf.size + psiBuf.size + vertBuf.size + indirectBuf.size +
+  st.deviceBytes = tetBuf.size + orderBuf.size + tfBuf.size + psiBuf.size + vertBuf.size + indirectBuf.size + indexBuf.size +
                    imageReq.size + pixels.size;
 
   const SpecConstants sc{int32_t(a.integration), a.tf == TransferOrder::Pre, a.interp == Interpolation::Screen,
@@ -418,7 +426,8 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
       cb.setViewport(0, vk::Viewport(0, 0, float(W), float(H), 0, 1));
       cb.setScissor(0, scissor);
       cb.bindDescriptorSets(vk::PipelineBindPoint::eGraphics, *layout, 0, {*sets[0]}, {});
-      cb.drawIndirect(*indirectBuf.buffer, 16 * c, 1, 16);
+      cb.bindIndexBuffer(*indexBuf.buffer, 0, vk::IndexType::eUint32);
+      cb.drawIndexedIndirect(*indirectBuf.buffer, 20 * c, 1, 20);
       cb.endRenderPass();
       cb.writeTimestamp(vk::PipelineStageFlagBits::eColorAttachmentOutput, *queryPool, 4 * c + 3);
       // The next chunk's classification overwrites the vertices this draw read.
