@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <opencv2/imgproc.hpp>
 
 namespace vkvr::harness {
@@ -18,15 +20,66 @@ std::vector<float> maskedValues(const cv::Mat& image, const cv::Mat& mask) {
   return out;
 }
 
-double median(std::vector<float>& values) {
+namespace {
+
+// Order-preserving map of a float's bits to an unsigned key (negative values
+// bit-flipped), so that order statistics come from counting, not sorting.
+uint32_t orderedKey(float v) {
+  uint32_t u;
+  std::memcpy(&u, &v, sizeof u);
+  return (u & 0x80000000u) ? ~u : (u | 0x80000000u);
+}
+
+float fromOrderedKey(uint32_t k) {
+  const uint32_t u = (k & 0x80000000u) ? (k & 0x7fffffffu) : ~k;
+  float v;
+  std::memcpy(&v, &u, sizeof v);
+  return v;
+}
+
+// The values at the given ranks (0-based, ascending; each < values.size()),
+// exactly: one counting pass over the keys' high 16 bits finds each rank's
+// bucket, a second over the low 16 bits of those buckets' keys finds the value.
+// Two linear passes instead of a selection per rank.
+std::vector<float> orderStatistics(const std::vector<float>& values, const std::vector<size_t>& ranks) {
+  std::vector<size_t> high(size_t(1) << 16, 0);
+  for (float v : values) ++high[orderedKey(v) >> 16];
+  std::vector<uint32_t> bucket(ranks.size());
+  std::vector<size_t> within(ranks.size());
+  for (size_t r = 0; r < ranks.size(); ++r) {
+    size_t below = 0, b = 0;
+    while (below + high[b] <= ranks[r]) below += high[b++];
+    bucket[r] = uint32_t(b);
+    within[r] = ranks[r] - below;
+  }
+  // slot[b]: which of the (at most ranks.size()) low-bit histograms bucket b uses.
+  std::vector<int> slot(size_t(1) << 16, -1);
+  int used = 0;
+  for (uint32_t b : bucket)
+    if (slot[b] < 0) slot[b] = used++;
+  std::vector<size_t> low(size_t(used) << 16, 0);
+  for (float v : values) {
+    const uint32_t k = orderedKey(v);
+    if (const int s = slot[k >> 16]; s >= 0) ++low[(size_t(s) << 16) + (k & 0xffffu)];
+  }
+  std::vector<float> out(ranks.size());
+  for (size_t r = 0; r < ranks.size(); ++r) {
+    const size_t* count = &low[size_t(slot[bucket[r]]) << 16];
+    size_t below = 0, l = 0;
+    while (below + count[l] <= within[r]) below += count[l++];
+    out[r] = fromOrderedKey(bucket[r] << 16 | uint32_t(l));
+  }
+  return out;
+}
+
+}  // namespace
+
+double median(const std::vector<float>& values) {
   const size_t n = values.size();
   if (n == 0) return 0;
-  auto mid = values.begin() + ptrdiff_t(n / 2);
-  std::nth_element(values.begin(), mid, values.end());
-  const double upper = *mid;
-  if (n % 2) return upper;
-  const double lower = *std::max_element(values.begin(), mid);
-  return 0.5 * (lower + upper);
+  if (n % 2) return orderStatistics(values, {n / 2})[0];
+  const std::vector<float> mid = orderStatistics(values, {n / 2 - 1, n / 2});
+  return 0.5 * (double(mid[0]) + double(mid[1]));
 }
 
 AggregateMetrics aggregateMetrics(const cv::Mat& d, const cv::Mat& mask) {
@@ -49,18 +102,26 @@ AggregateMetrics aggregateMetrics(const cv::Mat& d, const cv::Mat& mask) {
   m.variance = std::max(0.0, sumSq / n - m.mean * m.mean);
   m.std = std::sqrt(m.variance);
   m.geomean = m.zero_pixels < m.n ? std::exp(sumLog / double(m.n - m.zero_pixels)) : 0.0;
-  // Mid-mean: partition so that the lowest q and highest q values sit at the ends.
+  // Mid-mean: the values of ranks q to n - q - 1. Those strictly between the
+  // two end values count in full; of the end values themselves, only as many
+  // copies as fall inside the ranks.
   const size_t q = m.n / 4;
-  if (q > 0) {
-    std::nth_element(v.begin(), v.begin() + ptrdiff_t(q), v.end());
-    std::nth_element(v.begin() + ptrdiff_t(q), v.end() - ptrdiff_t(q), v.end());
-  }
+  const std::vector<float> at = orderStatistics(v, {q, m.n - q - 1});
+  const uint32_t lowKey = orderedKey(at[0]), highKey = orderedKey(at[1]);
   double mid = 0;
-  for (size_t i = q; i < m.n - q; ++i) mid += v[i];
+  size_t below = 0, atLow = 0, above = 0, atHigh = 0;
+  for (float x : v) {
+    const uint32_t k = orderedKey(x);
+    if (k < lowKey) ++below;
+    else if (k == lowKey) ++atLow;
+    if (k > highKey) ++above;
+    else if (k == highKey) ++atHigh;
+    if (k > lowKey && k < highKey) mid += x;
+  }
+  if (lowKey == highKey) mid = double(m.n - 2 * q) * at[0];
+  else mid += double(below + atLow - q) * at[0] + double(above + atHigh - q) * at[1];
   m.midmean = mid / double(m.n - 2 * q);
-  // The middle half is already isolated; the median lies within it.
-  std::vector<float> middle(v.begin() + ptrdiff_t(q), v.end() - ptrdiff_t(q));
-  m.median = median(middle);
+  m.median = median(v);
   return m;
 }
 

@@ -27,8 +27,8 @@ struct AggregateMetrics {
 // The masked pixel values of a CV_32F image, row-major.
 std::vector<float> maskedValues(const cv::Mat& image, const cv::Mat& mask);
 
-// Median of values (reorders them); 0 for none.
-double median(std::vector<float>& values);
+// Median of values (the mean of the two middle ones for an even count); 0 for none.
+double median(const std::vector<float>& values);
 
 AggregateMetrics aggregateMetrics(const cv::Mat& d, const cv::Mat& mask);
 
