@@ -1,5 +1,8 @@
 #include "analysis.h"
 
+#include <utility>
+#include <vector>
+
 #include "difference.h"
 #include "util/error.h"
 
@@ -12,8 +15,9 @@ ChannelAnalysis analyzeChannel(const std::string& name, const cv::Mat& a, const 
   c.a = a;
   c.b = b;
   c.D = difference(a, b);
-  c.aggregate = aggregateMetrics(c.D, mask);
-  c.differenceHistogram = histogram(maskedValues(c.D, mask), 64);
+  std::vector<float> d = maskedValues(c.D, mask);
+  c.differenceHistogram = histogram(d, 64);
+  c.aggregate = aggregateMetrics(std::move(d));
   c.NF = noiseFilteredDifference(c.D, mask, options.cascade);
   c.X = noiseImage(c.D, c.NF);
   c.M_noise = M_noise(c.X, mask);

@@ -11,8 +11,16 @@ namespace vkvr::harness {
 namespace {
 void medians(const cv::Mat& benchmark, const cv::Mat& nf, const cv::Mat& mask, double& ma, double& mb,
              size_t& n) {
-  cv::Mat denoised = benchmark + nf;
-  std::vector<float> a = maskedValues(denoised, mask), b = maskedValues(benchmark, mask);
+  // The masked values of B + NF (the denoised A) and of B, in one pass.
+  std::vector<float> a, b;
+  a.reserve(size_t(cv::countNonZero(mask)));
+  b.reserve(a.capacity());
+  for (int y = 0; y < benchmark.rows; ++y) {
+    const float *pb = benchmark.ptr<float>(y), *pn = nf.ptr<float>(y);
+    const uchar* m = mask.ptr<uchar>(y);
+    for (int x = 0; x < benchmark.cols; ++x)
+      if (m[x]) a.push_back(pb[x] + pn[x]), b.push_back(pb[x]);
+  }
   n = b.size();
   ma = median(a);
   mb = median(b);

@@ -83,8 +83,11 @@ double median(const std::vector<float>& values) {
 }
 
 AggregateMetrics aggregateMetrics(const cv::Mat& d, const cv::Mat& mask) {
+  return aggregateMetrics(maskedValues(d, mask));
+}
+
+AggregateMetrics aggregateMetrics(std::vector<float> v) {
   AggregateMetrics m;
-  std::vector<float> v = maskedValues(d, mask);
   m.n = v.size();
   if (m.n == 0) return m;
   double sumSq = 0, sumLog = 0;
@@ -132,7 +135,8 @@ Histogram histogram(const std::vector<float>& values, double lo, double hi, int 
   h.counts.assign(size_t(std::max(bins, 1)), 0);
   const double scale = double(h.counts.size()) / (hi - lo);
   const long last = long(h.counts.size()) - 1;
-  for (float v : values) h.counts[size_t(std::clamp(long(std::floor((v - lo) * scale)), 0L, last))]++;
+  // Truncation, not floor: the two differ only below 0, where both clamp to bin 0.
+  for (float v : values) h.counts[size_t(std::clamp(long((v - lo) * scale), 0L, last))]++;
   return h;
 }
 

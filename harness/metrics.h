@@ -31,6 +31,8 @@ std::vector<float> maskedValues(const cv::Mat& image, const cv::Mat& mask);
 double median(const std::vector<float>& values);
 
 AggregateMetrics aggregateMetrics(const cv::Mat& d, const cv::Mat& mask);
+// The same from the masked values of d (maskedValues(d, mask)).
+AggregateMetrics aggregateMetrics(std::vector<float> values);
 
 struct Histogram {
   double lo = 0, hi = 0;  // range covered by the bins; values outside are clamped into the end bins
