@@ -1,5 +1,6 @@
 #include "analysis.h"
 
+#include <array>
 #include <utility>
 #include <vector>
 
@@ -48,18 +49,22 @@ Comparison compareImages(const LoadedImage& a, const LoadedImage& b, const Compa
                              options.backgroundTolerance);
   r.nonbackgroundPixels = size_t(cv::countNonZero(r.mask));
   const cv::Mat ca = combinedChannel(a.planes), cb = combinedChannel(b.planes);
-  // Channels are independent: two at a time on two cores. Nested
-  // parallel_for_ calls (inside the filters) then run serially in each.
-  cv::parallel_for_(cv::Range(0, 4), [&](const cv::Range& range) {
-    for (int k = range.start; k < range.end; ++k)
-      r.channels[size_t(k)] = k < 3 ? analyzeChannel(kChannelNames[size_t(k)], a.planes[size_t(k)],
-                                                     b.planes[size_t(k)], r.mask, options)
-                                    : analyzeChannel("combined", ca, cb, r.mask, options);
-  }, 4);
   const ColorNorms norms = colorNorms(a.planes, b.planes);
-  r.l2 = aggregateMetrics(norms.l2, r.mask);
-  r.linf = aggregateMetrics(norms.linf, r.mask);
-  r.deltaE = aggregateMetrics(norms.deltaE, r.mask);
+  // The channels and the colour norms' aggregates are independent: one task
+  // each, the long ones first, taken by the cores as they come free. Nested
+  // parallel_for_ calls (inside the filters) then run serially in each.
+  const std::array<std::pair<const cv::Mat*, AggregateMetrics*>, 3> normTasks = {
+      {{&norms.l2, &r.l2}, {&norms.linf, &r.linf}, {&norms.deltaE, &r.deltaE}}};
+  cv::parallel_for_(cv::Range(0, 7), [&](const cv::Range& range) {
+    for (int k = range.start; k < range.end; ++k)
+      if (k < 3)
+        r.channels[size_t(k)] =
+            analyzeChannel(kChannelNames[size_t(k)], a.planes[size_t(k)], b.planes[size_t(k)], r.mask, options);
+      else if (k == 3)
+        r.channels[3] = analyzeChannel("combined", ca, cb, r.mask, options);
+      else
+        *normTasks[size_t(k - 4)].second = aggregateMetrics(*normTasks[size_t(k - 4)].first, r.mask);
+  }, 7);
   r.specDiff = specDiff(a.attributes, b.attributes);
   return r;
 }

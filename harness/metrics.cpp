@@ -42,7 +42,9 @@ float fromOrderedKey(uint32_t k) {
 // bucket, a second over the low 16 bits of those buckets' keys finds the value.
 // Two linear passes instead of a selection per rank.
 std::vector<float> orderStatistics(const std::vector<float>& values, const std::vector<size_t>& ranks) {
-  std::vector<size_t> high(size_t(1) << 16, 0);
+  // 32-bit counts (the values come from one cv::Mat: fewer than 2^31), so
+  // that a histogram takes 256 KB of cache, not 512.
+  std::vector<uint32_t> high(size_t(1) << 16, 0);
   for (float v : values) ++high[orderedKey(v) >> 16];
   std::vector<uint32_t> bucket(ranks.size());
   std::vector<size_t> within(ranks.size());
@@ -57,14 +59,14 @@ std::vector<float> orderStatistics(const std::vector<float>& values, const std::
   int used = 0;
   for (uint32_t b : bucket)
     if (slot[b] < 0) slot[b] = used++;
-  std::vector<size_t> low(size_t(used) << 16, 0);
+  std::vector<uint32_t> low(size_t(used) << 16, 0);
   for (float v : values) {
     const uint32_t k = orderedKey(v);
     if (const int s = slot[k >> 16]; s >= 0) ++low[(size_t(s) << 16) + (k & 0xffffu)];
   }
   std::vector<float> out(ranks.size());
   for (size_t r = 0; r < ranks.size(); ++r) {
-    const size_t* count = &low[size_t(slot[bucket[r]]) << 16];
+    const uint32_t* count = &low[size_t(slot[bucket[r]]) << 16];
     size_t below = 0, l = 0;
     while (below + count[l] <= within[r]) below += count[l++];
     out[r] = fromOrderedKey(bucket[r] << 16 | uint32_t(l));
@@ -135,8 +137,7 @@ Histogram histogram(const std::vector<float>& values, double lo, double hi, int 
   h.counts.assign(size_t(std::max(bins, 1)), 0);
   const double scale = double(h.counts.size()) / (hi - lo);
   const long last = long(h.counts.size()) - 1;
-  // Truncation, not floor: the two differ only below 0, where both clamp to bin 0.
-  for (float v : values) h.counts[size_t(std::clamp(long((v - lo) * scale), 0L, last))]++;
+  for (float v : values) h.counts[size_t(std::clamp(long(std::floor((v - lo) * scale)), 0L, last))]++;
   return h;
 }
 
