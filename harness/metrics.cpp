@@ -111,7 +111,8 @@ AggregateMetrics aggregateMetrics(std::vector<float> v) {
   // two end values count in full; of the end values themselves, only as many
   // copies as fall inside the ranks.
   const size_t q = m.n / 4;
-  const std::vector<float> at = orderStatistics(v, {q, m.n - q - 1});
+  // The mid-mean's end values and the median's one or two middle values, in one go.
+  const std::vector<float> at = orderStatistics(v, {q, m.n - q - 1, (m.n - 1) / 2, m.n / 2});
   const uint32_t lowKey = orderedKey(at[0]), highKey = orderedKey(at[1]);
   double mid = 0;
   size_t below = 0, atLow = 0, above = 0, atHigh = 0;
@@ -126,7 +127,7 @@ AggregateMetrics aggregateMetrics(std::vector<float> v) {
   if (lowKey == highKey) mid = double(m.n - 2 * q) * at[0];
   else mid += double(below + atLow - q) * at[0] + double(above + atHigh - q) * at[1];
   m.midmean = mid / double(m.n - 2 * q);
-  m.median = median(v);
+  m.median = m.n % 2 ? double(at[3]) : 0.5 * (double(at[2]) + double(at[3]));
   return m;
 }
 

@@ -41,7 +41,7 @@ NoiseDistribution noiseDistribution(const cv::Mat& x, const cv::Mat& mask) {
   if (m2 <= 0) return r;  // constant X: no shape to speak of
   r.skewness = m3 / std::pow(m2, 1.5);
   r.excess_kurtosis = m4 / (m2 * m2) - 3.0;
-  const Histogram fine = histogram(v, 4096);
+  const Histogram fine = histogram(v, r.histogram.lo, r.histogram.hi, 4096);  // the same range, found once
   const double halfWidth = std::sqrt(3.0) * r.std;
   double below = 0;  // count of values below the current bin edge
   for (size_t i = 0; i <= fine.counts.size(); ++i) {
