@@ -4,8 +4,9 @@
 // one warm-up run, and the process CPU time per run (user + system, all
 // threads): on a machine shared with other jobs, wall time measures the
 // load, CPU time / cores is what an idle machine would take.
-// --stages also prints each stage's thread CPU time, run once serially on one
-// channel (R) as analyzeChannel runs it, and the whole-image stages.
+// --stages also prints each stage's thread CPU time (least of 3 runs), run
+// serially on one channel (R) as analyzeChannel runs it, and the whole-image
+// stages.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -63,13 +64,17 @@ void printStages(const LoadedImage& a, const LoadedImage& b) {
   cv::setNumThreads(1);
   const CompareOptions o;
   auto time = [](const char* name, const std::function<void()>& stage) {
-    const double t0 = threadCpuSeconds();
-    stage();
-    std::printf("  %-28s %7.1f ms\n", name, 1e3 * (threadCpuSeconds() - t0));
+    double best = 1e30;  // the least of 3 runs: the others' load only ever adds
+    for (int run = 0; run < 3; ++run) {
+      const double t0 = threadCpuSeconds();
+      stage();
+      best = std::min(best, threadCpuSeconds() - t0);
+    }
+    std::printf("  %-28s %7.1f ms\n", name, 1e3 * best);
   };
   cv::Mat mask, D, NF, X, SD;
   ChannelAnalysis c;
-  std::printf("stages (thread CPU time, 1 thread):\n");
+  std::printf("stages (thread CPU time, 1 thread, least of 3 runs):\n");
   time("nonBackgroundMask", [&] { mask = nonBackgroundMask(a.planes, b.planes, backgroundPlanes(a.size(), {}), 0.0); });
   time("combinedChannel x2", [&] { (void)combinedChannel(a.planes), (void)combinedChannel(b.planes); });
   time("colorNorms", [&] { (void)colorNorms(a.planes, b.planes); });
