@@ -83,6 +83,10 @@ void checkSupported(const Spec& spec, const Approximations& a) {
     throw InputError(src, "/renderer/approximations/tf",
                      "preint:N indexes its table by the scalar and needs tf=post; with tf=pre use integration=exact, "
                      "psi:N, average or gouraud");
+  if (a.integration == Integration::PreIntegrated && a.quantizeVertexColors)
+    throw InputError(src, "/renderer/approximations/integration",
+                     "preint:N tabulates float colours and cannot reproduce preset=vtk's 8-bit vertex colours; "
+                     "drop preset=vtk or use integration=exact, psi:N, average or gouraud");
   if (a.integration == Integration::PreIntegrated && a.opacity == OpacityModel::Linear)
     throw InputError(src, "/renderer/approximations/opacity",
                      "preint:N tabulates the exp opacity model; use opacity=exp with preint:N");

@@ -310,6 +310,8 @@ TEST(PtRenderer, RefusesWhatItCannotDraw) {
   const auto vols = bendingScene(1);
   EXPECT_THROW(renderPt(spec, vols, approx({{"integration", "preint:64"}, {"tf", "pre"}})), InputError);
   EXPECT_THROW(renderPt(spec, vols, approx({{"integration", "preint:64"}, {"opacity", "linear"}})), InputError);
+  EXPECT_THROW(renderPt(spec, vols, approx({{"preset", "vtk"}, {"integration", "preint:64"}, {"tf", "post"}})),
+               InputError);
   spec.transfer_function.points.clear();
   EXPECT_THROW(renderPt(spec, vols), InputError);
 }
