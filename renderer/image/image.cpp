@@ -255,15 +255,28 @@ ImageFile readExr(const std::filesystem::path& file) {
 
     if (!in.isComplete())
       throw InputError(file.string(), "pixel data", "file is truncated or incomplete");
-    result.image = ImageRGBA(int(w), int(h));
-    Imf::FrameBuffer fb;
-    const size_t rowStride = size_t(w) * 4 * sizeof(float);
-    char* base = reinterpret_cast<char*>(result.image.rgba.data()) -
-                 (int64_t(dw.min.x) * 4 * int64_t(sizeof(float))) - int64_t(dw.min.y) * int64_t(rowStride);
-    // A missing A channel is filled with the slice's fill value, 1.
-    addSlices(fb, base, kChannelNames, 4, rowStride);
-    in.setFrameBuffer(fb);
-    in.readPixels(dw.min.y, dw.max.y);
+    // Read in bands of 256 lines (a whole number of chunks for every
+    // compression), growing the image as they decode: a few-KB file whose
+    // offset table claims 2^28 pixels then fails in its first band, not after
+    // a 4 GB allocation.
+    ImageRGBA& image = result.image;
+    image.width = int(w);
+    image.height = int(h);
+    const size_t rowFloats = size_t(w) * 4, rowStride = rowFloats * sizeof(float);
+    for (int64_t y0 = dw.min.y; y0 <= dw.max.y; y0 += 256) {
+      const int64_t y1 = std::min<int64_t>(dw.max.y, y0 + 255);
+      const size_t needed = size_t(y1 - dw.min.y + 1) * rowFloats;
+      if (needed > image.rgba.capacity())  // doubling, but ending at exactly the image's size
+        image.rgba.reserve(std::min(size_t(h) * rowFloats, std::max(needed, 2 * image.rgba.capacity())));
+      image.rgba.resize(needed, 0.0f);
+      Imf::FrameBuffer fb;
+      char* base = reinterpret_cast<char*>(image.rgba.data()) -
+                   (int64_t(dw.min.x) * 4 * int64_t(sizeof(float))) - int64_t(dw.min.y) * int64_t(rowStride);
+      // A missing A channel is filled with the slice's fill value, 1.
+      addSlices(fb, base, kChannelNames, 4, rowStride);
+      in.setFrameBuffer(fb);
+      in.readPixels(int(y0), int(y1));
+    }
     for (auto it = header.begin(); it != header.end(); ++it)
       if (const auto* s = dynamic_cast<const Imf::StringAttribute*>(&it.attribute()))
         result.attributes[it.name()] = s->value();

@@ -1,6 +1,7 @@
 #include "image/image.h"
 
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 
 #include <cstdint>
 #include <cstring>
@@ -134,6 +135,37 @@ TEST(Exr, RoundTripKeepsPixelsAndAttributesBitForBit) {
   for (const auto& e : fs::directory_iterator(file.parent_path()))
     if (e.path().filename().string().rfind("round.exr", 0) == 0) ++files;
   EXPECT_EQ(1, files);
+}
+
+// readExr reads 256 lines at a time: a tall image crosses several bands.
+TEST(Exr, TallImageRoundTripsAcrossReadBands) {
+  const fs::path file = tempDir() / "tall.exr";
+  const ImageRGBA img = testImage(5, 777);
+  writeExr(file, img, {});
+  const vkvr::ImageFile back = vkvr::readExr(file);
+  expectBitwiseEqual(img, back.image);
+  EXPECT_EQ(back.image.rgba.size(), back.image.rgba.capacity());  // grown to exactly the image
+}
+
+// A 10 KB file whose offset table is valid for a 4096 x 65536 DWAB image (256
+// chunks of 256 lines, all pointing at one garbage chunk): refused when the
+// first band fails to decode, having allocated one band, not 4 GB.
+TEST(Exr, HugeWindowWithUndecodableChunksIsAnInputError) {
+  HandBuiltExr exr;
+  exr.height = 256;  // chunks written
+  exr.header[1].value = std::string(1, '\x09');  // DWAB_COMPRESSION, 256 lines per chunk
+  exr.header[2].value = HandBuiltExr::box(0, 0, 4095, 65535);
+  exr.header[3].value = exr.header[2].value;
+  const fs::path file = exr.write("dwab.exr");
+  try {
+    vkvr::readExr(file);
+    ADD_FAILURE() << "accepted";
+  } catch (const vkvr::InputError& e) {
+    EXPECT_EQ(file.string(), e.file());
+  }
+  rusage usage{};
+  ::getrusage(RUSAGE_SELF, &usage);
+  EXPECT_LT(usage.ru_maxrss, 1L << 20) << "peak RSS (KB): the 4 GB image was allocated";
 }
 
 TEST(Exr, TruncatedFileIsInputErrorNamingTheFile) {
