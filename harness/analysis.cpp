@@ -48,22 +48,24 @@ Comparison compareImages(const LoadedImage& a, const LoadedImage& b, const Compa
   r.mask = nonBackgroundMask(a.planes, b.planes, backgroundPlanes(r.size, options.background),
                              options.backgroundTolerance);
   r.nonbackgroundPixels = size_t(cv::countNonZero(r.mask));
-  const cv::Mat ca = combinedChannel(a.planes), cb = combinedChannel(b.planes);
   const ColorNorms norms = colorNorms(a.planes, b.planes);
   // The channels and the colour norms' aggregates are independent: one task
-  // each, the long ones first, taken by the cores as they come free. Nested
-  // parallel_for_ calls (inside the filters) then run serially in each.
+  // each, the long ones first (combined, which also forms its planes, then R,
+  // G, B), taken by the cores as they come free. Nested parallel_for_ calls
+  // (inside the filters) then run serially in each.
   const std::array<std::pair<const cv::Mat*, AggregateMetrics*>, 3> normTasks = {
       {{&norms.l2, &r.l2}, {&norms.linf, &r.linf}, {&norms.deltaE, &r.deltaE}}};
   cv::parallel_for_(cv::Range(0, 7), [&](const cv::Range& range) {
-    for (int k = range.start; k < range.end; ++k)
-      if (k < 3)
-        r.channels[size_t(k)] =
-            analyzeChannel(kChannelNames[size_t(k)], a.planes[size_t(k)], b.planes[size_t(k)], r.mask, options);
-      else if (k == 3)
-        r.channels[3] = analyzeChannel("combined", ca, cb, r.mask, options);
-      else
-        *normTasks[size_t(k - 4)].second = aggregateMetrics(*normTasks[size_t(k - 4)].first, r.mask);
+    for (int task = range.start; task < range.end; ++task)
+      if (task == 0) {
+        r.channels[3] = analyzeChannel("combined", combinedChannel(a.planes), combinedChannel(b.planes), r.mask,
+                                       options);
+      } else if (task < 4) {
+        const size_t k = size_t(task - 1);
+        r.channels[k] = analyzeChannel(kChannelNames[k], a.planes[k], b.planes[k], r.mask, options);
+      } else {
+        *normTasks[size_t(task - 4)].second = aggregateMetrics(*normTasks[size_t(task - 4)].first, r.mask);
+      }
   }, 7);
   r.specDiff = specDiff(a.attributes, b.attributes);
   return r;
