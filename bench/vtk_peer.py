@@ -86,9 +86,11 @@ def vkvr_frame(method, bench, spec, size):
     if run.returncode != 0:
         sys.stderr.write("failed: %s\n%s" % (bench, run.stderr))
         sys.exit(1)
-    # pt_bench's row: spec size tets frame_ms tets/s sort classify raster readback dev_MiB rss_MiB
-    row = run.stdout.splitlines()[-1].split()
-    return {"seconds": float(row[3]) * 1e-3, "tets": int(row[2]), "peak_rss_mb": float(row[10])}
+    # pt_bench prints a header line of column names and one row per size.
+    lines = run.stdout.splitlines()
+    header = next(line.split() for line in lines if line.split()[:2] == ["spec", "size"])
+    row = dict(zip(header, lines[-1].split()))
+    return {"seconds": float(row["frame_ms"]) * 1e-3, "tets": int(row["tets"]), "peak_rss_mb": float(row["rss_MiB"])}
 
 
 def main(argv):
