@@ -21,7 +21,7 @@ echo "== harness: PT against the benchmark"
 $harness compare "$out/spx_pt.exr" "$out/spx_exact.exr" --spec specs/spx.json \
   --json "$out/compare.json" --report "$out/report"
 echo "== approximation study on SPX"
-$vkvr study specs/spx.json --sweep integration=exact,psi:16,psi:64,average,gouraud \
+$vkvr study specs/spx.json --sweep integration=exact,psi:16,psi:64,preint:64,average,gouraud \
   --sweep tf=pre --sweep interp=screen --sweep framebuffer=rgba16f,rgba8 --sweep opacity=linear \
   --sweep sort=centroid,none --sweep preset=vtk --out "$out/study"
 echo "harness report: $(realpath "$out/report/index.html")"
