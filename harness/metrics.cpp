@@ -161,6 +161,10 @@ ColorNorms colorNorms(const std::vector<cv::Mat>& a, const std::vector<cv::Mat>&
   // one conversion of the whole image; the float arithmetic is the one the
   // whole-image matrix expressions did, in the same order.
   constexpr int kBand = 16;
+  // OpenCV builds its CIELAB tables on the first conversion; built on a pool
+  // thread, LeakSanitizer reports them as leaked, so build them here first.
+  cv::Mat lab;
+  cv::cvtColor(cv::Mat(1, 1, CV_32FC3, cv::Scalar::all(0.5)), lab, cv::COLOR_RGB2Lab);
   cv::parallel_for_(cv::Range(0, (size.height + kBand - 1) / kBand), [&](const cv::Range& bands) {
     cv::Mat rgbA, rgbB, labA, labB;
     for (int band = bands.start; band < bands.end; ++band) {
