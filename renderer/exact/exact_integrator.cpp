@@ -27,6 +27,7 @@ struct ThreadState {
   std::vector<TetSegment> segments;
   std::vector<Piece> pieces;
   std::vector<double> fractions, events;
+  std::vector<TransferFunction::LinearPiece> linear;
   std::vector<size_t> active;
   std::vector<PieceLight> lights;
   RayWalker::Counters counters;
@@ -78,19 +79,12 @@ class RayIntegrator {
       s1 = seg.sFront + ds * (tMax - seg.tFront);
       t1 = tMax;
     }
-    ts.fractions.clear();
-    tf_.splitInterval(s0, s1, ts.fractions);
-    double ta = t0, sa = s0;
-    for (size_t k = 0; k <= ts.fractions.size(); ++k) {
-      const bool last = k == ts.fractions.size();
-      const double f = last ? 1.0 : ts.fractions[k];
-      const double tb = last ? t1 : t0 + f * (t1 - t0), sb = last ? s1 : s0 + f * (s1 - s0);
-      if (tb > ta) {
-        const TransferFunction::Ends e = tf_.evaluatePiece(sa, sb);
-        ts.pieces.push_back({ta, tb, e.atLo.extinction, e.atHi.extinction, e.atLo.color, e.atHi.color});
-      }
-      ta = tb;
-      sa = sb;
+    tf_.linearPieces(s0, s1, ts.fractions, ts.linear);
+    for (const TransferFunction::LinearPiece& p : ts.linear) {
+      const double ta = p.f0 == 0.0 ? t0 : t0 + p.f0 * (t1 - t0), tb = p.f1 == 1.0 ? t1 : t0 + p.f1 * (t1 - t0);
+      if (tb > ta)
+        ts.pieces.push_back({ta, tb, p.ends.atLo.extinction, p.ends.atHi.extinction, p.ends.atLo.color,
+                             p.ends.atHi.color});
     }
   }
 

@@ -12,26 +12,18 @@ PieceLight segmentLight(const TransferFunction& tf, OpticalModel model, Glow glo
   PieceLight total;
   if (!(length > 0)) return total;
   thread_local std::vector<double> fractions;
-  fractions.clear();
-  tf.splitInterval(sFront, sBack, fractions);
-  fractions.push_back(1.0);
-  double fa = 0.0, sa = sFront;
-  for (const double fb : fractions) {  // front to back
-    const double sb = fb == 1.0 ? sBack : sFront + fb * (sBack - sFront);
-    if (fb > fa) {
-      const TransferFunction::Ends e = tf.evaluatePiece(sa, sb);
-      RayPiece piece;
-      piece.length = length * (fb - fa);
-      piece.tauFront = e.atLo.extinction;
-      piece.tauBack = e.atHi.extinction;
-      piece.colorFront = e.atLo.color;
-      piece.colorBack = e.atHi.color;
-      const PieceLight light = integratePiece(piece, model, glow);
-      total.emitted += total.transmittance * light.emitted;
-      total.transmittance *= light.transmittance;
-    }
-    fa = fb;
-    sa = sb;
+  thread_local std::vector<TransferFunction::LinearPiece> pieces;
+  tf.linearPieces(sFront, sBack, fractions, pieces);
+  for (const TransferFunction::LinearPiece& p : pieces) {  // front to back
+    RayPiece piece;
+    piece.length = length * (p.f1 - p.f0);
+    piece.tauFront = p.ends.atLo.extinction;
+    piece.tauBack = p.ends.atHi.extinction;
+    piece.colorFront = p.ends.atLo.color;
+    piece.colorBack = p.ends.atHi.color;
+    const PieceLight light = integratePiece(piece, model, glow);
+    total.emitted += total.transmittance * light.emitted;
+    total.transmittance *= light.transmittance;
   }
   return total;
 }

@@ -4,7 +4,7 @@
 // so that a renderer looks it up instead of integrating per fragment.
 //
 // Every entry is the exact segment integral: the scalar interval split at the
-// transfer function's breakpoints (TransferFunction::splitInterval, as the
+// transfer function's breakpoints (TransferFunction::linearPieces, as the
 // exact CPU integrator does), each piece integrated by integratePiece
 // (optics.h), the pieces composited. Device-independent; method pt uploads it
 // (preint:N) and shaders/preint.glsl is the GLSL twin of lookup().

@@ -61,4 +61,20 @@ void TransferFunction::splitInterval(double s0, double s1, std::vector<double>& 
   if (s1 < s0) std::reverse(fractions.begin() + static_cast<std::ptrdiff_t>(start), fractions.end());
 }
 
+void TransferFunction::linearPieces(double s0, double s1, std::vector<double>& fractions,
+                                    std::vector<LinearPiece>& pieces) const {
+  pieces.clear();
+  fractions.clear();
+  splitInterval(s0, s1, fractions);
+  double fa = 0.0, sa = s0;
+  for (size_t k = 0; k <= fractions.size(); ++k) {
+    const bool last = k == fractions.size();
+    const double fb = last ? 1.0 : fractions[k];
+    const double sb = last ? s1 : s0 + fb * (s1 - s0);
+    if (fb > fa) pieces.push_back({fa, fb, sa, sb, evaluatePiece(sa, sb)});
+    fa = fb;
+    sa = sb;
+  }
+}
+
 }  // namespace vkvr

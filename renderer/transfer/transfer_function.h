@@ -43,6 +43,17 @@ class TransferFunction {
   // ascending, at which s0 + f (s1 - s0) is a breakpoint.
   void splitInterval(double s0, double s1, std::vector<double>& fractions) const;
 
+  // The interval from s0 to s1 cut at those breakpoints into the pieces on
+  // which the table is linear, in order from s0: each piece's fractions of the
+  // interval (f0 < f1; 0 and 1 at the ends), its end scalars (s1 itself at
+  // the end) and the table's values there. fractions is scratch.
+  struct LinearPiece {
+    double f0, f1;
+    double s0, s1;
+    Ends ends;
+  };
+  void linearPieces(double s0, double s1, std::vector<double>& fractions, std::vector<LinearPiece>& pieces) const;
+
  private:
   // The table piece governing values just above s (index of the last entry
   // with s_i <= s; -1 below the table).

@@ -71,6 +71,28 @@ TEST(TransferFunction, SplitsAnIntervalAtEveryInteriorBreakpointInEitherDirectio
   EXPECT_TRUE(f.empty());
 }
 
+TEST(TransferFunction, LinearPiecesCoverTheIntervalFromItsStart) {
+  const TransferFunction tf(kTable);
+  std::vector<double> scratch;
+  std::vector<TransferFunction::LinearPiece> p;
+  tf.linearPieces(3, -1, scratch, p);  // descending: pieces from s0 = 3 down to s1 = -1
+  ASSERT_EQ(p.size(), 4u);
+  const double f[5] = {0, 0.25, 0.5, 0.75, 1}, s[5] = {3, 2, 1, 0, -1};
+  for (size_t k = 0; k < 4; ++k) {
+    EXPECT_EQ(p[k].f0, f[k]);
+    EXPECT_EQ(p[k].f1, f[k + 1]);
+    EXPECT_EQ(p[k].s0, s[k]);
+    EXPECT_EQ(p[k].s1, s[k + 1]);
+    const TransferFunction::Ends e = tf.evaluatePiece(s[k], s[k + 1]);
+    EXPECT_EQ(p[k].ends.atLo.extinction, e.atLo.extinction);
+    EXPECT_EQ(p[k].ends.atHi.extinction, e.atHi.extinction);
+  }
+  tf.linearPieces(1.5, 1.5, scratch, p);  // a constant scalar: one piece, the whole interval
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_EQ(p[0].f0, 0.0);
+  EXPECT_EQ(p[0].f1, 1.0);
+}
+
 TEST(TransferFunction, SingleEntryIsConstant) {
   const TransferFunction tf(table({{0.5, {0.2, 0.4, 0.6}, 2.0}}));
   EXPECT_EQ(tf.evaluate(-1).extinction, 2.0);
