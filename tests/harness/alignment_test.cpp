@@ -43,6 +43,24 @@ cv::Mat footprint(const Camera& camera, double side) {
   return m;
 }
 
+// The box [0,c]^3 of c^3 unit cubes, s = x, seen obliquely in n x n pixels,
+// with its footprint and alignment masks.
+struct CubeGrid {
+  Spec spec;
+  std::vector<Volume> volumes;
+  cv::Mat nonBackground;
+  AlignmentMasks masks;
+};
+CubeGrid cubeGrid(int c, int n) {
+  CubeGrid g;
+  const double half = 0.5 * c;
+  g.spec = orthographicSpec({half, half, half}, {0.9, 0.55, 1.7}, double(c), n, n, {0.2, 1, 0});
+  g.volumes = {kuhnBox(c, [](const glm::dvec3& p) { return p.x; })};
+  g.nonBackground = footprint(Camera(g.spec.view, g.spec.image), double(c));
+  g.masks = alignmentMasks(g.spec, g.volumes, g.nonBackground);
+  return g;
+}
+
 // The box [0,2]^3 of 2^3 cubes (48 tets), seen obliquely so that no family of
 // projected edges runs along rows or columns; s = x + 2y.
 struct ObliqueBox : ::testing::Test {
@@ -240,10 +258,7 @@ TEST(Alignment, DenseMeshMakesTheGridScoreUninformative) {
   // 8^3 cubes in 96 x 96 pixels: the edge mask covers nearly everything, so
   // even |SD| exactly on the edges cannot be told from |SD| everywhere.
   constexpr int n = 96;
-  const Spec spec = orthographicSpec({4, 4, 4}, {0.9, 0.55, 1.7}, 8.0, n, n, {0.2, 1, 0});
-  const std::vector<Volume> volumes{kuhnBox(8, [](const glm::dvec3& p) { return p.x; })};
-  const cv::Mat nonBackground = footprint(Camera(spec.view, spec.image), 8.0);
-  const AlignmentMasks masks = alignmentMasks(spec, volumes, nonBackground);
+  const auto [spec, volumes, nonBackground, masks] = cubeGrid(8, n);
   cv::Mat sd = cv::Mat::zeros(n, n, CV_32F);
   sd.setTo(0.5, masks.grid);
   const Alignment a = classifyAlignment(sd, nonBackground, masks, kBenchmarkRms);
@@ -293,10 +308,7 @@ TEST(Alignment, ConcentrationTellsWhereTheRatioHasNoRoom) {
   // of each window, so |SD| wholly on the edges scores a ratio below 1.5 but a
   // concentration near 1; |SD| spread evenly has concentration 0.
   constexpr int n = 320;
-  const Spec spec = orthographicSpec({2, 2, 2}, {0.9, 0.55, 1.7}, 4.0, n, n, {0.2, 1, 0});
-  const std::vector<Volume> volumes{kuhnBox(4, [](const glm::dvec3& p) { return p.x; })};
-  const cv::Mat nonBackground = footprint(Camera(spec.view, spec.image), 4.0);
-  const AlignmentMasks masks = alignmentMasks(spec, volumes, nonBackground);
+  const auto [spec, volumes, nonBackground, masks] = cubeGrid(4, n);
   cv::Mat sd = cv::Mat::zeros(n, n, CV_32F);
   sd.setTo(0.5, masks.grid & nonBackground);
   const Alignment on = classifyAlignment(sd, nonBackground, masks, kBenchmarkRms);
