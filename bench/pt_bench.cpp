@@ -101,6 +101,8 @@ int main(int argc, char** argv) {
                     (long long)last.stats.tets, frame, median(cpu), last.stats.tets / (frame * 1e-3), median(sort), median(classify),
                     median(raster), median(readback), last.stats.deviceBytes / 1048576.0, peakRssMiB());
         if (last.stats.cyclesBroken) std::printf("  (%lld visibility cycles broken)\n", (long long)last.stats.cyclesBroken);
+        std::printf("  %lld tets cover no sample point; %lld drawn by the simple-tet pipeline; %lld draws\n",
+                    (long long)last.stats.culledTets, (long long)last.stats.simpleTets, (long long)last.stats.draws);
         if (compare && si == 0) {
           const ImageRGBA exact = renderExact(spec, volumes, ExactOptions{});
           double maxAbs = 0, sum = 0;

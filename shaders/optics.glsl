@@ -82,13 +82,20 @@ float psiK2(float m) {
   return r * r * r * (2.0 - r * (12.0 - 24.0 * r));
 }
 
-// 8-point Gauss-Legendre on [0, 1]. For optical depths up to 1 the integrand
-// exp(-O) is entire and tame, so the rule is exact to float precision and,
-// unlike the closed forms, nothing cancels (as in optics.cpp's small-depth regime).
-const float kGaussX[8] = float[](0.0198550718, 0.1016667613, 0.2372337950, 0.4082826788,
-                                 0.5917173212, 0.7627662050, 0.8983332387, 0.9801449282);
-const float kGaussW[8] = float[](0.0506142681, 0.1111905172, 0.1568533229, 0.1813418917,
-                                 0.1813418917, 0.1568533229, 0.1111905172, 0.0506142681);
+// Gauss-Legendre rules on [0, 1], 5 points then 8 points. For optical depths
+// up to 1 the integrand exp(-O) (times linear colour and tau) is entire and
+// tame, so 5 points are exact to float precision (absolute error of a piece,
+// worst of 3000 random ones with colour in [0, 1]: 5.4e-9) and, unlike the
+// closed forms, nothing cancels (as in optics.cpp's small-depth regime); 8
+// points serve g = c up to depth 8. Fixed rules, unrolled: on lavapipe a loop
+// of varying length over a table of rules cost more than the 8 points.
+const float kGaussX[13] = float[](
+    0.0469100770, 0.2307653449, 0.5000000000, 0.7692346551, 0.9530899230,
+    0.0198550718, 0.1016667613, 0.2372337950, 0.4082826788, 0.5917173212, 0.7627662050, 0.8983332387, 0.9801449282);
+const float kGaussW[13] = float[](
+    0.1184634425, 0.2393143352, 0.2844444444, 0.2393143352, 0.1184634425,
+    0.0506142681, 0.1111905172, 0.1568533229, 0.1813418917, 0.1813418917, 0.1568533229, 0.1111905172, 0.0506142681);
+const int kGauss5 = 0, kGauss8 = 5;
 const float kSmallDepth = 1.0;
 const float kGaussDepthWvg = 8.0;
 
@@ -101,7 +108,7 @@ float depthFromFront(float a, float b, float x) { return b * x + 0.5 * (a - b) *
 float psi(float a, float b) {
   if (max(a, b) <= kSmallDepth) {
     float sum = 0.0;
-    for (int i = 0; i < 8; ++i) sum += kGaussW[i] * exp(-depthFromFront(a, b, kGaussX[i]));
+    for (int i = kGauss5; i < kGauss5 + 5; ++i) sum += kGaussW[i] * exp(-depthFromFront(a, b, kGaussX[i]));
     return sum;
   }
   float d = 0.5 * (b - a);
@@ -159,6 +166,25 @@ vec2 powerMoments(float A, float B, float T) {
   return m;
 }
 
+// The emission integral over a piece of length L by the Gauss rule of `count`
+// nodes from `first`, with optical depths a = tauBack*L, b = tauFront*L.
+vec3 gaussEmission(int first, int count, float L, float tauFront, float tauBack, vec3 cFront, vec3 cBack, int glow) {
+  float a = tauBack * L, b = tauFront * L;
+  vec3 e = vec3(0.0);
+  for (int i = first; i < first + count; ++i) {
+    float x = kGaussX[i];
+    vec3 g = glow == kGlowWilliamsMax ? mix(cFront, cBack, x) * mix(tauFront, tauBack, x) : mix(cFront, cBack, x);
+    e += kGaussW[i] * g * exp(-depthFromFront(a, b, x));
+  }
+  return L * e;
+}
+
+// absorption_emission, max(tau) * L <= kSmallDepth: the emission itself by
+// the 5-point rule, where 1 - Psi would cancel.
+vec4 thinPiece(float L, float tauFront, float tauBack, vec3 cFront, vec3 cBack, int glow) {
+  return vec4(gaussEmission(kGauss5, 5, L, tauFront, tauBack, cFront, cBack, glow), exp(-0.5 * L * (tauFront + tauBack)));
+}
+
 vec4 integratePiece(float L, float tauFront, float tauBack, vec3 cFront, vec3 cBack, int model, int glow) {
   if (model == kAbsorptionOnly) return vec4(0.0, 0.0, 0.0, exp(-0.5 * L * (tauFront + tauBack)));
   if (model == kEmissionOnly) {
@@ -168,19 +194,13 @@ vec4 integratePiece(float L, float tauFront, float tauBack, vec3 cFront, vec3 cB
     return vec4(e, 1.0);
   }
   float a = tauBack * L, b = tauFront * L;
+  if (max(a, b) <= kSmallDepth) return thinPiece(L, tauFront, tauBack, cFront, cBack, glow);
   float T = exp(-0.5 * (a + b));
-  // Thin: integrate the emission itself, 1 - Psi would cancel. For g = c the
-  // rule also serves up to depth 8 (error 1.7e-23 * 8^16 ~ 5e-9, optics.cpp's
-  // bound), where powerMoments' recurrence would lose max(A,B)/|B-A| in float.
-  if (max(a, b) <= (glow == kGlowWilliamsMax ? kSmallDepth : kGaussDepthWvg)) {
-    vec3 e = vec3(0.0);
-    for (int i = 0; i < 8; ++i) {
-      float x = kGaussX[i];
-      vec3 g = glow == kGlowWilliamsMax ? mix(cFront, cBack, x) * mix(tauFront, tauBack, x) : mix(cFront, cBack, x);
-      e += kGaussW[i] * g * exp(-depthFromFront(a, b, x));
-    }
-    return vec4(L * e, T);
-  }
+  // For g = c the 8-point rule also serves up to depth 8 (error 1.7e-23 * 8^16
+  // ~ 5e-9, optics.cpp's bound), where powerMoments' recurrence would lose
+  // max(A,B)/|B-A| in float.
+  if (glow == kGlowWilhelmsVanGelder && max(a, b) <= kGaussDepthWvg)
+    return vec4(gaussEmission(kGauss8, 8, L, tauFront, tauBack, cFront, cBack, glow), T);
   if (glow == kGlowWilhelmsVanGelder) {
     // g = c linear: L (c_f (M0 - M1) + c_b M1), two non-negative terms (e^{-O}
     // falls with x, so M1 <= M0 / 2).

@@ -12,6 +12,11 @@ layout(location = 3) noperspective in vec4 backN;
 layout(location = 4) noperspective in float thicknessN;
 layout(location = 5) flat in uint tetIndex;
 layout(location = 6) flat in uint flags;
+layout(location = 7) flat in vec4 belowValue;  // kAffineRegions: the table's lines around breakpoint
+layout(location = 8) flat in vec4 belowSlope;
+layout(location = 9) flat in vec4 aboveValue;
+layout(location = 10) flat in vec4 aboveSlope;
+layout(location = 11) flat in float breakpoint;
 
 layout(location = 0) out vec4 outColor;
 
@@ -60,8 +65,29 @@ bool reconstruct(out float L, out vec4 vf, out vec4 vb) {
   return true;
 }
 
+vec4 line(float s, bool above) {
+  return above ? aboveValue + (s - breakpoint) * aboveSlope : belowValue + (s - breakpoint) * belowSlope;
+}
+
+// kSimpleTets with kAffineRegions: the segment from scalar sb (back)
+// to sf (front) on the lines of the table, as the piece on each side of the
+// breakpoint when it crosses it (average keeps one piece: its means are of the
+// table's values at the two ends). Written without branches around the pieces
+// (lavapipe would run both sides): the back piece is empty unless it crosses.
+vec4 lineSegment(float L, float sf, float sb, bool hasBreakpoint) {
+  bool crosses = hasBreakpoint && kIntegration != 3 && (sf - breakpoint) * (sb - breakpoint) < 0.0;
+  bool middleAbove = 0.5 * (sf + sb) >= breakpoint;  // the region tfRegion gives the segment's middle
+  bool frontAbove = crosses ? sf > breakpoint : kIntegration == 3 ? sf >= breakpoint : middleAbove;
+  bool cutAbove = crosses ? frontAbove : kIntegration == 3 ? sb >= breakpoint : middleAbove;
+  float cut = crosses ? breakpoint : sb;
+  float frontL = crosses ? L * (sf - breakpoint) / (sf - sb) : L;
+  vec4 nearer = integrateSegment(frontL, line(sf, frontAbove), line(cut, cutAbove), false, true);
+  vec4 behind = integrateSegment(L - frontL, line(breakpoint, !frontAbove), line(sb, !frontAbove), false, true);
+  return over(nearer, behind);
+}
+
 void main() {
-  bool clipped = (flags & kFlagClipped) != 0u;
+  bool clipped = kSimpleTets == 0 && (flags & kFlagClipped) != 0u;
   if (kIntegration == 4 && !clipped) {
     vec4 g = kInterpScreen != 0 ? frontN : frontS;  // rgb emitted, alpha
     outColor = vec4(g.rgb, 1.0 - g.a);
@@ -83,7 +109,10 @@ void main() {
     vec4 m = 0.5 * (f + b);
     seg = piece(L, m.a, m.a, m.rgb, m.rgb);
   } else {
-    seg = integrateSegment(L, vf, vb, (flags & kFlagSplits) != 0u);
+    // The other pipeline keeps the table walk: its code is already large, and
+    // more inlined pieces beside it multiply LLVM's compile time on lavapipe.
+    if (kSimpleTets != 0 && kAffineRegions) seg = lineSegment(L, vf.x, vb.x, (flags & kFlagBreakpoint) != 0u);
+    else seg = integrateSegment(L, vf, vb, (flags & kFlagSplits) != 0u, false);
   }
   outColor = seg;
 }

@@ -14,6 +14,11 @@ layout(location = 3) noperspective out vec4 backN;
 layout(location = 4) noperspective out float thicknessN;
 layout(location = 5) flat out uint tetIndex;
 layout(location = 6) flat out uint flags;
+layout(location = 7) flat out vec4 belowValue;
+layout(location = 8) flat out vec4 belowSlope;
+layout(location = 9) flat out vec4 aboveValue;
+layout(location = 10) flat out vec4 aboveSlope;
+layout(location = 11) flat out float breakpoint;
 
 void main() {
   PtVertex v = verts[gl_VertexIndex];
@@ -23,4 +28,9 @@ void main() {
   thicknessN = v.misc.x;
   tetIndex = floatBitsToUint(v.misc.y);
   flags = floatBitsToUint(v.misc.z);
+  belowValue = v.belowValue;
+  belowSlope = v.belowSlope;
+  aboveValue = v.aboveValue;
+  aboveSlope = v.aboveSlope;
+  breakpoint = v.misc.w;
 }

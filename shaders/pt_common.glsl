@@ -18,11 +18,14 @@ struct PtVertex {
   vec4 pos;    // clip position
   vec4 front;  // front value: scalar in .x (tf=post), rgb+tau (tf=pre), or gouraud rgb+alpha
   vec4 back;
-  vec4 misc;   // thickness, tet index (bits), flags (bits), 0
+  vec4 misc;   // thickness, tet index (bits), flags (bits), breakpoint s* (kAffineRegions)
+  // kAffineRegions: the table below and above s* as lines, c(s) = value + (s - s*) slope.
+  vec4 belowValue, belowSlope, aboveValue, aboveSlope;
 };
 
 const uint kFlagClipped = 1u;  // the tet crosses the near plane: drawn as a full-viewport quad
 const uint kFlagSplits = 2u;   // a transfer-function point lies within the tet's corner scalars
+const uint kFlagBreakpoint = 4u;  // exactly one breakpoint s* lies there (a discontinuity counts once)
 
 layout(std430, set = 0, binding = 0) readonly buffer Tets { Tet tets[]; };
 layout(std430, set = 0, binding = 4) readonly buffer TransferTable { vec4 tf[]; };  // (s,0,0,0),(r,g,b,tau) per point
@@ -49,6 +52,22 @@ layout(constant_id = 5) const int kGlow = 0;
 layout(constant_id = 6) const int kPsiSize = 2;
 layout(constant_id = 7) const int kQuantize = 0;    // 8-bit vertex colours (preset=vtk)
 layout(constant_id = 8) const float kTauMax = 1.0;  // largest tau of the table, for 8-bit attenuation
+// The pipeline for simple tets (vk/pt_renderer.cpp decides which, per tet):
+// not crossing the near plane, at most one breakpoint within the corner
+// scalars (kAffineRegions), and, for absorption_emission, no piece deeper than
+// kSmallDepth (optics.glsl's thinPiece). On lavapipe a fragment shader runs
+// every branch it contains, taken or not, so these tets get a shader without
+// the others' code.
+layout(constant_id = 9) const int kSimpleTets = 0;
+
+// tf=post, where the fragment stage would look the table up at the front and
+// back scalars: colour and tau are affine in the scalar within each region of
+// the table, so for a tet whose corner scalars hold at most one breakpoint s*
+// tet_project.comp hands the fragments the lines below and above s* (flat),
+// and the simple-tet pipeline integrates one or two pieces without touching
+// the table; the other pipeline walks it. preint:N indexes its own table;
+// preset=vtk rounds each lookup to 8 bits, which no line reproduces.
+const bool kAffineRegions = kTfPre == 0 && kQuantize == 0 && kIntegration != 2 && kIntegration != 4;
 
 float tfS(int i) { return tf[2 * i].x; }
 vec4 tfValue(int i) { return tf[2 * i + 1]; }
@@ -99,6 +118,8 @@ vec4 piece(float L, float tauF, float tauB, vec3 cF, vec3 cB) {
     float T = exp(-0.5 * (a + b));
     float P = psiFromTable(a, b);
     r = vec4(cF * (1.0 - P) + cB * (P - T), T);
+  } else if (kSimpleTets != 0 && kModel == kAbsorptionEmission) {
+    r = thinPiece(L, tauF, tauB, cF, cB, kGlow);
   } else {
     r = integratePiece(L, tauF, tauB, cF, cB, kModel, kGlow);
   }
@@ -129,6 +150,13 @@ float nextBreakpoint(float cur, float sf) {
   return next;
 }
 
+// Region k of the table as the line c(s) = value + (s - origin) slope.
+void tfRegionLine(int k, float origin, out vec4 value, out vec4 slope) {
+  int n = int(cam.counts.z);
+  value = tfInRegion(k, origin);
+  slope = k < 0 || k >= n - 1 ? vec4(0.0) : (tfValue(k + 1) - tfValue(k)) / (tfS(k + 1) - tfS(k));
+}
+
 // The piece of the segment between scalars s0 (back) and s1 (front), both in
 // one region of the table, so that tau and colour are linear on it.
 vec4 regionPiece(float L, float sf, float sb, float s0, float s1) {
@@ -138,18 +166,18 @@ vec4 regionPiece(float L, float sf, float sb, float s0, float s1) {
 }
 
 // The segment of length L with front/back values (scalars for tf=post, rgb+tau
-// for tf=pre): vec4(emitted, transmittance). splits = false promises that no
-// table point lies within the scalars of the segment (kFlagSplits).
-vec4 integrateSegment(float L, vec4 vf, vec4 vb, bool splits) {
+// for tf=pre or when colours says so): vec4(emitted, transmittance).
+// splits = false promises that no table point lies within the scalars of the
+// segment (kFlagSplits).
+vec4 integrateSegment(float L, vec4 vf, vec4 vb, bool splits, bool colours) {
   if (!(L > 0.0)) return vec4(0.0, 0.0, 0.0, 1.0);
   if (kIntegration == 2) return preintLookup(vf.x, vb.x, L);  // tf=post only (pt_renderer.cpp)
+  colours = colours || kTfPre != 0;
   if (kIntegration == 3) {  // average: constant tau and colour from the front/back means
-    vec4 f = kTfPre != 0 ? vf : tfLookup(vf.x);
-    vec4 b = kTfPre != 0 ? vb : tfLookup(vb.x);
-    vec4 m = 0.5 * (f + b);
+    vec4 m = 0.5 * (colours ? vf + vb : tfLookup(vf.x) + tfLookup(vb.x));
     return piece(L, m.a, m.a, m.rgb, m.rgb);
   }
-  if (kTfPre != 0) return piece(L, vf.a, vb.a, vf.rgb, vb.rgb);
+  if (colours) return piece(L, vf.a, vb.a, vf.rgb, vb.rgb);
   // tf=post, exact or psi: split at every breakpoint between the back and the
   // front scalar, so that tau and colour are linear on each piece.
   float sf = vf.x, sb = vb.x;

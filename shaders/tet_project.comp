@@ -5,21 +5,24 @@
 // crossing, four triangles around the crossing point), compute the thick
 // vertex's front and back depth and values, and write five vertices per tet:
 // the thick vertex and the hull ring (class 1 repeats its first corner), which
-// a fixed index buffer fans into four triangles, for one indexed indirect draw.
+// a fixed index buffer fans into four triangles; vk/pt_renderer.cpp draws them
+// with one indexed indirect draw per run of tets that share a pipeline.
 #extension GL_GOOGLE_include_directive : require
 #include "pt_common.glsl"
 
 layout(local_size_x = 64) in;
 layout(std430, set = 0, binding = 1) readonly buffer Order { uint order[]; };
 layout(std430, set = 0, binding = 2) buffer Vertices { PtVertex verts[]; };
-layout(std430, set = 0, binding = 3) writeonly buffer Indirect { uint indirect[]; };
 
 vec3 P[4];   // corners relative to the eye
 vec2 S[4];   // framebuffer positions
 float Z[4];  // depths
 vec4 V[4];   // corner values: scalar (post) or rgb+tau (pre)
 uint tetIndex;
-uint tetSplits;  // kFlagSplits or 0
+uint tetSplits;  // kFlagSplits, kFlagBreakpoint or 0
+// kAffineRegions: the table's lines below and above the tet's breakpoint s*.
+vec4 belowValue = vec4(0.0), belowSlope = vec4(0.0), aboveValue = vec4(0.0), aboveSlope = vec4(0.0);
+float breakpoint = 0.0;
 uint base;
 
 vec2 screenOf(vec3 q, float z) {
@@ -48,13 +51,21 @@ vec4 gouraud(vec4 f, vec4 b, float thickness) {
   return vec4(seg.rgb, 1.0 - seg.a);
 }
 
+void setLines(inout PtVertex o) {
+  o.belowValue = belowValue;
+  o.belowSlope = belowSlope;
+  o.aboveValue = aboveValue;
+  o.aboveSlope = aboveSlope;
+}
+
 void emit(uint slot, vec2 s, float z, vec4 f, vec4 b, float thickness, uint flags) {
   PtVertex o;
   o.pos = clipOf(s, z);
   if (kIntegration == 4 && flags == 0u) f = b = gouraud(f, b, thickness);
   o.front = f;
   o.back = b;
-  o.misc = vec4(thickness, uintBitsToFloat(tetIndex), uintBitsToFloat(flags | tetSplits), 0.0);
+  o.misc = vec4(thickness, uintBitsToFloat(tetIndex), uintBitsToFloat(flags | tetSplits), breakpoint);
+  setLines(o);
   verts[base + slot] = o;
 }
 const uint kSlots = 5u;  // vertices per tet; vk/pt_renderer.cpp's index buffer fans them
@@ -66,6 +77,7 @@ void cull(uint first) {
   PtVertex culled;
   culled.pos = vec4(0.0, 0.0, 0.5, 1.0);
   culled.front = culled.back = culled.misc = vec4(0.0);
+  culled.belowValue = culled.belowSlope = culled.aboveValue = culled.aboveSlope = vec4(0.0);
   for (uint i = first; i < kSlots; ++i) verts[base + i] = culled;
 }
 
@@ -126,14 +138,6 @@ const int kPairs[12] = int[](0, 1, 2, 3, 0, 2, 1, 3, 0, 3, 1, 2);
 
 void main() {
   uint gid = gl_GlobalInvocationID.x;
-  if (gid == 0u) {  // one draw of every slot of the chunk
-    uint c = cam.counts.w;
-    indirect[5u * c + 0u] = 12u * cam.counts.y;  // indices
-    indirect[5u * c + 1u] = 1u;
-    indirect[5u * c + 2u] = 0u;
-    indirect[5u * c + 3u] = 0u;
-    indirect[5u * c + 4u] = 0u;
-  }
   if (gid >= cam.counts.y) return;
   base = kSlots * gid;
   tetIndex = order[cam.counts.x + gid];
@@ -156,9 +160,27 @@ void main() {
   // Every scalar along a ray through the tet lies within its corner scalars:
   // when no table point does, the fragments integrate one piece each.
   float sMin = min(min(t.s.x, t.s.y), min(t.s.z, t.s.w)), sMax = max(max(t.s.x, t.s.y), max(t.s.z, t.s.w));
-  tetSplits = 0u;
-  for (int i = 0; i < int(cam.counts.z); ++i)
-    if (tfS(i) >= sMin && tfS(i) <= sMax) tetSplits = kFlagSplits;
+  // The distinct breakpoints (table points, a discontinuity counting once)
+  // within them: the first at index `first`, the last point at it `last`.
+  int breakpoints = 0, first = -1, last = -1;
+  for (int i = 0; i < int(cam.counts.z); ++i) {
+    if (tfS(i) < sMin || tfS(i) > sMax) continue;
+    if (breakpoints == 0 || tfS(i) != tfS(last)) breakpoints++, first = i;
+    last = i;
+  }
+  tetSplits = breakpoints > 0 ? kFlagSplits : 0u;
+  if (kAffineRegions && breakpoints == 0) {
+    // One region: both lines are its line.
+    breakpoint = sMin;
+    tfRegionLine(tfRegion(0.5 * (sMin + sMax)), breakpoint, belowValue, belowSlope);
+    aboveValue = belowValue;
+    aboveSlope = belowSlope;
+  } else if (kAffineRegions && breakpoints == 1) {
+    breakpoint = tfS(first);
+    tfRegionLine(first - 1, breakpoint, belowValue, belowSlope);
+    tfRegionLine(last, breakpoint, aboveValue, aboveSlope);
+    tetSplits |= kFlagBreakpoint;
+  }
   if (behindNear > 0) {
     // Crossing the near plane: cover the viewport; the fragment stage clips the
     // ray segment to [near, far] (VTK drops such cells). Two of the four fan
@@ -168,7 +190,8 @@ void main() {
       PtVertex o;
       o.pos = vec4(2.0 * c[i % 4u] / cam.viewport.xy - 1.0, 0.5, 1.0);
       o.front = o.back = vec4(0.0);
-      o.misc = vec4(0.0, uintBitsToFloat(tetIndex), uintBitsToFloat(kFlagClipped | tetSplits), 0.0);
+      o.misc = vec4(0.0, uintBitsToFloat(tetIndex), uintBitsToFloat(kFlagClipped | tetSplits), breakpoint);
+      setLines(o);
       verts[base + i] = o;
     }
     return;

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstddef>
 #include <cstring>
+#include <iterator>
 
 #include <glm/gtc/packing.hpp>
 #include <nlohmann/json.hpp>
@@ -30,7 +32,7 @@ struct GpuTet {
   glm::vec4 s;
 };
 struct GpuVertex {
-  glm::vec4 pos, front, back, misc;
+  glm::vec4 pos, front, back, misc, belowValue, belowSlope, aboveValue, aboveSlope;
 };
 struct PushConstants {
   glm::vec4 u, v, w, window, viewport, depthRange;
@@ -39,11 +41,18 @@ struct PushConstants {
 struct SpecConstants {
   int32_t integration, tfPre, interpScreen, opacityLinear, model, glow, psiSize, quantize;
   float tauMax;
+  int32_t simpleTets;
+};
+constexpr uint32_t kSpecConstants = 10;
+struct DrawCommand {  // VkDrawIndexedIndirectCommand
+  uint32_t indexCount, instanceCount, firstIndex;
+  int32_t vertexOffset;
+  uint32_t firstInstance;
 };
 
 constexpr uint32_t kSlotsPerTet = 5;  // thick vertex + hull ring (tet_project.comp)
 constexpr uint32_t kIndicesPerTet = 12;  // four triangles fanned from the thick vertex
-constexpr uint32_t kChunkTets = 1u << 17;  // vertex buffer of 96 MiB per chunk
+constexpr uint32_t kChunkTets = 1u << 17;  // vertex buffer of 80 MiB per chunk
 
 // All volumes of the spec as one mesh: points, tets, corner scalars, topology.
 struct MergedMesh {
@@ -180,8 +189,105 @@ std::vector<float> preintegrated(const Spec& spec, const MergedMesh& mesh, int n
       .packed();
 }
 
+// Which settings have a simple-tet pipeline (pt_common.glsl's kSimpleTets):
+// those whose fragments integrate exactly, by Psi or by the average from the
+// table at the front and back.
+bool hasSimplePipeline(const Approximations& a) {
+  return !a.quantizeVertexColors && (a.integration == Integration::Exact || a.integration == Integration::Psi ||
+                                     a.integration == Integration::Average);
+}
+
+// Whether a tet may be drawn by the simple-tet pipeline: what kSimpleTets
+// promises, decided conservatively (the shaders work in float).
+class SimpleTetTest {
+ public:
+  SimpleTetTest(const Spec& spec, const Approximations& a)
+      : tfPre_(a.tf == TransferOrder::Pre),
+        thin_(spec.optical_model.model == OpticalModel::AbsorptionEmission && a.integration != Integration::Psi),
+        // optics.glsl's kSmallDepth, with a margin for float lengths.
+        thinDepth_(1.0 - 1e-3),
+        near_(spec.view.near) {
+    for (const auto& pt : spec.transfer_function.points) {
+      s_.push_back(float(pt.s));
+      tau_.push_back(pt.extinction);
+    }
+  }
+  // p: corners relative to the eye; z: their depths; s: corner scalars (as the GPU has them).
+  bool operator()(const glm::dvec3 p[4], const double z[4], const glm::vec4& s) const {
+    for (int k = 0; k < 4; ++k)
+      if (!(z[k] > near_ + 1e-5 * std::max(1.0, std::abs(near_)))) return false;  // near the near plane
+    const float lo = std::min(std::min(s.x, s.y), std::min(s.z, s.w)), hi = std::max(std::max(s.x, s.y), std::max(s.z, s.w));
+    int breakpoints = 0;  // distinct table points within [lo, hi], as tet_project.comp counts them
+    for (size_t i = 0; i < s_.size(); ++i)
+      if (s_[i] >= lo && s_[i] <= hi && (breakpoints == 0 || s_[i] != s_[i - 1])) ++breakpoints;
+    if (!tfPre_ && breakpoints > 1) return false;
+    if (!thin_) return true;
+    double diameter = 0;  // no segment through the tet is longer than its longest edge
+    for (int i = 0; i < 4; ++i)
+      for (int j = i + 1; j < 4; ++j) diameter = std::max(diameter, glm::distance(p[i], p[j]));
+    // tau along a segment is piecewise linear in the scalar (tf=post) or
+    // linear between corner values (tf=pre): its largest value is at a corner
+    // scalar or at a table point between them.
+    double tauMax = 0;
+    for (int k = 0; k < 4; ++k) tauMax = std::max(tauMax, tauAt(s[k]));
+    if (!tfPre_)
+      for (size_t i = 0; i < s_.size(); ++i)
+        if (s_[i] >= lo && s_[i] <= hi) tauMax = std::max(tauMax, tau_[i]);
+    return diameter * tauMax <= thinDepth_;
+  }
+
+ private:
+  double tauAt(float s) const {  // the table's tau at s (both sides of a discontinuity: the larger)
+    if (s <= s_.front()) return tau_.front();
+    if (s >= s_.back()) return tau_.back();
+    size_t k = 0;
+    while (s_[k + 1] < s) ++k;
+    if (s_[k + 1] == s) return std::max(tau_[k + 1], k + 2 < s_.size() && s_[k + 2] == s ? tau_[k + 2] : 0.0);
+    return tau_[k] + (tau_[k + 1] - tau_[k]) * (double(s) - s_[k]) / (double(s_[k + 1]) - s_[k]);
+  }
+  bool tfPre_, thin_;
+  double thinDepth_, near_;
+  std::vector<float> s_;
+  std::vector<double> tau_;
+};
+
+// Whether a tet's projection may hold a pixel's sample point (the rasterizer
+// shades only those): false only when the bounding box of its projected
+// corners, grown by more than the hull dilation of tet_project.comp (at most
+// 1/8 pixel) plus the rasterizer's snapping, holds none, or when it lies
+// wholly beyond the far plane. Tets crossing the near plane are not asked.
+class SampleCover {
+ public:
+  explicit SampleCover(const Camera& camera)
+      : camera_(camera),
+        ox_(camera.sampleOffset()),
+        oy_(camera.bottomLeftOrigin() ? 1.0 - camera.sampleOffset() : camera.sampleOffset()) {}
+  bool operator()(const glm::dvec3 p[4], const double z[4], double far) const {
+    if (z[0] > far && z[1] > far && z[2] > far && z[3] > far) return false;
+    glm::dvec2 lo(1e300), hi(-1e300);
+    for (int k = 0; k < 4; ++k) {
+      const glm::dvec3 q = camera_.project(p[k] + camera_.eye());
+      lo = glm::min(lo, glm::dvec2(q));
+      hi = glm::max(hi, glm::dvec2(q));
+    }
+    return holdsSample(lo.x, hi.x, ox_, camera_.width()) && holdsSample(lo.y, hi.y, oy_, camera_.height());
+  }
+
+ private:
+  // Whether [lo, hi], grown by kMargin pixels, holds a sample i + offset, 0 <= i < n.
+  static bool holdsSample(double lo, double hi, double offset, int n) {
+    constexpr double kMargin = 0.25;
+    const double first = std::max(0.0, std::ceil(lo - kMargin - offset)), last = std::min(n - 1.0, std::floor(hi + kMargin - offset));
+    return first <= last;
+  }
+  const Camera& camera_;
+  double ox_, oy_;
+};
+
 const vk::ShaderStageFlags kAllStages =
     vk::ShaderStageFlagBits::eCompute | vk::ShaderStageFlagBits::eVertex | vk::ShaderStageFlagBits::eFragment;
+// Storage buffers of the one descriptor set (pt_common.glsl, tet_project.comp, pt.vert).
+constexpr uint32_t kBindings[] = {0, 1, 2, 4, 5};
 
 }  // namespace
 
@@ -191,11 +297,13 @@ struct PtRenderer::Pipelines {
   vk::raii::DescriptorSetLayout setLayout{nullptr};
   vk::raii::PipelineLayout layout{nullptr};
   vk::raii::Pipeline compute{nullptr}, graphics{nullptr};
+  vk::raii::Pipeline simple{nullptr};  // kSimpleTets = 1, where the settings have one
 };
 
-const PtRenderer::Pipelines& PtRenderer::pipelinesFor(const void* specConstants, size_t size, int fb) {
+const PtRenderer::Pipelines& PtRenderer::pipelinesFor(const void* specConstants, size_t size, int fb, bool simple) {
   std::vector<char> key(static_cast<const char*>(specConstants), static_cast<const char*>(specConstants) + size);
   key.push_back(char(fb));
+  key.push_back(char(simple));
   for (const auto& p : pipelines_)
     if (p->key == key) return *p;
   const vk::raii::Device& dev = context_->device();
@@ -218,13 +326,13 @@ const PtRenderer::Pipelines& PtRenderer::pipelinesFor(const void* specConstants,
   p->renderPass = vk::raii::RenderPass(dev, vk::RenderPassCreateInfo({}, attachment, subpass, dependency));
 
   std::vector<vk::DescriptorSetLayoutBinding> bindings;
-  for (uint32_t b = 0; b < 6; ++b) bindings.emplace_back(b, vk::DescriptorType::eStorageBuffer, 1, kAllStages);
+  for (uint32_t b : kBindings) bindings.emplace_back(b, vk::DescriptorType::eStorageBuffer, 1, kAllStages);
   p->setLayout = vk::raii::DescriptorSetLayout(dev, vk::DescriptorSetLayoutCreateInfo({}, bindings));
   vk::PushConstantRange pushRange(kAllStages, 0, sizeof(PushConstants));
   p->layout = vk::raii::PipelineLayout(dev, vk::PipelineLayoutCreateInfo({}, *p->setLayout, pushRange));
 
   std::vector<vk::SpecializationMapEntry> entries;
-  for (uint32_t i = 0; i < 9; ++i) entries.emplace_back(i, 4 * i, 4);
+  for (uint32_t i = 0; i < kSpecConstants; ++i) entries.emplace_back(i, 4 * i, 4);
   vk::SpecializationInfo specInfo(uint32_t(entries.size()), entries.data(), size, specConstants);
   vk::raii::ShaderModule compModule = shaderModule(*context_, spirv::ktet_project_comp);
   vk::raii::ShaderModule vertModule = shaderModule(*context_, spirv::kpt_vert);
@@ -250,9 +358,18 @@ const PtRenderer::Pipelines& PtRenderer::pipelinesFor(const void* specConstants,
                                               vk::ColorComponentFlagBits::eR | vk::ColorComponentFlagBits::eG |
                                                   vk::ColorComponentFlagBits::eB | vk::ColorComponentFlagBits::eA);
   vk::PipelineColorBlendStateCreateInfo blendState({}, false, vk::LogicOp::eCopy, blend);
-  p->graphics = vk::raii::Pipeline(dev, nullptr,
-      vk::GraphicsPipelineCreateInfo({}, stages, &vertexInput, &assembly, nullptr, &viewportState, &raster, &multisample,
-                                     nullptr, &blendState, &dynamic, *p->layout, *p->renderPass, 0));
+  const vk::GraphicsPipelineCreateInfo graphicsInfo({}, stages, &vertexInput, &assembly, nullptr, &viewportState, &raster,
+                                                    &multisample, nullptr, &blendState, &dynamic, *p->layout,
+                                                    *p->renderPass, 0);
+  p->graphics = vk::raii::Pipeline(dev, nullptr, graphicsInfo);
+  if (simple) {
+    std::vector<char> simpleConstants(static_cast<const char*>(specConstants), static_cast<const char*>(specConstants) + size);
+    const int32_t one = 1;
+    std::memcpy(simpleConstants.data() + offsetof(SpecConstants, simpleTets), &one, sizeof one);
+    vk::SpecializationInfo simpleInfo(uint32_t(entries.size()), entries.data(), size, simpleConstants.data());
+    stages[0].pSpecializationInfo = stages[1].pSpecializationInfo = &simpleInfo;
+    p->simple = vk::raii::Pipeline(dev, nullptr, graphicsInfo);
+  }
   pipelines_.push_back(std::move(p));
   return *pipelines_.back();
 }
@@ -283,20 +400,36 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   st.cyclesBroken = sorted.cyclesBroken;
 
   t0 = Clock::now();
-  // Per-tet data, relative to the eye so that float keeps the precision.
+  // Per-tet data, relative to the eye so that float keeps the precision;
+  // which tets the simple-tet pipeline may draw; which cover a sample point.
   std::vector<GpuTet> gpuTets(std::max<size_t>(nTets, 1));
+  std::vector<uint8_t> simpleTet(nTets, 0), drawn(nTets, 0);
+  const bool simplePipeline = hasSimplePipeline(a);
+  const SimpleTetTest isSimple(spec, a);
+  const SampleCover covers(camera);
   for (uint32_t t = 0; t < nTets; ++t) {
     glm::dvec3 p[4];
+    double z[4];
     bool clipped = false;
     for (int k = 0; k < 4; ++k) {
       p[k] = mesh.points[size_t(mesh.tets[t][k])] - camera.eye();
       gpuTets[t].p[k] = glm::vec4(glm::vec3(p[k]), 1.0f);
-      clipped |= glm::dot(p[k], -camera.w()) < spec.view.near;
+      z[k] = glm::dot(p[k], -camera.w());
+      clipped |= z[k] < spec.view.near;
     }
     st.clippedTets += clipped;
     barycentricPlanes(p, gpuTets[t].plane);
     gpuTets[t].s = mesh.cornerScalars[t];
+    simpleTet[t] = simplePipeline && isSimple(p, z, gpuTets[t].s);
+    drawn[t] = clipped || covers(p, z, spec.view.far);
   }
+  // The visibility order of the tets that are drawn.
+  std::vector<uint32_t> drawOrder;
+  drawOrder.reserve(nTets);
+  for (uint32_t t : sorted.order)
+    if (drawn[t]) drawOrder.push_back(t);
+  st.culledTets = int64_t(nTets) - int64_t(drawOrder.size());
+  const uint32_t nDrawn = uint32_t(drawOrder.size());
 
   std::vector<glm::vec4> tf;
   float tauMax = 0.0f;
@@ -312,16 +445,35 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   const auto storage = vk::BufferUsageFlagBits::eStorageBuffer;
   Buffer tetBuf(ctx, sizeof(GpuTet) * gpuTets.size(), storage, true);
   std::memcpy(tetBuf.mapped, gpuTets.data(), sizeof(GpuTet) * gpuTets.size());
-  Buffer orderBuf(ctx, 4 * std::max<size_t>(nTets, 1), storage, true);
-  if (nTets) std::memcpy(orderBuf.mapped, sorted.order.data(), 4 * size_t(nTets));
+  Buffer orderBuf(ctx, 4 * std::max<size_t>(nDrawn, 1), storage, true);
+  if (nDrawn) std::memcpy(orderBuf.mapped, drawOrder.data(), 4 * size_t(nDrawn));
   Buffer tfBuf(ctx, sizeof(glm::vec4) * tf.size(), storage, true);
   std::memcpy(tfBuf.mapped, tf.data(), sizeof(glm::vec4) * tf.size());
   Buffer psiBuf(ctx, 4 * psiValues.size(), storage, true);
   std::memcpy(psiBuf.mapped, psiValues.data(), 4 * psiValues.size());
-  const uint32_t chunkTets = std::max(1u, std::min(nTets, kChunkTets));
-  const uint32_t chunks = (nTets + chunkTets - 1) / chunkTets;
+  const uint32_t chunkTets = std::max(1u, std::min(nDrawn, kChunkTets));
+  const uint32_t chunks = (nDrawn + chunkTets - 1) / chunkTets;
   Buffer vertBuf(ctx, sizeof(GpuVertex) * kSlotsPerTet * chunkTets, storage, false);
-  Buffer indirectBuf(ctx, 20 * std::max(chunks, 1u), storage | vk::BufferUsageFlagBits::eIndirectBuffer, false);
+  // The draws: per chunk, one per run of tets (in visibility order) that share a pipeline.
+  std::vector<DrawCommand> draws;
+  std::vector<uint32_t> chunkFirstDraw;
+  std::vector<bool> drawSimple;
+  for (uint32_t c = 0; c < chunks; ++c) {
+    const uint32_t first = c * chunkTets, end = std::min(nDrawn, first + chunkTets);
+    chunkFirstDraw.push_back(uint32_t(draws.size()));
+    for (uint32_t i = first; i < end;) {
+      const bool simple = simpleTet[drawOrder[i]];
+      uint32_t j = i + 1;
+      while (j < end && bool(simpleTet[drawOrder[j]]) == simple) ++j;
+      draws.push_back({kIndicesPerTet * (j - i), 1, kIndicesPerTet * (i - first), 0, 0});
+      drawSimple.push_back(simple);
+      st.simpleTets += simple ? j - i : 0;
+      i = j;
+    }
+  }
+  st.draws = int64_t(draws.size());
+  Buffer indirectBuf(ctx, sizeof(DrawCommand) * std::max<size_t>(draws.size(), 1), vk::BufferUsageFlagBits::eIndirectBuffer, true);
+  if (!draws.empty()) std::memcpy(indirectBuf.mapped, draws.data(), sizeof(DrawCommand) * draws.size());
   // Indexed: lavapipe shades each of a tet's five vertices once, not once per triangle.
   Buffer indexBuf(ctx, 4 * kIndicesPerTet * chunkTets, vk::BufferUsageFlagBits::eIndexBuffer, true);
   for (uint32_t t = 0; t < chunkTets; ++t) {
@@ -359,8 +511,8 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
 
   const SpecConstants sc{int32_t(a.integration), a.tf == TransferOrder::Pre, a.interp == Interpolation::Screen,
                          a.opacity == OpacityModel::Linear, int32_t(spec.optical_model.model),
-                         int32_t(spec.optical_model.glow), psiN, a.quantizeVertexColors, std::max(tauMax, 1e-30f)};
-  const Pipelines& pipes = pipelinesFor(&sc, sizeof(sc), int(a.framebuffer));
+                         int32_t(spec.optical_model.glow), psiN, a.quantizeVertexColors, std::max(tauMax, 1e-30f), 0};
+  const Pipelines& pipes = pipelinesFor(&sc, sizeof(sc), int(a.framebuffer), simplePipeline);
   const auto& renderPass = pipes.renderPass;
   const auto& layout = pipes.layout;
   const auto& computePipeline = pipes.compute;
@@ -369,15 +521,17 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   const vk::Rect2D scissor({0, 0}, {uint32_t(W), uint32_t(H)});
   vk::raii::Framebuffer framebuffer(dev, vk::FramebufferCreateInfo({}, *renderPass, *view, uint32_t(W), uint32_t(H), 1));
 
-  // Descriptors: one set for all three stages.
-  vk::DescriptorPoolSize poolSize(vk::DescriptorType::eStorageBuffer, 6);
+  // Descriptors: one set for all three stages (kBindings).
+  vk::DescriptorPoolSize poolSize(vk::DescriptorType::eStorageBuffer, uint32_t(std::size(kBindings)));
   vk::raii::DescriptorPool pool(dev, vk::DescriptorPoolCreateInfo(vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet, 1, poolSize));
   vk::raii::DescriptorSets sets(dev, vk::DescriptorSetAllocateInfo(*pool, *pipes.setLayout));
-  const vk::Buffer bufs[6] = {*tetBuf.buffer, *orderBuf.buffer, *vertBuf.buffer, *indirectBuf.buffer, *tfBuf.buffer, *psiBuf.buffer};
+  const vk::Buffer bufs[] = {*tetBuf.buffer, *orderBuf.buffer, *vertBuf.buffer, *tfBuf.buffer, *psiBuf.buffer};
+  static_assert(std::size(bufs) == std::size(kBindings));
   std::vector<vk::DescriptorBufferInfo> infos;
   for (auto b : bufs) infos.emplace_back(b, 0, VK_WHOLE_SIZE);
   std::vector<vk::WriteDescriptorSet> writes;
-  for (uint32_t b = 0; b < 6; ++b) writes.emplace_back(*sets[0], b, 0, vk::DescriptorType::eStorageBuffer, nullptr, infos[b]);
+  for (size_t i = 0; i < infos.size(); ++i)
+    writes.emplace_back(*sets[0], kBindings[i], 0, vk::DescriptorType::eStorageBuffer, nullptr, infos[i]);
   dev.updateDescriptorSets(writes, {});
 
   PushConstants pc{};
@@ -412,7 +566,7 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
     cb.pipelineBarrier(vk::PipelineStageFlagBits::eTransfer, vk::PipelineStageFlagBits::eColorAttachmentOutput, {}, {}, {}, toColor);
     for (uint32_t c = 0; c < chunks; ++c) {
       pc.counts.x = c * chunkTets;
-      pc.counts.y = std::min(chunkTets, nTets - c * chunkTets);
+      pc.counts.y = std::min(chunkTets, nDrawn - c * chunkTets);
       pc.counts.w = c;
       cb.writeTimestamp(vk::PipelineStageFlagBits::eTopOfPipe, *queryPool, 4 * c);
       cb.bindPipeline(vk::PipelineBindPoint::eCompute, *computePipeline);
@@ -420,25 +574,26 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
       cb.pushConstants<PushConstants>(*layout, allStages, 0, pc);
       cb.dispatch((pc.counts.y + 63) / 64, 1, 1);
       cb.writeTimestamp(vk::PipelineStageFlagBits::eComputeShader, *queryPool, 4 * c + 1);
-      vk::MemoryBarrier written(vk::AccessFlagBits::eShaderWrite,
-                                vk::AccessFlagBits::eShaderRead | vk::AccessFlagBits::eIndirectCommandRead);
-      cb.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader,
-                         vk::PipelineStageFlagBits::eDrawIndirect | vk::PipelineStageFlagBits::eVertexShader, {}, written, {}, {});
+      vk::MemoryBarrier written(vk::AccessFlagBits::eShaderWrite, vk::AccessFlagBits::eShaderRead);
+      cb.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader, vk::PipelineStageFlagBits::eVertexShader, {}, written,
+                         {}, {});
       cb.writeTimestamp(vk::PipelineStageFlagBits::eTopOfPipe, *queryPool, 4 * c + 2);
       cb.beginRenderPass(vk::RenderPassBeginInfo(*renderPass, *framebuffer, scissor), vk::SubpassContents::eInline);
-      cb.bindPipeline(vk::PipelineBindPoint::eGraphics, *graphicsPipeline);
       cb.setViewport(0, vk::Viewport(0, 0, float(W), float(H), 0, 1));
       cb.setScissor(0, scissor);
       cb.bindDescriptorSets(vk::PipelineBindPoint::eGraphics, *layout, 0, {*sets[0]}, {});
       cb.bindIndexBuffer(*indexBuf.buffer, 0, vk::IndexType::eUint32);
-      cb.drawIndexedIndirect(*indirectBuf.buffer, 20 * c, 1, 20);
+      const uint32_t drawEnd = c + 1 < chunks ? chunkFirstDraw[c + 1] : uint32_t(draws.size());
+      for (uint32_t d = chunkFirstDraw[c]; d < drawEnd; ++d) {
+        if (d == chunkFirstDraw[c] || drawSimple[d] != drawSimple[d - 1])
+          cb.bindPipeline(vk::PipelineBindPoint::eGraphics, drawSimple[d] ? *pipes.simple : *graphicsPipeline);
+        cb.drawIndexedIndirect(*indirectBuf.buffer, sizeof(DrawCommand) * d, 1, sizeof(DrawCommand));
+      }
       cb.endRenderPass();
       cb.writeTimestamp(vk::PipelineStageFlagBits::eColorAttachmentOutput, *queryPool, 4 * c + 3);
       // The next chunk's classification overwrites the vertices this draw read.
-      vk::MemoryBarrier consumed(vk::AccessFlagBits::eShaderRead | vk::AccessFlagBits::eIndirectCommandRead,
-                                 vk::AccessFlagBits::eShaderWrite);
-      cb.pipelineBarrier(vk::PipelineStageFlagBits::eVertexShader | vk::PipelineStageFlagBits::eFragmentShader |
-                             vk::PipelineStageFlagBits::eDrawIndirect,
+      vk::MemoryBarrier consumed(vk::AccessFlagBits::eShaderRead, vk::AccessFlagBits::eShaderWrite);
+      cb.pipelineBarrier(vk::PipelineStageFlagBits::eVertexShader | vk::PipelineStageFlagBits::eFragmentShader,
                          vk::PipelineStageFlagBits::eComputeShader, {}, consumed, {}, {});
     }
     const uint32_t q = 4 * std::max(chunks, 1u);

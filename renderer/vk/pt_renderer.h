@@ -26,6 +26,9 @@ struct PtStats {
   int64_t tets = 0;             // tetrahedra submitted
   int64_t cyclesBroken = 0;     // sort=mpvonc: visibility cycles found and broken
   int64_t clippedTets = 0;      // tets crossing the near plane, drawn clipped
+  int64_t culledTets = 0;       // tets whose projection holds no sample point: not drawn
+  int64_t simpleTets = 0;       // tets drawn by the simple-tet pipeline (pt_common.glsl's kSimpleTets)
+  int64_t draws = 0;            // indirect draws: one per run of tets that share a pipeline
   double sortMs = 0, classifyMs = 0, rasterMs = 0, readbackMs = 0, setupMs = 0, totalMs = 0;
   uint64_t deviceBytes = 0;     // Vulkan buffers and images allocated for the frame
 };
@@ -52,7 +55,7 @@ class PtRenderer {
   std::unique_ptr<Context> context_;
   struct Pipelines;  // compiled once per distinct setting (shader compilation dominates small frames)
   std::vector<std::unique_ptr<Pipelines>> pipelines_;
-  const Pipelines& pipelinesFor(const void* specConstants, size_t size, int format);
+  const Pipelines& pipelinesFor(const void* specConstants, size_t size, int format, bool simple);
 };
 
 // The kRendererAttribute JSON: method pt, the resolved settings, device,
