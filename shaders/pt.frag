@@ -10,13 +10,14 @@ layout(location = 1) smooth in vec4 backS;
 layout(location = 2) noperspective in vec4 frontN;
 layout(location = 3) noperspective in vec4 backN;
 layout(location = 4) noperspective in float thicknessN;
-layout(location = 5) flat in uint tetIndex;
 layout(location = 6) flat in uint flags;
 layout(location = 7) flat in vec4 belowValue;  // kAffineRegions: the table's lines around breakpoint
 layout(location = 8) flat in vec4 belowSlope;
 layout(location = 9) flat in vec4 aboveValue;
 layout(location = 10) flat in vec4 aboveSlope;
 layout(location = 11) flat in float breakpoint;
+layout(location = 12) flat in vec4 tetS;
+layout(location = 13) flat in vec4 tetPlane[4];
 
 layout(location = 0) out vec4 outColor;
 
@@ -37,11 +38,10 @@ bool reconstruct(out float L, out vec4 vf, out vec4 vb) {
   }
   float depthPerT = dot(d, -cam.w.xyz);
   float t0 = cam.depthRange.x / depthPerT, t1 = cam.depthRange.y / depthPerT;
-  Tet t = tets[tetIndex];
   vec4 alpha, beta;  // lambda_k(t) = alpha_k + beta_k t
   for (int k = 0; k < 4; ++k) {
-    alpha[k] = dot(t.plane[k].xyz, o) + t.plane[k].w;
-    beta[k] = dot(t.plane[k].xyz, d);
+    alpha[k] = dot(tetPlane[k].xyz, o) + tetPlane[k].w;
+    beta[k] = dot(tetPlane[k].xyz, d);
     if (beta[k] > 0.0) t0 = max(t0, -alpha[k] / beta[k]);
     else if (beta[k] < 0.0) t1 = min(t1, -alpha[k] / beta[k]);
     else if (alpha[k] < 0.0) return false;
@@ -54,13 +54,13 @@ bool reconstruct(out float L, out vec4 vf, out vec4 vb) {
   if (kTfPre != 0) {
     vf = vb = vec4(0.0);
     for (int k = 0; k < 4; ++k) {
-      vec4 c = tfLookup(t.s[k]);
+      vec4 c = tfLookup(tetS[k]);
       vf += lf[k] * c;
       vb += lb[k] * c;
     }
   } else {
-    vf = vec4(dot(lf, t.s), 0.0, 0.0, 0.0);
-    vb = vec4(dot(lb, t.s), 0.0, 0.0, 0.0);
+    vf = vec4(dot(lf, tetS), 0.0, 0.0, 0.0);
+    vb = vec4(dot(lb, tetS), 0.0, 0.0, 0.0);
   }
   return true;
 }

@@ -12,13 +12,14 @@ layout(location = 1) smooth out vec4 backS;
 layout(location = 2) noperspective out vec4 frontN;
 layout(location = 3) noperspective out vec4 backN;
 layout(location = 4) noperspective out float thicknessN;
-layout(location = 5) flat out uint tetIndex;
 layout(location = 6) flat out uint flags;
 layout(location = 7) flat out vec4 belowValue;
 layout(location = 8) flat out vec4 belowSlope;
 layout(location = 9) flat out vec4 aboveValue;
 layout(location = 10) flat out vec4 aboveSlope;
 layout(location = 11) flat out float breakpoint;
+layout(location = 12) flat out vec4 tetS;         // the tet's corner scalars and barycentric planes,
+layout(location = 13) flat out vec4 tetPlane[4];  // loaded per vertex, not gathered per fragment
 
 void main() {
   PtVertex v = verts[gl_VertexIndex];
@@ -26,11 +27,14 @@ void main() {
   frontS = frontN = v.front;
   backS = backN = v.back;
   thicknessN = v.misc.x;
-  tetIndex = floatBitsToUint(v.misc.y);
   flags = floatBitsToUint(v.misc.z);
-  belowValue = v.belowValue;
-  belowSlope = v.belowSlope;
-  aboveValue = v.aboveValue;
-  aboveSlope = v.aboveSlope;
+  TetLines l = lines[uint(gl_VertexIndex) / kSlots];
+  belowValue = l.belowValue;
+  belowSlope = l.belowSlope;
+  aboveValue = l.aboveValue;
+  aboveSlope = l.aboveSlope;
   breakpoint = v.misc.w;
+  Tet t = tets[floatBitsToUint(v.misc.y)];
+  tetS = t.s;
+  tetPlane = t.plane;
 }

@@ -19,15 +19,21 @@ struct PtVertex {
   vec4 front;  // front value: scalar in .x (tf=post), rgb+tau (tf=pre), or gouraud rgb+alpha
   vec4 back;
   vec4 misc;   // thickness, tet index (bits), flags (bits), breakpoint s* (kAffineRegions)
-  // kAffineRegions: the table below and above s* as lines, c(s) = value + (s - s*) slope.
+};
+
+// kAffineRegions, per drawn tet (not per vertex): the table below and above
+// its breakpoint s* as lines, c(s) = value + (s - s*) slope.
+struct TetLines {
   vec4 belowValue, belowSlope, aboveValue, aboveSlope;
 };
+const uint kSlots = 5u;  // vertices per tet; vk/pt_renderer.cpp's index buffer fans them
 
 const uint kFlagClipped = 1u;  // the tet crosses the near plane: drawn as a full-viewport quad
 const uint kFlagSplits = 2u;   // a transfer-function point lies within the tet's corner scalars
 const uint kFlagBreakpoint = 4u;  // exactly one breakpoint s* lies there (a discontinuity counts once)
 
 layout(std430, set = 0, binding = 0) readonly buffer Tets { Tet tets[]; };
+layout(std430, set = 0, binding = 3) buffer Lines { TetLines lines[]; };  // per slot of the chunk
 layout(std430, set = 0, binding = 4) readonly buffer TransferTable { vec4 tf[]; };  // (s,0,0,0),(r,g,b,tau) per point
 // The integration table: Psi (psi:N, N x N) or pre-integrated (preint:N, preint.glsl).
 layout(std430, set = 0, binding = 5) readonly buffer PsiTable { float psiTable[]; };

@@ -51,13 +51,6 @@ vec4 gouraud(vec4 f, vec4 b, float thickness) {
   return vec4(seg.rgb, 1.0 - seg.a);
 }
 
-void setLines(inout PtVertex o) {
-  o.belowValue = belowValue;
-  o.belowSlope = belowSlope;
-  o.aboveValue = aboveValue;
-  o.aboveSlope = aboveSlope;
-}
-
 void emit(uint slot, vec2 s, float z, vec4 f, vec4 b, float thickness, uint flags) {
   PtVertex o;
   o.pos = clipOf(s, z);
@@ -65,10 +58,8 @@ void emit(uint slot, vec2 s, float z, vec4 f, vec4 b, float thickness, uint flag
   o.front = f;
   o.back = b;
   o.misc = vec4(thickness, uintBitsToFloat(tetIndex), uintBitsToFloat(flags | tetSplits), breakpoint);
-  setLines(o);
   verts[base + slot] = o;
 }
-const uint kSlots = 5u;  // vertices per tet; vk/pt_renderer.cpp's index buffer fans them
 
 // Unused slots (from `first` on) collapse to one point inside the view volume:
 // setup drops the zero-area triangles, while a vertex outside it sends every
@@ -77,7 +68,6 @@ void cull(uint first) {
   PtVertex culled;
   culled.pos = vec4(0.0, 0.0, 0.5, 1.0);
   culled.front = culled.back = culled.misc = vec4(0.0);
-  culled.belowValue = culled.belowSlope = culled.aboveValue = culled.aboveSlope = vec4(0.0);
   for (uint i = first; i < kSlots; ++i) verts[base + i] = culled;
 }
 
@@ -181,6 +171,7 @@ void main() {
     tfRegionLine(last, breakpoint, aboveValue, aboveSlope);
     tetSplits |= kFlagBreakpoint;
   }
+  if (kAffineRegions) lines[gid] = TetLines(belowValue, belowSlope, aboveValue, aboveSlope);
   if (behindNear > 0) {
     // Crossing the near plane: cover the viewport; the fragment stage clips the
     // ray segment to [near, far] (VTK drops such cells). Two of the four fan
@@ -191,7 +182,6 @@ void main() {
       o.pos = vec4(2.0 * c[i % 4u] / cam.viewport.xy - 1.0, 0.5, 1.0);
       o.front = o.back = vec4(0.0);
       o.misc = vec4(0.0, uintBitsToFloat(tetIndex), uintBitsToFloat(kFlagClipped | tetSplits), breakpoint);
-      setLines(o);
       verts[base + i] = o;
     }
     return;

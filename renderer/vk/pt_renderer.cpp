@@ -1,11 +1,14 @@
 #include "vk/pt_renderer.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <cstring>
+#include <functional>
 #include <iterator>
+#include <thread>
 
 #include <glm/gtc/packing.hpp>
 #include <nlohmann/json.hpp>
@@ -32,7 +35,10 @@ struct GpuTet {
   glm::vec4 s;
 };
 struct GpuVertex {
-  glm::vec4 pos, front, back, misc, belowValue, belowSlope, aboveValue, aboveSlope;
+  glm::vec4 pos, front, back, misc;
+};
+struct GpuTetLines {
+  glm::vec4 belowValue, belowSlope, aboveValue, aboveSlope;
 };
 struct PushConstants {
   glm::vec4 u, v, w, window, viewport, depthRange;
@@ -52,7 +58,7 @@ struct DrawCommand {  // VkDrawIndexedIndirectCommand
 
 constexpr uint32_t kSlotsPerTet = 5;  // thick vertex + hull ring (tet_project.comp)
 constexpr uint32_t kIndicesPerTet = 12;  // four triangles fanned from the thick vertex
-constexpr uint32_t kChunkTets = 1u << 17;  // vertex buffer of 80 MiB per chunk
+constexpr uint32_t kChunkTets = 1u << 17;  // vertex buffer of 40 MiB per chunk
 
 // All volumes of the spec as one mesh: points, tets, corner scalars, topology.
 struct MergedMesh {
@@ -189,6 +195,15 @@ std::vector<float> preintegrated(const Spec& spec, const MergedMesh& mesh, int n
       .packed();
 }
 
+// Runs f(begin, end) over [0, n) split into one range per hardware thread.
+void parallelRanges(uint32_t n, const std::function<void(uint32_t, uint32_t)>& f) {
+  const uint32_t threads = std::max(1u, std::min(std::thread::hardware_concurrency(), n / 4096 + 1));
+  std::vector<std::thread> pool;
+  for (uint32_t i = 1; i < threads; ++i) pool.emplace_back(f, uint32_t(uint64_t(n) * i / threads), uint32_t(uint64_t(n) * (i + 1) / threads));
+  f(0, uint32_t(uint64_t(n) / threads));
+  for (auto& th : pool) th.join();
+}
+
 // Which settings have a simple-tet pipeline (pt_common.glsl's kSimpleTets):
 // those whose fragments integrate exactly, by Psi or by the average from the
 // table at the front and back.
@@ -287,7 +302,7 @@ class SampleCover {
 const vk::ShaderStageFlags kAllStages =
     vk::ShaderStageFlagBits::eCompute | vk::ShaderStageFlagBits::eVertex | vk::ShaderStageFlagBits::eFragment;
 // Storage buffers of the one descriptor set (pt_common.glsl, tet_project.comp, pt.vert).
-constexpr uint32_t kBindings[] = {0, 1, 2, 4, 5};
+constexpr uint32_t kBindings[] = {0, 1, 2, 3, 4, 5};
 
 }  // namespace
 
@@ -407,22 +422,28 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   const bool simplePipeline = hasSimplePipeline(a);
   const SimpleTetTest isSimple(spec, a);
   const SampleCover covers(camera);
-  for (uint32_t t = 0; t < nTets; ++t) {
-    glm::dvec3 p[4];
-    double z[4];
-    bool clipped = false;
-    for (int k = 0; k < 4; ++k) {
-      p[k] = mesh.points[size_t(mesh.tets[t][k])] - camera.eye();
-      gpuTets[t].p[k] = glm::vec4(glm::vec3(p[k]), 1.0f);
-      z[k] = glm::dot(p[k], -camera.w());
-      clipped |= z[k] < spec.view.near;
+  std::atomic<int64_t> clippedTets{0};
+  parallelRanges(nTets, [&](uint32_t begin, uint32_t end) {
+    int64_t clippedHere = 0;
+    for (uint32_t t = begin; t < end; ++t) {
+      glm::dvec3 p[4];
+      double z[4];
+      bool clipped = false;
+      for (int k = 0; k < 4; ++k) {
+        p[k] = mesh.points[size_t(mesh.tets[t][k])] - camera.eye();
+        gpuTets[t].p[k] = glm::vec4(glm::vec3(p[k]), 1.0f);
+        z[k] = glm::dot(p[k], -camera.w());
+        clipped |= z[k] < spec.view.near;
+      }
+      clippedHere += clipped;
+      barycentricPlanes(p, gpuTets[t].plane);
+      gpuTets[t].s = mesh.cornerScalars[t];
+      simpleTet[t] = simplePipeline && isSimple(p, z, gpuTets[t].s);
+      drawn[t] = clipped || covers(p, z, spec.view.far);
     }
-    st.clippedTets += clipped;
-    barycentricPlanes(p, gpuTets[t].plane);
-    gpuTets[t].s = mesh.cornerScalars[t];
-    simpleTet[t] = simplePipeline && isSimple(p, z, gpuTets[t].s);
-    drawn[t] = clipped || covers(p, z, spec.view.far);
-  }
+    clippedTets += clippedHere;
+  });
+  st.clippedTets = clippedTets;
   // The visibility order of the tets that are drawn.
   std::vector<uint32_t> drawOrder;
   drawOrder.reserve(nTets);
@@ -454,6 +475,7 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   const uint32_t chunkTets = std::max(1u, std::min(nDrawn, kChunkTets));
   const uint32_t chunks = (nDrawn + chunkTets - 1) / chunkTets;
   Buffer vertBuf(ctx, sizeof(GpuVertex) * kSlotsPerTet * chunkTets, storage, false);
+  Buffer linesBuf(ctx, sizeof(GpuTetLines) * chunkTets, storage, false);
   // The draws: per chunk, one per run of tets (in visibility order) that share a pipeline.
   std::vector<DrawCommand> draws;
   std::vector<uint32_t> chunkFirstDraw;
@@ -506,7 +528,8 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
     for (int x = 0; x < W; ++x)
       writeTexel(a.framebuffer, static_cast<char*>(pixels.mapped) + texel * (size_t(y) * W + x),
                  glm::vec4(glm::vec3(backgroundColor(spec.background, x, storedRow(y))), 1.0f));
-  st.deviceBytes = tetBuf.size + orderBuf.size + tfBuf.size + psiBuf.size + vertBuf.size + indirectBuf.size + indexBuf.size +
+  st.deviceBytes = tetBuf.size + orderBuf.size + tfBuf.size + psiBuf.size + vertBuf.size + linesBuf.size + indirectBuf.size +
+                   indexBuf.size +
                    imageReq.size + pixels.size;
 
   const SpecConstants sc{int32_t(a.integration), a.tf == TransferOrder::Pre, a.interp == Interpolation::Screen,
@@ -525,7 +548,7 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   vk::DescriptorPoolSize poolSize(vk::DescriptorType::eStorageBuffer, uint32_t(std::size(kBindings)));
   vk::raii::DescriptorPool pool(dev, vk::DescriptorPoolCreateInfo(vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet, 1, poolSize));
   vk::raii::DescriptorSets sets(dev, vk::DescriptorSetAllocateInfo(*pool, *pipes.setLayout));
-  const vk::Buffer bufs[] = {*tetBuf.buffer, *orderBuf.buffer, *vertBuf.buffer, *tfBuf.buffer, *psiBuf.buffer};
+  const vk::Buffer bufs[] = {*tetBuf.buffer, *orderBuf.buffer, *vertBuf.buffer, *linesBuf.buffer, *tfBuf.buffer, *psiBuf.buffer};
   static_assert(std::size(bufs) == std::size(kBindings));
   std::vector<vk::DescriptorBufferInfo> infos;
   for (auto b : bufs) infos.emplace_back(b, 0, VK_WHOLE_SIZE);

@@ -96,13 +96,32 @@ TEST_P(MatchesExact, AllExactSettingsAgreeWithTheCpuIntegrator) {
   if (GetParam().distance < 1) spec.view.left = spec.view.bottom = -1.2, spec.view.right = spec.view.top = 1.2, spec.view.near = 0.05;
   bendingTransfer(spec);
   const auto vols = bendingScene();
-  const ImageRGBA pt = renderPt(spec, vols);
+  const pt::PtResult pt = test::renderer()->render(spec, vols, {});
   const ImageRGBA exact = renderExact(spec, vols, ExactOptions{});
-  const auto d = difference(pt, exact);
+  const auto d = difference(pt.image, exact);
   EXPECT_GT(d.pixels, 800);
   EXPECT_LE(d.maxAbs, 1e-4) << "mean " << d.meanAbs;
-  std::printf("pt vs exact: max abs %.3g, mean abs %.3g over %lld non-background pixels\n", d.maxAbs, d.meanAbs,
-              (long long)d.pixels);
+  // Both pipelines drew: thin tets with at most one breakpoint went to the
+  // simple-tet one, optically thick, two-breakpoint (and near-plane) ones to the other.
+  EXPECT_GT(pt.stats.simpleTets, 0);
+  EXPECT_LT(pt.stats.simpleTets, pt.stats.tets - pt.stats.culledTets);
+  std::printf("pt vs exact: max abs %.3g, mean abs %.3g over %lld non-background pixels; %lld of %lld tets simple\n",
+              d.maxAbs, d.meanAbs, (long long)d.pixels, (long long)pt.stats.simpleTets, (long long)pt.stats.tets);
+}
+
+// A mesh far finer than the image: most tets hold no pixel's sample point and
+// are not drawn, and the picture is still the exact integrator's.
+TEST(PtRenderer, TetsWithoutASamplePointAreSkippedWithoutLosingLight) {
+  VKVR_REQUIRE_VULKAN();
+  Spec spec = cubeSpec(Projection::Perspective, 12);
+  bendingTransfer(spec);
+  const auto vols = bendingScene(20);  // cells of a third of a pixel
+  const pt::PtResult pt = test::renderer()->render(spec, vols, {});
+  EXPECT_GT(pt.stats.culledTets, pt.stats.tets / 4);
+  std::printf("%lld of %lld tets hold no sample point\n", (long long)pt.stats.culledTets, (long long)pt.stats.tets);
+  const auto d = difference(pt.image, renderExact(spec, vols, ExactOptions{}));
+  EXPECT_GT(d.pixels, 60);
+  EXPECT_LE(d.maxAbs, 1e-4) << "mean " << d.meanAbs;
 }
 // Wilhelms-Van Gelder glow (g = colour) with absorption and emission: the
 // GLSL moments (optics.glsl powerMoments) in the full pipeline.
