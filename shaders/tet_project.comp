@@ -51,24 +51,29 @@ vec4 gouraud(vec4 f, vec4 b, float thickness) {
   return vec4(seg.rgb, 1.0 - seg.a);
 }
 
+// The front and back values are written only where pt.frag interpolates them
+// (it re-intersects every ray otherwise): a third less to write per vertex.
+const bool kInterpolated = kInterpScreen != 0 || kIntegration == 4;
+void writeVertex(uint slot, vec4 pos, vec4 f, vec4 b, vec4 misc) {
+  verts[base + slot].pos = pos;
+  if (kInterpolated) {
+    verts[base + slot].front = f;
+    verts[base + slot].back = b;
+  }
+  verts[base + slot].misc = misc;
+}
+
 void emit(uint slot, vec2 s, float z, vec4 f, vec4 b, float thickness, uint flags) {
-  PtVertex o;
-  o.pos = clipOf(s, z);
   if (kIntegration == 4 && flags == 0u) f = b = gouraud(f, b, thickness);
-  o.front = f;
-  o.back = b;
-  o.misc = vec4(thickness, uintBitsToFloat(tetIndex), uintBitsToFloat(flags | tetSplits), breakpoint);
-  verts[base + slot] = o;
+  writeVertex(slot, clipOf(s, z), f, b,
+              vec4(thickness, uintBitsToFloat(tetIndex), uintBitsToFloat(flags | tetSplits), breakpoint));
 }
 
 // Unused slots (from `first` on) collapse to one point inside the view volume:
 // setup drops the zero-area triangles, while a vertex outside it sends every
 // triangle through lavapipe's much slower clipping path.
 void cull(uint first) {
-  PtVertex culled;
-  culled.pos = vec4(0.0, 0.0, 0.5, 1.0);
-  culled.front = culled.back = culled.misc = vec4(0.0);
-  for (uint i = first; i < kSlots; ++i) verts[base + i] = culled;
+  for (uint i = first; i < kSlots; ++i) writeVertex(i, vec4(0.0, 0.0, 0.5, 1.0), vec4(0.0), vec4(0.0), vec4(0.0));
 }
 
 vec2 Sd[4];  // corners as drawn (dilated when the fragment stage reconstructs)
@@ -177,13 +182,9 @@ void main() {
     // ray segment to [near, far] (VTK drops such cells). Two of the four fan
     // triangles have zero area.
     vec2 c[4] = vec2[](vec2(0.0), vec2(cam.viewport.x, 0.0), cam.viewport.xy, vec2(0.0, cam.viewport.y));
-    for (uint i = 0u; i < kSlots; ++i) {
-      PtVertex o;
-      o.pos = vec4(2.0 * c[i % 4u] / cam.viewport.xy - 1.0, 0.5, 1.0);
-      o.front = o.back = vec4(0.0);
-      o.misc = vec4(0.0, uintBitsToFloat(tetIndex), uintBitsToFloat(kFlagClipped | tetSplits), breakpoint);
-      verts[base + i] = o;
-    }
+    for (uint i = 0u; i < kSlots; ++i)
+      writeVertex(i, vec4(2.0 * c[i % 4u] / cam.viewport.xy - 1.0, 0.5, 1.0), vec4(0.0), vec4(0.0),
+                  vec4(0.0, uintBitsToFloat(tetIndex), uintBitsToFloat(kFlagClipped | tetSplits), breakpoint));
     return;
   }
   for (int k = 0; k < 4; ++k) S[k] = screenOf(P[k], Z[k]);
@@ -216,7 +217,7 @@ void main() {
     dilateHull(int[](a, b, c, c), 3);
     emitThick(0u, S[i], corner, perspectiveWeights(max(innerMu, 0.0) / dot(max(innerMu, 0.0), vec4(1.0))));
     emitCorner(1u, a); emitCorner(2u, b); emitCorner(3u, c);
-    verts[base + 4u] = verts[base + 1u];  // the fourth triangle has zero area
+    emitCorner(4u, a);  // the fourth triangle has zero area
     return;
   }
   // Class 2: the two edges whose projections cross (the hull is a
