@@ -86,10 +86,12 @@ def vkvr_frame(method, bench, spec, size):
     if run.returncode != 0:
         sys.stderr.write("failed: %s\n%s" % (bench, run.stderr))
         sys.exit(1)
-    # pt_bench prints a header line of column names and one row per size.
+    # pt_bench prints a header line of column names, one row per size and,
+    # indented below each row, notes.
     lines = run.stdout.splitlines()
     header = next(line.split() for line in lines if line.split()[:2] == ["spec", "size"])
-    row = dict(zip(header, lines[-1].split()))
+    rows = [line.split() for line in lines if line and not line[0].isspace() and len(line.split()) == len(header)]
+    row = dict(zip(header, rows[-1]))
     return {"seconds": float(row["frame_ms"]) * 1e-3, "tets": int(row["tets"]), "peak_rss_mb": float(row["rss_MiB"])}
 
 
