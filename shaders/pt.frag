@@ -29,7 +29,7 @@ bool reconstruct(out float L, out vec4 vf, out vec4 vb) {
   vec2 xy = vec2(cam.window.x + px.x * (cam.window.y - cam.window.x) / cam.viewport.x,
                  cam.window.w - px.y * (cam.window.w - cam.window.z) / cam.viewport.y);
   vec3 o, d;
-  if (cam.depthRange.w > 0.5) {
+  if (kPerspective != 0) {
     o = vec3(0.0);
     d = normalize(-cam.depthRange.z * cam.w.xyz + xy.x * cam.u.xyz + xy.y * cam.v.xyz);
   } else {

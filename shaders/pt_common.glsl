@@ -44,7 +44,7 @@ layout(push_constant) uniform Camera {
   vec4 u, v, w;      // camera frame (w toward the eye)
   vec4 window;       // left, right, bottom, top on the view plane
   vec4 viewport;     // width, height, pixel shift x, y (sample point convention)
-  vec4 depthRange;   // near, far, view plane distance, 1 = perspective
+  vec4 depthRange;   // near, far, view plane distance, 0
   uvec4 counts;      // first tet of the chunk, tets in the chunk, TF points, chunk index
 } cam;
 
@@ -65,6 +65,9 @@ layout(constant_id = 8) const float kTauMax = 1.0;  // largest tau of the table,
 // every branch it contains, taken or not, so these tets get a shader without
 // the others' code.
 layout(constant_id = 9) const int kSimpleTets = 0;
+// The projection (a constant, not a push constant: lavapipe would run both
+// sides of every test of it in each fragment).
+layout(constant_id = 10) const int kPerspective = 0;
 
 // tf=post, where the fragment stage would look the table up at the front and
 // back scalars: colour and tau are affine in the scalar within each region of

@@ -27,7 +27,7 @@ uint base;
 
 vec2 screenOf(vec3 q, float z) {
   float x = dot(q, cam.u.xyz), y = dot(q, cam.v.xyz);
-  if (cam.depthRange.w > 0.5) {
+  if (kPerspective != 0) {
     x *= cam.depthRange.z / z;
     y *= cam.depthRange.z / z;
   }
@@ -36,7 +36,7 @@ vec2 screenOf(vec3 q, float z) {
 }
 
 vec4 clipOf(vec2 s, float z) {
-  float w = cam.depthRange.w > 0.5 ? z : 1.0;  // w = depth makes smooth varyings perspective-correct
+  float w = kPerspective != 0 ? z : 1.0;  // w = depth makes smooth varyings perspective-correct
   vec2 ndc = 2.0 * s / cam.viewport.xy - 1.0;
   return vec4(ndc * w, 0.5 * w, w);
 }
@@ -123,7 +123,7 @@ void emitThick(uint slot, vec2 s, vec4 wa, vec4 wb) {
 // Screen-space weights mu of a point on a triangle or segment become 3-D
 // weights: lambda_k proportional to mu_k / z_k under perspective.
 vec4 perspectiveWeights(vec4 mu) {
-  if (cam.depthRange.w < 0.5) return mu;
+  if (kPerspective == 0) return mu;
   vec4 l = mu / vec4(Z[0], Z[1], Z[2], Z[3]);
   return l / (l.x + l.y + l.z + l.w);
 }

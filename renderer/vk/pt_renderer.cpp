@@ -47,9 +47,9 @@ struct PushConstants {
 struct SpecConstants {
   int32_t integration, tfPre, interpScreen, opacityLinear, model, glow, psiSize, quantize;
   float tauMax;
-  int32_t simpleTets;
+  int32_t simpleTets, perspective;
 };
-constexpr uint32_t kSpecConstants = 10;
+constexpr uint32_t kSpecConstants = 11;
 struct DrawCommand {  // VkDrawIndexedIndirectCommand
   uint32_t indexCount, instanceCount, firstIndex;
   int32_t vertexOffset;
@@ -534,7 +534,8 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
 
   const SpecConstants sc{int32_t(a.integration), a.tf == TransferOrder::Pre, a.interp == Interpolation::Screen,
                          a.opacity == OpacityModel::Linear, int32_t(spec.optical_model.model),
-                         int32_t(spec.optical_model.glow), psiN, a.quantizeVertexColors, std::max(tauMax, 1e-30f), 0};
+                         int32_t(spec.optical_model.glow), psiN, a.quantizeVertexColors, std::max(tauMax, 1e-30f), 0,
+                         camera.perspective()};
   const Pipelines& pipes = pipelinesFor(&sc, sizeof(sc), int(a.framebuffer), simplePipeline);
   const auto& renderPass = pipes.renderPass;
   const auto& layout = pipes.layout;
@@ -563,8 +564,7 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   pc.w = glm::vec4(glm::vec3(camera.w()), 0);
   pc.window = glm::vec4(float(spec.view.left), float(spec.view.right), float(spec.view.bottom), float(spec.view.top));
   pc.viewport = glm::vec4(float(W), float(H), float(0.5 - ox), float(0.5 - oy));
-  pc.depthRange = glm::vec4(float(spec.view.near), float(spec.view.far), float(spec.view.view_plane_distance),
-                            camera.perspective() ? 1.0f : 0.0f);
+  pc.depthRange = glm::vec4(float(spec.view.near), float(spec.view.far), float(spec.view.view_plane_distance), 0.0f);
   pc.counts = glm::uvec4(0, 0, uint32_t(spec.transfer_function.points.size()), 0);
 
   const bool timestamps = ctx.physicalDevice().getProperties().limits.timestampComputeAndGraphics;

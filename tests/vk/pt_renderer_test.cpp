@@ -109,8 +109,10 @@ TEST_P(MatchesExact, AllExactSettingsAgreeWithTheCpuIntegrator) {
               d.maxAbs, d.meanAbs, (long long)d.pixels, (long long)pt.stats.simpleTets, (long long)pt.stats.tets);
 }
 
-// A mesh far finer than the image: most tets hold no pixel's sample point and
-// are not drawn, and the picture is still the exact integrator's.
+// A mesh far finer than the image: many tets hold no pixel's sample point and
+// are not drawn, and the picture is still the exact integrator's. Its tets are
+// thin, so most go to the simple-tet pipeline, many across a breakpoint (one
+// of them the discontinuity at 0.55).
 TEST(PtRenderer, TetsWithoutASamplePointAreSkippedWithoutLosingLight) {
   VKVR_REQUIRE_VULKAN();
   Spec spec = cubeSpec(Projection::Perspective, 12);
@@ -118,6 +120,7 @@ TEST(PtRenderer, TetsWithoutASamplePointAreSkippedWithoutLosingLight) {
   const auto vols = bendingScene(20);  // cells of a third of a pixel
   const pt::PtResult pt = test::renderer()->render(spec, vols, {});
   EXPECT_GT(pt.stats.culledTets, pt.stats.tets / 4);
+  EXPECT_GT(pt.stats.simpleTets, (pt.stats.tets - pt.stats.culledTets) / 2);
   std::printf("%lld of %lld tets hold no sample point\n", (long long)pt.stats.culledTets, (long long)pt.stats.tets);
   const auto d = difference(pt.image, renderExact(spec, vols, ExactOptions{}));
   EXPECT_GT(d.pixels, 60);
