@@ -45,7 +45,7 @@ layout(push_constant) uniform Camera {
   vec4 window;       // left, right, bottom, top on the view plane
   vec4 viewport;     // width, height, pixel shift x, y (sample point convention)
   vec4 depthRange;   // near, far, view plane distance, 0
-  uvec4 counts;      // first tet of the chunk, tets in the chunk, TF points, chunk index
+  uvec4 counts;      // first tet of the chunk, tets in the chunk, TF points, 0
 } cam;
 
 // Settings (vk/pt_renderer.cpp sets them from the approximation settings).

@@ -138,19 +138,13 @@ void main() {
   tetIndex = order[cam.counts.x + gid];
   Tet t = tets[tetIndex];
 
-
-  float near = cam.depthRange.x, far = cam.depthRange.y;
-  int behindNear = 0, beyondFar = 0;
+  // (vk/pt_renderer.cpp orders no tet lying wholly before near or beyond far.)
+  int behindNear = 0;
   for (int k = 0; k < 4; ++k) {
     P[k] = t.p[k].xyz;
     Z[k] = dot(P[k], -cam.w.xyz);
-    behindNear += Z[k] < near ? 1 : 0;
-    beyondFar += Z[k] > far ? 1 : 0;
+    behindNear += Z[k] < cam.depthRange.x ? 1 : 0;
     V[k] = kTfPre != 0 ? tfLookup(t.s[k]) : vec4(t.s[k], 0.0, 0.0, 0.0);
-  }
-  if (behindNear == 4 || beyondFar == 4) {
-    cull(0u);
-    return;
   }
   // Every scalar along a ray through the tet lies within its corner scalars:
   // when no table point does, the fragments integrate one piece each.

@@ -7,7 +7,6 @@
 #include <cstddef>
 #include <cstring>
 #include <functional>
-#include <iterator>
 #include <thread>
 
 #include <glm/gtc/packing.hpp>
@@ -266,19 +265,23 @@ class SimpleTetTest {
   std::vector<double> tau_;
 };
 
-// Whether a tet's projection may hold a pixel's sample point (the rasterizer
-// shades only those): false only when the bounding box of its projected
-// corners, grown by more than the hull dilation of tet_project.comp (at most
-// 1/8 pixel) plus the rasterizer's snapping, holds none, or when it lies
-// wholly beyond the far plane. Tets crossing the near plane are not asked.
+// Whether a tet may make a fragment: false when it lies wholly before the near
+// or beyond the far plane, or when the bounding box of its projected corners,
+// grown by more than the hull dilation of tet_project.comp (at most 1/8
+// pixel) plus the rasterizer's snapping, holds no pixel's sample point (the
+// rasterizer shades only those). A tet crossing the near plane covers the
+// viewport (tet_project.comp).
 class SampleCover {
  public:
   explicit SampleCover(const Camera& camera)
       : camera_(camera),
         ox_(camera.sampleOffset()),
         oy_(camera.bottomLeftOrigin() ? 1.0 - camera.sampleOffset() : camera.sampleOffset()) {}
-  bool operator()(const glm::dvec3 p[4], const double z[4], double far) const {
-    if (z[0] > far && z[1] > far && z[2] > far && z[3] > far) return false;
+  bool operator()(const glm::dvec3 p[4], const double z[4]) const {
+    const double near = camera_.view().near, far = camera_.view().far;
+    const auto all = [z](auto beyond) { return beyond(z[0]) && beyond(z[1]) && beyond(z[2]) && beyond(z[3]); };
+    if (all([near](double d) { return d < near; }) || all([far](double d) { return d > far; })) return false;
+    if (z[0] < near || z[1] < near || z[2] < near || z[3] < near) return true;
     glm::dvec2 lo(1e300), hi(-1e300);
     for (int k = 0; k < 4; ++k) {
       const glm::dvec3 q = camera_.project(p[k] + camera_.eye());
@@ -301,8 +304,7 @@ class SampleCover {
 
 const vk::ShaderStageFlags kAllStages =
     vk::ShaderStageFlagBits::eCompute | vk::ShaderStageFlagBits::eVertex | vk::ShaderStageFlagBits::eFragment;
-// Storage buffers of the one descriptor set (pt_common.glsl, tet_project.comp, pt.vert).
-constexpr uint32_t kBindings[] = {0, 1, 2, 3, 4, 5};
+constexpr uint32_t kStorageBuffers = 6;  // bindings 0-5 of the one descriptor set (pt_common.glsl, tet_project.comp)
 
 }  // namespace
 
@@ -341,7 +343,7 @@ const PtRenderer::Pipelines& PtRenderer::pipelinesFor(const void* specConstants,
   p->renderPass = vk::raii::RenderPass(dev, vk::RenderPassCreateInfo({}, attachment, subpass, dependency));
 
   std::vector<vk::DescriptorSetLayoutBinding> bindings;
-  for (uint32_t b : kBindings) bindings.emplace_back(b, vk::DescriptorType::eStorageBuffer, 1, kAllStages);
+  for (uint32_t b = 0; b < kStorageBuffers; ++b) bindings.emplace_back(b, vk::DescriptorType::eStorageBuffer, 1, kAllStages);
   p->setLayout = vk::raii::DescriptorSetLayout(dev, vk::DescriptorSetLayoutCreateInfo({}, bindings));
   vk::PushConstantRange pushRange(kAllStages, 0, sizeof(PushConstants));
   p->layout = vk::raii::PipelineLayout(dev, vk::PipelineLayoutCreateInfo({}, *p->setLayout, pushRange));
@@ -439,7 +441,7 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
       barycentricPlanes(p, gpuTets[t].plane);
       gpuTets[t].s = mesh.cornerScalars[t];
       simpleTet[t] = simplePipeline && isSimple(p, z, gpuTets[t].s);
-      drawn[t] = clipped || covers(p, z, spec.view.far);
+      drawn[t] = covers(p, z);
     }
     clippedTets += clippedHere;
   });
@@ -528,9 +530,8 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
     for (int x = 0; x < W; ++x)
       writeTexel(a.framebuffer, static_cast<char*>(pixels.mapped) + texel * (size_t(y) * W + x),
                  glm::vec4(glm::vec3(backgroundColor(spec.background, x, storedRow(y))), 1.0f));
-  st.deviceBytes = tetBuf.size + orderBuf.size + tfBuf.size + psiBuf.size + vertBuf.size + linesBuf.size + indirectBuf.size +
-                   indexBuf.size +
-                   imageReq.size + pixels.size;
+  st.deviceBytes = tetBuf.size + orderBuf.size + tfBuf.size + psiBuf.size + vertBuf.size + linesBuf.size +
+                   indirectBuf.size + indexBuf.size + imageReq.size + pixels.size;
 
   const SpecConstants sc{int32_t(a.integration), a.tf == TransferOrder::Pre, a.interp == Interpolation::Screen,
                          a.opacity == OpacityModel::Linear, int32_t(spec.optical_model.model),
@@ -545,17 +546,17 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   const vk::Rect2D scissor({0, 0}, {uint32_t(W), uint32_t(H)});
   vk::raii::Framebuffer framebuffer(dev, vk::FramebufferCreateInfo({}, *renderPass, *view, uint32_t(W), uint32_t(H), 1));
 
-  // Descriptors: one set for all three stages (kBindings).
-  vk::DescriptorPoolSize poolSize(vk::DescriptorType::eStorageBuffer, uint32_t(std::size(kBindings)));
+  // Descriptors: one set for all three stages.
+  vk::DescriptorPoolSize poolSize(vk::DescriptorType::eStorageBuffer, kStorageBuffers);
   vk::raii::DescriptorPool pool(dev, vk::DescriptorPoolCreateInfo(vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet, 1, poolSize));
   vk::raii::DescriptorSets sets(dev, vk::DescriptorSetAllocateInfo(*pool, *pipes.setLayout));
-  const vk::Buffer bufs[] = {*tetBuf.buffer, *orderBuf.buffer, *vertBuf.buffer, *linesBuf.buffer, *tfBuf.buffer, *psiBuf.buffer};
-  static_assert(std::size(bufs) == std::size(kBindings));
+  const vk::Buffer bufs[kStorageBuffers] = {*tetBuf.buffer, *orderBuf.buffer, *vertBuf.buffer,
+                                            *linesBuf.buffer, *tfBuf.buffer, *psiBuf.buffer};
   std::vector<vk::DescriptorBufferInfo> infos;
   for (auto b : bufs) infos.emplace_back(b, 0, VK_WHOLE_SIZE);
   std::vector<vk::WriteDescriptorSet> writes;
-  for (size_t i = 0; i < infos.size(); ++i)
-    writes.emplace_back(*sets[0], kBindings[i], 0, vk::DescriptorType::eStorageBuffer, nullptr, infos[i]);
+  for (uint32_t b = 0; b < kStorageBuffers; ++b)
+    writes.emplace_back(*sets[0], b, 0, vk::DescriptorType::eStorageBuffer, nullptr, infos[b]);
   dev.updateDescriptorSets(writes, {});
 
   PushConstants pc{};
@@ -590,7 +591,6 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
     for (uint32_t c = 0; c < chunks; ++c) {
       pc.counts.x = c * chunkTets;
       pc.counts.y = std::min(chunkTets, nDrawn - c * chunkTets);
-      pc.counts.w = c;
       cb.writeTimestamp(vk::PipelineStageFlagBits::eTopOfPipe, *queryPool, 4 * c);
       cb.bindPipeline(vk::PipelineBindPoint::eCompute, *computePipeline);
       cb.bindDescriptorSets(vk::PipelineBindPoint::eCompute, *layout, 0, {*sets[0]}, {});
