@@ -16,15 +16,49 @@ layout(location = 8) flat in vec4 belowSlope;
 layout(location = 9) flat in vec4 aboveValue;
 layout(location = 10) flat in vec4 aboveSlope;
 layout(location = 11) flat in float breakpoint;
-layout(location = 12) flat in vec4 tetS;
-layout(location = 13) flat in vec4 tetPlane[4];
+layout(location = 12) flat in vec4 tetRay[5];  // pt_common.glsl's Tet.ray
+layout(location = 17) flat in vec4 tetS;
 
 layout(location = 0) out vec4 outColor;
 
+// A ray lying in a face belongs to one of the two tets that share it: the
+// one whose side of the face has a normal (or, seen orthographically, an image
+// gradient) whose first nonzero component is positive. The two hold the same
+// plane negated (vk/pt_renderer.cpp's orientedFacePlanes), so exactly one does.
+bvec4 firstPositive(vec4 x, vec4 y, vec4 z) {
+  uvec4 xPos = uvec4(greaterThan(x, vec4(0.0))), xZero = uvec4(equal(x, vec4(0.0)));
+  uvec4 yPos = uvec4(greaterThan(y, vec4(0.0))), yZero = uvec4(equal(y, vec4(0.0)));
+  return bvec4(xPos | (xZero & (yPos | (yZero & uvec4(greaterThan(z, vec4(0.0)))))));
+}
+
 // The exact front and back of the tet along this pixel's ray, clipped to
-// [near, far]: the entry and exit of the ray through the four barycentric
+// [near, far]: where the ray enters and leaves the tet through its four face
 // planes. Returns false when the ray misses.
 bool reconstruct(out float L, out vec4 vf, out vec4 vb) {
+  float near = cam.depthRange.x, far = cam.depthRange.y;
+  if (kOrthographicRays) {
+    vec2 px = gl_FragCoord.xy;
+    vec4 crossing = tetRay[0] * px.x + tetRay[1] * px.y + tetRay[2];  // depths where the ray crosses the faces
+    // Faces parallel to the rays: crossing holds the face plane's value; the
+    // ray is outside where it is negative, and where it is 0 unless the tie is ours.
+    uvec4 parallel = uvec4(equal(tetRay[3], vec4(2.0)));
+    uvec4 outside = uvec4(lessThan(crossing, vec4(0.0))) |
+                    (uvec4(equal(crossing, vec4(0.0))) & uvec4(not(firstPositive(tetRay[0], tetRay[1], vec4(0.0)))));
+    if (any(notEqual(parallel & outside, uvec4(0u)))) return false;
+    vec4 entry = mix(vec4(-3e38), crossing, equal(tetRay[3], vec4(1.0)));
+    vec4 exit = mix(vec4(3e38), crossing, equal(tetRay[3], vec4(0.0)));
+    float t0 = max(near, max(max(entry.x, entry.y), max(entry.z, entry.w)));
+    float t1 = min(far, min(min(exit.x, exit.y), min(exit.z, exit.w)));
+    if (!(t1 > t0)) return false;
+    L = t1 - t0;
+    // Clamped to the corner scalars, as a barycentric interpolation is: in a
+    // sliver the plane's float rounding would reach far beyond them.
+    float s = dot(tetRay[4].xyz, vec3(px, 1.0));
+    float sMin = min(min(tetS.x, tetS.y), min(tetS.z, tetS.w)), sMax = max(max(tetS.x, tetS.y), max(tetS.z, tetS.w));
+    vf = vec4(clamp(s + tetRay[4].w * t0, sMin, sMax), 0.0, 0.0, 0.0);
+    vb = vec4(clamp(s + tetRay[4].w * t1, sMin, sMax), 0.0, 0.0, 0.0);
+    return true;
+  }
   vec2 px = gl_FragCoord.xy - cam.viewport.zw;
   vec2 xy = vec2(cam.window.x + px.x * (cam.window.y - cam.window.x) / cam.viewport.x,
                  cam.window.w - px.y * (cam.window.w - cam.window.z) / cam.viewport.y);
@@ -37,20 +71,28 @@ bool reconstruct(out float L, out vec4 vf, out vec4 vb) {
     d = -cam.w.xyz;
   }
   float depthPerT = dot(d, -cam.w.xyz);
-  float t0 = cam.depthRange.x / depthPerT, t1 = cam.depthRange.y / depthPerT;
-  vec4 alpha, beta;  // lambda_k(t) = alpha_k + beta_k t
+  float t0 = near / depthPerT, t1 = far / depthPerT;
+  vec4 alpha, beta;  // P_k(o + t d) = alpha_k + beta_k t
   for (int k = 0; k < 4; ++k) {
-    alpha[k] = dot(tetPlane[k].xyz, o) + tetPlane[k].w;
-    beta[k] = dot(tetPlane[k].xyz, d);
+    alpha[k] = dot(tetRay[k].xyz, o) + tetRay[k].w;
+    beta[k] = dot(tetRay[k].xyz, d);
+  }
+  bvec4 ours = firstPositive(vec4(tetRay[0].x, tetRay[1].x, tetRay[2].x, tetRay[3].x),
+                             vec4(tetRay[0].y, tetRay[1].y, tetRay[2].y, tetRay[3].y),
+                             vec4(tetRay[0].z, tetRay[1].z, tetRay[2].z, tetRay[3].z));
+  for (int k = 0; k < 4; ++k) {
     if (beta[k] > 0.0) t0 = max(t0, -alpha[k] / beta[k]);
     else if (beta[k] < 0.0) t1 = min(t1, -alpha[k] / beta[k]);
-    else if (alpha[k] < 0.0) return false;
+    else if (alpha[k] < 0.0 || (alpha[k] == 0.0 && !ours[k])) return false;
   }
   if (!(t1 > t0)) return false;
   L = t1 - t0;
-  vec4 lf = max(alpha + beta * t0, 0.0), lb = max(alpha + beta * t1, 0.0);
-  lf /= lf.x + lf.y + lf.z + lf.w;
-  lb /= lb.x + lb.y + lb.z + lb.w;
+  // Barycentric coordinates at both ends; in a sliver, rounding can leave
+  // none positive, and then the corners count alike.
+  vec4 lf = max(alpha + beta * t0, 0.0) * tetRay[4], lb = max(alpha + beta * t1, 0.0) * tetRay[4];
+  float sumF = lf.x + lf.y + lf.z + lf.w, sumB = lb.x + lb.y + lb.z + lb.w;
+  lf = sumF > 0.0 ? lf / sumF : vec4(0.25);
+  lb = sumB > 0.0 ? lb / sumB : vec4(0.25);
   if (kTfPre != 0) {
     vf = vb = vec4(0.0);
     for (int k = 0; k < 4; ++k) {

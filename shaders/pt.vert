@@ -18,8 +18,8 @@ layout(location = 8) flat out vec4 belowSlope;
 layout(location = 9) flat out vec4 aboveValue;
 layout(location = 10) flat out vec4 aboveSlope;
 layout(location = 11) flat out float breakpoint;
-layout(location = 12) flat out vec4 tetS;         // the tet's corner scalars and barycentric planes,
-layout(location = 13) flat out vec4 tetPlane[4];  // loaded per vertex, not gathered per fragment
+layout(location = 12) flat out vec4 tetRay[5];  // loaded per vertex, not gathered per fragment
+layout(location = 17) flat out vec4 tetS;  // corner scalars
 
 void main() {
   PtVertex v = verts[gl_VertexIndex];
@@ -35,6 +35,6 @@ void main() {
   aboveSlope = l.aboveSlope;
   breakpoint = v.misc.w;
   Tet t = tets[floatBitsToUint(v.misc.y)];
-  tetS = t.s;
-  tetPlane = t.plane;
+  tetRay = t.ray;
+  tetS = vec4(t.p[0].w, t.p[1].w, t.p[2].w, t.p[3].w);
 }

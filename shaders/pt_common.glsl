@@ -4,13 +4,21 @@
 // table's breakpoints exactly as the CPU integrator does.
 #include "optics.glsl"
 
-// One tetrahedron: corners relative to the eye, the barycentric planes
-// lambda_k(q) = dot(plane[k].xyz, q) + plane[k].w (1 at corner k, 0 on the
-// opposite face), and the four corner scalars.
+// One tetrahedron: corners relative to the eye (xyz) with their scalars (w),
+// and what pt.frag intersects a pixel's ray with (vk/pt_renderer.cpp's
+// orientedFacePlanes: face k opposite corner k, positive inside, the same
+// plane up to sign in the tet across the face). With kOrthographicRays
+// (orthographicRayTet) ray[0..2] give the depth where the ray through (px, py)
+// crosses face k, ray[0][k] px + ray[1][k] py + ray[2][k], ray[3][k] is 1
+// where the ray enters the tet there, 0 where it leaves and 2 where the face is
+// parallel to the rays (ray[0..2] then give the face plane's value at the
+// ray), and the scalar at depth t is dot(ray[4].xyz, (px, py, 1)) + ray[4].w t.
+// Otherwise ray[k] is face k's plane P_k(q) = dot(ray[k].xyz, q) + ray[k].w and
+// ray[4][k] = 1 / P_k(corner k), so that P_k(q) ray[4][k] is q's barycentric
+// coordinate.
 struct Tet {
   vec4 p[4];
-  vec4 plane[4];
-  vec4 s;
+  vec4 ray[5];
 };
 
 // What the classification writes per emitted vertex (vertex pulling).
@@ -68,6 +76,11 @@ layout(constant_id = 9) const int kSimpleTets = 0;
 // The projection (a constant, not a push constant: lavapipe would run both
 // sides of every test of it in each fragment).
 layout(constant_id = 10) const int kPerspective = 0;
+// Orthographic rays are parallel: where a pixel's ray crosses a tet's faces is
+// affine in the pixel, so the fragments evaluate precomputed planes instead of
+// intersecting (tf=pre interpolates corner colours and keeps the barycentric
+// planes).
+const bool kOrthographicRays = kPerspective == 0 && kTfPre == 0;
 
 // tf=post, where the fragment stage would look the table up at the front and
 // back scalars: colour and tau are affine in the scalar within each region of

@@ -144,11 +144,12 @@ void main() {
     P[k] = t.p[k].xyz;
     Z[k] = dot(P[k], -cam.w.xyz);
     behindNear += Z[k] < cam.depthRange.x ? 1 : 0;
-    V[k] = kTfPre != 0 ? tfLookup(t.s[k]) : vec4(t.s[k], 0.0, 0.0, 0.0);
+    V[k] = kTfPre != 0 ? tfLookup(t.p[k].w) : vec4(t.p[k].w, 0.0, 0.0, 0.0);
   }
+  vec4 s = vec4(t.p[0].w, t.p[1].w, t.p[2].w, t.p[3].w);
   // Every scalar along a ray through the tet lies within its corner scalars:
   // when no table point does, the fragments integrate one piece each.
-  float sMin = min(min(t.s.x, t.s.y), min(t.s.z, t.s.w)), sMax = max(max(t.s.x, t.s.y), max(t.s.z, t.s.w));
+  float sMin = min(min(s.x, s.y), min(s.z, s.w)), sMax = max(max(s.x, s.y), max(s.z, s.w));
   // The distinct breakpoints (table points, a discontinuity counting once)
   // within them: the first at index `first`, the last point at it `last`.
   int breakpoints = 0, first = -1, last = -1;

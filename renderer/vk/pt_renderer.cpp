@@ -1,6 +1,7 @@
 #include "vk/pt_renderer.h"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -8,6 +9,7 @@
 #include <cstring>
 #include <functional>
 #include <thread>
+#include <tuple>
 
 #include <glm/gtc/packing.hpp>
 #include <nlohmann/json.hpp>
@@ -28,10 +30,11 @@ using Clock = std::chrono::steady_clock;
 double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
 
 // Layouts shared with shaders/pt_common.glsl (std430).
+// pt_common.glsl's Tet: corners relative to the eye with their scalars in w,
+// and what pt.frag intersects a pixel's ray with (tetRay).
 struct GpuTet {
   glm::vec4 p[4];
-  glm::vec4 plane[4];
-  glm::vec4 s;
+  glm::vec4 ray[5];
 };
 struct GpuVertex {
   glm::vec4 pos, front, back, misc;
@@ -116,19 +119,88 @@ void checkSupported(const Spec& spec, const Approximations& a) {
 
 // Barycentric planes of a tet (corners relative to the eye): lambda_k(q) =
 // dot(n_k, q) + e_k is 1 at corner k and 0 on the opposite face.
-void barycentricPlanes(const glm::dvec3 p[4], glm::vec4 out[4]) {
+std::array<glm::dvec4, 4> barycentricPlanes(const glm::dvec3 p[4]) {
   const glm::dmat3 m(p[1] - p[0], p[2] - p[0], p[3] - p[0]);
   const glm::dmat3 inv = glm::inverse(m);
+  std::array<glm::dvec4, 4> planes;
   glm::dvec3 nsum(0.0);
   double esum = 0.0;
   for (int k = 1; k <= 3; ++k) {
     const glm::dvec3 n(inv[0][k - 1], inv[1][k - 1], inv[2][k - 1]);  // row k-1 of the inverse
     const double e = -glm::dot(n, p[0]);
-    out[k] = glm::vec4(glm::vec3(n), float(e));
+    planes[size_t(k)] = glm::dvec4(n, e);
     nsum += n;
     esum += e;
   }
-  out[0] = glm::vec4(glm::vec3(-nsum), float(1.0 - esum));
+  planes[0] = glm::dvec4(-nsum, 1.0 - esum);
+  return planes;
+}
+
+// The planes of a tet's faces (face k opposite corner k), each oriented so
+// that it is positive inside the tet. A face's plane is the same numbers in
+// every tet that shares it, only negated: it is computed from the face's
+// corners in lexicographic order of their positions (so also where two grids
+// meet, each with its own copy of the points) and scaled so that its normal's first nonzero
+// component is positive, before the orientation. So the ray depth where two
+// neighbours cross their face is bit-identical in both (float negation and
+// division are exact), and a ray lying in the face is inside exactly one of
+// them (pt.frag's tie rule): no gap and no double count, whatever the view.
+std::array<glm::dvec4, 4> orientedFacePlanes(const glm::dvec3 p[4]) {
+  std::array<glm::dvec4, 4> planes;
+  for (int k = 0; k < 4; ++k) {
+    std::array<int, 3> f{};
+    for (int i = 0, m = 0; i < 4; ++i)
+      if (i != k) f[size_t(m++)] = i;
+    std::sort(f.begin(), f.end(), [p](int a, int b) {
+      return std::tie(p[a].x, p[a].y, p[a].z) < std::tie(p[b].x, p[b].y, p[b].z);
+    });
+    glm::dvec3 n = glm::cross(p[f[1]] - p[f[0]], p[f[2]] - p[f[0]]);
+    const double first = n.x != 0.0 ? n.x : n.y != 0.0 ? n.y : n.z;
+    if (first < 0.0) n = -n;
+    const glm::dvec4 plane(n, -glm::dot(n, p[f[0]]));
+    planes[size_t(k)] = glm::dot(glm::dvec3(plane), p[k]) + plane.w >= 0.0 ? plane : -plane;
+  }
+  return planes;
+}
+
+// The orthographic ray through framebuffer point (px, py) (gl_FragCoord):
+// origin x u + y v relative to the eye, with x = x0 + dx px and y = y0 + dy py,
+// direction -w; its parameter t is the depth.
+struct OrthographicRays {
+  glm::dvec3 u, v, w;
+  double x0, dx, y0, dy;
+};
+
+// What pt.frag's orthographic reconstruction evaluates (pt_common.glsl's
+// kOrthographicRays): rays are parallel, so the depth where the ray through
+// (px, py) crosses face plane k, t_k = -P_k(origin) / beta_k, and the scalar at
+// depth t on it are affine in (px, py) (and t). ray[0..2]: t_k = ray[0][k] px +
+// ray[1][k] py + ray[2][k]; ray[3][k] = 1 where the ray enters the tet through
+// face k, 0 where it leaves; ray[4]: s = dot(ray[4].xyz, (px, py, 1)) +
+// ray[4].w t (from the barycentric planes). A face parallel to the rays (to
+// 1e-12 radians, decided on the shared plane, so alike in both neighbours)
+// has ray[3][k] = 2 and ray[0..2] its oriented plane's value P_k(origin)
+// instead: the ray is inside where that is positive.
+void orthographicRayTet(const std::array<glm::dvec4, 4>& faces, const std::array<glm::dvec4, 4>& barycentric,
+                        const glm::vec4& s, const OrthographicRays& r, glm::vec4 out[5]) {
+  glm::dvec4 scalar(0.0);
+  for (int k = 0; k < 4; ++k) {
+    const auto affine = [&r](const glm::dvec4& plane) {  // plane(origin) = a px + b py + c; beta = d plane / dt
+      const glm::dvec3 n(plane);
+      const double nu = glm::dot(n, r.u), nv = glm::dot(n, r.v);
+      return glm::dvec4(nu * r.dx, nv * r.dy, nu * r.x0 + nv * r.y0 + plane.w, -glm::dot(n, r.w));
+    };
+    const glm::dvec4 f = affine(faces[size_t(k)]);
+    if (std::abs(f.w) <= 1e-12 * glm::length(glm::dvec3(faces[size_t(k)]))) {
+      for (int i = 0; i < 3; ++i) out[i][k] = float(f[i]);
+      out[3][k] = 2.0f;
+    } else {
+      for (int i = 0; i < 3; ++i) out[i][k] = float(-f[i] / f.w);
+      out[3][k] = f.w > 0.0 ? 1.0f : 0.0f;
+    }
+    scalar += double(s[k]) * affine(barycentric[size_t(k)]);
+  }
+  out[4] = glm::vec4(scalar);
 }
 
 vk::Format formatOf(FramebufferFormat f) {
@@ -424,6 +496,11 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   const bool simplePipeline = hasSimplePipeline(a);
   const SimpleTetTest isSimple(spec, a);
   const SampleCover covers(camera);
+  const bool orthographicRays = !camera.perspective() && a.tf != TransferOrder::Pre;  // kOrthographicRays
+  const double ox = camera.sampleOffset(), oy = camera.bottomLeftOrigin() ? 1.0 - ox : ox;
+  const double dx = (spec.view.right - spec.view.left) / W, dy = -(spec.view.top - spec.view.bottom) / H;
+  const OrthographicRays rays{camera.u(), camera.v(), camera.w(), spec.view.left - (0.5 - ox) * dx, dx,
+                              spec.view.top - (0.5 - oy) * dy, dy};
   std::atomic<int64_t> clippedTets{0};
   parallelRanges(nTets, [&](uint32_t begin, uint32_t end) {
     int64_t clippedHere = 0;
@@ -433,14 +510,23 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
       bool clipped = false;
       for (int k = 0; k < 4; ++k) {
         p[k] = mesh.points[size_t(mesh.tets[t][k])] - camera.eye();
-        gpuTets[t].p[k] = glm::vec4(glm::vec3(p[k]), 1.0f);
+        gpuTets[t].p[k] = glm::vec4(glm::vec3(p[k]), 0.0f);
         z[k] = glm::dot(p[k], -camera.w());
         clipped |= z[k] < spec.view.near;
       }
       clippedHere += clipped;
-      barycentricPlanes(p, gpuTets[t].plane);
-      gpuTets[t].s = mesh.cornerScalars[t];
-      simpleTet[t] = simplePipeline && isSimple(p, z, gpuTets[t].s);
+      const glm::vec4& s = mesh.cornerScalars[t];
+      for (int k = 0; k < 4; ++k) gpuTets[t].p[k].w = s[k];
+      const std::array<glm::dvec4, 4> faces = orientedFacePlanes(p);
+      if (orthographicRays) {
+        orthographicRayTet(faces, barycentricPlanes(p), s, rays, gpuTets[t].ray);
+      } else {
+        for (int k = 0; k < 4; ++k) {
+          gpuTets[t].ray[k] = glm::vec4(faces[size_t(k)]);
+          gpuTets[t].ray[4][k] = float(1.0 / (glm::dot(glm::dvec3(faces[size_t(k)]), p[k]) + faces[size_t(k)].w));
+        }
+      }
+      simpleTet[t] = simplePipeline && isSimple(p, z, s);
       drawn[t] = covers(p, z);
     }
     clippedTets += clippedHere;
@@ -524,7 +610,6 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
                                                         {vk::ImageAspectFlagBits::eColor, 0, 1, 0, 1}));
   const size_t texel = texelBytes(a.framebuffer);
   Buffer pixels(ctx, texel * size_t(W) * size_t(H), vk::BufferUsageFlagBits::eTransferSrc | vk::BufferUsageFlagBits::eTransferDst, true);
-  const double ox = camera.sampleOffset(), oy = camera.bottomLeftOrigin() ? 1.0 - ox : ox;
   auto storedRow = [&](int y) { return camera.bottomLeftOrigin() ? H - 1 - y : y; };
   for (int y = 0; y < H; ++y)
     for (int x = 0; x < W; ++x)

@@ -4,6 +4,7 @@
 // and size of every approximation's change.
 #include <cmath>
 #include <cstdio>
+#include <tuple>
 
 #include <gtest/gtest.h>
 
@@ -43,11 +44,15 @@ double boxLength(const Ray& r, double h) {
   return std::max(0.0, t1 - t0);
 }
 
-class HomogeneousCube : public ::testing::TestWithParam<Projection> {};
+// Seen down the z axis, the cells' diagonal faces are parallel to the rays
+// through whole rows of pixel centres: each such ray lies in a face that two
+// tets share, and must be counted once (pt.frag's tie rule).
+class HomogeneousCube : public ::testing::TestWithParam<std::tuple<Projection, bool>> {};
 
 TEST_P(HomogeneousCube, MatchesClosedForm) {
   VKVR_REQUIRE_VULKAN();
-  Spec spec = cubeSpec(GetParam(), 64);
+  Spec spec = cubeSpec(std::get<0>(GetParam()), 64);
+  if (std::get<1>(GetParam())) spec.view.eye = {0.0, 0.0, 5.0};
   const glm::dvec3 c(0.9, 0.5, 0.2);
   const double tau = 0.8;
   spec.transfer_function.points = {point(0.0, c, tau)};
@@ -71,7 +76,9 @@ TEST_P(HomogeneousCube, MatchesClosedForm) {
   EXPECT_GT(inside, 1000);
   EXPECT_LE(maxErr, 2e-5) << "at pixel " << worstI << "," << worstJ << " where L = " << worstL;
 }
-INSTANTIATE_TEST_SUITE_P(Projections, HomogeneousCube, ::testing::Values(Projection::Orthographic, Projection::Perspective));
+INSTANTIATE_TEST_SUITE_P(Projections, HomogeneousCube,
+                         ::testing::Combine(::testing::Values(Projection::Orthographic, Projection::Perspective),
+                                            ::testing::Bool()));
 
 // A non-linear field and a transfer function with breakpoints (one of them a
 // discontinuity), so that the fragment stage must split segments as the CPU does.
@@ -87,14 +94,21 @@ void bendingTransfer(Spec& spec) {
 struct ExactCase {
   Projection projection;
   double distance;  // 0.5: the eye inside the cube, cells cross the near plane
+  bool downTheAxis = false;  // seen along z: faces parallel to the rays
 };
 class MatchesExact : public ::testing::TestWithParam<ExactCase> {};
 
+Spec exactCaseSpec(const ExactCase& c) {
+  Spec spec = cubeSpec(c.projection, 48, c.distance);
+  if (c.distance < 1) spec.view.left = spec.view.bottom = -1.2, spec.view.right = spec.view.top = 1.2, spec.view.near = 0.05;
+  if (c.downTheAxis) spec.view.eye = {0.0, 0.0, c.distance};
+  bendingTransfer(spec);
+  return spec;
+}
+
 TEST_P(MatchesExact, AllExactSettingsAgreeWithTheCpuIntegrator) {
   VKVR_REQUIRE_VULKAN();
-  Spec spec = cubeSpec(GetParam().projection, 48, GetParam().distance);
-  if (GetParam().distance < 1) spec.view.left = spec.view.bottom = -1.2, spec.view.right = spec.view.top = 1.2, spec.view.near = 0.05;
-  bendingTransfer(spec);
+  const Spec spec = exactCaseSpec(GetParam());
   const auto vols = bendingScene();
   const pt::PtResult pt = test::renderer()->render(spec, vols, {});
   const ImageRGBA exact = renderExact(spec, vols, ExactOptions{});
@@ -130,9 +144,7 @@ TEST(PtRenderer, TetsWithoutASamplePointAreSkippedWithoutLosingLight) {
 // GLSL moments (optics.glsl powerMoments) in the full pipeline.
 TEST_P(MatchesExact, WilhelmsVanGelderGlowAgreesWithTheCpuIntegrator) {
   VKVR_REQUIRE_VULKAN();
-  Spec spec = cubeSpec(GetParam().projection, 48, GetParam().distance);
-  if (GetParam().distance < 1) spec.view.left = spec.view.bottom = -1.2, spec.view.right = spec.view.top = 1.2, spec.view.near = 0.05;
-  bendingTransfer(spec);
+  Spec spec = exactCaseSpec(GetParam());
   spec.optical_model.glow = Glow::WilhelmsVanGelder;
   const auto vols = bendingScene();
   const auto d = difference(renderPt(spec, vols), renderExact(spec, vols, ExactOptions{}));
@@ -143,7 +155,9 @@ TEST_P(MatchesExact, WilhelmsVanGelderGlowAgreesWithTheCpuIntegrator) {
 }
 INSTANTIATE_TEST_SUITE_P(Views, MatchesExact,
                          ::testing::Values(ExactCase{Projection::Orthographic, 5.0}, ExactCase{Projection::Perspective, 5.0},
-                                           ExactCase{Projection::Perspective, 0.5}));
+                                           ExactCase{Projection::Perspective, 0.5}, ExactCase{Projection::Orthographic, 0.5},
+                                           ExactCase{Projection::Orthographic, 5.0, true},
+                                           ExactCase{Projection::Perspective, 5.0, true}));
 
 TEST(PtApproximations, Rgba8IsBoundedByTheEightBitStepPerComposite) {
   VKVR_REQUIRE_VULKAN();
