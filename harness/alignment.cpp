@@ -126,24 +126,34 @@ AlignmentLabel decide(const Alignment& a, const AlignmentOptions& o) {
       {AlignmentLabel::Background, a.scores.background, a.coverage.background, a.concentration.background},
       {AlignmentLabel::Tf, a.scores.tf, a.coverage.tf, a.concentration.tf},
   };
-  AlignmentLabel best = AlignmentLabel::Unaligned;
-  double bestFactor = 1.0;
-  for (const Candidate& c : candidates) {
+  const auto factorOf = [&o](const Candidate& c) {
     double factor = 0.0;
     if (c.coverage <= o.maxCoverage) factor = c.score / o.ratioThreshold;
     if (c.coverage <= o.maxConcentrationCoverage)
       factor = std::max(factor, c.concentration / o.concentrationThreshold);
+    return factor;
+  };
+  AlignmentLabel best = AlignmentLabel::Unaligned;
+  double bestFactor = 1.0;
+  for (const Candidate& c : candidates) {
+    const double factor = factorOf(c);
     if (factor > bestFactor) best = c.label, bestFactor = factor;
   }
+  // The silhouette is made of projected mesh edges: a difference that
+  // qualifies on the interior edges as well follows the mesh, of which the
+  // silhouette is part, rather than the background.
+  const Candidate interior{AlignmentLabel::Grid, a.scores.gridInterior, a.coverage.gridInterior,
+                           a.concentration.gridInterior};
+  if (best == AlignmentLabel::Background && factorOf(interior) > 1.0) best = AlignmentLabel::Grid;
   if (best == AlignmentLabel::Unaligned && a.scores.view > o.viewThreshold) best = AlignmentLabel::View;
   return best;
 }
 
 void checkInputs(const cv::Mat& absSD, const cv::Mat& nonBackground, const AlignmentMasks& masks) {
   CV_Assert(absSD.type() == CV_32F && nonBackground.type() == CV_8U && absSD.size() == nonBackground.size());
-  for (const cv::Mat* m : {&masks.grid, &masks.background, &masks.tf})
+  for (const cv::Mat* m : {&masks.grid, &masks.background, &masks.tf, &masks.gridInterior})
     CV_Assert(m->type() == CV_8U && m->size() == absSD.size());
-  for (const cv::Mat* m : {&masks.gridCoverage, &masks.backgroundCoverage, &masks.tfCoverage})
+  for (const cv::Mat* m : {&masks.gridCoverage, &masks.backgroundCoverage, &masks.tfCoverage, &masks.gridInteriorCoverage})
     CV_Assert(m->type() == CV_32F && m->size() == absSD.size());
 }
 
@@ -174,9 +184,11 @@ AlignmentMasks alignmentMasks(const Spec& spec, const std::vector<Volume>& volum
   masks.background = dilateLines(
       silhouetteLines(nonBackground) | checkerboardEdgeLines(spec.background, spec.image.width, spec.image.height),
       options.lineRadiusPx);
+  masks.gridInterior = masks.grid & ~masks.background;
   const cv::Mat region = nonBackground != 0;
   masks.region = region;
   masks.gridCoverage = localCoverage(masks.grid, region, options.windowPx);
+  masks.gridInteriorCoverage = localCoverage(masks.gridInterior, region, options.windowPx);
   masks.backgroundCoverage = localCoverage(masks.background, region, options.windowPx);
   masks.tfCoverage = localCoverage(masks.tf, region, options.windowPx);
   return masks;
@@ -212,25 +224,29 @@ Alignment classifyAlignment(const cv::Mat& sd, const cv::Mat& nonBackground, con
   const Ratio tf = maskRatio(weights, spread, masks.tf, masks.tfCoverage);
   // Where SD is not locally linear, on pixels whose 3 x 3 neighbourhood is all
   // volume (SD's step to the background at the silhouette is not a kink).
-  cv::Mat laplacian, interior;
+  cv::Mat laplacian, inside;
   cv::Laplacian(sd, laplacian, CV_32F, 1, 1.0, 0.0, cv::BORDER_REPLICATE);
-  cv::erode(region, interior, cv::Mat::ones(3, 3, CV_8U), {-1, -1}, 1, cv::BORDER_CONSTANT, 0);
+  cv::erode(region, inside, cv::Mat::ones(3, 3, CV_8U), {-1, -1}, 1, cv::BORDER_CONSTANT, 0);
   cv::Mat kinks = cv::Mat::zeros(absSD.size(), CV_32F);
-  cv::Mat(cv::abs(laplacian)).copyTo(kinks, interior);
+  cv::Mat(cv::abs(laplacian)).copyTo(kinks, inside);
   const cv::Mat kinkSpread = spreadLocally(kinks, region, options.windowPx);
   const Ratio gridKink = maskRatio(kinks, kinkSpread, masks.grid, masks.gridCoverage);
   const Ratio tfKink = maskRatio(kinks, kinkSpread, masks.tf, masks.tfCoverage);
+  const Ratio interior = maskRatio(weights, spread, masks.gridInterior, masks.gridInteriorCoverage);
+  const Ratio interiorKink = maskRatio(kinks, kinkSpread, masks.gridInterior, masks.gridInteriorCoverage);
   a.ratios = {grid.score, gridKink.score, tf.score, tfKink.score};
   // The larger ratio speaks for the feature, with its own weight's coverage.
   const Ratio& gridBest = gridKink.score > grid.score ? gridKink : grid;
   const Ratio& tfBest = tfKink.score > tf.score ? tfKink : tf;
-  a.scores = {gridBest.score, 0.0, background.score, tfBest.score};
+  const Ratio& interiorBest = interiorKink.score > interior.score ? interiorKink : interior;
+  a.scores = {gridBest.score, 0.0, background.score, tfBest.score, interiorBest.score};
   // Normalised by the non-background region's own anisotropy, so that |SD|
   // spread evenly over a wide or tall volume scores 1.
   const double supportAnisotropy = support.anisotropy();
   if (supportAnisotropy > 0.0) a.scores.view = weighted.anisotropy() / supportAnisotropy;
-  a.coverage = {gridBest.coverage, background.coverage, tfBest.coverage};
-  a.concentration = {gridBest.concentration, background.concentration, tfBest.concentration};
+  a.coverage = {gridBest.coverage, background.coverage, tfBest.coverage, interiorBest.coverage};
+  a.concentration = {gridBest.concentration, background.concentration, tfBest.concentration,
+                     interiorBest.concentration};
   const double rms = std::sqrt(sumSquares / double(n));
   a.relativeRms = benchmarkRms > 0.0 ? rms / benchmarkRms : (rms > 0.0 ? HUGE_VAL : 0.0);
   if (!(a.relativeRms >= options.noneRelativeRms)) return a;
@@ -272,6 +288,7 @@ std::vector<Alignment> classifyBlobs(const cv::Mat& absSD, const cv::Mat& labels
     const Ratio grid = maskRatio(weights, spread, masks.grid(near), masks.gridCoverage(near));
     const Ratio background = maskRatio(weights, spread, masks.background(near), masks.backgroundCoverage(near));
     const Ratio tf = maskRatio(weights, spread, masks.tf(near), masks.tfCoverage(near));
+    const Ratio interior = maskRatio(weights, spread, masks.gridInterior(near), masks.gridInteriorCoverage(near));
     // A blob's view score is its own shape: the blob is the support.
     Profiles profile(absSD.cols, absSD.rows);
     for (int j = box.y; j < box.y + box.height; ++j) {
@@ -281,9 +298,9 @@ std::vector<Alignment> classifyBlobs(const cv::Mat& absSD, const cv::Mat& labels
         if (l[i] == k + 1) profile.add(i, j, std::max(double(w[i]), 1e-30));
     }
     Alignment& a = result[size_t(k)];
-    a.scores = {grid.score, profile.anisotropy(), background.score, tf.score};
-    a.coverage = {grid.coverage, background.coverage, tf.coverage};
-    a.concentration = {grid.concentration, background.concentration, tf.concentration};
+    a.scores = {grid.score, profile.anisotropy(), background.score, tf.score, interior.score};
+    a.coverage = {grid.coverage, background.coverage, tf.coverage, interior.coverage};
+    a.concentration = {grid.concentration, background.concentration, tf.concentration, interior.concentration};
     a.label = decide(a, options);
   }
   return result;
@@ -292,10 +309,12 @@ std::vector<Alignment> classifyBlobs(const cv::Mat& absSD, const cv::Mat& labels
 nlohmann::json toJson(const Alignment& a) {
   return {{"label", toString(a.label)},
           {"scores", {{"grid", a.scores.grid}, {"view", a.scores.view}, {"background", a.scores.background},
-                      {"tf", a.scores.tf}}},
-          {"coverage", {{"grid", a.coverage.grid}, {"background", a.coverage.background}, {"tf", a.coverage.tf}}},
+                      {"tf", a.scores.tf}, {"grid_interior", a.scores.gridInterior}}},
+          {"coverage", {{"grid", a.coverage.grid}, {"background", a.coverage.background}, {"tf", a.coverage.tf},
+                        {"grid_interior", a.coverage.gridInterior}}},
           {"concentration",
-           {{"grid", a.concentration.grid}, {"background", a.concentration.background}, {"tf", a.concentration.tf}}},
+           {{"grid", a.concentration.grid}, {"background", a.concentration.background}, {"tf", a.concentration.tf},
+            {"grid_interior", a.concentration.gridInterior}}},
           {"ratios", {{"grid_value", a.ratios.gridValue}, {"grid_kink", a.ratios.gridKink},
                       {"tf_value", a.ratios.tfValue}, {"tf_kink", a.ratios.tfKink}}},
           {"relative_rms", a.relativeRms}};

@@ -33,8 +33,11 @@ namespace vkvr::harness {
 enum class AlignmentLabel { Grid, View, Background, Tf, Unaligned, None };
 const char* toString(AlignmentLabel label);
 
+// gridInterior: the grid score on the projected edges off the background
+// mask (the silhouette is made of mesh edges too), which tells a difference
+// that follows the mesh inside the volume from one on the silhouette alone.
 struct AlignmentScores {
-  double grid = 0.0, view = 0.0, background = 0.0, tf = 0.0;
+  double grid = 0.0, view = 0.0, background = 0.0, tf = 0.0, gridInterior = 0.0;
 };
 
 // The grid and tf ratios computed on |SD| itself (a difference lying on the
@@ -51,7 +54,7 @@ struct AlignmentRatios {
 // 1/coverage, so a mask covering most of it (a dense mesh) leaves the score
 // uninformative.
 struct AlignmentCoverage {
-  double grid = 0.0, background = 0.0, tf = 0.0;
+  double grid = 0.0, background = 0.0, tf = 0.0, gridInterior = 0.0;
 };
 
 // How much of the excess over an even spread that the mask leaves room for is
@@ -99,10 +102,11 @@ struct AlignmentOptions {
 // their local coverages (CV_32F), made once per spec and non-background mask
 // and used for every channel and blob.
 struct AlignmentMasks {
-  cv::Mat grid;        // projected tet edges
-  cv::Mat background;  // silhouette of the non-background mask, checkerboard edges
-  cv::Mat tf;          // breakpoint iso-contours
-  cv::Mat gridCoverage, backgroundCoverage, tfCoverage;  // local coverage c
+  cv::Mat grid;          // projected tet edges
+  cv::Mat background;    // silhouette of the non-background mask, checkerboard edges
+  cv::Mat tf;            // breakpoint iso-contours
+  cv::Mat gridInterior;  // grid off background
+  cv::Mat gridCoverage, backgroundCoverage, tfCoverage, gridInteriorCoverage;  // local coverage c
   cv::Mat region;  // non-background
   cv::Mat edgeLines, isoLines;  // undilated, for the report's overlay
 };
@@ -124,8 +128,9 @@ std::vector<Alignment> classifyBlobs(const cv::Mat& absStructured, const cv::Mat
                                      const cv::Mat& nonBackground, const AlignmentMasks& masks,
                                      const AlignmentOptions& options = {});
 
-// {"label": ..., "scores": {"grid", "view", "background", "tf"},
-//  "coverage": {"grid", "background", "tf"}, "ratios": {"grid_value",
+// {"label": ..., "scores": {"grid", "view", "background", "tf", "grid_interior"},
+//  "coverage" and "concentration": {"grid", "background", "tf",
+//  "grid_interior"}, "ratios": {"grid_value",
 //  "grid_kink", "tf_value", "tf_kink"}, "relative_rms"}: the value of
 // structured.alignment.
 nlohmann::json toJson(const Alignment& alignment);

@@ -48,18 +48,21 @@ class RealRenders : public ::testing::Test {
     return ok;
   }
 
-  // The combined channel's alignment of PT with `approx` against exact;
-  // images are dir/<spec stem>_<approx>.exr and dir/<spec stem>_exact.exr.
-  static Alignment alignmentOf(const std::filesystem::path& specFile, const std::string& approx) {
+  // The combined channel's alignment of PT with `approx` against exact, at
+  // the spec's size or size x size; images are dir/<spec stem>[_<size>]_<approx>.exr
+  // and dir/<spec stem>[_<size>]_exact.exr.
+  static Alignment alignmentOf(const std::filesystem::path& specFile, const std::string& approx, int size = 0) {
     std::string log;
-    const std::string stem = specFile.stem().string();
+    const std::string stem = specFile.stem().string() + (size ? "_" + std::to_string(size) : std::string());
+    const std::string sizeArgs = size ? " --width " + std::to_string(size) + " --height " + std::to_string(size) : "";
     if (!std::filesystem::exists(dir / (stem + "_exact.exr")) &&
-        !render(specFile, stem + "_exact", "--method exact", log))
+        !render(specFile, stem + "_exact", "--method exact" + sizeArgs, log))
       ADD_FAILURE() << "exact render failed: " << log;
     std::string safe = stem + "_" + (approx.empty() ? "pt_all_exact" : approx);
     for (char& ch : safe)
       if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-    if (!render(specFile, safe, "--method pt" + (approx.empty() ? std::string() : " --approx " + approx), log)) {
+    if (!render(specFile, safe, "--method pt" + (approx.empty() ? std::string() : " --approx " + approx) + sizeArgs,
+                log)) {
       skipReason = "the PT renderer cannot run here: " + log;
       return {};
     }
@@ -74,6 +77,8 @@ class RealRenders : public ::testing::Test {
               << " view " << combined.scores.view << " background " << combined.scores.background << " tf "
               << combined.scores.tf << "  coverage grid " << combined.coverage.grid << " tf " << combined.coverage.tf
               << "  concentration grid " << combined.concentration.grid << " tf " << combined.concentration.tf
+              << "  grid interior " << combined.scores.gridInterior << " (coverage " << combined.coverage.gridInterior
+              << ")"
               << "  RMS(SD)/RMS(B) " << combined.relativeRms << "\n";
     return combined;
   }
@@ -102,6 +107,21 @@ TEST_F(RealRenders, CentroidSortIsGridAligned) {
   if (!skipReason.empty()) GTEST_SKIP() << skipReason;
   EXPECT_GT(a.relativeRms, 10 * AlignmentOptions().noneRelativeRms);
   EXPECT_GT(a.concentration.grid, AlignmentOptions().concentrationThreshold);
+  EXPECT_EQ(a.label, AlignmentLabel::Grid);
+}
+
+TEST_F(RealRenders, GouraudIsGridAlignedWhereTheEdgesLeaveRoom) {
+  // Gouraud shading interpolates each projected triangle's colour and opacity
+  // linearly from the thick vertex: its error is smooth inside the triangles
+  // and bends on their edges. At 1024 x 1024 tetraMesh's edges cover 0.37 of
+  // the surroundings and the bends show on the interior edges (kink ratio
+  // 1.61 there); the error is larger still next to the silhouette (background
+  // ratio 1.71), which is made of mesh edges too, so the mesh explains both.
+  // At 256 and 512 the edges leave too little room (docs/alignment.md).
+  const Alignment a = alignmentOf(tetraMesh(), "integration=gouraud", 1024);
+  if (!skipReason.empty()) GTEST_SKIP() << skipReason;
+  EXPECT_LT(a.coverage.gridInterior, AlignmentOptions().maxCoverage);
+  EXPECT_GT(a.scores.gridInterior, AlignmentOptions().ratioThreshold);
   EXPECT_EQ(a.label, AlignmentLabel::Grid);
 }
 

@@ -81,6 +81,29 @@ struct ObliqueBox : ::testing::Test {
     return {q.x - 0.5, q.y - 0.5};
   }
   // A weak even floor of |SD| over the footprint, as a real difference has.
+  // Every fifth interior edge of the tets' edge lists (edges on the box's
+  // surface would be silhouette too), drawn with its true endpoints; returns
+  // how many.
+  int drawInteriorEdges(cv::Mat& sd) const {
+    const auto& p = volumes[0].mesh.points;
+    auto onSurface = [](const glm::dvec3& u, const glm::dvec3& v) {
+      for (int axis = 0; axis < 3; ++axis)
+        for (double side : {0.0, 2.0})
+          if (u[axis] == side && v[axis] == side) return true;
+      return false;
+    };
+    int drawn = 0, e = 0;
+    for (const auto& tet : volumes[0].mesh.tets)
+      for (int a = 0; a < 4; ++a)
+        for (int b = a + 1; b < 4; ++b)
+          if (!onSurface(p[tet[a]], p[tet[b]]) && ++e % 5 == 0) {
+            const cv::Point2d u = pixel(p[tet[a]]), v = pixel(p[tet[b]]);
+            cv::line(sd, {int(std::lround(u.x)), int(std::lround(u.y))},
+                     {int(std::lround(v.x)), int(std::lround(v.y))}, 0.5, 1);
+            ++drawn;
+          }
+    return drawn;
+  }
   cv::Mat floorImage(float level = 0.004f) const {
     cv::Mat sd = cv::Mat::zeros(kSize, kSize, CV_32F);
     sd.setTo(level, nonBackground);
@@ -94,7 +117,7 @@ struct ObliqueBox : ::testing::Test {
               << " background " << a.scores.background << " tf " << a.scores.tf << "  coverage grid "
               << a.coverage.grid << " background " << a.coverage.background << "  concentration grid "
               << a.concentration.grid << " background " << a.concentration.background << " tf " << a.concentration.tf
-              << "\n";
+              << "  grid interior " << a.scores.gridInterior << "\n";
     return a;
   }
   std::vector<Alignment> blobs(const cv::Mat& sd, float threshold, int& count) const {
@@ -105,26 +128,8 @@ struct ObliqueBox : ::testing::Test {
 };
 
 TEST_F(ObliqueBox, LinesAlongProjectedEdgesAreGridAligned) {
-  // Every fifth interior edge of the tets' edge lists (edges on the box's
-  // surface would be silhouette too), drawn with its true endpoints.
   cv::Mat sd = floorImage();
-  const auto& p = volumes[0].mesh.points;
-  auto onSurface = [](const glm::dvec3& u, const glm::dvec3& v) {
-    for (int axis = 0; axis < 3; ++axis)
-      for (double side : {0.0, 2.0})
-        if (u[axis] == side && v[axis] == side) return true;
-    return false;
-  };
-  int drawn = 0, e = 0;
-  for (const auto& tet : volumes[0].mesh.tets)
-    for (int a = 0; a < 4; ++a)
-      for (int b = a + 1; b < 4; ++b)
-        if (!onSurface(p[tet[a]], p[tet[b]]) && ++e % 5 == 0) {
-          const cv::Point2d u = pixel(p[tet[a]]), v = pixel(p[tet[b]]);
-          cv::line(sd, {int(std::lround(u.x)), int(std::lround(u.y))}, {int(std::lround(v.x)), int(std::lround(v.y))},
-                   0.5, 1);
-          ++drawn;
-        }
+  const int drawn = drawInteriorEdges(sd);
   ASSERT_GT(drawn, 20);
   const Alignment a = classify(sd);
   EXPECT_LT(a.coverage.grid, 0.5);
@@ -191,7 +196,21 @@ TEST_F(ObliqueBox, SilhouetteRingIsBackgroundAligned) {
   cv::polylines(sd, footprintHull(camera, 2.0), true, 0.5, 2);
   const Alignment a = classify(sd);
   EXPECT_GT(a.scores.background, 4.0);
+  EXPECT_LT(a.scores.gridInterior, AlignmentOptions().ratioThreshold);  // off the silhouette, nothing
   EXPECT_EQ(a.label, AlignmentLabel::Background);
+}
+
+TEST_F(ObliqueBox, SilhouetteAndInteriorEdgesAreGridAligned) {
+  // The silhouette is made of projected edges: a difference on it and on the
+  // interior edges follows the mesh, although the ring alone scores higher
+  // on the background mask.
+  cv::Mat sd = floorImage();
+  cv::polylines(sd, footprintHull(camera, 2.0), true, 0.5, 2);
+  ASSERT_GT(drawInteriorEdges(sd), 20);
+  const Alignment a = classify(sd);
+  EXPECT_GT(a.scores.background, a.scores.gridInterior);
+  EXPECT_GT(a.scores.gridInterior, AlignmentOptions().ratioThreshold);
+  EXPECT_EQ(a.label, AlignmentLabel::Grid);
 }
 
 TEST_F(ObliqueBox, CheckerboardSquareEdgesAreBackgroundAligned) {
@@ -330,17 +349,19 @@ TEST(Alignment, ConcentrationTellsWhereTheRatioHasNoRoom) {
 TEST(Alignment, JsonHasTheDocumentedKeys) {
   Alignment a;
   a.label = AlignmentLabel::Tf;
-  a.scores = {1.0, 2.0, 3.0, 4.0};
-  a.coverage = {0.1, 0.2, 0.3};
+  a.scores = {1.0, 2.0, 3.0, 4.0, 5.0};
+  a.coverage = {0.1, 0.2, 0.3, 0.4};
   const nlohmann::json j = toJson(a);
   EXPECT_EQ(j.at("label"), "tf");
   EXPECT_EQ(j.at("scores").at("grid"), 1.0);
   EXPECT_EQ(j.at("scores").at("view"), 2.0);
   EXPECT_EQ(j.at("scores").at("background"), 3.0);
   EXPECT_EQ(j.at("scores").at("tf"), 4.0);
+  EXPECT_EQ(j.at("scores").at("grid_interior"), 5.0);
   EXPECT_EQ(j.at("coverage").at("tf"), 0.3);
+  EXPECT_EQ(j.at("coverage").at("grid_interior"), 0.4);
   for (const char* key : {"grid_value", "grid_kink", "tf_value", "tf_kink"}) EXPECT_TRUE(j.at("ratios").contains(key));
-  for (const char* key : {"grid", "background", "tf"}) EXPECT_TRUE(j.at("concentration").contains(key));
+  for (const char* key : {"grid", "background", "tf", "grid_interior"}) EXPECT_TRUE(j.at("concentration").contains(key));
   EXPECT_TRUE(j.contains("relative_rms"));
   for (auto l : {AlignmentLabel::Grid, AlignmentLabel::View, AlignmentLabel::Background, AlignmentLabel::Unaligned,
                  AlignmentLabel::None})
