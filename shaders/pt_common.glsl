@@ -34,7 +34,7 @@ struct PtVertex {
 struct TetLines {
   vec4 belowValue, belowSlope, aboveValue, aboveSlope;
 };
-const uint kSlots = 5u;  // vertices per tet; vk/pt_renderer.cpp's index buffer fans them
+const uint kSlots = 5u;  // vertices per tet; vk/pt_renderer.cpp's index buffer makes the triangles
 
 const uint kFlagClipped = 1u;  // the tet crosses the near plane: drawn as a full-viewport quad
 const uint kFlagSplits = 2u;   // a transfer-function point lies within the tet's corner scalars

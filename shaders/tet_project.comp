@@ -5,8 +5,9 @@
 // crossing, four triangles around the crossing point), compute the thick
 // vertex's front and back depth and values, and write five vertices per tet:
 // the thick vertex and the hull ring (class 1 repeats its first corner), which
-// a fixed index buffer fans into four triangles; vk/pt_renderer.cpp draws them
-// with one indexed indirect draw per run of tets that share a pipeline.
+// vk/pt_renderer.cpp's index buffer fans into four triangles (or, where the
+// fragments interpolate nothing, draws as the hull alone), with one indexed
+// indirect draw per run of tets that share a pipeline.
 #extension GL_GOOGLE_include_directive : require
 #include "pt_common.glsl"
 

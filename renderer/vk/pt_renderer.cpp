@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstring>
 #include <functional>
+#include <span>
 #include <thread>
 #include <tuple>
 
@@ -59,7 +60,16 @@ struct DrawCommand {  // VkDrawIndexedIndirectCommand
 };
 
 constexpr uint32_t kSlotsPerTet = 5;  // thick vertex + hull ring (tet_project.comp)
-constexpr uint32_t kIndicesPerTet = 12;  // four triangles fanned from the thick vertex
+// Where the fragments interpolate values from the vertices (interp=screen,
+// gouraud: tet_project.comp's kInterpolated), the Shirley-Tuchman triangles
+// fanned from the thick vertex; where every fragment finds its own segment,
+// the hull alone, as one or two triangles: the same fragments from half the
+// triangles (lavapipe's cost per triangle is most of a frame).
+constexpr uint32_t kFanIndices[12] = {0, 1, 2, 0, 2, 3, 0, 3, 4, 0, 4, 1};
+constexpr uint32_t kHullIndices[6] = {1, 2, 3, 1, 3, 4};
+bool interpolatesVertices(const Approximations& a) {
+  return a.interp == Interpolation::Screen || a.integration == Integration::Gouraud;
+}
 constexpr uint32_t kChunkTets = 1u << 17;  // vertex buffer of 40 MiB per chunk
 
 // All volumes of the spec as one mesh: points, tets, corner scalars, topology.
@@ -568,6 +578,9 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   std::vector<DrawCommand> draws;
   std::vector<uint32_t> chunkFirstDraw;
   std::vector<bool> drawSimple;
+  const std::span<const uint32_t> tetIndices = interpolatesVertices(a) ? std::span<const uint32_t>(kFanIndices)
+                                                                       : std::span<const uint32_t>(kHullIndices);
+  const uint32_t indicesPerTet = uint32_t(tetIndices.size());
   for (uint32_t c = 0; c < chunks; ++c) {
     const uint32_t first = c * chunkTets, end = std::min(nDrawn, first + chunkTets);
     chunkFirstDraw.push_back(uint32_t(draws.size()));
@@ -575,7 +588,7 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
       const bool simple = simpleTet[drawOrder[i]];
       uint32_t j = i + 1;
       while (j < end && bool(simpleTet[drawOrder[j]]) == simple) ++j;
-      draws.push_back({kIndicesPerTet * (j - i), 1, kIndicesPerTet * (i - first), 0, 0});
+      draws.push_back({indicesPerTet * (j - i), 1, indicesPerTet * (i - first), 0, 0});
       drawSimple.push_back(simple);
       st.simpleTets += simple ? j - i : 0;
       i = j;
@@ -585,12 +598,10 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   Buffer indirectBuf(ctx, sizeof(DrawCommand) * std::max<size_t>(draws.size(), 1), vk::BufferUsageFlagBits::eIndirectBuffer, true);
   if (!draws.empty()) std::memcpy(indirectBuf.mapped, draws.data(), sizeof(DrawCommand) * draws.size());
   // Indexed: lavapipe shades each of a tet's five vertices once, not once per triangle.
-  Buffer indexBuf(ctx, 4 * kIndicesPerTet * chunkTets, vk::BufferUsageFlagBits::eIndexBuffer, true);
-  for (uint32_t t = 0; t < chunkTets; ++t) {
-    const uint32_t fan[kIndicesPerTet] = {0, 1, 2, 0, 2, 3, 0, 3, 4, 0, 4, 1};
-    for (uint32_t i = 0; i < kIndicesPerTet; ++i)
-      static_cast<uint32_t*>(indexBuf.mapped)[kIndicesPerTet * t + i] = kSlotsPerTet * t + fan[i];
-  }
+  Buffer indexBuf(ctx, 4 * indicesPerTet * chunkTets, vk::BufferUsageFlagBits::eIndexBuffer, true);
+  for (uint32_t t = 0; t < chunkTets; ++t)
+    for (uint32_t i = 0; i < indicesPerTet; ++i)
+      static_cast<uint32_t*>(indexBuf.mapped)[indicesPerTet * t + i] = kSlotsPerTet * t + tetIndices[i];
 
   // Framebuffer: the background goes in first (copied per pixel, alpha holds
   // the transmittance, 1), the tets blend over it.
