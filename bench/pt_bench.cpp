@@ -84,7 +84,7 @@ int main(int argc, char** argv) {
       for (size_t si = 0; si < sizes.size(); ++si) {
         spec.image.width = spec.image.height = sizes[si];
         renderer.render(spec, volumes, settings);  // warm-up: pipeline compilation
-        std::vector<double> total, cpu, sort, classify, raster, readback;
+        std::vector<double> total, cpu, sort, setup, classify, raster, readback;
         pt::PtResult last;
         for (int r = 0; r < runs; ++r) {
           const double cpu0 = cpuMs();
@@ -92,6 +92,7 @@ int main(int argc, char** argv) {
           cpu.push_back(cpuMs() - cpu0);
           total.push_back(last.stats.totalMs);
           sort.push_back(last.stats.sortMs);
+          setup.push_back(last.stats.setupMs);
           classify.push_back(last.stats.classifyMs);
           raster.push_back(last.stats.rasterMs);
           readback.push_back(last.stats.readbackMs);
@@ -101,8 +102,10 @@ int main(int argc, char** argv) {
                     (long long)last.stats.tets, frame, median(cpu), last.stats.tets / (frame * 1e-3), median(sort), median(classify),
                     median(raster), median(readback), last.stats.deviceBytes / 1048576.0, peakRssMiB());
         if (last.stats.cyclesBroken) std::printf("  (%lld visibility cycles broken)\n", (long long)last.stats.cyclesBroken);
-        std::printf("  %lld tets cover no sample point; %lld drawn by the simple-tet pipeline; %lld draws\n",
-                    (long long)last.stats.culledTets, (long long)last.stats.simpleTets, (long long)last.stats.draws);
+        std::printf("  setup %.1f ms (per-tet pass, buffers); %lld tets cover no sample point; %lld drawn by the "
+                    "simple-tet pipeline; %lld draws\n",
+                    median(setup), (long long)last.stats.culledTets, (long long)last.stats.simpleTets,
+                    (long long)last.stats.draws);
         if (compare && si == 0) {
           const ImageRGBA exact = renderExact(spec, volumes, ExactOptions{});
           double maxAbs = 0, sum = 0;

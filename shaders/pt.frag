@@ -10,14 +10,20 @@ layout(location = 1) smooth in vec4 backS;
 layout(location = 2) noperspective in vec4 frontN;
 layout(location = 3) noperspective in vec4 backN;
 layout(location = 4) noperspective in float thicknessN;
-layout(location = 6) flat in uint flags;
+layout(location = 6) flat in vec4 tetMisc;  // corner scalar range, breakpoint s*, flags (bits)
 layout(location = 7) flat in vec4 belowValue;  // kAffineRegions: the table's lines around breakpoint
 layout(location = 8) flat in vec4 belowSlope;
 layout(location = 9) flat in vec4 aboveValue;
 layout(location = 10) flat in vec4 aboveSlope;
-layout(location = 11) flat in float breakpoint;
-layout(location = 12) flat in vec4 tetRay[5];  // pt_common.glsl's Tet.ray
+layout(location = 12) flat in vec4 rayA;  // pt_common.glsl's Tet.ray[0..4]
+layout(location = 13) flat in vec4 rayB;
+layout(location = 14) flat in vec4 rayC;
+layout(location = 15) flat in vec4 rayD;
+layout(location = 16) flat in vec4 rayE;
 layout(location = 17) flat in vec4 tetS;
+
+uint flags;
+float breakpoint;
 
 layout(location = 0) out vec4 outColor;
 
@@ -38,25 +44,25 @@ bool reconstruct(out float L, out vec4 vf, out vec4 vb) {
   float near = cam.depthRange.x, far = cam.depthRange.y;
   if (kOrthographicRays) {
     vec2 px = gl_FragCoord.xy;
-    vec4 crossing = tetRay[0] * px.x + tetRay[1] * px.y + tetRay[2];  // depths where the ray crosses the faces
+    vec4 crossing = rayA * px.x + rayB * px.y + rayC;  // depths where the ray crosses the faces
+    uvec4 kind = (uvec4(flags >> kFaceKindShift) >> uvec4(0u, 2u, 4u, 6u)) & 3u;  // Tet.ray[3]
     // Faces parallel to the rays: crossing holds the face plane's value; the
     // ray is outside where it is negative, and where it is 0 unless the tie is ours.
-    uvec4 parallel = uvec4(equal(tetRay[3], vec4(2.0)));
+    uvec4 parallel = uvec4(equal(kind, uvec4(2u)));
     uvec4 outside = uvec4(lessThan(crossing, vec4(0.0))) |
-                    (uvec4(equal(crossing, vec4(0.0))) & uvec4(not(firstPositive(tetRay[0], tetRay[1], vec4(0.0)))));
+                    (uvec4(equal(crossing, vec4(0.0))) & uvec4(not(firstPositive(rayA, rayB, vec4(0.0)))));
     if (any(notEqual(parallel & outside, uvec4(0u)))) return false;
-    vec4 entry = mix(vec4(-3e38), crossing, equal(tetRay[3], vec4(1.0)));
-    vec4 exit = mix(vec4(3e38), crossing, equal(tetRay[3], vec4(0.0)));
+    vec4 entry = mix(vec4(-3e38), crossing, equal(kind, uvec4(1u)));
+    vec4 exit = mix(vec4(3e38), crossing, equal(kind, uvec4(0u)));
     float t0 = max(near, max(max(entry.x, entry.y), max(entry.z, entry.w)));
     float t1 = min(far, min(min(exit.x, exit.y), min(exit.z, exit.w)));
     if (!(t1 > t0)) return false;
     L = t1 - t0;
     // Clamped to the corner scalars, as a barycentric interpolation is: in a
     // sliver the plane's float rounding would reach far beyond them.
-    float s = dot(tetRay[4].xyz, vec3(px, 1.0));
-    float sMin = min(min(tetS.x, tetS.y), min(tetS.z, tetS.w)), sMax = max(max(tetS.x, tetS.y), max(tetS.z, tetS.w));
-    vf = vec4(clamp(s + tetRay[4].w * t0, sMin, sMax), 0.0, 0.0, 0.0);
-    vb = vec4(clamp(s + tetRay[4].w * t1, sMin, sMax), 0.0, 0.0, 0.0);
+    float s = dot(rayE.xyz, vec3(px, 1.0));
+    vf = vec4(clamp(s + rayE.w * t0, tetMisc.x, tetMisc.y), 0.0, 0.0, 0.0);
+    vb = vec4(clamp(s + rayE.w * t1, tetMisc.x, tetMisc.y), 0.0, 0.0, 0.0);
     return true;
   }
   vec2 px = gl_FragCoord.xy - cam.viewport.zw;
@@ -72,14 +78,14 @@ bool reconstruct(out float L, out vec4 vf, out vec4 vb) {
   }
   float depthPerT = dot(d, -cam.w.xyz);
   float t0 = near / depthPerT, t1 = far / depthPerT;
+  vec4 planes[4] = vec4[](rayA, rayB, rayC, rayD);
   vec4 alpha, beta;  // P_k(o + t d) = alpha_k + beta_k t
   for (int k = 0; k < 4; ++k) {
-    alpha[k] = dot(tetRay[k].xyz, o) + tetRay[k].w;
-    beta[k] = dot(tetRay[k].xyz, d);
+    alpha[k] = dot(planes[k].xyz, o) + planes[k].w;
+    beta[k] = dot(planes[k].xyz, d);
   }
-  bvec4 ours = firstPositive(vec4(tetRay[0].x, tetRay[1].x, tetRay[2].x, tetRay[3].x),
-                             vec4(tetRay[0].y, tetRay[1].y, tetRay[2].y, tetRay[3].y),
-                             vec4(tetRay[0].z, tetRay[1].z, tetRay[2].z, tetRay[3].z));
+  mat4 n = transpose(mat4(rayA, rayB, rayC, rayD));  // rows: the normals' x, y, z components
+  bvec4 ours = firstPositive(n[0], n[1], n[2]);
   for (int k = 0; k < 4; ++k) {
     if (beta[k] > 0.0) t0 = max(t0, -alpha[k] / beta[k]);
     else if (beta[k] < 0.0) t1 = min(t1, -alpha[k] / beta[k]);
@@ -89,7 +95,7 @@ bool reconstruct(out float L, out vec4 vf, out vec4 vb) {
   L = t1 - t0;
   // Barycentric coordinates at both ends; in a sliver, rounding can leave
   // none positive, and then the corners count alike.
-  vec4 lf = max(alpha + beta * t0, 0.0) * tetRay[4], lb = max(alpha + beta * t1, 0.0) * tetRay[4];
+  vec4 lf = max(alpha + beta * t0, 0.0) * rayE, lb = max(alpha + beta * t1, 0.0) * rayE;
   float sumF = lf.x + lf.y + lf.z + lf.w, sumB = lb.x + lb.y + lb.z + lb.w;
   lf = sumF > 0.0 ? lf / sumF : vec4(0.25);
   lb = sumB > 0.0 ? lb / sumB : vec4(0.25);
@@ -129,6 +135,8 @@ vec4 lineSegment(float L, float sf, float sb, bool hasBreakpoint) {
 }
 
 void main() {
+  flags = floatBitsToUint(tetMisc.w);
+  breakpoint = tetMisc.z;
   bool clipped = kSimpleTets == 0 && (flags & kFlagClipped) != 0u;
   if (kIntegration == 4 && !clipped) {
     vec4 g = kInterpScreen != 0 ? frontN : frontS;  // rgb emitted, alpha

@@ -12,13 +12,19 @@ layout(location = 1) smooth out vec4 backS;
 layout(location = 2) noperspective out vec4 frontN;
 layout(location = 3) noperspective out vec4 backN;
 layout(location = 4) noperspective out float thicknessN;
-layout(location = 6) flat out uint flags;
+// The tet's corner scalar range, its breakpoint s* and its flags (bits).
+layout(location = 6) flat out vec4 tetMisc;
 layout(location = 7) flat out vec4 belowValue;
 layout(location = 8) flat out vec4 belowSlope;
 layout(location = 9) flat out vec4 aboveValue;
 layout(location = 10) flat out vec4 aboveSlope;
-layout(location = 11) flat out float breakpoint;
-layout(location = 12) flat out vec4 tetRay[5];  // loaded per vertex, not gathered per fragment
+// Tet.ray, loaded per vertex, not gathered per fragment; separate inputs, so
+// that a pipeline that reads fewer sets fewer up.
+layout(location = 12) flat out vec4 rayA;
+layout(location = 13) flat out vec4 rayB;
+layout(location = 14) flat out vec4 rayC;
+layout(location = 15) flat out vec4 rayD;
+layout(location = 16) flat out vec4 rayE;
 layout(location = 17) flat out vec4 tetS;  // corner scalars
 
 void main() {
@@ -27,14 +33,23 @@ void main() {
   frontS = frontN = v.front;
   backS = backN = v.back;
   thicknessN = v.misc.x;
-  flags = floatBitsToUint(v.misc.z);
   TetLines l = lines[uint(gl_VertexIndex) / kSlots];
   belowValue = l.belowValue;
   belowSlope = l.belowSlope;
   aboveValue = l.aboveValue;
   aboveSlope = l.aboveSlope;
-  breakpoint = v.misc.w;
   Tet t = tets[floatBitsToUint(v.misc.y)];
-  tetRay = t.ray;
+  rayA = t.ray[0];
+  rayB = t.ray[1];
+  rayC = t.ray[2];
+  rayD = t.ray[3];
+  rayE = t.ray[4];
   tetS = vec4(t.p[0].w, t.p[1].w, t.p[2].w, t.p[3].w);
+  uint flags = floatBitsToUint(v.misc.z);
+  if (kOrthographicRays) {
+    uvec4 kind = uvec4(t.ray[3]);
+    flags |= (kind.x | kind.y << 2 | kind.z << 4 | kind.w << 6) << kFaceKindShift;
+  }
+  tetMisc = vec4(min(min(tetS.x, tetS.y), min(tetS.z, tetS.w)), max(max(tetS.x, tetS.y), max(tetS.z, tetS.w)), v.misc.w,
+                 uintBitsToFloat(flags));
 }

@@ -39,6 +39,11 @@ const uint kSlots = 5u;  // vertices per tet; vk/pt_renderer.cpp's index buffer 
 const uint kFlagClipped = 1u;  // the tet crosses the near plane: drawn as a full-viewport quad
 const uint kFlagSplits = 2u;   // a transfer-function point lies within the tet's corner scalars
 const uint kFlagBreakpoint = 4u;  // exactly one breakpoint s* lies there (a discontinuity counts once)
+// kOrthographicRays: pt.vert packs each face's kind (Tet.ray[3]: 1 enters,
+// 0 leaves, 2 parallel) into the flags, two bits per face from this bit on,
+// so that the fragments read one flat vec4 less (lavapipe sets up every
+// fragment input for every triangle).
+const uint kFaceKindShift = 8u;
 
 layout(std430, set = 0, binding = 0) readonly buffer Tets { Tet tets[]; };
 layout(std430, set = 0, binding = 3) buffer Lines { TetLines lines[]; };  // per slot of the chunk
