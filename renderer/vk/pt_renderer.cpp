@@ -32,7 +32,7 @@ double msSince(Clock::time_point t) { return std::chrono::duration<double, std::
 
 // Layouts shared with shaders/pt_common.glsl (std430).
 // pt_common.glsl's Tet: corners relative to the eye with their scalars in w,
-// and what pt.frag intersects a pixel's ray with (tetRay).
+// and what pt.frag intersects a pixel's ray with (Tet.ray).
 struct GpuTet {
   glm::vec4 p[4];
   glm::vec4 ray[5];
@@ -150,11 +150,12 @@ std::array<glm::dvec4, 4> barycentricPlanes(const glm::dvec3 p[4]) {
 // that it is positive inside the tet. A face's plane is the same numbers in
 // every tet that shares it, only negated: it is computed from the face's
 // corners in lexicographic order of their positions (so also where two grids
-// meet, each with its own copy of the points) and scaled so that its normal's first nonzero
-// component is positive, before the orientation. So the ray depth where two
-// neighbours cross their face is bit-identical in both (float negation and
-// division are exact), and a ray lying in the face is inside exactly one of
-// them (pt.frag's tie rule): no gap and no double count, whatever the view.
+// meet, each with its own copy of the points) and scaled so that its normal's
+// first nonzero component is positive, before the orientation. Negation
+// commutes with float rounding, so the ray depth where two neighbours cross
+// their face is bit-identical in both, and a ray lying in the face is inside
+// exactly one of them (pt.frag's tie rule): no gap and no double count,
+// whatever the view.
 std::array<glm::dvec4, 4> orientedFacePlanes(const glm::dvec3 p[4]) {
   std::array<glm::dvec4, 4> planes;
   for (int k = 0; k < 4; ++k) {
