@@ -500,9 +500,13 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   st.cyclesBroken = sorted.cyclesBroken;
 
   t0 = Clock::now();
-  // Per-tet data, relative to the eye so that float keeps the precision;
-  // which tets the simple-tet pipeline may draw; which cover a sample point.
-  std::vector<GpuTet> gpuTets(std::max<size_t>(nTets, 1));
+  // Per-tet data, relative to the eye so that float keeps the precision,
+  // written straight into the storage buffer; which tets the simple-tet
+  // pipeline may draw; which cover a sample point.
+  const auto storage = vk::BufferUsageFlagBits::eStorageBuffer;
+  Buffer tetBuf(ctx, sizeof(GpuTet) * std::max<size_t>(nTets, 1), storage, true);
+  GpuTet* const gpuTets = tetBuf.data<GpuTet>();
+  if (nTets == 0) *gpuTets = GpuTet{};
   std::vector<uint8_t> simpleTet(nTets, 0), drawn(nTets, 0);
   const bool simplePipeline = hasSimplePipeline(a);
   const SimpleTetTest isSimple(spec, a);
@@ -562,9 +566,6 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   const std::vector<float> psiValues = a.integration == Integration::PreIntegrated ? preintegrated(spec, mesh, a.tableSize)
                                                                                    : psiTable(psiN);
 
-  const auto storage = vk::BufferUsageFlagBits::eStorageBuffer;
-  Buffer tetBuf(ctx, sizeof(GpuTet) * gpuTets.size(), storage, true);
-  std::memcpy(tetBuf.mapped, gpuTets.data(), sizeof(GpuTet) * gpuTets.size());
   Buffer orderBuf(ctx, 4 * std::max<size_t>(nDrawn, 1), storage, true);
   if (nDrawn) std::memcpy(orderBuf.mapped, drawOrder.data(), 4 * size_t(nDrawn));
   Buffer tfBuf(ctx, sizeof(glm::vec4) * tf.size(), storage, true);
