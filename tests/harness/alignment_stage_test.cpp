@@ -35,6 +35,10 @@ class RealRenders : public ::testing::Test {
   static std::filesystem::path tetraMesh() {
     return std::filesystem::path(VKVR_TEST_DATA) / "alignment" / "tetramesh.json";
   }
+  // tetraMesh (convex) with a notch cut out: non-convex.
+  static std::filesystem::path notchedTetraMesh() {
+    return std::filesystem::path(VKVR_TEST_DATA) / "alignment" / "tetramesh_notched.json";
+  }
 
   // Renders specFile with `args` into dir/name.exr; false (with the command's output) on failure.
   static bool render(const std::filesystem::path& specFile, const std::string& name, const std::string& args,
@@ -90,7 +94,7 @@ class RealRenders : public ::testing::Test {
 TEST_F(RealRenders, AllExactIsNone) {
   // The PT renderer's float32 arithmetic against the exact integrator's
   // doubles: RMS(SD)/RMS(B) about 1.5e-6, below the 1e-5 floor.
-  for (const std::filesystem::path& specFile : {spx(), tetraMesh()}) {
+  for (const std::filesystem::path& specFile : {spx(), tetraMesh(), notchedTetraMesh()}) {
     const Alignment a = alignmentOf(specFile, "");
     if (!skipReason.empty()) GTEST_SKIP() << skipReason;
     EXPECT_EQ(a.label, AlignmentLabel::None) << specFile;
@@ -99,15 +103,19 @@ TEST_F(RealRenders, AllExactIsNone) {
 }
 
 TEST_F(RealRenders, CentroidSortIsGridAligned) {
-  // Centroid depth is not a visibility order: where two cells are drawn in the
-  // wrong order the difference covers the patch where their projections
-  // overlap, bounded by projected edges. Measured: concentration grid 0.96
-  // (coverage 0.85) against tf 0.35, RMS(SD)/RMS(B) 4.6e-4.
-  const Alignment a = alignmentOf(tetraMesh(), "sort=centroid");
-  if (!skipReason.empty()) GTEST_SKIP() << skipReason;
-  EXPECT_GT(a.relativeRms, 10 * AlignmentOptions().noneRelativeRms);
-  EXPECT_GT(a.concentration.grid, AlignmentOptions().concentrationThreshold);
-  EXPECT_EQ(a.label, AlignmentLabel::Grid);
+  // Centroid depth is not a visibility order, on a convex mesh (tetraMesh) as
+  // on a non-convex one (the notched tetraMesh): where two cells are drawn in
+  // the wrong order the difference covers the patch where their projections
+  // overlap, bounded by projected edges. Measured: concentration grid 0.96 on
+  // both (coverage 0.85) against tf 0.36 and 0.43, RMS(SD)/RMS(B) 4.5e-4 and
+  // 5.2e-4.
+  for (const std::filesystem::path& specFile : {tetraMesh(), notchedTetraMesh()}) {
+    const Alignment a = alignmentOf(specFile, "sort=centroid");
+    if (!skipReason.empty()) GTEST_SKIP() << skipReason;
+    EXPECT_GT(a.relativeRms, 10 * AlignmentOptions().noneRelativeRms) << specFile;
+    EXPECT_GT(a.concentration.grid, AlignmentOptions().concentrationThreshold) << specFile;
+    EXPECT_EQ(a.label, AlignmentLabel::Grid) << specFile;
+  }
 }
 
 TEST_F(RealRenders, GouraudIsGridAlignedWhereTheEdgesLeaveRoom) {
