@@ -4,7 +4,8 @@
 // of the other three, three triangles fanned from it; class 2, two edges
 // crossing, four triangles around the crossing point), compute the thick
 // vertex's front and back depth and values, and write five vertices per tet:
-// the thick vertex and the hull ring (class 1 repeats its first corner), which
+// the thick vertex (only where the fan is drawn) and the hull ring (class 1
+// repeats its first corner), which
 // vk/pt_renderer.cpp's index buffer fans into four triangles (or, where the
 // fragments interpolate nothing, draws as the hull alone), with one indexed
 // indirect draw per run of tets that share a pipeline.
@@ -91,7 +92,7 @@ float cross2(vec2 a, vec2 b) { return a.x * b.y - a.y * b.x; }
 const float kDilation = 1.0 / 64.0;
 void dilateHull(int ring[4], int count) {
   for (int k = 0; k < 4; ++k) Sd[k] = S[k];
-  if (kInterpScreen != 0 || kIntegration == 4) return;  // interpolated values must stay put
+  if (kInterpolated) return;  // interpolated values must stay put
   float area = 0.0;
   for (int r = 0; r < count; ++r) area += cross2(S[ring[r]], S[ring[(r + 1) % count]]);
   float orient = area >= 0.0 ? 1.0 : -1.0;
@@ -106,7 +107,8 @@ void dilateHull(int ring[4], int count) {
 }
 
 // The thick vertex where the eye ray through screen point s meets the points
-// A and B (each given by weights of the corners), front = the nearer.
+// A and B (each given by weights of the corners), front = the nearer. Only the
+// fanned triangles use it (kInterpolated); the hull alone does not.
 void emitThick(uint slot, vec2 s, vec4 wa, vec4 wb) {
   vec3 pa = vec3(0.0), pb = vec3(0.0);
   vec4 va = vec4(0.0), vb = vec4(0.0);
@@ -211,7 +213,7 @@ void main() {
     vec4 corner = vec4(0.0);
     corner[i] = 1.0;
     dilateHull(int[](a, b, c, c), 3);
-    emitThick(0u, S[i], corner, perspectiveWeights(max(innerMu, 0.0) / dot(max(innerMu, 0.0), vec4(1.0))));
+    if (kInterpolated) emitThick(0u, S[i], corner, perspectiveWeights(max(innerMu, 0.0) / dot(max(innerMu, 0.0), vec4(1.0))));
     emitCorner(1u, a); emitCorner(2u, b); emitCorner(3u, c);
     emitCorner(4u, a);  // the fourth triangle has zero area
     return;
@@ -238,7 +240,7 @@ void main() {
     m2[c] = 1.0 - nu; m2[d] = nu;
     int ring[4] = int[](a, c, b, d);
     dilateHull(ring, 4);
-    emitThick(0u, S[a] + mu * (S[b] - S[a]), perspectiveWeights(m1), perspectiveWeights(m2));
+    if (kInterpolated) emitThick(0u, S[a] + mu * (S[b] - S[a]), perspectiveWeights(m1), perspectiveWeights(m2));
     for (int r = 0; r < 4; ++r) emitCorner(uint(r) + 1u, ring[r]);
     return;
   }

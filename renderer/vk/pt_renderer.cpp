@@ -127,25 +127,6 @@ void checkSupported(const Spec& spec, const Approximations& a) {
     throw InputError(src, "/image/samples_per_pixel", "method pt renders one sample per pixel");
 }
 
-// Barycentric planes of a tet (corners relative to the eye): lambda_k(q) =
-// dot(n_k, q) + e_k is 1 at corner k and 0 on the opposite face.
-std::array<glm::dvec4, 4> barycentricPlanes(const glm::dvec3 p[4]) {
-  const glm::dmat3 m(p[1] - p[0], p[2] - p[0], p[3] - p[0]);
-  const glm::dmat3 inv = glm::inverse(m);
-  std::array<glm::dvec4, 4> planes;
-  glm::dvec3 nsum(0.0);
-  double esum = 0.0;
-  for (int k = 1; k <= 3; ++k) {
-    const glm::dvec3 n(inv[0][k - 1], inv[1][k - 1], inv[2][k - 1]);  // row k-1 of the inverse
-    const double e = -glm::dot(n, p[0]);
-    planes[size_t(k)] = glm::dvec4(n, e);
-    nsum += n;
-    esum += e;
-  }
-  planes[0] = glm::dvec4(-nsum, 1.0 - esum);
-  return planes;
-}
-
 // The planes of a tet's faces (face k opposite corner k), each oriented so
 // that it is positive inside the tet. A face's plane is the same numbers in
 // every tet that shares it, only negated: it is computed from the face's
@@ -533,12 +514,18 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
       const glm::vec4& s = mesh.cornerScalars[t];
       for (int k = 0; k < 4; ++k) gpuTets[t].p[k].w = s[k];
       const std::array<glm::dvec4, 4> faces = orientedFacePlanes(p);
+      // Face k's plane over its value at corner k is corner k's barycentric
+      // coordinate (1 there, 0 on the face).
+      double height[4];
+      for (int k = 0; k < 4; ++k) height[k] = glm::dot(glm::dvec3(faces[size_t(k)]), p[k]) + faces[size_t(k)].w;
       if (orthographicRays) {
-        orthographicRayTet(faces, barycentricPlanes(p), s, rays, gpuTets[t].ray);
+        std::array<glm::dvec4, 4> barycentric;
+        for (int k = 0; k < 4; ++k) barycentric[size_t(k)] = faces[size_t(k)] / height[k];
+        orthographicRayTet(faces, barycentric, s, rays, gpuTets[t].ray);
       } else {
         for (int k = 0; k < 4; ++k) {
           gpuTets[t].ray[k] = glm::vec4(faces[size_t(k)]);
-          gpuTets[t].ray[4][k] = float(1.0 / (glm::dot(glm::dvec3(faces[size_t(k)]), p[k]) + faces[size_t(k)].w));
+          gpuTets[t].ray[4][k] = float(1.0 / height[k]);
         }
       }
       simpleTet[t] = simplePipeline && isSimple(p, z, s);
