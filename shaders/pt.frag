@@ -117,21 +117,48 @@ vec4 line(float s, bool above) {
   return above ? aboveValue + (s - breakpoint) * aboveSlope : belowValue + (s - breakpoint) * belowSlope;
 }
 
-// kSimpleTets with kAffineRegions: the segment from scalar sb (back)
-// to sf (front) on the lines of the table, as the piece on each side of the
-// breakpoint when it crosses it (average keeps one piece: its means are of the
-// table's values at the two ends). Written without branches around the pieces
-// (lavapipe would run both sides): the back piece is empty unless it crosses.
-vec4 lineSegment(float L, float sf, float sb, bool hasBreakpoint) {
-  bool crosses = hasBreakpoint && kIntegration != 3 && (sf - breakpoint) * (sb - breakpoint) < 0.0;
-  bool middleAbove = 0.5 * (sf + sb) >= breakpoint;  // the region tfRegion gives the segment's middle
-  bool frontAbove = crosses ? sf > breakpoint : kIntegration == 3 ? sf >= breakpoint : middleAbove;
-  bool cutAbove = crosses ? frontAbove : kIntegration == 3 ? sb >= breakpoint : middleAbove;
-  float cut = crosses ? breakpoint : sb;
-  float frontL = crosses ? L * (sf - breakpoint) / (sf - sb) : L;
-  vec4 nearer = integrateSegment(frontL, line(sf, frontAbove), line(cut, cutAbove), false, true);
-  vec4 behind = integrateSegment(L - frontL, line(breakpoint, !frontAbove), line(sb, !frontAbove), false, true);
-  return over(nearer, behind);
+// kSimpleTets: the segment integrated from the back in pieces, each ending
+// where the ray crosses the tet's breakpoint (tf=post: on the lines of the
+// table, no lookups) or at the next of the tet's equal parts (kPartsShift).
+// A do-while: lavapipe runs another iteration only while one of the fragments
+// it shades together needs it, so where no fragment crosses the breakpoint a
+// thin tet costs one piece. average keeps one homogeneous piece made from the
+// segment's two ends (its parts compose to the same).
+vec4 simpleSegment(float L, vec4 vf, vec4 vb) {
+  int parts = int((flags >> kPartsShift) & 3u) + 1;
+  float sf = vf.x, sb = vb.x;
+  bool crosses = kAffineRegions && kIntegration != 3 && (flags & kFlagBreakpoint) != 0u &&
+                 (sf - breakpoint) * (sb - breakpoint) < 0.0;
+  // The front piece's region: past the breakpoint, or (tfRegion's choice) the middle's.
+  bool frontAbove = crosses ? sf > breakpoint : 0.5 * (sf + sb) >= breakpoint;
+  float uCross = crosses ? (breakpoint - sb) / (sf - sb) : 0.0;  // from the back
+  if (kAffineRegions && kIntegration == 3) {
+    vf = line(sf, sf >= breakpoint);
+    vb = line(sb, sb >= breakpoint);
+  }
+  vec4 acc = vec4(0.0, 0.0, 0.0, 1.0);
+  float u = 0.0, s0 = sb;
+  vec4 back = vb;
+  int k = 1;
+  do {
+    float grid = float(k) / float(parts);
+    bool atCross = uCross > u && uCross < grid;
+    float hi = atCross ? uCross : grid;
+    float s1 = atCross ? breakpoint : hi >= 1.0 ? sf : sb + (sf - sb) * hi;
+    vec4 front = hi >= 1.0 ? vf : vb + (vf - vb) * hi;
+    if (kAffineRegions && kIntegration != 3) {
+      bool above = u < uCross ? !frontAbove : frontAbove;
+      front = line(s1, above);
+      back = line(s0, above);
+    }
+    if (kIntegration == 3) front = vf, back = vb;
+    acc = over(integrateSegment(L * (hi - u), front, back, false, true), acc);
+    k += atCross ? 0 : 1;
+    u = hi;
+    s0 = s1;
+    back = front;
+  } while (k <= parts);
+  return acc;
 }
 
 void main() {
@@ -161,7 +188,7 @@ void main() {
   } else {
     // The other pipeline keeps the table walk: its code is already large, and
     // more inlined pieces beside it multiply LLVM's compile time on lavapipe.
-    if (kSimpleTets != 0 && kAffineRegions) seg = lineSegment(L, vf.x, vb.x, (flags & kFlagBreakpoint) != 0u);
+    if (kSimpleTets != 0) seg = simpleSegment(L, vf, vb);
     else seg = integrateSegment(L, vf, vb, (flags & kFlagSplits) != 0u, false);
   }
   outColor = seg;

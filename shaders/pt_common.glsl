@@ -44,6 +44,13 @@ const uint kFlagBreakpoint = 4u;  // exactly one breakpoint s* lies there (a dis
 // so that the fragments read one flat vec4 less (lavapipe sets up every
 // fragment input for every triangle).
 const uint kFaceKindShift = 8u;
+// kSimpleTets: the fragments integrate the segment in this many equal parts
+// (minus one, two bits from kPartsShift; tet_project.comp), so that no piece
+// is optically deeper than kSmallDepth, where thinPiece is exact to float
+// precision; vk/pt_renderer.cpp's SimpleTetTest sends a tet needing more
+// than kMaxParts to the other pipeline.
+const uint kPartsShift = 16u;
+const int kMaxParts = 4;
 
 layout(std430, set = 0, binding = 0) readonly buffer Tets { Tet tets[]; };
 layout(std430, set = 0, binding = 3) buffer Lines { TetLines lines[]; };  // per slot of the chunk

@@ -16,6 +16,13 @@ layout(local_size_x = 64) in;
 layout(std430, set = 0, binding = 1) readonly buffer Order { uint order[]; };
 layout(std430, set = 0, binding = 2) buffer Vertices { PtVertex verts[]; };
 
+// The settings with a simple-tet pipeline (vk/pt_renderer.cpp's
+// hasSimplePipeline) whose pieces are thinPiece's (pt_common.glsl's piece):
+// exact and average with absorption_emission (no ||: Debian 12's glslang
+// emits an undefined operand for it in a specialization-constant expression).
+const bool kPartsByDepth = kQuantize == 0 && kIntegration != 1 && kIntegration != 2 && kIntegration != 4 &&
+                           kModel == kAbsorptionEmission;
+
 vec3 P[4];   // corners relative to the eye
 vec2 S[4];   // framebuffer positions
 float Z[4];  // depths
@@ -131,6 +138,22 @@ vec4 perspectiveWeights(vec4 mu) {
   return l / (l.x + l.y + l.z + l.w);
 }
 
+// Into how many equal parts the simple-tet fragments cut the segment
+// (kPartsShift): no segment through the tet is longer than its longest edge,
+// and tau along it peaks at a corner or, with tf=post, at the breakpoint
+// (the lines are the table's on both sides), so their product over the parts
+// bounds every piece's optical depth by kSmallDepth.
+int partsOf(float sMin, float sMax) {
+  float diameter = 0.0;
+  for (int i = 0; i < 4; ++i)
+    for (int j = i + 1; j < 4; ++j) diameter = max(diameter, distance(P[i], P[j]));
+  float tauMax = max(max(V[0].a, V[1].a), max(V[2].a, V[3].a));
+  if (kTfPre == 0)
+    tauMax = max(max(belowValue.a + (sMin - breakpoint) * belowSlope.a, belowValue.a),
+                 max(aboveValue.a, aboveValue.a + (sMax - breakpoint) * aboveSlope.a));
+  return clamp(int(ceil(diameter * tauMax / kSmallDepth)), 1, kMaxParts);
+}
+
 const int kOthers[12] = int[](1, 2, 3, 0, 2, 3, 0, 1, 3, 0, 1, 2);
 const int kPairs[12] = int[](0, 1, 2, 3, 0, 2, 1, 3, 0, 3, 1, 2);
 
@@ -175,6 +198,7 @@ void main() {
     tetSplits |= kFlagBreakpoint;
   }
   if (kAffineRegions) lines[gid] = TetLines(belowValue, belowSlope, aboveValue, aboveSlope);
+  if (kPartsByDepth && (kTfPre != 0 || breakpoints <= 1)) tetSplits |= uint(partsOf(sMin, sMax) - 1) << kPartsShift;
   if (behindNear > 0) {
     // Crossing the near plane: cover the viewport; the fragment stage clips the
     // ray segment to [near, far] (VTK drops such cells). Two of the four fan

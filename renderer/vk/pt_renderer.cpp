@@ -277,12 +277,13 @@ bool hasSimplePipeline(const Approximations& a) {
 
 // Whether a tet may be drawn by the simple-tet pipeline: what kSimpleTets
 // promises, decided conservatively (the shaders work in float).
+constexpr int kMaxParts = 4;  // pt_common.glsl's: its fragments cut a segment into at most this many parts
 class SimpleTetTest {
  public:
   SimpleTetTest(const Spec& spec, const Approximations& a)
       : tfPre_(a.tf == TransferOrder::Pre),
         thin_(spec.optical_model.model == OpticalModel::AbsorptionEmission && a.integration != Integration::Psi),
-        // optics.glsl's kSmallDepth, with a margin for float lengths.
+        // optics.glsl's kSmallDepth per part, with a margin for float lengths.
         thinDepth_(1.0 - 1e-3),
         near_(spec.view.near) {
     for (const auto& pt : spec.transfer_function.points) {
@@ -311,7 +312,7 @@ class SimpleTetTest {
     if (!tfPre_)
       for (size_t i = 0; i < s_.size(); ++i)
         if (s_[i] >= lo && s_[i] <= hi) tauMax = std::max(tauMax, tau_[i]);
-    return diameter * tauMax <= thinDepth_;
+    return diameter * tauMax <= kMaxParts * thinDepth_;
   }
 
  private:

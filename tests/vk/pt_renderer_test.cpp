@@ -159,6 +159,32 @@ INSTANTIATE_TEST_SUITE_P(Views, MatchesExact,
                                            ExactCase{Projection::Orthographic, 5.0, true},
                                            ExactCase{Projection::Perspective, 5.0, true}));
 
+// Optically thick tets (longest edge x largest tau from 2 to 3.8) go to the
+// simple-tet pipeline, whose fragments cut each segment into up to four equal
+// parts no deeper than 1 (tet_project.comp's partsOf), crossing the breakpoint
+// at 0.5 on the way; with tau doubled, the tets deeper than that go to the
+// other pipeline. Both images are the CPU integrator's.
+class ThickTets : public ::testing::TestWithParam<Projection> {};
+TEST_P(ThickTets, AreIntegratedInPartsAndMatchTheCpuIntegrator) {
+  VKVR_REQUIRE_VULKAN();
+  for (const double scale : {1.0, 2.0}) {
+    Spec spec = cubeSpec(GetParam(), 48);
+    spec.transfer_function.points = {point(0.0, {0.0, 0.0, 0.0}, 0.0), point(0.5, {0.5, 0.2, 0.9}, 1.15 * scale),
+                                     point(1.0, {1.0, 1.0, 1.0}, 2.3 * scale)};
+    const std::vector<Volume> vols = {cubeVolume(2, [](const glm::dvec3& p) { return 0.5 + 0.45 * p.z; })};
+    const pt::PtResult pt = test::renderer()->render(spec, vols, {});
+    const int64_t drawn = pt.stats.tets - pt.stats.culledTets;
+    if (scale == 1.0) EXPECT_EQ(pt.stats.simpleTets, drawn);
+    else EXPECT_LT(pt.stats.simpleTets, drawn);
+    const auto d = difference(pt.image, renderExact(spec, vols, ExactOptions{}));
+    EXPECT_GT(d.pixels, 800);
+    EXPECT_LE(d.maxAbs, 1e-4) << "tau x" << scale << ", mean " << d.meanAbs;
+    std::printf("thick tets, tau x%g: %lld of %lld drawn tets simple; pt vs exact max abs %.3g, mean abs %.3g\n", scale,
+                (long long)pt.stats.simpleTets, (long long)drawn, d.maxAbs, d.meanAbs);
+  }
+}
+INSTANTIATE_TEST_SUITE_P(Projections, ThickTets, ::testing::Values(Projection::Orthographic, Projection::Perspective));
+
 TEST(PtApproximations, Rgba8IsBoundedByTheEightBitStepPerComposite) {
   VKVR_REQUIRE_VULKAN();
   Spec spec = cubeSpec(Projection::Orthographic, 48);
