@@ -1,1 +1,1 @@
-target_sources(vkvr_renderer PRIVATE error.cpp atomic_file.cpp)
+target_sources(vkvr_renderer PRIVATE error.cpp atomic_file.cpp parallel.cpp)

@@ -7,9 +7,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstring>
-#include <functional>
 #include <span>
-#include <thread>
 #include <tuple>
 
 #include <glm/gtc/packing.hpp>
@@ -21,6 +19,7 @@
 #include "spirv.h"
 #include "transfer/transfer_function.h"
 #include "util/error.h"
+#include "util/parallel.h"
 #include "vk/context.h"
 #include "vk/visibility_sort.h"
 
@@ -256,15 +255,6 @@ std::vector<float> preintegrated(const Spec& spec, const MergedMesh& mesh, int n
   return buildPreintegrationTable(TransferFunction(spec.transfer_function), spec.optical_model.model,
                                   spec.optical_model.glow, sMin, sMax, lengthMax, n)
       .packed();
-}
-
-// Runs f(begin, end) over [0, n) split into one range per hardware thread.
-void parallelRanges(uint32_t n, const std::function<void(uint32_t, uint32_t)>& f) {
-  const uint32_t threads = std::max(1u, std::min(std::thread::hardware_concurrency(), n / 4096 + 1));
-  std::vector<std::thread> pool;
-  for (uint32_t i = 1; i < threads; ++i) pool.emplace_back(f, uint32_t(uint64_t(n) * i / threads), uint32_t(uint64_t(n) * (i + 1) / threads));
-  f(0, uint32_t(uint64_t(n) / threads));
-  for (auto& th : pool) th.join();
 }
 
 // Which settings have a simple-tet pipeline (pt_common.glsl's kSimpleTets):

@@ -6,16 +6,20 @@
 #include <queue>
 #include <thread>
 
+#include "util/parallel.h"
+
 namespace vkvr::pt {
 
 std::vector<float> centroidDepths(const std::vector<glm::dvec3>& points,
                                   const std::vector<std::array<int32_t, 4>>& tets, const Viewpoint& view) {
   std::vector<float> keys(tets.size());
-  for (size_t t = 0; t < tets.size(); ++t) {
-    const auto& v = tets[t];
-    const glm::dvec3 c = 0.25 * (points[v[0]] + points[v[1]] + points[v[2]] + points[v[3]]);
-    keys[t] = float(glm::dot(c - view.eye, -view.toEye));
-  }
+  parallelRanges(uint32_t(tets.size()), [&](uint32_t begin, uint32_t end) {
+    for (uint32_t t = begin; t < end; ++t) {
+      const auto& v = tets[t];
+      const glm::dvec3 c = 0.25 * (points[v[0]] + points[v[1]] + points[v[2]] + points[v[3]]);
+      keys[t] = float(glm::dot(c - view.eye, -view.toEye));
+    }
+  });
   return keys;
 }
 
@@ -72,25 +76,32 @@ SortResult mpvonc(const std::vector<glm::dvec3>& points, const std::vector<std::
                   const TetTopology& topology, const Viewpoint& view) {
   const size_t n = tets.size();
   const std::vector<float> depth = centroidDepths(points, tets, view);
-  // behind[t]: neighbours that must be drawn before t (they lie behind a shared face).
+  // behind[t]: neighbours that must be drawn before t (they lie behind a shared
+  // face); bit k of inFront[t]: the neighbour across face k lies in front of t.
+  // For face k of t, t is in front of its neighbour when the eye lies on t's
+  // side of the face plane, i.e. the outward normal of face k points away from
+  // the eye. One sign per face and side, in parallel.
   std::vector<int32_t> behind(n, 0);
-  // For face k of t, t is in front of its neighbour when the eye lies on t's side
-  // of the face plane, i.e. the outward normal of face k points away from the eye.
-  auto eyeSide = [&](size_t t, int k) {
-    const auto f = tetFace(tets[t], k);
-    const glm::dvec3 a = points[f[0]], b = points[f[1]], c = points[f[2]];
-    const glm::dvec3 normal = glm::cross(b - a, c - a);  // outward
-    return view.perspective ? glm::dot(normal, view.eye - a) : glm::dot(normal, view.toEye);
-  };
-  for (size_t t = 0; t < n; ++t)
-    for (int k = 0; k < 4; ++k)
-      // Negative: the eye is inside t's half-space, so the neighbour is behind t.
-      if (topology.neighbor[t][k] >= 0 && eyeSide(t, k) < 0) ++behind[t];
+  std::vector<uint8_t> inFront(n, 0);
+  parallelRanges(uint32_t(n), [&](uint32_t begin, uint32_t end) {
+    for (uint32_t t = begin; t < end; ++t)
+      for (int k = 0; k < 4; ++k) {
+        if (topology.neighbor[t][k] < 0) continue;
+        const auto f = tetFace(tets[t], k);
+        const glm::dvec3 a = points[f[0]], b = points[f[1]], c = points[f[2]];
+        const glm::dvec3 normal = glm::cross(b - a, c - a);  // outward
+        const double side = view.perspective ? glm::dot(normal, view.eye - a) : glm::dot(normal, view.toEye);
+        // Negative: the eye is inside t's half-space, so the neighbour is behind t.
+        if (side < 0) ++behind[t];
+        else if (side > 0) inFront[t] |= uint8_t(1u << k);
+      }
+  });
 
-  auto farther = [&](uint32_t x, uint32_t y) { return depth[x] < depth[y]; };  // max-heap on depth
-  std::priority_queue<uint32_t, std::vector<uint32_t>, decltype(farther)> ready(farther);
+  // Ready cells, farthest first; the depth travels with the index (no lookup per comparison).
+  std::priority_queue<std::pair<float, uint32_t>> ready;
+  auto push = [&](uint32_t t) { ready.push({depth[t], t}); };
   for (size_t t = 0; t < n; ++t)
-    if (behind[t] == 0) ready.push(uint32_t(t));
+    if (behind[t] == 0) push(uint32_t(t));
 
   SortResult r;
   r.order.reserve(n);
@@ -104,9 +115,9 @@ SortResult mpvonc(const std::vector<glm::dvec3>& points, const std::vector<std::
       while (done[byDepth[fallback]]) ++fallback;
       ++r.cyclesBroken;
       behind[byDepth[fallback]] = 0;
-      ready.push(byDepth[fallback]);
+      push(byDepth[fallback]);
     }
-    const uint32_t t = ready.top();
+    const uint32_t t = ready.top().second;
     ready.pop();
     if (done[t]) continue;
     done[t] = 1;
@@ -114,7 +125,7 @@ SortResult mpvonc(const std::vector<glm::dvec3>& points, const std::vector<std::
     for (int k = 0; k < 4; ++k) {
       const int32_t nb = topology.neighbor[t][k];
       // t is behind nb when nb is in front of t across this face.
-      if (nb >= 0 && !done[nb] && eyeSide(t, k) > 0 && --behind[nb] == 0) ready.push(uint32_t(nb));
+      if (nb >= 0 && !done[nb] && (inFront[t] >> k & 1u) && --behind[nb] == 0) push(uint32_t(nb));
     }
   }
   return r;
