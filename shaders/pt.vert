@@ -30,9 +30,12 @@ layout(location = 17) flat out vec4 tetS;  // corner scalars
 void main() {
   PtVertex v = verts[gl_VertexIndex];
   gl_Position = v.pos;
-  frontS = frontN = v.front;
-  backS = backN = v.back;
-  thicknessN = v.misc.x;
+  frontS = frontN = kInterpolated ? v.front : vec4(0.0);
+  backS = backN = kInterpolated ? v.back : vec4(0.0);
+  thicknessN = kInterpolated ? v.misc.x : 0.0;
+  // The flat values: only the provoking vertex's are used, so only it loads them.
+  belowValue = belowSlope = aboveValue = aboveSlope = rayA = rayB = rayC = rayD = rayE = tetS = tetMisc = vec4(0.0);
+  if (!isProvokingSlot(uint(gl_VertexIndex) % kSlots)) return;
   TetLines l = lines[uint(gl_VertexIndex) / kSlots];
   belowValue = l.belowValue;
   belowSlope = l.belowSlope;

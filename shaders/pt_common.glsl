@@ -94,6 +94,15 @@ layout(constant_id = 10) const int kPerspective = 0;
 // planes).
 const bool kOrthographicRays = kPerspective == 0 && kTfPre == 0;
 
+// Where pt.frag interpolates per-vertex values (interp=screen, gouraud), the
+// Shirley-Tuchman triangles fan from the thick vertex, slot 0; otherwise the
+// hull alone is drawn, from slot 1 (vk/pt_renderer.cpp's kFanIndices and
+// kHullIndices). A triangle's flat values are its first vertex's, which is
+// that slot in every triangle of the tet: only it carries them.
+const bool kInterpolated = kInterpScreen != 0 || kIntegration == 4;
+const uint kHullProvokingSlot = 1u;
+bool isProvokingSlot(uint slot) { return kInterpolated ? slot == 0u : slot == kHullProvokingSlot; }
+
 // tf=post, where the fragment stage would look the table up at the front and
 // back scalars: colour and tau are affine in the scalar within each region of
 // the table, so for a tet whose corner scalars hold at most one breakpoint s*

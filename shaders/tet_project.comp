@@ -60,16 +60,16 @@ vec4 gouraud(vec4 f, vec4 b, float thickness) {
   return vec4(seg.rgb, 1.0 - seg.a);
 }
 
-// The front and back values are written only where pt.frag interpolates them
-// (it re-intersects every ray otherwise): a third less to write per vertex.
-const bool kInterpolated = kInterpScreen != 0 || kIntegration == 4;
+// The front and back values (and the thickness, misc.x) are written only
+// where pt.frag interpolates them (it re-intersects every ray otherwise), and
+// the flat rest of misc only at the provoking slot (pt_common.glsl).
 void writeVertex(uint slot, vec4 pos, vec4 f, vec4 b, vec4 misc) {
   verts[base + slot].pos = pos;
   if (kInterpolated) {
     verts[base + slot].front = f;
     verts[base + slot].back = b;
   }
-  verts[base + slot].misc = misc;
+  if (kInterpolated || slot == kHullProvokingSlot) verts[base + slot].misc = misc;
 }
 
 void emit(uint slot, vec2 s, float z, vec4 f, vec4 b, float thickness, uint flags) {
