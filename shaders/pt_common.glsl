@@ -54,7 +54,6 @@ const int kMaxParts = 4;
 
 layout(std430, set = 0, binding = 0) readonly buffer Tets { Tet tets[]; };
 layout(std430, set = 0, binding = 3) buffer Lines { TetLines lines[]; };  // per slot of the chunk
-layout(std430, set = 0, binding = 4) readonly buffer TransferTable { vec4 tf[]; };  // (s,0,0,0),(r,g,b,tau) per point
 // The integration table: Psi (psi:N, N x N) or pre-integrated (preint:N, preint.glsl).
 layout(std430, set = 0, binding = 5) readonly buffer PsiTable { float psiTable[]; };
 
@@ -88,6 +87,11 @@ layout(constant_id = 9) const int kSimpleTets = 0;
 // The projection (a constant, not a push constant: lavapipe would run both
 // sides of every test of it in each fragment).
 layout(constant_id = 10) const int kPerspective = 0;
+// The transfer-function table, (s,0,0,0),(r,g,b,tau) per point, as a uniform
+// buffer: lavapipe loads a storage buffer lane by lane, a uniform buffer with
+// one gather (or, at an index alike in all lanes, one load).
+layout(constant_id = 11) const int kTfEntries = 2;
+layout(std140, set = 0, binding = 4) uniform TransferTable { vec4 tf[kTfEntries]; };
 // Orthographic rays are parallel: where a pixel's ray crosses a tet's faces is
 // affine in the pixel, so the fragments evaluate precomputed planes instead of
 // intersecting (tf=pre interpolates corner colours and keeps the barycentric

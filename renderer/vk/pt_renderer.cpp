@@ -49,9 +49,9 @@ struct PushConstants {
 struct SpecConstants {
   int32_t integration, tfPre, interpScreen, opacityLinear, model, glow, psiSize, quantize;
   float tauMax;
-  int32_t simpleTets, perspective;
+  int32_t simpleTets, perspective, tfEntries;
 };
-constexpr uint32_t kSpecConstants = 11;
+constexpr uint32_t kSpecConstants = 12;
 struct DrawCommand {  // VkDrawIndexedIndirectCommand
   uint32_t indexCount, instanceCount, firstIndex;
   int32_t vertexOffset;
@@ -101,10 +101,15 @@ MergedMesh merge(const std::vector<Volume>& volumes) {
   return m;
 }
 
-void checkSupported(const Spec& spec, const Approximations& a) {
+void checkSupported(const Spec& spec, const Approximations& a, size_t maxPoints) {
   const std::string src = spec.source.string();
   if (spec.transfer_function.points.empty())
     throw InputError(src, "/transfer_function/points", "the projected-tetrahedra renderer needs at least one point");
+  if (spec.transfer_function.points.size() > maxPoints)
+    throw InputError(src, "/transfer_function/points",
+                     "the projected-tetrahedra renderer takes at most " + std::to_string(maxPoints) +
+                         " points on this device (the size of its uniform buffers); got " +
+                         std::to_string(spec.transfer_function.points.size()) + "; use method exact");
   if (a.integration == Integration::PreIntegrated && a.tf == TransferOrder::Pre)
     throw InputError(src, "/renderer/approximations/tf",
                      "preint:N indexes its table by the scalar and needs tf=post; with tf=pre use integration=exact, "
@@ -359,7 +364,12 @@ class SampleCover {
 
 const vk::ShaderStageFlags kAllStages =
     vk::ShaderStageFlagBits::eCompute | vk::ShaderStageFlagBits::eVertex | vk::ShaderStageFlagBits::eFragment;
-constexpr uint32_t kStorageBuffers = 6;  // bindings 0-5 of the one descriptor set (pt_common.glsl, tet_project.comp)
+// Bindings 0-5 of the one descriptor set (pt_common.glsl, tet_project.comp):
+// storage buffers but for the transfer-function table.
+constexpr uint32_t kBindings = 6, kTransferTableBinding = 4;
+vk::DescriptorType descriptorType(uint32_t binding) {
+  return binding == kTransferTableBinding ? vk::DescriptorType::eUniformBuffer : vk::DescriptorType::eStorageBuffer;
+}
 
 }  // namespace
 
@@ -398,7 +408,7 @@ const PtRenderer::Pipelines& PtRenderer::pipelinesFor(const void* specConstants,
   p->renderPass = vk::raii::RenderPass(dev, vk::RenderPassCreateInfo({}, attachment, subpass, dependency));
 
   std::vector<vk::DescriptorSetLayoutBinding> bindings;
-  for (uint32_t b = 0; b < kStorageBuffers; ++b) bindings.emplace_back(b, vk::DescriptorType::eStorageBuffer, 1, kAllStages);
+  for (uint32_t b = 0; b < kBindings; ++b) bindings.emplace_back(b, descriptorType(b), 1, kAllStages);
   p->setLayout = vk::raii::DescriptorSetLayout(dev, vk::DescriptorSetLayoutCreateInfo({}, bindings));
   vk::PushConstantRange pushRange(kAllStages, 0, sizeof(PushConstants));
   p->layout = vk::raii::PipelineLayout(dev, vk::PipelineLayoutCreateInfo({}, *p->setLayout, pushRange));
@@ -449,10 +459,14 @@ const PtRenderer::Pipelines& PtRenderer::pipelinesFor(const void* specConstants,
 PtRenderer::PtRenderer(const std::string& device) : context_(std::make_unique<Context>(device)) {}
 PtRenderer::~PtRenderer() = default;
 std::string PtRenderer::deviceName() const { return context_->info().name; }
+// Two vec4 per point in pt_common.glsl's TransferTable.
+size_t PtRenderer::maxTransferFunctionPoints() const {
+  return context_->physicalDevice().getProperties().limits.maxUniformBufferRange / (2 * sizeof(glm::vec4));
+}
 
 PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes, const Approximations& a) {
-  checkSupported(spec, a);
   const Context& ctx = *context_;
+  checkSupported(spec, a, maxTransferFunctionPoints());
   const vk::raii::Device& dev = ctx.device();
   const auto start = Clock::now();
   PtResult result;
@@ -546,7 +560,7 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
 
   Buffer orderBuf(ctx, 4 * std::max<size_t>(nDrawn, 1), storage, true);
   if (nDrawn) std::memcpy(orderBuf.mapped, drawOrder.data(), 4 * size_t(nDrawn));
-  Buffer tfBuf(ctx, sizeof(glm::vec4) * tf.size(), storage, true);
+  Buffer tfBuf(ctx, sizeof(glm::vec4) * tf.size(), vk::BufferUsageFlagBits::eUniformBuffer, true);
   std::memcpy(tfBuf.mapped, tf.data(), sizeof(glm::vec4) * tf.size());
   Buffer psiBuf(ctx, 4 * psiValues.size(), storage, true);
   std::memcpy(psiBuf.mapped, psiValues.data(), 4 * psiValues.size());
@@ -612,7 +626,7 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   const SpecConstants sc{int32_t(a.integration), a.tf == TransferOrder::Pre, a.interp == Interpolation::Screen,
                          a.opacity == OpacityModel::Linear, int32_t(spec.optical_model.model),
                          int32_t(spec.optical_model.glow), psiN, a.quantizeVertexColors, std::max(tauMax, 1e-30f), 0,
-                         camera.perspective()};
+                         camera.perspective(), int32_t(tf.size())};
   const Pipelines& pipes = pipelinesFor(&sc, sizeof(sc), int(a.framebuffer), simplePipeline);
   const auto& renderPass = pipes.renderPass;
   const auto& layout = pipes.layout;
@@ -623,16 +637,16 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   vk::raii::Framebuffer framebuffer(dev, vk::FramebufferCreateInfo({}, *renderPass, *view, uint32_t(W), uint32_t(H), 1));
 
   // Descriptors: one set for all three stages.
-  vk::DescriptorPoolSize poolSize(vk::DescriptorType::eStorageBuffer, kStorageBuffers);
-  vk::raii::DescriptorPool pool(dev, vk::DescriptorPoolCreateInfo(vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet, 1, poolSize));
+  const vk::DescriptorPoolSize poolSizes[2] = {{vk::DescriptorType::eStorageBuffer, kBindings - 1},
+                                               {vk::DescriptorType::eUniformBuffer, 1}};
+  vk::raii::DescriptorPool pool(dev, vk::DescriptorPoolCreateInfo(vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet, 1, poolSizes));
   vk::raii::DescriptorSets sets(dev, vk::DescriptorSetAllocateInfo(*pool, *pipes.setLayout));
-  const vk::Buffer bufs[kStorageBuffers] = {*tetBuf.buffer, *orderBuf.buffer, *vertBuf.buffer,
+  const vk::Buffer bufs[kBindings] = {*tetBuf.buffer, *orderBuf.buffer, *vertBuf.buffer,
                                             *linesBuf.buffer, *tfBuf.buffer, *psiBuf.buffer};
   std::vector<vk::DescriptorBufferInfo> infos;
   for (auto b : bufs) infos.emplace_back(b, 0, VK_WHOLE_SIZE);
   std::vector<vk::WriteDescriptorSet> writes;
-  for (uint32_t b = 0; b < kStorageBuffers; ++b)
-    writes.emplace_back(*sets[0], b, 0, vk::DescriptorType::eStorageBuffer, nullptr, infos[b]);
+  for (uint32_t b = 0; b < kBindings; ++b) writes.emplace_back(*sets[0], b, 0, descriptorType(b), nullptr, infos[b]);
   dev.updateDescriptorSets(writes, {});
 
   PushConstants pc{};

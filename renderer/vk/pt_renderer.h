@@ -50,6 +50,9 @@ class PtRenderer {
 
   std::string deviceName() const;
   const Context& context() const { return *context_; }
+  // The most transfer-function points the shaders take on this device (they
+  // hold the table in a uniform buffer); render refuses more.
+  size_t maxTransferFunctionPoints() const;
 
  private:
   std::unique_ptr<Context> context_;

@@ -376,6 +376,15 @@ TEST(PtRenderer, RefusesWhatItCannotDraw) {
                InputError);
   spec.transfer_function.points.clear();
   EXPECT_THROW(renderPt(spec, vols), InputError);
+  // As many points as the device's uniform buffers hold render; one more is refused.
+  const size_t maxPoints = test::renderer()->maxTransferFunctionPoints();
+  ASSERT_GE(maxPoints, 512u);  // Vulkan's least maxUniformBufferRange, 16 KiB
+  if (maxPoints <= 4096) {
+    for (size_t i = 0; i < maxPoints; ++i) spec.transfer_function.points.push_back(point(double(i) / maxPoints, {0.5, 0.5, 0.5}, 1.0));
+    EXPECT_NO_THROW(renderPt(spec, vols));
+    spec.transfer_function.points.push_back(point(1.0, {0.5, 0.5, 0.5}, 1.0));
+    EXPECT_THROW(renderPt(spec, vols), InputError);
+  }
 }
 
 }  // namespace
