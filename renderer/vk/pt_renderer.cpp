@@ -456,7 +456,24 @@ const PtRenderer::Pipelines& PtRenderer::pipelinesFor(const void* specConstants,
   return *pipelines_.back();
 }
 
-PtRenderer::PtRenderer(const std::string& device) : context_(std::make_unique<Context>(device)) {}
+struct PtRenderer::Buffers {
+  Buffer tets, order, vertices, lines, indirect, indices, pixels;
+};
+
+namespace {
+// b, replaced by a new buffer when smaller than size (a buffer serves one role,
+// so its usage and memory never change).
+Buffer& atLeast(Buffer& b, const Context& ctx, vk::DeviceSize size, vk::BufferUsageFlags usage, bool hostVisible) {
+  if (b.size < size) {
+    b = Buffer();  // the old memory goes before the new is allocated
+    b = Buffer(ctx, size, usage, hostVisible);
+  }
+  return b;
+}
+}  // namespace
+
+PtRenderer::PtRenderer(const std::string& device)
+    : context_(std::make_unique<Context>(device)), buffers_(std::make_unique<Buffers>()) {}
 PtRenderer::~PtRenderer() = default;
 std::string PtRenderer::deviceName() const { return context_->info().name; }
 // Two vec4 per point in pt_common.glsl's TransferTable.
@@ -490,7 +507,7 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   // written straight into the storage buffer; which tets the simple-tet
   // pipeline may draw; which cover a sample point.
   const auto storage = vk::BufferUsageFlagBits::eStorageBuffer;
-  Buffer tetBuf(ctx, sizeof(GpuTet) * std::max<size_t>(nTets, 1), storage, true);
+  Buffer& tetBuf = atLeast(buffers_->tets, ctx, sizeof(GpuTet) * std::max<size_t>(nTets, 1), storage, true);
   GpuTet* const gpuTets = tetBuf.data<GpuTet>();
   if (nTets == 0) *gpuTets = GpuTet{};
   std::vector<uint8_t> simpleTet(nTets, 0), drawn(nTets, 0);
@@ -558,7 +575,7 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   const std::vector<float> psiValues = a.integration == Integration::PreIntegrated ? preintegrated(spec, mesh, a.tableSize)
                                                                                    : psiTable(psiN);
 
-  Buffer orderBuf(ctx, 4 * std::max<size_t>(nDrawn, 1), storage, true);
+  Buffer& orderBuf = atLeast(buffers_->order, ctx, 4 * std::max<size_t>(nDrawn, 1), storage, true);
   if (nDrawn) std::memcpy(orderBuf.mapped, drawOrder.data(), 4 * size_t(nDrawn));
   Buffer tfBuf(ctx, sizeof(glm::vec4) * tf.size(), vk::BufferUsageFlagBits::eUniformBuffer, true);
   std::memcpy(tfBuf.mapped, tf.data(), sizeof(glm::vec4) * tf.size());
@@ -566,8 +583,8 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   std::memcpy(psiBuf.mapped, psiValues.data(), 4 * psiValues.size());
   const uint32_t chunkTets = std::max(1u, std::min(nDrawn, kChunkTets));
   const uint32_t chunks = (nDrawn + chunkTets - 1) / chunkTets;
-  Buffer vertBuf(ctx, sizeof(GpuVertex) * kSlotsPerTet * chunkTets, storage, false);
-  Buffer linesBuf(ctx, sizeof(GpuTetLines) * chunkTets, storage, false);
+  Buffer& vertBuf = atLeast(buffers_->vertices, ctx, sizeof(GpuVertex) * kSlotsPerTet * chunkTets, storage, false);
+  Buffer& linesBuf = atLeast(buffers_->lines, ctx, sizeof(GpuTetLines) * chunkTets, storage, false);
   // The draws: per chunk, one per run of tets (in visibility order) that share a pipeline.
   std::vector<DrawCommand> draws;
   std::vector<uint32_t> chunkFirstDraw;
@@ -589,10 +606,11 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
     }
   }
   st.draws = int64_t(draws.size());
-  Buffer indirectBuf(ctx, sizeof(DrawCommand) * std::max<size_t>(draws.size(), 1), vk::BufferUsageFlagBits::eIndirectBuffer, true);
+  Buffer& indirectBuf = atLeast(buffers_->indirect, ctx, sizeof(DrawCommand) * std::max<size_t>(draws.size(), 1),
+                                vk::BufferUsageFlagBits::eIndirectBuffer, true);
   if (!draws.empty()) std::memcpy(indirectBuf.mapped, draws.data(), sizeof(DrawCommand) * draws.size());
   // Indexed: lavapipe shades each of a tet's five vertices once, not once per triangle.
-  Buffer indexBuf(ctx, 4 * indicesPerTet * chunkTets, vk::BufferUsageFlagBits::eIndexBuffer, true);
+  Buffer& indexBuf = atLeast(buffers_->indices, ctx, 4 * indicesPerTet * chunkTets, vk::BufferUsageFlagBits::eIndexBuffer, true);
   for (uint32_t t = 0; t < chunkTets; ++t)
     for (uint32_t i = 0; i < indicesPerTet; ++i)
       static_cast<uint32_t*>(indexBuf.mapped)[indicesPerTet * t + i] = kSlotsPerTet * t + tetIndices[i];
@@ -614,7 +632,8 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   vk::raii::ImageView view(dev, vk::ImageViewCreateInfo({}, *image, vk::ImageViewType::e2D, format, {},
                                                         {vk::ImageAspectFlagBits::eColor, 0, 1, 0, 1}));
   const size_t texel = texelBytes(a.framebuffer);
-  Buffer pixels(ctx, texel * size_t(W) * size_t(H), vk::BufferUsageFlagBits::eTransferSrc | vk::BufferUsageFlagBits::eTransferDst, true);
+  Buffer& pixels = atLeast(buffers_->pixels, ctx, texel * size_t(W) * size_t(H),
+                           vk::BufferUsageFlagBits::eTransferSrc | vk::BufferUsageFlagBits::eTransferDst, true);
   auto storedRow = [&](int y) { return camera.bottomLeftOrigin() ? H - 1 - y : y; };
   for (int y = 0; y < H; ++y)
     for (int x = 0; x < W; ++x)

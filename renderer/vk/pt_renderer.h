@@ -30,7 +30,7 @@ struct PtStats {
   int64_t simpleTets = 0;       // tets drawn by the simple-tet pipeline (pt_common.glsl's kSimpleTets)
   int64_t draws = 0;            // indirect draws: one per run of tets that share a pipeline
   double sortMs = 0, classifyMs = 0, rasterMs = 0, readbackMs = 0, setupMs = 0, totalMs = 0;
-  uint64_t deviceBytes = 0;     // Vulkan buffers and images allocated for the frame
+  uint64_t deviceBytes = 0;     // Vulkan buffers and images the frame used (as allocated, kept for the next)
 };
 
 struct PtResult {
@@ -58,6 +58,11 @@ class PtRenderer {
   std::unique_ptr<Context> context_;
   struct Pipelines;  // compiled once per distinct setting (shader compilation dominates small frames)
   std::vector<std::unique_ptr<Pipelines>> pipelines_;
+  // The per-tet, per-vertex and pixel buffers, kept from frame to frame and
+  // replaced only by larger ones: a frame then writes into pages already
+  // mapped (fresh ones cost a fault and zeroing each, some 3-5 % of a frame).
+  struct Buffers;
+  std::unique_ptr<Buffers> buffers_;
   const Pipelines& pipelinesFor(const void* specConstants, size_t size, int format, bool simple);
 };
 
