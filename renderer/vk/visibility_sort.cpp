@@ -97,9 +97,15 @@ SortResult mpvonc(const std::vector<glm::dvec3>& points, const std::vector<std::
       }
   });
 
-  // Ready cells, farthest first; the depth travels with the index (no lookup per comparison).
-  std::priority_queue<std::pair<float, uint32_t>> ready;
-  auto push = [&](uint32_t t) { ready.push({depth[t], t}); };
+  // Ready cells, farthest first (ties: the larger index); the depth travels
+  // with the index as one integer key, its float bits mapped to keep the order.
+  std::priority_queue<uint64_t> ready;
+  auto push = [&](uint32_t t) {
+    uint32_t b;
+    std::memcpy(&b, &depth[t], 4);
+    b = (b & 0x80000000u) ? ~b : (b | 0x80000000u);
+    ready.push(uint64_t(b) << 32 | t);
+  };
   for (size_t t = 0; t < n; ++t)
     if (behind[t] == 0) push(uint32_t(t));
 
@@ -117,7 +123,7 @@ SortResult mpvonc(const std::vector<glm::dvec3>& points, const std::vector<std::
       behind[byDepth[fallback]] = 0;
       push(byDepth[fallback]);
     }
-    const uint32_t t = ready.top().second;
+    const uint32_t t = uint32_t(ready.top());
     ready.pop();
     if (done[t]) continue;
     done[t] = 1;
