@@ -79,8 +79,9 @@ layout(constant_id = 7) const int kQuantize = 0;    // 8-bit vertex colours (pre
 layout(constant_id = 8) const float kTauMax = 1.0;  // largest tau of the table, for 8-bit attenuation
 // The pipeline for simple tets (vk/pt_renderer.cpp decides which, per tet):
 // not crossing the near plane, at most one breakpoint within the corner
-// scalars (kAffineRegions), and, for absorption_emission, no piece deeper than
-// kSmallDepth (optics.glsl's thinPiece). On lavapipe a fragment shader runs
+// scalars (kAffineRegions), and, for absorption_emission, thin enough that
+// at most kMaxParts parts leave no piece deeper than kSmallDepth (optics.glsl's
+// thinPiece). On lavapipe a fragment shader runs
 // every branch it contains, taken or not, so these tets get a shader without
 // the others' code.
 layout(constant_id = 9) const int kSimpleTets = 0;
