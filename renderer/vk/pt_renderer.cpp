@@ -81,6 +81,12 @@ struct MergedMesh {
 
 MergedMesh merge(const std::vector<Volume>& volumes) {
   MergedMesh m;
+  size_t points = 0, tets = 0;
+  for (const Volume& vol : volumes) points += vol.mesh.points.size(), tets += vol.mesh.tets.size();
+  m.points.reserve(points);
+  m.tets.reserve(tets);
+  m.cornerScalars.reserve(tets);
+  m.topology.neighbor.reserve(tets);
   for (const Volume& vol : volumes) {
     const int32_t pointBase = int32_t(m.points.size()), tetBase = int32_t(m.tets.size());
     m.points.insert(m.points.end(), vol.mesh.points.begin(), vol.mesh.points.end());
