@@ -130,10 +130,15 @@ Context::Context(const std::string& selector) {
   pool_ = vk::raii::CommandPool(device_, {vk::CommandPoolCreateFlagBits::eResetCommandBuffer, family_});
 }
 
-uint32_t Context::memoryType(uint32_t typeBits, vk::MemoryPropertyFlags props) const {
+std::optional<uint32_t> Context::findMemoryType(uint32_t typeBits, vk::MemoryPropertyFlags props) const {
   const auto mem = physical_.getMemoryProperties();
   for (uint32_t i = 0; i < mem.memoryTypeCount; ++i)
     if ((typeBits & (1u << i)) && (mem.memoryTypes[i].propertyFlags & props) == props) return i;
+  return std::nullopt;
+}
+
+uint32_t Context::memoryType(uint32_t typeBits, vk::MemoryPropertyFlags props) const {
+  if (const auto type = findMemoryType(typeBits, props)) return *type;
   throw std::runtime_error("no Vulkan memory type with the required properties");
 }
 

@@ -4,6 +4,7 @@
 // validation layer is enabled when it is installed.
 #pragma once
 
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -41,6 +42,8 @@ class Context {
   uint32_t queueFamily() const { return family_; }
   bool validation() const { return validation_; }
 
+  // A memory type among typeBits with all of props: memoryType throws if none.
+  std::optional<uint32_t> findMemoryType(uint32_t typeBits, vk::MemoryPropertyFlags props) const;
   uint32_t memoryType(uint32_t typeBits, vk::MemoryPropertyFlags props) const;
 
   // Records with `record`, submits, waits for completion.

@@ -478,8 +478,8 @@ Buffer& atLeast(Buffer& b, const Context& ctx, vk::DeviceSize size, vk::BufferUs
 }
 }  // namespace
 
-PtRenderer::PtRenderer(const std::string& device)
-    : context_(std::make_unique<Context>(device)), buffers_(std::make_unique<Buffers>()) {}
+PtRenderer::PtRenderer(const std::string& device, FramebufferAccess access)
+    : context_(std::make_unique<Context>(device)), access_(access), buffers_(std::make_unique<Buffers>()) {}
 PtRenderer::~PtRenderer() = default;
 std::string PtRenderer::deviceName() const { return context_->info().name; }
 // Two vec4 per point in pt_common.glsl's TransferTable.
@@ -621,32 +621,51 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
     for (uint32_t i = 0; i < indicesPerTet; ++i)
       static_cast<uint32_t*>(indexBuf.mapped)[indicesPerTet * t + i] = kSlotsPerTet * t + tetIndices[i];
 
-  // Framebuffer: the background goes in first (copied per pixel, alpha holds
-  // the transmittance, 1), the tets blend over it.
+  // Framebuffer: the background goes in first (per pixel, alpha holds the
+  // transmittance, 1), the tets blend over it. Where the device blends into a
+  // linear, host-visible image (lavapipe does), the background is written and
+  // the picture read in place (FramebufferAccess); otherwise both go through a
+  // buffer and a copy (on lavapipe the direct way is ~10 % faster at 1024^2).
   const vk::Format format = formatOf(a.framebuffer);
-  const auto features = ctx.physicalDevice().getFormatProperties(format).optimalTilingFeatures;
-  if (!(features & vk::FormatFeatureFlagBits::eColorAttachmentBlend))
+  const auto formatProperties = ctx.physicalDevice().getFormatProperties(format);
+  if (!(formatProperties.optimalTilingFeatures & vk::FormatFeatureFlagBits::eColorAttachmentBlend))
     throw std::runtime_error(std::string("device cannot blend into ") + vk::to_string(format));
-  vk::raii::Image image(dev, vk::ImageCreateInfo({}, vk::ImageType::e2D, format, vk::Extent3D(uint32_t(W), uint32_t(H), 1), 1, 1,
-                                                 vk::SampleCountFlagBits::e1, vk::ImageTiling::eOptimal,
-                                                 vk::ImageUsageFlagBits::eColorAttachment |
-                                                     vk::ImageUsageFlagBits::eTransferSrc |
-                                                     vk::ImageUsageFlagBits::eTransferDst));
+  const vk::MemoryPropertyFlags hostMemory = vk::MemoryPropertyFlagBits::eHostVisible | vk::MemoryPropertyFlagBits::eHostCoherent;
+  auto makeImage = [&](bool linear) {
+    return vk::raii::Image(dev, vk::ImageCreateInfo({}, vk::ImageType::e2D, format, vk::Extent3D(uint32_t(W), uint32_t(H), 1), 1,
+                                                    1, vk::SampleCountFlagBits::e1,
+                                                    linear ? vk::ImageTiling::eLinear : vk::ImageTiling::eOptimal,
+                                                    vk::ImageUsageFlagBits::eColorAttachment |
+                                                        vk::ImageUsageFlagBits::eTransferSrc |
+                                                        vk::ImageUsageFlagBits::eTransferDst,
+                                                    vk::SharingMode::eExclusive, {},
+                                                    linear ? vk::ImageLayout::ePreinitialized : vk::ImageLayout::eUndefined));
+  };
+  bool direct = access_ == FramebufferAccess::Auto &&
+                bool(formatProperties.linearTilingFeatures & vk::FormatFeatureFlagBits::eColorAttachmentBlend);
+  vk::raii::Image image = makeImage(direct);
+  if (direct && !ctx.findMemoryType(image.getMemoryRequirements().memoryTypeBits, hostMemory)) image = makeImage(direct = false);
   const auto imageReq = image.getMemoryRequirements();
-  vk::raii::DeviceMemory imageMem(dev, {imageReq.size, ctx.memoryType(imageReq.memoryTypeBits, vk::MemoryPropertyFlagBits::eDeviceLocal)});
+  vk::raii::DeviceMemory imageMem(
+      dev, {imageReq.size, ctx.memoryType(imageReq.memoryTypeBits, direct ? hostMemory : vk::MemoryPropertyFlagBits::eDeviceLocal)});
   image.bindMemory(*imageMem, 0);
   vk::raii::ImageView view(dev, vk::ImageViewCreateInfo({}, *image, vk::ImageViewType::e2D, format, {},
                                                         {vk::ImageAspectFlagBits::eColor, 0, 1, 0, 1}));
   const size_t texel = texelBytes(a.framebuffer);
-  Buffer& pixels = atLeast(buffers_->pixels, ctx, texel * size_t(W) * size_t(H),
-                           vk::BufferUsageFlagBits::eTransferSrc | vk::BufferUsageFlagBits::eTransferDst, true);
+  Buffer* const staging = direct ? nullptr
+                                  : &atLeast(buffers_->pixels, ctx, texel * size_t(W) * size_t(H),
+                                             vk::BufferUsageFlagBits::eTransferSrc | vk::BufferUsageFlagBits::eTransferDst, true);
+  // Where pixel (x, y) of the framebuffer lies in host memory.
+  char* const base = static_cast<char*>(direct ? imageMem.mapMemory(0, VK_WHOLE_SIZE) : staging->mapped);
+  const vk::SubresourceLayout pixelLayout = direct ? image.getSubresourceLayout({vk::ImageAspectFlagBits::eColor, 0, 0})
+                                              : vk::SubresourceLayout(0, 0, texel * size_t(W));
+  auto texelAt = [&](int x, int y) { return base + pixelLayout.offset + size_t(y) * pixelLayout.rowPitch + texel * size_t(x); };
   auto storedRow = [&](int y) { return camera.bottomLeftOrigin() ? H - 1 - y : y; };
   for (int y = 0; y < H; ++y)
     for (int x = 0; x < W; ++x)
-      writeTexel(a.framebuffer, static_cast<char*>(pixels.mapped) + texel * (size_t(y) * W + x),
-                 glm::vec4(glm::vec3(backgroundColor(spec.background, x, storedRow(y))), 1.0f));
+      writeTexel(a.framebuffer, texelAt(x, y), glm::vec4(glm::vec3(backgroundColor(spec.background, x, storedRow(y))), 1.0f));
   st.deviceBytes = tetBuf.size + orderBuf.size + tfBuf.size + psiBuf.size + vertBuf.size + linesBuf.size +
-                   indirectBuf.size + indexBuf.size + imageReq.size + pixels.size;
+                   indirectBuf.size + indexBuf.size + imageReq.size + (staging ? staging->size : 0);
 
   const SpecConstants sc{int32_t(a.integration), a.tf == TransferOrder::Pre, a.interp == Interpolation::Screen,
                          a.opacity == OpacityModel::Linear, int32_t(spec.optical_model.model),
@@ -694,15 +713,22 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   const auto t1 = Clock::now();
   ctx.submitAndWait([&](const vk::raii::CommandBuffer& cb) {
     cb.resetQueryPool(*queryPool, 0, queries);
-    vk::ImageMemoryBarrier toDst({}, vk::AccessFlagBits::eTransferWrite, vk::ImageLayout::eUndefined,
-                                 vk::ImageLayout::eTransferDstOptimal, VK_QUEUE_FAMILY_IGNORED, VK_QUEUE_FAMILY_IGNORED, *image, range);
-    cb.pipelineBarrier(vk::PipelineStageFlagBits::eTopOfPipe, vk::PipelineStageFlagBits::eTransfer, {}, {}, {}, toDst);
-    cb.copyBufferToImage(*pixels.buffer, *image, vk::ImageLayout::eTransferDstOptimal, copyRegion);
-    vk::ImageMemoryBarrier toColor(vk::AccessFlagBits::eTransferWrite,
-                                   vk::AccessFlagBits::eColorAttachmentRead | vk::AccessFlagBits::eColorAttachmentWrite,
-                                   vk::ImageLayout::eTransferDstOptimal, vk::ImageLayout::eColorAttachmentOptimal,
-                                   VK_QUEUE_FAMILY_IGNORED, VK_QUEUE_FAMILY_IGNORED, *image, range);
-    cb.pipelineBarrier(vk::PipelineStageFlagBits::eTransfer, vk::PipelineStageFlagBits::eColorAttachmentOutput, {}, {}, {}, toColor);
+    const auto attachmentAccess = vk::AccessFlagBits::eColorAttachmentRead | vk::AccessFlagBits::eColorAttachmentWrite;
+    if (direct) {
+      vk::ImageMemoryBarrier toColor(vk::AccessFlagBits::eHostWrite, attachmentAccess, vk::ImageLayout::ePreinitialized,
+                                     vk::ImageLayout::eColorAttachmentOptimal, VK_QUEUE_FAMILY_IGNORED, VK_QUEUE_FAMILY_IGNORED,
+                                     *image, range);
+      cb.pipelineBarrier(vk::PipelineStageFlagBits::eHost, vk::PipelineStageFlagBits::eColorAttachmentOutput, {}, {}, {}, toColor);
+    } else {
+      vk::ImageMemoryBarrier toDst({}, vk::AccessFlagBits::eTransferWrite, vk::ImageLayout::eUndefined,
+                                   vk::ImageLayout::eTransferDstOptimal, VK_QUEUE_FAMILY_IGNORED, VK_QUEUE_FAMILY_IGNORED, *image, range);
+      cb.pipelineBarrier(vk::PipelineStageFlagBits::eTopOfPipe, vk::PipelineStageFlagBits::eTransfer, {}, {}, {}, toDst);
+      cb.copyBufferToImage(*staging->buffer, *image, vk::ImageLayout::eTransferDstOptimal, copyRegion);
+      vk::ImageMemoryBarrier toColor(vk::AccessFlagBits::eTransferWrite, attachmentAccess, vk::ImageLayout::eTransferDstOptimal,
+                                     vk::ImageLayout::eColorAttachmentOptimal, VK_QUEUE_FAMILY_IGNORED, VK_QUEUE_FAMILY_IGNORED,
+                                     *image, range);
+      cb.pipelineBarrier(vk::PipelineStageFlagBits::eTransfer, vk::PipelineStageFlagBits::eColorAttachmentOutput, {}, {}, {}, toColor);
+    }
     for (uint32_t c = 0; c < chunks; ++c) {
       pc.counts.x = c * chunkTets;
       pc.counts.y = std::min(chunkTets, nDrawn - c * chunkTets);
@@ -736,13 +762,21 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
     }
     const uint32_t q = 4 * std::max(chunks, 1u);
     cb.writeTimestamp(vk::PipelineStageFlagBits::eTopOfPipe, *queryPool, q);
-    vk::ImageMemoryBarrier toSrc(vk::AccessFlagBits::eColorAttachmentWrite, vk::AccessFlagBits::eTransferRead,
-                                 vk::ImageLayout::eColorAttachmentOptimal, vk::ImageLayout::eTransferSrcOptimal,
-                                 VK_QUEUE_FAMILY_IGNORED, VK_QUEUE_FAMILY_IGNORED, *image, range);
-    cb.pipelineBarrier(vk::PipelineStageFlagBits::eColorAttachmentOutput, vk::PipelineStageFlagBits::eTransfer, {}, {}, {}, toSrc);
-    cb.copyImageToBuffer(*image, vk::ImageLayout::eTransferSrcOptimal, *pixels.buffer, copyRegion);
-    vk::MemoryBarrier toHost(vk::AccessFlagBits::eTransferWrite, vk::AccessFlagBits::eHostRead);
-    cb.pipelineBarrier(vk::PipelineStageFlagBits::eTransfer, vk::PipelineStageFlagBits::eHost, {}, toHost, {}, {});
+    if (direct) {
+      // The host reads a linear image in the general layout.
+      vk::ImageMemoryBarrier toHost(vk::AccessFlagBits::eColorAttachmentWrite, vk::AccessFlagBits::eHostRead,
+                                    vk::ImageLayout::eColorAttachmentOptimal, vk::ImageLayout::eGeneral,
+                                    VK_QUEUE_FAMILY_IGNORED, VK_QUEUE_FAMILY_IGNORED, *image, range);
+      cb.pipelineBarrier(vk::PipelineStageFlagBits::eColorAttachmentOutput, vk::PipelineStageFlagBits::eHost, {}, {}, {}, toHost);
+    } else {
+      vk::ImageMemoryBarrier toSrc(vk::AccessFlagBits::eColorAttachmentWrite, vk::AccessFlagBits::eTransferRead,
+                                   vk::ImageLayout::eColorAttachmentOptimal, vk::ImageLayout::eTransferSrcOptimal,
+                                   VK_QUEUE_FAMILY_IGNORED, VK_QUEUE_FAMILY_IGNORED, *image, range);
+      cb.pipelineBarrier(vk::PipelineStageFlagBits::eColorAttachmentOutput, vk::PipelineStageFlagBits::eTransfer, {}, {}, {}, toSrc);
+      cb.copyImageToBuffer(*image, vk::ImageLayout::eTransferSrcOptimal, *staging->buffer, copyRegion);
+      vk::MemoryBarrier toHost(vk::AccessFlagBits::eTransferWrite, vk::AccessFlagBits::eHostRead);
+      cb.pipelineBarrier(vk::PipelineStageFlagBits::eTransfer, vk::PipelineStageFlagBits::eHost, {}, toHost, {}, {});
+    }
     cb.writeTimestamp(vk::PipelineStageFlagBits::eTransfer, *queryPool, q + 1);
   });
   const double gpuMs = msSince(t1);
@@ -767,7 +801,7 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   result.image = ImageRGBA(W, H);
   for (int y = 0; y < H; ++y)
     for (int x = 0; x < W; ++x) {
-      const glm::vec4 c = readTexel(a.framebuffer, static_cast<const char*>(pixels.mapped) + texel * (size_t(y) * W + x));
+      const glm::vec4 c = readTexel(a.framebuffer, texelAt(x, y));
       float* out = result.image.at(x, storedRow(y));
       out[0] = c.r;
       out[1] = c.g;

@@ -38,10 +38,16 @@ struct PtResult {
   PtStats stats;
 };
 
+// How the host reaches the framebuffer: Auto writes the background into and
+// reads the picture from a linear, host-visible image where the device blends
+// into one (lavapipe does), else through a buffer and two copies; Staged always
+// takes the buffer (the portable path, kept testable).
+enum class FramebufferAccess { Auto, Staged };
+
 class PtRenderer {
  public:
   // device: as Context ("" = first usable, an index, or a name substring).
-  explicit PtRenderer(const std::string& device = "");
+  explicit PtRenderer(const std::string& device = "", FramebufferAccess access = FramebufferAccess::Auto);
   ~PtRenderer();
 
   // Renders the volumes as the spec says, with the given settings. Throws
@@ -56,6 +62,7 @@ class PtRenderer {
 
  private:
   std::unique_ptr<Context> context_;
+  FramebufferAccess access_;
   struct Pipelines;  // compiled once per distinct setting (shader compilation dominates small frames)
   std::vector<std::unique_ptr<Pipelines>> pipelines_;
   // The per-tet, per-vertex and pixel buffers, kept from frame to frame and

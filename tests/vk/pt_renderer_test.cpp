@@ -123,6 +123,26 @@ TEST_P(MatchesExact, AllExactSettingsAgreeWithTheCpuIntegrator) {
               d.maxAbs, d.meanAbs, (long long)d.pixels, (long long)pt.stats.simpleTets, (long long)pt.stats.tets);
 }
 
+// The framebuffer reached in place (a linear image, where the device blends
+// into one) and through a buffer and copies give the same picture, for every
+// framebuffer format, with a checkerboard background that the copies must
+// keep in place.
+TEST(PtRenderer, FramebufferInPlaceAndStagedAgree) {
+  VKVR_REQUIRE_VULKAN();
+  Spec spec = cubeSpec(Projection::Perspective, 37);  // odd width: no row padding hides a pitch error
+  spec.image.height = 29;
+  spec.background.type = BackgroundType::Checkerboard;
+  bendingTransfer(spec);
+  const auto vols = bendingScene(3);
+  pt::PtRenderer staged("", pt::FramebufferAccess::Staged);
+  for (const char* fb : {"rgba32f", "rgba16f", "rgba8"}) {
+    const auto a = approx({{"framebuffer", fb}});
+    const auto d = difference(renderPt(spec, vols, a), staged.render(spec, vols, a).image);
+    EXPECT_GT(d.pixels, 200) << fb;
+    EXPECT_EQ(d.maxAbs, 0.0) << fb;
+  }
+}
+
 // A mesh far finer than the image: many tets hold no pixel's sample point and
 // are not drawn, and the picture is still the exact integrator's. Its tets are
 // thin, so most go to the simple-tet pipeline, many across a breakpoint (one
