@@ -145,13 +145,17 @@ vec4 simpleSegment(float L, vec4 vf, vec4 vb) {
     bool atCross = uCross > u && uCross < grid;
     float hi = atCross ? uCross : grid;
     float s1 = atCross ? breakpoint : hi >= 1.0 ? sf : sb + (sf - sb) * hi;
-    vec4 front = hi >= 1.0 ? vf : vb + (vf - vb) * hi;
-    if (kAffineRegions && kIntegration != 3) {
+    vec4 front;
+    if (kIntegration == 3) {  // average: every part from the segment's two ends
+      front = vf;
+      back = vb;
+    } else if (kAffineRegions) {  // tf=post: the piece's region's line
       bool above = u < uCross ? !frontAbove : frontAbove;
       front = line(s1, above);
       back = line(s0, above);
+    } else {  // tf=pre: colours linear along the ray, the back the last piece's front
+      front = hi >= 1.0 ? vf : vb + (vf - vb) * hi;
     }
-    if (kIntegration == 3) front = vf, back = vb;
     acc = over(integrateSegment(L * (hi - u), front, back, false, true), acc);
     k += atCross ? 0 : 1;
     u = hi;

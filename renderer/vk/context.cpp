@@ -145,8 +145,7 @@ uint32_t Context::memoryType(uint32_t typeBits, vk::MemoryPropertyFlags props) c
 Buffer::Buffer(const Context& ctx, vk::DeviceSize sz, vk::BufferUsageFlags usage, bool hostVisible) : size(sz) {
   buffer = vk::raii::Buffer(ctx.device(), {{}, std::max<vk::DeviceSize>(sz, 16), usage});
   const auto req = buffer.getMemoryRequirements();
-  const auto props = hostVisible ? vk::MemoryPropertyFlagBits::eHostVisible | vk::MemoryPropertyFlagBits::eHostCoherent
-                                 : vk::MemoryPropertyFlags(vk::MemoryPropertyFlagBits::eDeviceLocal);
+  const auto props = hostVisible ? kHostMemory : vk::MemoryPropertyFlags(vk::MemoryPropertyFlagBits::eDeviceLocal);
   memory = vk::raii::DeviceMemory(ctx.device(), {req.size, ctx.memoryType(req.memoryTypeBits, props)});
   buffer.bindMemory(*memory, 0);
   if (hostVisible) mapped = memory.mapMemory(0, VK_WHOLE_SIZE);

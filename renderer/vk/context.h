@@ -72,7 +72,11 @@ class Context {
   vk::raii::CommandPool pool_{nullptr};
 };
 
-// A buffer with its own host-visible or device-local memory.
+// Memory the host maps and sees the device's writes in without flushes.
+inline constexpr vk::MemoryPropertyFlags kHostMemory =
+    vk::MemoryPropertyFlagBits::eHostVisible | vk::MemoryPropertyFlagBits::eHostCoherent;
+
+// A buffer with its own host-visible (kHostMemory) or device-local memory.
 struct Buffer {
   vk::raii::Buffer buffer{nullptr};
   vk::raii::DeviceMemory memory{nullptr};

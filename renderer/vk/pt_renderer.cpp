@@ -464,6 +464,8 @@ const PtRenderer::Pipelines& PtRenderer::pipelinesFor(const void* specConstants,
 
 struct PtRenderer::Buffers {
   Buffer tets, order, vertices, lines, indirect, indices, pixels;
+  const uint32_t* indexPattern = nullptr;  // kFanIndices or kHullIndices, repeated in `indices`
+  uint32_t indexedTets = 0;                // for this many tets
 };
 
 namespace {
@@ -616,10 +618,16 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
                                 vk::BufferUsageFlagBits::eIndirectBuffer, true);
   if (!draws.empty()) std::memcpy(indirectBuf.mapped, draws.data(), sizeof(DrawCommand) * draws.size());
   // Indexed: lavapipe shades each of a tet's five vertices once, not once per triangle.
+  // The indices are the same every frame: written again only for another
+  // pattern or more tets (a larger buffer is a new one).
   Buffer& indexBuf = atLeast(buffers_->indices, ctx, 4 * indicesPerTet * chunkTets, vk::BufferUsageFlagBits::eIndexBuffer, true);
-  for (uint32_t t = 0; t < chunkTets; ++t)
-    for (uint32_t i = 0; i < indicesPerTet; ++i)
-      static_cast<uint32_t*>(indexBuf.mapped)[indicesPerTet * t + i] = kSlotsPerTet * t + tetIndices[i];
+  if (buffers_->indexPattern != tetIndices.data() || buffers_->indexedTets < chunkTets) {
+    for (uint32_t t = 0; t < chunkTets; ++t)
+      for (uint32_t i = 0; i < indicesPerTet; ++i)
+        static_cast<uint32_t*>(indexBuf.mapped)[indicesPerTet * t + i] = kSlotsPerTet * t + tetIndices[i];
+    buffers_->indexPattern = tetIndices.data();
+    buffers_->indexedTets = chunkTets;
+  }
 
   // Framebuffer: the background goes in first (per pixel, alpha holds the
   // transmittance, 1), the tets blend over it. Where the device blends into a
@@ -630,7 +638,6 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   const auto formatProperties = ctx.physicalDevice().getFormatProperties(format);
   if (!(formatProperties.optimalTilingFeatures & vk::FormatFeatureFlagBits::eColorAttachmentBlend))
     throw std::runtime_error(std::string("device cannot blend into ") + vk::to_string(format));
-  const vk::MemoryPropertyFlags hostMemory = vk::MemoryPropertyFlagBits::eHostVisible | vk::MemoryPropertyFlagBits::eHostCoherent;
   auto makeImage = [&](bool linear) {
     return vk::raii::Image(dev, vk::ImageCreateInfo({}, vk::ImageType::e2D, format, vk::Extent3D(uint32_t(W), uint32_t(H), 1), 1,
                                                     1, vk::SampleCountFlagBits::e1,
@@ -644,10 +651,10 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   bool direct = access_ == FramebufferAccess::Auto &&
                 bool(formatProperties.linearTilingFeatures & vk::FormatFeatureFlagBits::eColorAttachmentBlend);
   vk::raii::Image image = makeImage(direct);
-  if (direct && !ctx.findMemoryType(image.getMemoryRequirements().memoryTypeBits, hostMemory)) image = makeImage(direct = false);
+  if (direct && !ctx.findMemoryType(image.getMemoryRequirements().memoryTypeBits, kHostMemory)) image = makeImage(direct = false);
   const auto imageReq = image.getMemoryRequirements();
   vk::raii::DeviceMemory imageMem(
-      dev, {imageReq.size, ctx.memoryType(imageReq.memoryTypeBits, direct ? hostMemory : vk::MemoryPropertyFlagBits::eDeviceLocal)});
+      dev, {imageReq.size, ctx.memoryType(imageReq.memoryTypeBits, direct ? kHostMemory : vk::MemoryPropertyFlagBits::eDeviceLocal)});
   image.bindMemory(*imageMem, 0);
   vk::raii::ImageView view(dev, vk::ImageViewCreateInfo({}, *image, vk::ImageViewType::e2D, format, {},
                                                         {vk::ImageAspectFlagBits::eColor, 0, 1, 0, 1}));

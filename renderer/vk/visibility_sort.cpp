@@ -23,16 +23,20 @@ std::vector<float> centroidDepths(const std::vector<glm::dvec3>& points,
   return keys;
 }
 
+namespace {
+// An order-preserving map float -> uint32: a < b exactly when orderedBits(a) < orderedBits(b).
+uint32_t orderedBits(float f) {
+  uint32_t b;
+  std::memcpy(&b, &f, 4);
+  return (b & 0x80000000u) ? ~b : (b | 0x80000000u);
+}
+}  // namespace
+
 std::vector<uint32_t> radixSortDescending(const std::vector<float>& keys) {
   const size_t n = keys.size();
-  // Order-preserving map float -> uint32, inverted so that ascending bits = descending keys.
+  // Inverted, so that ascending bits = descending keys.
   std::vector<uint32_t> bits(n);
-  for (size_t i = 0; i < n; ++i) {
-    uint32_t b;
-    std::memcpy(&b, &keys[i], 4);
-    b = (b & 0x80000000u) ? ~b : (b | 0x80000000u);
-    bits[i] = ~b;
-  }
+  for (size_t i = 0; i < n; ++i) bits[i] = ~orderedBits(keys[i]);
   std::vector<uint32_t> idx(n), tmp(n);
   std::iota(idx.begin(), idx.end(), 0u);
   const unsigned threads = std::max(1u, std::min(8u, std::thread::hardware_concurrency()));
@@ -100,12 +104,7 @@ SortResult mpvonc(const std::vector<glm::dvec3>& points, const std::vector<std::
   // Ready cells, farthest first (ties: the larger index); the depth travels
   // with the index as one integer key, its float bits mapped to keep the order.
   std::priority_queue<uint64_t> ready;
-  auto push = [&](uint32_t t) {
-    uint32_t b;
-    std::memcpy(&b, &depth[t], 4);
-    b = (b & 0x80000000u) ? ~b : (b | 0x80000000u);
-    ready.push(uint64_t(b) << 32 | t);
-  };
+  auto push = [&](uint32_t t) { ready.push(uint64_t(orderedBits(depth[t])) << 32 | t); };
   for (size_t t = 0; t < n; ++t)
     if (behind[t] == 0) push(uint32_t(t));
 
