@@ -1,6 +1,7 @@
 // Projected-tetrahedra frame times: per spec and image size, the median over
 // --runs frames of the whole frame and of its stages (sort, classification,
-// rasterization, read-back), its CPU time (all threads), tets/s, device memory and peak RSS; with
+// rasterization, read-back), its CPU time (all threads), tets/s, device memory and peak RSS, and
+// the fastest frame and rasterization; with
 // --compare, the agreement with the exact CPU integrator (max and mean abs per
 // channel over non-background pixels) at the first size.
 //
@@ -102,8 +103,10 @@ int main(int argc, char** argv) {
                     (long long)last.stats.tets, frame, median(cpu), last.stats.tets / (frame * 1e-3), median(sort), median(classify),
                     median(raster), median(readback), last.stats.deviceBytes / 1048576.0, peakRssMiB());
         if (last.stats.cyclesBroken) std::printf("  (%lld visibility cycles broken)\n", (long long)last.stats.cyclesBroken);
-        std::printf("  setup %.1f ms (per-tet pass, buffers); %lld tets cover no sample point; %lld drawn by the "
-                    "simple-tet pipeline; %lld draws\n",
+        // The fastest frame and rasterization: on a shared machine the least disturbed.
+        std::printf("  fastest frame %.1f ms, raster %.1f ms; setup %.1f ms (per-tet pass, buffers); %lld tets cover no "
+                    "sample point; %lld drawn by the simple-tet pipeline; %lld draws\n",
+                    *std::min_element(total.begin(), total.end()), *std::min_element(raster.begin(), raster.end()),
                     median(setup), (long long)last.stats.culledTets, (long long)last.stats.simpleTets,
                     (long long)last.stats.draws);
         if (compare && si == 0) {

@@ -1,11 +1,18 @@
 #version 450
-// Pulls the vertices tet_project.comp wrote and passes their values both
-// perspective-correct and screen-linear; pt.frag uses the pair the
-// interp setting asks for.
+// Takes the vertices tet_project.comp wrote (as vertex attributes: lavapipe
+// fetches those vectorised, a storage buffer lane by lane) and passes their
+// values both perspective-correct and screen-linear; pt.frag uses the pair
+// the interp setting asks for.
 #extension GL_GOOGLE_include_directive : require
 #include "pt_common.glsl"
 
-layout(std430, set = 0, binding = 2) readonly buffer Vertices { PtVertex verts[]; };
+// pt_common.glsl's PtVertex.
+// pt_common.glsl's Lines, four texels per tet, as tet_project.comp wrote them.
+layout(set = 0, binding = 6) uniform samplerBuffer lineTexels;
+layout(location = 0) in vec4 vertexPos;
+layout(location = 1) in vec4 vertexFront;
+layout(location = 2) in vec4 vertexBack;
+layout(location = 3) in vec4 vertexMisc;
 
 layout(location = 0) smooth out vec4 frontS;
 layout(location = 1) smooth out vec4 backS;
@@ -28,7 +35,7 @@ layout(location = 16) flat out vec4 rayE;
 layout(location = 17) flat out vec4 tetS;  // corner scalars
 
 void main() {
-  PtVertex v = verts[gl_VertexIndex];
+  PtVertex v = PtVertex(vertexPos, vertexFront, vertexBack, vertexMisc);
   gl_Position = v.pos;
   frontS = frontN = kInterpolated ? v.front : vec4(0.0);
   backS = backN = kInterpolated ? v.back : vec4(0.0);
@@ -36,12 +43,12 @@ void main() {
   // The flat values: only the provoking vertex's are used, so only it loads them.
   belowValue = belowSlope = aboveValue = aboveSlope = rayA = rayB = rayC = rayD = rayE = tetS = tetMisc = vec4(0.0);
   if (!isProvokingSlot(uint(gl_VertexIndex) % kSlots)) return;
-  TetLines l = lines[uint(gl_VertexIndex) / kSlots];
-  belowValue = l.belowValue;
-  belowSlope = l.belowSlope;
-  aboveValue = l.aboveValue;
-  aboveSlope = l.aboveSlope;
-  Tet t = tets[floatBitsToUint(v.misc.y)];
+  int l = 4 * (gl_VertexIndex / int(kSlots));
+  belowValue = texelFetch(lineTexels, l);
+  belowSlope = texelFetch(lineTexels, l + 1);
+  aboveValue = texelFetch(lineTexels, l + 2);
+  aboveSlope = texelFetch(lineTexels, l + 3);
+  Tet t = loadTet(floatBitsToUint(v.misc.y));
   rayA = t.ray[0];
   rayB = t.ray[1];
   rayC = t.ray[2];

@@ -52,7 +52,17 @@ const uint kFaceKindShift = 8u;
 const uint kPartsShift = 16u;
 const int kMaxParts = 4;
 
-layout(std430, set = 0, binding = 0) readonly buffer Tets { Tet tets[]; };
+// The tets as a texel buffer, nine texels each (vk/pt_renderer.cpp's
+// kTetTexels and kBindingTypes: lavapipe fetches a texel per lane in one
+// load, a storage buffer float by float).
+layout(set = 0, binding = 0) uniform samplerBuffer tetTexels;
+Tet loadTet(uint i) {
+  int first = 9 * int(i);
+  Tet t;
+  for (int k = 0; k < 4; ++k) t.p[k] = texelFetch(tetTexels, first + k);
+  for (int k = 0; k < 5; ++k) t.ray[k] = texelFetch(tetTexels, first + 4 + k);
+  return t;
+}
 layout(std430, set = 0, binding = 3) buffer Lines { TetLines lines[]; };  // per slot of the chunk
 // The integration table: Psi (psi:N, N x N) or pre-integrated (preint:N, preint.glsl).
 layout(std430, set = 0, binding = 5) readonly buffer PsiTable { float psiTable[]; };

@@ -162,7 +162,7 @@ void main() {
   if (gid >= cam.counts.y) return;
   base = kSlots * gid;
   tetIndex = order[cam.counts.x + gid];
-  Tet t = tets[tetIndex];
+  Tet t = loadTet(tetIndex);
 
   // (vk/pt_renderer.cpp orders no tet lying wholly before near or beyond far.)
   int behindNear = 0;

@@ -370,12 +370,21 @@ class SampleCover {
 
 const vk::ShaderStageFlags kAllStages =
     vk::ShaderStageFlagBits::eCompute | vk::ShaderStageFlagBits::eVertex | vk::ShaderStageFlagBits::eFragment;
-// Bindings 0-5 of the one descriptor set (pt_common.glsl, tet_project.comp):
-// storage buffers but for the transfer-function table.
-constexpr uint32_t kBindings = 6, kTransferTableBinding = 4;
-vk::DescriptorType descriptorType(uint32_t binding) {
-  return binding == kTransferTableBinding ? vk::DescriptorType::eUniformBuffer : vk::DescriptorType::eStorageBuffer;
-}
+// The one descriptor set (pt_common.glsl, tet_project.comp, pt.vert): what
+// the stages only read per tet as uniform texel buffers (lavapipe fetches a
+// texel per lane in one load, a storage buffer float by float), the
+// transfer-function table as a uniform buffer, the rest storage buffers.
+constexpr vk::DescriptorType kBindingTypes[] = {
+    vk::DescriptorType::eUniformTexelBuffer,  // 0: tets (Tet, nine texels each)
+    vk::DescriptorType::eStorageBuffer,       // 1: visibility order
+    vk::DescriptorType::eStorageBuffer,       // 2: vertices (written; drawn as vertex attributes)
+    vk::DescriptorType::eStorageBuffer,       // 3: lines (written)
+    vk::DescriptorType::eUniformBuffer,       // 4: transfer-function table
+    vk::DescriptorType::eStorageBuffer,       // 5: Psi or pre-integrated table
+    vk::DescriptorType::eUniformTexelBuffer,  // 6: lines (read)
+};
+constexpr uint32_t kBindings = std::size(kBindingTypes);
+constexpr uint32_t kTetTexels = sizeof(GpuTet) / sizeof(glm::vec4), kLineTexels = sizeof(GpuTetLines) / sizeof(glm::vec4);
 
 }  // namespace
 
@@ -414,7 +423,7 @@ const PtRenderer::Pipelines& PtRenderer::pipelinesFor(const void* specConstants,
   p->renderPass = vk::raii::RenderPass(dev, vk::RenderPassCreateInfo({}, attachment, subpass, dependency));
 
   std::vector<vk::DescriptorSetLayoutBinding> bindings;
-  for (uint32_t b = 0; b < kBindings; ++b) bindings.emplace_back(b, descriptorType(b), 1, kAllStages);
+  for (uint32_t b = 0; b < kBindings; ++b) bindings.emplace_back(b, kBindingTypes[b], 1, kAllStages);
   p->setLayout = vk::raii::DescriptorSetLayout(dev, vk::DescriptorSetLayoutCreateInfo({}, bindings));
   vk::PushConstantRange pushRange(kAllStages, 0, sizeof(PushConstants));
   p->layout = vk::raii::PipelineLayout(dev, vk::PipelineLayoutCreateInfo({}, *p->setLayout, pushRange));
@@ -431,7 +440,12 @@ const PtRenderer::Pipelines& PtRenderer::pipelinesFor(const void* specConstants,
   vk::PipelineShaderStageCreateInfo stages[2] = {
       {{}, vk::ShaderStageFlagBits::eVertex, *vertModule, "main", &specInfo},
       {{}, vk::ShaderStageFlagBits::eFragment, *fragModule, "main", &specInfo}};
-  vk::PipelineVertexInputStateCreateInfo vertexInput;
+  // pt.vert's inputs: the four vec4 of a GpuVertex.
+  const vk::VertexInputBindingDescription vertexBinding(0, sizeof(GpuVertex), vk::VertexInputRate::eVertex);
+  std::array<vk::VertexInputAttributeDescription, 4> vertexAttributes;
+  for (uint32_t i = 0; i < 4; ++i)
+    vertexAttributes[i] = vk::VertexInputAttributeDescription(i, 0, vk::Format::eR32G32B32A32Sfloat, uint32_t(i * sizeof(glm::vec4)));
+  vk::PipelineVertexInputStateCreateInfo vertexInput({}, vertexBinding, vertexAttributes);
   vk::PipelineInputAssemblyStateCreateInfo assembly({}, vk::PrimitiveTopology::eTriangleList);
   // Viewport and scissor are dynamic: one pipeline serves every image size.
   vk::PipelineViewportStateCreateInfo viewportState({}, 1, nullptr, 1, nullptr);
@@ -502,6 +516,13 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   const MergedMesh mesh = merge(volumes);
   const uint32_t nTets = uint32_t(mesh.tets.size());
   st.tets = nTets;
+  // The stages read the tets and their lines as texel buffers (kBindingTypes).
+  const uint64_t maxTexels = ctx.physicalDevice().getProperties().limits.maxTexelBufferElements;
+  if (uint64_t(kTetTexels) * nTets > maxTexels)
+    throw InputError(spec.source.string(), "/volumes",
+                     "the projected-tetrahedra renderer takes at most " + std::to_string(maxTexels / kTetTexels) +
+                         " tetrahedra on this device (the size of its texel buffers); got " + std::to_string(nTets) +
+                         "; use method exact");
 
   // Stage 1: visibility order.
   auto t0 = Clock::now();
@@ -515,7 +536,8 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   // written straight into the storage buffer; which tets the simple-tet
   // pipeline may draw; which cover a sample point.
   const auto storage = vk::BufferUsageFlagBits::eStorageBuffer;
-  Buffer& tetBuf = atLeast(buffers_->tets, ctx, sizeof(GpuTet) * std::max<size_t>(nTets, 1), storage, true);
+  Buffer& tetBuf = atLeast(buffers_->tets, ctx, sizeof(GpuTet) * std::max<size_t>(nTets, 1),
+                           vk::BufferUsageFlagBits::eUniformTexelBuffer, true);
   GpuTet* const gpuTets = tetBuf.data<GpuTet>();
   if (nTets == 0) *gpuTets = GpuTet{};
   std::vector<uint8_t> simpleTet(nTets, 0), drawn(nTets, 0);
@@ -589,10 +611,12 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   std::memcpy(tfBuf.mapped, tf.data(), sizeof(glm::vec4) * tf.size());
   Buffer psiBuf(ctx, 4 * psiValues.size(), storage, true);
   std::memcpy(psiBuf.mapped, psiValues.data(), 4 * psiValues.size());
-  const uint32_t chunkTets = std::max(1u, std::min(nDrawn, kChunkTets));
+  const uint32_t chunkTets = uint32_t(std::max<uint64_t>(1, std::min<uint64_t>({nDrawn, kChunkTets, maxTexels / kLineTexels})));
   const uint32_t chunks = (nDrawn + chunkTets - 1) / chunkTets;
-  Buffer& vertBuf = atLeast(buffers_->vertices, ctx, sizeof(GpuVertex) * kSlotsPerTet * chunkTets, storage, false);
-  Buffer& linesBuf = atLeast(buffers_->lines, ctx, sizeof(GpuTetLines) * chunkTets, storage, false);
+  Buffer& vertBuf = atLeast(buffers_->vertices, ctx, sizeof(GpuVertex) * kSlotsPerTet * chunkTets,
+                            storage | vk::BufferUsageFlagBits::eVertexBuffer, false);
+  Buffer& linesBuf = atLeast(buffers_->lines, ctx, sizeof(GpuTetLines) * chunkTets,
+                             storage | vk::BufferUsageFlagBits::eUniformTexelBuffer, false);
   // The draws: per chunk, one per run of tets (in visibility order) that share a pipeline.
   std::vector<DrawCommand> draws;
   std::vector<uint32_t> chunkFirstDraw;
@@ -688,16 +712,26 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   vk::raii::Framebuffer framebuffer(dev, vk::FramebufferCreateInfo({}, *renderPass, *view, uint32_t(W), uint32_t(H), 1));
 
   // Descriptors: one set for all three stages.
-  const vk::DescriptorPoolSize poolSizes[2] = {{vk::DescriptorType::eStorageBuffer, kBindings - 1},
-                                               {vk::DescriptorType::eUniformBuffer, 1}};
+  std::vector<vk::DescriptorPoolSize> poolSizes;
+  for (vk::DescriptorType type : kBindingTypes) {
+    auto same = std::find_if(poolSizes.begin(), poolSizes.end(), [type](const auto& p) { return p.type == type; });
+    if (same == poolSizes.end()) poolSizes.emplace_back(type, 1);
+    else ++same->descriptorCount;
+  }
   vk::raii::DescriptorPool pool(dev, vk::DescriptorPoolCreateInfo(vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet, 1, poolSizes));
   vk::raii::DescriptorSets sets(dev, vk::DescriptorSetAllocateInfo(*pool, *pipes.setLayout));
-  const vk::Buffer bufs[kBindings] = {*tetBuf.buffer, *orderBuf.buffer, *vertBuf.buffer,
-                                            *linesBuf.buffer, *tfBuf.buffer, *psiBuf.buffer};
+  const vk::Buffer bufs[kBindings] = {*tetBuf.buffer, *orderBuf.buffer, *vertBuf.buffer, *linesBuf.buffer,
+                                      *tfBuf.buffer,  *psiBuf.buffer,   *linesBuf.buffer};
+  auto texels = [&dev](const Buffer& b) {
+    return vk::raii::BufferView(dev, vk::BufferViewCreateInfo({}, *b.buffer, vk::Format::eR32G32B32A32Sfloat, 0, VK_WHOLE_SIZE));
+  };
+  const vk::raii::BufferView tetTexels = texels(tetBuf), lineTexels = texels(linesBuf);
+  const vk::BufferView views[kBindings] = {*tetTexels, {}, {}, {}, {}, {}, *lineTexels};
   std::vector<vk::DescriptorBufferInfo> infos;
   for (auto b : bufs) infos.emplace_back(b, 0, VK_WHOLE_SIZE);
   std::vector<vk::WriteDescriptorSet> writes;
-  for (uint32_t b = 0; b < kBindings; ++b) writes.emplace_back(*sets[0], b, 0, descriptorType(b), nullptr, infos[b]);
+  for (uint32_t b = 0; b < kBindings; ++b)
+    writes.emplace_back(*sets[0], b, 0, 1, kBindingTypes[b], nullptr, &infos[b], &views[b]);
   dev.updateDescriptorSets(writes, {});
 
   PushConstants pc{};
@@ -754,6 +788,7 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
       cb.setScissor(0, scissor);
       cb.bindDescriptorSets(vk::PipelineBindPoint::eGraphics, *layout, 0, {*sets[0]}, {});
       cb.bindIndexBuffer(*indexBuf.buffer, 0, vk::IndexType::eUint32);
+      cb.bindVertexBuffers(0, {*vertBuf.buffer}, {vk::DeviceSize(0)});
       const uint32_t drawEnd = c + 1 < chunks ? chunkFirstDraw[c + 1] : uint32_t(draws.size());
       for (uint32_t d = chunkFirstDraw[c]; d < drawEnd; ++d) {
         if (d == chunkFirstDraw[c] || drawSimple[d] != drawSimple[d - 1])
