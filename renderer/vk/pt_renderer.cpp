@@ -533,7 +533,7 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
 
   t0 = Clock::now();
   // Per-tet data, relative to the eye so that float keeps the precision,
-  // written straight into the storage buffer; which tets the simple-tet
+  // written straight into the mapped texel buffer; which tets the simple-tet
   // pipeline may draw; which cover a sample point.
   const auto storage = vk::BufferUsageFlagBits::eStorageBuffer;
   Buffer& tetBuf = atLeast(buffers_->tets, ctx, sizeof(GpuTet) * std::max<size_t>(nTets, 1),
