@@ -179,10 +179,29 @@ vec3 gaussEmission(int first, int count, float L, float tauFront, float tauBack,
   return L * e;
 }
 
-// absorption_emission, max(tau) * L <= kSmallDepth: the emission itself by
-// the 5-point rule, where 1 - Psi would cancel.
+// 1 - e^{-y} for 0 <= y <= kSmallDepth, with no cancellation: y times a
+// degree-6 fit of (1 - e^{-y})/y on [0, 1] (the Chebyshev fit; relative
+// error 1.7e-7 in float).
+float oneMinusExp(float y) {
+  return y * (1.0 + y * (-0.49999973 + y * (0.16666296 + y * (-0.041645728 + y * (0.0082743298 +
+         y * (-0.0013003913 + y * 0.00012912790))))));
+}
+
+// absorption_emission, max(tau) * L <= kSmallDepth, where 1 - Psi computed as
+// such would cancel. Williams-Max glow: Moreland & Angel's c_f (1 - Psi) +
+// c_b (Psi - T) with 1 - Psi = int_0^1 (1 - e^{-O}) by the 5-point rule and
+// Psi - T = (1 - T) - (1 - Psi), about half of 1 - T: one scalar sum where
+// the emission itself would take a colour per node. Wilhelms-Van Gelder: the
+// emission by the rule.
 vec4 thinPiece(float L, float tauFront, float tauBack, vec3 cFront, vec3 cBack, int glow) {
-  return vec4(gaussEmission(kGauss5, 5, L, tauFront, tauBack, cFront, cBack, glow), exp(-0.5 * L * (tauFront + tauBack)));
+  float a = tauBack * L, b = tauFront * L;
+  float absorbed = oneMinusExp(0.5 * (a + b));  // 1 - T
+  if (glow == kGlowWilliamsMax) {
+    float oneMinusPsi = 0.0;
+    for (int i = kGauss5; i < kGauss5 + 5; ++i) oneMinusPsi += kGaussW[i] * oneMinusExp(depthFromFront(a, b, kGaussX[i]));
+    return vec4(cFront * oneMinusPsi + cBack * (absorbed - oneMinusPsi), 1.0 - absorbed);
+  }
+  return vec4(gaussEmission(kGauss5, 5, L, tauFront, tauBack, cFront, cBack, glow), 1.0 - absorbed);
 }
 
 vec4 integratePiece(float L, float tauFront, float tauBack, vec3 cFront, vec3 cBack, int model, int glow) {

@@ -111,7 +111,7 @@ TEST(OpticsGlsl, SegmentIntegralAndPsiAgreeWithTheCppOptics) {
       cases.push_back(c);
     }
   const auto gpu = runProbe(test::renderer()->context(), cases);
-  double worstLight = 0, worstPsi = 0;
+  double worstLight = 0, worstPsi = 0, worstThin = 0;
   for (size_t i = 0; i < cases.size(); ++i) {
     const Case& c = cases[i];
     const PieceLight ref = integratePiece(c.piece, c.model, c.glow);
@@ -124,6 +124,18 @@ TEST(OpticsGlsl, SegmentIntegralAndPsiAgreeWithTheCppOptics) {
                            << ": emitted " << gpu[2 * i][k] << " vs " << ref.emitted[k];
     }
     ASSERT_NEAR(gpu[2 * i].w, ref.transmittance, 1e-6) << "case " << i;
+    // Thin absorption-emission pieces (optical depth up to 1, where 1 - Psi
+    // and 1 - T would cancel if computed as such): relative accuracy.
+    const double depth = c.piece.length * std::max(c.piece.tauFront, c.piece.tauBack);
+    if (c.model == OpticalModel::AbsorptionEmission && depth > 0 && depth <= 1.0) {
+      for (int k = 0; k < 3; ++k) {
+        const double rel = std::fabs(gpu[2 * i][k] - ref.emitted[k]) / std::fabs(ref.emitted[k]);
+        worstThin = std::max(worstThin, rel);
+        ASSERT_LE(rel, 2e-6) << "thin case " << i << " L=" << c.piece.length << " tf=" << c.piece.tauFront
+                             << " tb=" << c.piece.tauBack << " glow " << int(c.glow) << ": emitted " << gpu[2 * i][k]
+                             << " vs " << ref.emitted[k];
+      }
+    }
     if (c.model == OpticalModel::AbsorptionEmission) {
       const double p = psi(c.piece.tauBack * c.piece.length, c.piece.tauFront * c.piece.length);
       worstPsi = std::max(worstPsi, std::fabs(gpu[2 * i + 1].x - p));
@@ -131,8 +143,9 @@ TEST(OpticsGlsl, SegmentIntegralAndPsiAgreeWithTheCppOptics) {
                                              << c.piece.tauFront << " tb=" << c.piece.tauBack;
     }
   }
-  std::printf("GLSL vs C++ optics over %zu pieces: worst emitted error %.3g (relative to 1+|E|), worst psi error %.3g\n",
-              cases.size(), worstLight, worstPsi);
+  std::printf("GLSL vs C++ optics over %zu pieces: worst emitted error %.3g (relative to 1+|E|), worst psi error %.3g; "
+              "thin absorption-emission pieces: emitted %.3g relative to E\n",
+              cases.size(), worstLight, worstPsi, worstThin);
 }
 
 }  // namespace
