@@ -25,17 +25,10 @@ layout(location = 17) flat in vec4 tetS;
 uint flags;
 float breakpoint;
 
-layout(location = 0) out vec4 outColor;
+// 1 for the faces where a ray lying in the face belongs to the neighbour.
+uvec4 notOurs() { return (uvec4(flags >> kFaceTieShift) >> uvec4(0u, 1u, 2u, 3u)) & 1u; }
 
-// A ray lying in a face belongs to one of the two tets that share it: the
-// one whose side of the face has a normal (or, seen orthographically, an image
-// gradient) whose first nonzero component is positive. The two hold the same
-// plane negated (vk/pt_renderer.cpp's orientedFacePlanes), so exactly one does.
-bvec4 firstPositive(vec4 x, vec4 y, vec4 z) {
-  uvec4 xPos = uvec4(greaterThan(x, vec4(0.0))), xZero = uvec4(equal(x, vec4(0.0)));
-  uvec4 yPos = uvec4(greaterThan(y, vec4(0.0))), yZero = uvec4(equal(y, vec4(0.0)));
-  return bvec4(xPos | (xZero & (yPos | (yZero & uvec4(greaterThan(z, vec4(0.0)))))));
-}
+layout(location = 0) out vec4 outColor;
 
 // The exact front and back of the tet along this pixel's ray, clipped to
 // [near, far]: where the ray enters and leaves the tet through its four face
@@ -47,10 +40,10 @@ bool reconstruct(out float L, out vec4 vf, out vec4 vb) {
     vec4 crossing = rayA * px.x + rayB * px.y + rayC;  // depths where the ray crosses the faces
     uvec4 kind = (uvec4(flags >> kFaceKindShift) >> uvec4(0u, 2u, 4u, 6u)) & 3u;  // Tet.ray[3]
     // Faces parallel to the rays: crossing holds the face plane's value; the
-    // ray is outside where it is negative, and where it is 0 unless the tie is ours.
+    // ray is outside where it is negative, and where it is 0 unless the tie is
+    // ours (kFaceTieShift).
     uvec4 parallel = uvec4(equal(kind, uvec4(2u)));
-    uvec4 outside = uvec4(lessThan(crossing, vec4(0.0))) |
-                    (uvec4(equal(crossing, vec4(0.0))) & uvec4(not(firstPositive(rayA, rayB, vec4(0.0)))));
+    uvec4 outside = uvec4(lessThan(crossing, vec4(0.0))) | (uvec4(equal(crossing, vec4(0.0))) & notOurs());
     if (any(notEqual(parallel & outside, uvec4(0u)))) return false;
     vec4 entry = mix(vec4(-3e38), crossing, equal(kind, uvec4(1u)));
     vec4 exit = mix(vec4(3e38), crossing, equal(kind, uvec4(0u)));
@@ -84,12 +77,11 @@ bool reconstruct(out float L, out vec4 vf, out vec4 vb) {
     alpha[k] = dot(planes[k].xyz, o) + planes[k].w;
     beta[k] = dot(planes[k].xyz, d);
   }
-  mat4 n = transpose(mat4(rayA, rayB, rayC, rayD));  // rows: the normals' x, y, z components
-  bvec4 ours = firstPositive(n[0], n[1], n[2]);
+  uvec4 theirs = notOurs();
   for (int k = 0; k < 4; ++k) {
     if (beta[k] > 0.0) t0 = max(t0, -alpha[k] / beta[k]);
     else if (beta[k] < 0.0) t1 = min(t1, -alpha[k] / beta[k]);
-    else if (alpha[k] < 0.0 || (alpha[k] == 0.0 && !ours[k])) return false;
+    else if (alpha[k] < 0.0 || (alpha[k] == 0.0 && theirs[k] != 0u)) return false;
   }
   if (!(t1 > t0)) return false;
   L = t1 - t0;

@@ -34,6 +34,12 @@ layout(location = 15) flat out vec4 rayD;
 layout(location = 16) flat out vec4 rayE;
 layout(location = 17) flat out vec4 tetS;  // corner scalars
 
+bvec4 firstPositive(vec4 x, vec4 y, vec4 z) {
+  uvec4 xPos = uvec4(greaterThan(x, vec4(0.0))), xZero = uvec4(equal(x, vec4(0.0)));
+  uvec4 yPos = uvec4(greaterThan(y, vec4(0.0))), yZero = uvec4(equal(y, vec4(0.0)));
+  return bvec4(xPos | (xZero & (yPos | (yZero & uvec4(greaterThan(z, vec4(0.0)))))));
+}
+
 void main() {
   PtVertex v = PtVertex(vertexPos, vertexFront, vertexBack, vertexMisc);
   gl_Position = v.pos;
@@ -60,6 +66,10 @@ void main() {
     uvec4 kind = uvec4(t.ray[3]);
     flags |= (kind.x | kind.y << 2 | kind.z << 4 | kind.w << 6) << kFaceKindShift;
   }
+  // pt_common.glsl's tie rule: the orthographic image gradients (Tet.ray[0..1]) or the planes' normals.
+  mat4 n = transpose(mat4(t.ray[0], t.ray[1], t.ray[2], t.ray[3]));  // rows: the normals' x, y, z components
+  uvec4 theirs = uvec4(not(kOrthographicRays ? firstPositive(t.ray[0], t.ray[1], vec4(0.0)) : firstPositive(n[0], n[1], n[2])));
+  flags |= (theirs.x | theirs.y << 1 | theirs.z << 2 | theirs.w << 3) << kFaceTieShift;
   tetMisc = vec4(min(min(tetS.x, tetS.y), min(tetS.z, tetS.w)), max(max(tetS.x, tetS.y), max(tetS.z, tetS.w)), v.misc.w,
                  uintBitsToFloat(flags));
 }
