@@ -143,8 +143,9 @@ vec4 simpleSegment(float L, vec4 vf, vec4 vb) {
       back = vb;
     } else if (kAffineRegions) {  // tf=post: the piece's region's line
       bool above = u < uCross ? !frontAbove : frontAbove;
-      front = line(s1, above);
-      back = line(s0, above);
+      vec4 value = above ? aboveValue : belowValue, slope = above ? aboveSlope : belowSlope;  // one line, both ends
+      front = value + (s1 - breakpoint) * slope;
+      back = value + (s0 - breakpoint) * slope;
     } else {  // tf=pre: colours linear along the ray, the back the last piece's front
       front = hi >= 1.0 ? vf : vb + (vf - vb) * hi;
     }
