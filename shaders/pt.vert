@@ -6,9 +6,9 @@
 #extension GL_GOOGLE_include_directive : require
 #include "pt_common.glsl"
 
-// pt_common.glsl's PtVertex.
 // pt_common.glsl's Lines, four texels per tet, as tet_project.comp wrote them.
 layout(set = 0, binding = 6) uniform samplerBuffer lineTexels;
+// pt_common.glsl's PtVertex.
 layout(location = 0) in vec4 vertexPos;
 layout(location = 1) in vec4 vertexFront;
 layout(location = 2) in vec4 vertexBack;
@@ -34,6 +34,7 @@ layout(location = 15) flat out vec4 rayD;
 layout(location = 16) flat out vec4 rayE;
 layout(location = 17) flat out vec4 tetS;  // corner scalars
 
+// Per component, whether the first nonzero of x, y, z is positive (pt_common.glsl's tie rule).
 bvec4 firstPositive(vec4 x, vec4 y, vec4 z) {
   uvec4 xPos = uvec4(greaterThan(x, vec4(0.0))), xZero = uvec4(equal(x, vec4(0.0)));
   uvec4 yPos = uvec4(greaterThan(y, vec4(0.0))), yZero = uvec4(equal(y, vec4(0.0)));
