@@ -118,6 +118,7 @@ Context::Context(const std::string& selector) {
                      "no usable Vulkan 1.2 device with a graphics+compute queue matches; devices: " + names);
   physical_ = std::move(devices[chosen]);
   info_ = describe(physical_, chosen);
+  limits_ = physical_.getProperties().limits;
   family_ = uint32_t(graphicsComputeFamily(physical_));
 
   const float priority = 1.0f;

@@ -36,6 +36,8 @@ class Context {
 
   const DeviceInfo& info() const { return info_; }
   const vk::raii::PhysicalDevice& physicalDevice() const { return physical_; }
+  // The device's limits, queried once (a renderer consults them every frame).
+  const vk::PhysicalDeviceLimits& limits() const { return limits_; }
   const vk::raii::Device& device() const { return device_; }
   const vk::raii::Queue& queue() const { return queue_; }
   const vk::raii::CommandPool& commandPool() const { return pool_; }
@@ -66,6 +68,7 @@ class Context {
   vk::raii::Instance instance_{nullptr};
   vk::raii::PhysicalDevice physical_{nullptr};
   DeviceInfo info_;
+  vk::PhysicalDeviceLimits limits_;
   uint32_t family_ = 0;
   vk::raii::Device device_{nullptr};
   vk::raii::Queue queue_{nullptr};

@@ -500,7 +500,7 @@ PtRenderer::~PtRenderer() = default;
 std::string PtRenderer::deviceName() const { return context_->info().name; }
 // Two vec4 per point in pt_common.glsl's TransferTable.
 size_t PtRenderer::maxTransferFunctionPoints() const {
-  return context_->physicalDevice().getProperties().limits.maxUniformBufferRange / (2 * sizeof(glm::vec4));
+  return context_->limits().maxUniformBufferRange / (2 * sizeof(glm::vec4));
 }
 
 PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes, const Approximations& a) {
@@ -517,7 +517,7 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   const uint32_t nTets = uint32_t(mesh.tets.size());
   st.tets = nTets;
   // The stages read the tets and their lines as texel buffers (kBindingTypes).
-  const uint64_t maxTexels = ctx.physicalDevice().getProperties().limits.maxTexelBufferElements;
+  const uint64_t maxTexels = ctx.limits().maxTexelBufferElements;
   if (uint64_t(kTetTexels) * nTets > maxTexels)
     throw InputError(spec.source.string(), "/volumes",
                      "the projected-tetrahedra renderer takes at most " + std::to_string(maxTexels / kTetTexels) +
@@ -743,7 +743,7 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   pc.depthRange = glm::vec4(float(spec.view.near), float(spec.view.far), float(spec.view.view_plane_distance), 0.0f);
   pc.counts = glm::uvec4(0, 0, uint32_t(spec.transfer_function.points.size()), 0);
 
-  const bool timestamps = ctx.physicalDevice().getProperties().limits.timestampComputeAndGraphics;
+  const bool timestamps = ctx.limits().timestampComputeAndGraphics;
   const uint32_t queries = 4 * std::max(chunks, 1u) + 2;
   vk::raii::QueryPool queryPool(dev, vk::QueryPoolCreateInfo({}, vk::QueryType::eTimestamp, queries));
   st.setupMs = msSince(t0);
@@ -824,7 +824,7 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   const double gpuMs = msSince(t1);
 
   if (timestamps) {
-    const double period = ctx.physicalDevice().getProperties().limits.timestampPeriod * 1e-6;  // ms per tick
+    const double period = ctx.limits().timestampPeriod * 1e-6;  // ms per tick
     auto [res, ticks] = queryPool.getResults<uint64_t>(0, queries, sizeof(uint64_t) * queries, sizeof(uint64_t),
                                                        vk::QueryResultFlagBits::e64 | vk::QueryResultFlagBits::eWait);
     (void)res;
