@@ -157,8 +157,11 @@ class RayIntegrator {
   std::vector<RayWalker> walkers_;
 };
 
-void refuseWhatCannotBeIntegrated(const Spec& spec) {
+void refuseWhatCannotBeIntegrated(const Spec& spec, const std::vector<Volume>& volumes) {
   const std::string file = spec.source.string();
+  for (const Volume& v : volumes)
+    if (v.trilinear())
+      throw InputError(file, "/dataset/grids", "trilinear cells are not integrated yet");
   if (!spec.objects.empty())
     throw InputError(file, "/objects", "the exact integrator renders volumes only; remove the objects");
   if (spec.lighting.model != "none")
@@ -174,7 +177,7 @@ void refuseWhatCannotBeIntegrated(const Spec& spec) {
 
 ImageRGBA renderExact(const Spec& spec, const std::vector<Volume>& volumes, const ExactOptions& options,
                       ExactStats* stats) {
-  refuseWhatCannotBeIntegrated(spec);
+  refuseWhatCannotBeIntegrated(spec, volumes);
   const auto start = std::chrono::steady_clock::now();
   const Camera camera(spec.view, spec.image);
   const RayIntegrator integrator(spec, volumes, camera);

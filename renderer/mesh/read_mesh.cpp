@@ -3,7 +3,12 @@
 
 namespace vkvr {
 
-TetMesh readMesh(const GridSpec& grid) {
+TetMesh toTetMesh(GridData data) {
+  if (RegularGrid* grid = std::get_if<RegularGrid>(&data)) return tetrahedralize(*grid);
+  return std::move(std::get<TetMesh>(data));
+}
+
+GridData readGrid(const GridSpec& grid) {
   if (grid.format == "vtk") return readVtkLegacy(grid.path);
   if (grid.format == "vtu") return readVtu(grid.path);
   if (grid.format == "off") return readOff(grid.path);
@@ -12,5 +17,7 @@ TetMesh readMesh(const GridSpec& grid) {
   throw InputError(grid.path.string(), "", "unknown mesh format '" + grid.format +
                                                "' (expected vtk, vtu, off, ucd or plot3d)");
 }
+
+TetMesh readMesh(const GridSpec& grid) { return toTetMesh(readGrid(grid)); }
 
 }  // namespace vkvr

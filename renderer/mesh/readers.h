@@ -8,18 +8,27 @@
 #include <filesystem>
 #include <map>
 #include <string>
+#include <variant>
 
+#include "mesh/regular_grid.h"
 #include "mesh/tet_mesh.h"
 
 namespace vkvr {
 
-// VTK legacy: UNSTRUCTURED_GRID, STRUCTURED_GRID (and STRUCTURED_POINTS,
-// RECTILINEAR_GRID), ASCII and BINARY (big-endian), classic and 5.x
-// OFFSETS/CONNECTIVITY cells; every POINT_DATA/CELL_DATA attribute (SCALARS,
-// VECTORS, FIELD arrays, ...) becomes a field. Non-volume cells (vertices,
-// lines, triangles, quads) are skipped and counted; a file without volume
-// cells is an error.
-TetMesh readVtkLegacy(const std::filesystem::path& file);
+// What a grid file holds: a lattice (regular or rectilinear: kept as such, so
+// that it can be interpolated trilinearly) or cells split into tets.
+using GridData = std::variant<TetMesh, RegularGrid>;
+
+// A lattice split into tets (tetrahedralize); a mesh as it is.
+TetMesh toTetMesh(GridData data);
+
+// VTK legacy: UNSTRUCTURED_GRID and STRUCTURED_GRID (tets), STRUCTURED_POINTS
+// and RECTILINEAR_GRID (lattices), ASCII and BINARY (big-endian), classic and
+// 5.x OFFSETS/CONNECTIVITY cells; every POINT_DATA/CELL_DATA attribute
+// (SCALARS, VECTORS, FIELD arrays, ...) becomes a field. Non-volume cells
+// (vertices, lines, triangles, quads) are skipped and counted; a file without
+// volume cells is an error.
+GridData readVtkLegacy(const std::filesystem::path& file);
 
 // VTK XML UnstructuredGrid (.vtu): ascii, base64 binary, appended raw;
 // zlib-compressed blocks.
@@ -43,6 +52,8 @@ TetMesh readPlot3d(const std::filesystem::path& xyzFile, const std::filesystem::
                    const std::map<std::string, std::string>& options);
 
 // Dispatches on grid.format ("vtk", "vtu", "off", "ucd", "plot3d").
+GridData readGrid(const GridSpec& grid);
+// readGrid, a lattice split into tets.
 TetMesh readMesh(const GridSpec& grid);
 
 }  // namespace vkvr

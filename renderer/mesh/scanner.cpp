@@ -132,10 +132,11 @@ int64_t Scanner::lineOf(size_t offset) const {
   return 1 + std::count(data_.begin(), data_.begin() + std::ptrdiff_t(offset), '\n');
 }
 
-void Scanner::fail(size_t offset, const std::string& what) const {
-  if (byteOffsets_) failAtByte(offset, what);
-  failAtLine(offset, what);
+std::string Scanner::place(size_t offset) const {
+  return byteOffsets_ ? "byte " + std::to_string(offset) : "line " + std::to_string(lineOf(offset));
 }
+
+void Scanner::fail(size_t offset, const std::string& what) const { throw InputError(name_, place(offset), what); }
 
 void Scanner::failAtLine(size_t offset, const std::string& what) const {
   throw InputError(name_, "line " + std::to_string(lineOf(offset)), what);

@@ -51,7 +51,9 @@ class Scanner {
   // After this, every error names a byte offset (line numbers mean nothing
   // once binary blocks are mixed in).
   void useByteOffsets() { byteOffsets_ = true; }
-  // An error at offset: "line N", or "byte N" after useByteOffsets().
+  // Where offset is, for a message: "line N", or "byte N" after useByteOffsets().
+  std::string place(size_t offset) const;
+  // An error at offset, at place(offset).
   [[noreturn]] void fail(size_t offset, const std::string& what) const;
   [[noreturn]] void failAtLine(size_t offset, const std::string& what) const;
   [[noreturn]] void failAtByte(size_t offset, const std::string& what) const;

@@ -7,37 +7,17 @@
 
 #include <array>
 #include <cstdint>
-#include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <glm/glm.hpp>
 
+#include "mesh/mesh_field.h"
+#include "mesh/regular_grid.h"
 #include "spec/spec.h"
 
 namespace vkvr {
-
-struct MeshField {
-  std::string name;
-  FieldLocation location = FieldLocation::Vertex;
-  int components = 1;
-  std::vector<double> values;  // size = components * (points or tets)
-};
-
-// What a reader found and did, for `vkvr info` and for honest reporting.
-struct MeshDiagnostics {
-  std::map<std::string, int64_t> source_cells;  // cell type name -> count as read
-  int64_t degenerate_cells = 0;  // cells with zero-volume tets (relative to the cell's size); those dropped
-  int64_t inverted_cells = 0;    // negative orientation; reoriented
-  int64_t blanked_points = 0;    // PLOT3D iblank == 0 points
-  int64_t dropped_cells = 0;     // cells not kept (blanked, degenerate)
-  // Tets (after splitting) dropped for zero volume. A source cell losing some
-  // but not all of its tets counts in degenerate_cells; losing all, in
-  // dropped_cells too.
-  int64_t degenerate_tets = 0;
-  int64_t skipped_cells = 0;     // non-volume cells (triangles, lines, ...) ignored
-  std::vector<std::string> notes;
-};
 
 struct TetMesh {
   std::vector<glm::dvec3> points;
@@ -74,17 +54,31 @@ std::array<int32_t, 3> tetFace(const std::array<int32_t, 4>& tet, int k);
 double signedVolume(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c, const glm::dvec3& d);
 
 // A renderable volume: one grid of the spec, loaded, transformed, mirrored,
-// with its scalar chosen. Several grids of a spec become several Volumes.
+// with its scalar chosen. Several grids of a spec become several Volumes
+// (a trilinear grid with mirror symmetry becomes one per mirror image).
 struct Volume {
-  TetMesh mesh;                  // points in world space (after transform)
+  // Linear interpolation: the tets, points in world space (after transform
+  // and mirrors). Empty for a trilinear volume.
+  TetMesh mesh;
   FieldLocation location = FieldLocation::Vertex;
-  std::vector<double> scalar;    // per vertex or per tet, by location
+  // Per vertex or per tet (linear); per sample or per cell, i fastest (trilinear).
+  std::vector<double> scalar;
   std::string field;             // the field it came from (name[component] for vectors)
   TetTopology topology;
+  // Trilinear interpolation: the lattice (its fields dropped: the scalar is
+  // above) and its affine placement, world = worldFromLattice * (x, y, z, 1)
+  // for lattice coordinates (x, y, z): the file's origin and axes, then the
+  // spec's transform, then the mirror.
+  std::optional<RegularGrid> lattice;
+  glm::dmat4 worldFromLattice{1.0};
+
+  bool trilinear() const { return lattice.has_value(); }
+  int64_t cellCount() const { return lattice ? lattice->cellCount() : int64_t(mesh.tets.size()); }
 };
 
 // Loads every grid of spec.dataset. Throws InputError for unreadable data,
-// a missing field, NaN/Inf scalars (with their count), etc.
+// a missing field, NaN/Inf scalars (with their count), trilinear
+// interpolation asked of a grid that is not a lattice, etc.
 std::vector<Volume> loadVolumes(const Spec& spec);
 
 }  // namespace vkvr

@@ -1,6 +1,7 @@
-// loadVolumes: from the spec's grids to world-space tet meshes with their
-// scalar chosen, in the order the spec states them: read, transform, mirror,
-// pick the field, check it, build the face adjacency.
+// loadVolumes: from the spec's grids to world-space tet meshes (or, for
+// trilinear interpolation, placed lattices) with their scalar chosen, in the
+// order the spec states them: read, transform, mirror, pick the field, check
+// it, build the face adjacency.
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -76,9 +77,9 @@ void applyMirror(TetMesh& mesh, const MirrorSpec& mirror) {
 
 std::string locationName(FieldLocation l) { return l == FieldLocation::Vertex ? "vertex" : "cell"; }
 
-std::string availableFields(const TetMesh& mesh) {
+std::string availableFields(const std::vector<MeshField>& fields) {
   std::string s;
-  for (const MeshField& f : mesh.fields) {
+  for (const MeshField& f : fields) {
     s += (s.empty() ? "" : ", ") + f.name + " (" + locationName(f.location);
     if (f.components > 1) s += ", " + std::to_string(f.components) + " components: use " + f.name + "[0.." +
                                std::to_string(f.components - 1) + "]";
@@ -88,7 +89,7 @@ std::string availableFields(const TetMesh& mesh) {
 }
 
 // "name" or "name[k]" (component k of a vector field).
-std::vector<double> pickScalar(const TetMesh& mesh, const GridSpec& grid, const std::string& wanted) {
+std::vector<double> pickScalar(const std::vector<MeshField>& fields, const GridSpec& grid, const std::string& wanted) {
   const std::string file = grid.path.string();
   std::string name = wanted;
   int component = -1;
@@ -101,7 +102,7 @@ std::vector<double> pickScalar(const TetMesh& mesh, const GridSpec& grid, const 
   }
   const MeshField* found = nullptr;
   const MeshField* other = nullptr;
-  for (const MeshField& f : mesh.fields) {
+  for (const MeshField& f : fields) {
     if (f.name != name) continue;
     if (f.location == grid.location) {
       if (!found) found = &f;
@@ -114,7 +115,7 @@ std::vector<double> pickScalar(const TetMesh& mesh, const GridSpec& grid, const 
       throw InputError(file, "field '" + name + "'", "is " + locationName(other->location) +
                                                          " data, but the spec asks for location \"" +
                                                          locationName(grid.location) + "\"");
-    throw InputError(file, "field '" + name + "'", "not in the file; available: " + availableFields(mesh));
+    throw InputError(file, "field '" + name + "'", "not in the file; available: " + availableFields(fields));
   }
   const size_t k = size_t(found->components);
   if (component < 0 && k > 1)
@@ -128,49 +129,105 @@ std::vector<double> pickScalar(const TetMesh& mesh, const GridSpec& grid, const 
   return out;
 }
 
+// The volume's scalar: the field picked, its non-finite values refused or
+// replaced as the spec says.
+void pickCheckedScalar(Volume& v, const std::vector<MeshField>& fields, const GridSpec& grid,
+                       MeshDiagnostics& diag) {
+  const std::string file = grid.path.string();
+  v.field = grid.derived ? *grid.derived : grid.field;
+  v.location = grid.location;
+  v.scalar = pickScalar(fields, grid, v.field);
+  int64_t nonfinite = 0;
+  for (double& s : v.scalar)
+    if (!std::isfinite(s)) {
+      ++nonfinite;
+      if (grid.nonfinite == "zero") s = 0.0;
+    }
+  if (nonfinite > 0) {
+    if (grid.nonfinite != "zero")
+      throw InputError(file, "field '" + v.field + "'",
+                       std::to_string(nonfinite) + " of " + std::to_string(v.scalar.size()) +
+                           " values are NaN or Inf (set \"nonfinite\": \"zero\" to replace them by 0)");
+    diag.notes.push_back("replaced " + std::to_string(nonfinite) + " non-finite values of '" + v.field +
+                         "' by 0");
+  }
+}
+
+void checkCellLimit(int64_t cells, const GridSpec& grid, const Spec& spec, const char* what) {
+  if (grid.symmetry.size() > 32 || (cells << grid.symmetry.size()) > spec.limits.max_cells)
+    throw InputError(grid.path.string(), "", std::to_string(cells) + " " + what + " x 2^" +
+                                                 std::to_string(grid.symmetry.size()) +
+                                                 " mirror copies exceed limits.max_cells = " +
+                                                 std::to_string(spec.limits.max_cells));
+}
+
+Volume tetVolume(TetMesh mesh, const GridSpec& grid, const Spec& spec) {
+  const std::string file = grid.path.string();
+  if (mesh.tets.empty()) throw InputError(file, "", "no tetrahedra left after splitting and dropping degenerate cells");
+  checkCellLimit(int64_t(mesh.tets.size()), grid, spec, "tets");
+  applyTransform(mesh, grid.transform, file);
+  for (const MirrorSpec& m : grid.symmetry) applyMirror(mesh, m);
+  Volume v;
+  pickCheckedScalar(v, mesh.fields, grid, mesh.diagnostics);
+  v.topology = buildTopology(mesh);
+  if (v.topology.nonmanifold_faces > 0)
+    mesh.diagnostics.notes.push_back(std::to_string(v.topology.nonmanifold_faces) +
+                                     " faces are shared by more than two tets (non-conforming or overlapping "
+                                     "cells); left unlinked");
+  v.mesh = std::move(mesh);
+  return v;
+}
+
+// A lattice under trilinear interpolation stays a lattice: the transform
+// (affine, so that lines stay lines and the interpolant stays trilinear in
+// lattice coordinates) and the mirrors only place it. Each mirror image is a
+// volume of its own.
+void appendLatticeVolumes(RegularGrid lattice, const GridSpec& grid, const Spec& spec, std::vector<Volume>& out) {
+  const std::string file = grid.path.string();
+  checkCellLimit(lattice.cellCount(), grid, spec, "cells");
+  glm::dmat4 placed(glm::dvec4(lattice.axes[0], 0.0), glm::dvec4(lattice.axes[1], 0.0),
+                    glm::dvec4(lattice.axes[2], 0.0), glm::dvec4(lattice.origin, 1.0));
+  placed = grid.transform * placed;  // affine: parseSpec refuses any other
+  const double det = glm::determinant(glm::dmat3(placed));
+  if (!std::isfinite(det) || det == 0.0) throw InputError(file, "transform", "the transform is singular");
+
+  Volume v;
+  pickCheckedScalar(v, lattice.fields, grid, lattice.diagnostics);
+  lattice.fields.clear();
+  v.lattice = std::move(lattice);
+  v.worldFromLattice = placed;
+  std::vector<Volume> images{std::move(v)};
+  for (const MirrorSpec& m : grid.symmetry) {
+    glm::dmat4 reflect(1.0);
+    reflect[m.axis][m.axis] = -1.0;
+    reflect[3][m.axis] = 2.0 * m.offset;
+    const size_t n = images.size();
+    for (size_t i = 0; i < n; ++i) {
+      Volume copy = images[i];
+      copy.worldFromLattice = reflect * copy.worldFromLattice;
+      images.push_back(std::move(copy));
+    }
+  }
+  for (Volume& image : images) out.push_back(std::move(image));
+}
+
 }  // namespace
 
 std::vector<Volume> loadVolumes(const Spec& spec) {
   std::vector<Volume> volumes;
-  for (const GridSpec& grid : spec.dataset.grids) {
-    const std::string file = grid.path.string();
-    Volume v;
-    v.mesh = readMesh(grid);
-    TetMesh& mesh = v.mesh;
-    if (mesh.tets.empty()) throw InputError(file, "", "no tetrahedra left after splitting and dropping degenerate cells");
-    const int64_t cells = int64_t(mesh.tets.size()) << grid.symmetry.size();
-    if (grid.symmetry.size() > 32 || cells > spec.limits.max_cells)
-      throw InputError(file, "", std::to_string(mesh.tets.size()) + " tets x 2^" +
-                                     std::to_string(grid.symmetry.size()) + " mirror copies exceed limits.max_cells = " +
-                                     std::to_string(spec.limits.max_cells));
-
-    applyTransform(mesh, grid.transform, file);
-    for (const MirrorSpec& m : grid.symmetry) applyMirror(mesh, m);
-
-    v.field = grid.derived ? *grid.derived : grid.field;
-    v.location = grid.location;
-    v.scalar = pickScalar(mesh, grid, v.field);
-    int64_t nonfinite = 0;
-    for (double& s : v.scalar)
-      if (!std::isfinite(s)) {
-        ++nonfinite;
-        if (grid.nonfinite == "zero") s = 0.0;
-      }
-    if (nonfinite > 0) {
-      if (grid.nonfinite != "zero")
-        throw InputError(file, "field '" + v.field + "'",
-                         std::to_string(nonfinite) + " of " + std::to_string(v.scalar.size()) +
-                             " values are NaN or Inf (set \"nonfinite\": \"zero\" to replace them by 0)");
-      mesh.diagnostics.notes.push_back("replaced " + std::to_string(nonfinite) + " non-finite values of '" +
-                                       v.field + "' by 0");
+  for (size_t n = 0; n < spec.dataset.grids.size(); ++n) {
+    const GridSpec& grid = spec.dataset.grids[n];
+    GridData data = readGrid(grid);
+    if (grid.interpolation == "trilinear") {
+      RegularGrid* lattice = std::get_if<RegularGrid>(&data);
+      if (!lattice)
+        throw InputError(spec.source.string(), "/dataset/grids/" + std::to_string(n) + "/interpolation",
+                         "trilinear interpolation needs a regular or rectilinear grid, and " + grid.path.string() +
+                             " holds cells of an unstructured or curvilinear mesh; use \"linear\"");
+      appendLatticeVolumes(std::move(*lattice), grid, spec, volumes);
+    } else {
+      volumes.push_back(tetVolume(toTetMesh(std::move(data)), grid, spec));
     }
-
-    v.topology = buildTopology(mesh);
-    if (v.topology.nonmanifold_faces > 0)
-      mesh.diagnostics.notes.push_back(std::to_string(v.topology.nonmanifold_faces) +
-                                       " faces are shared by more than two tets (non-conforming or overlapping "
-                                       "cells); left unlinked");
-    volumes.push_back(std::move(v));
   }
   return volumes;
 }

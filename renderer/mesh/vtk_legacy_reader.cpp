@@ -22,16 +22,17 @@ struct VtkType {
   int size;  // bytes in a BINARY block
   bool integral;
   bool isSigned;
+  const char* sampleType;  // RegularGrid::sampleType spelling
 };
 
 constexpr VtkType kTypes[] = {
-    {"unsigned_char", 1, true, false},  {"char", 1, true, true},
-    {"unsigned_short", 2, true, false}, {"short", 2, true, true},
-    {"unsigned_int", 4, true, false},   {"int", 4, true, true},
-    {"unsigned_long", 8, true, false},  {"long", 8, true, true},
-    {"vtktypeuint64", 8, true, false},  {"vtktypeint64", 8, true, true},
-    {"vtkidtype", 8, true, true},       {"float", 4, false, true},
-    {"double", 8, false, true},
+    {"unsigned_char", 1, true, false, "uint8"},   {"char", 1, true, true, "int8"},
+    {"unsigned_short", 2, true, false, "uint16"}, {"short", 2, true, true, "int16"},
+    {"unsigned_int", 4, true, false, "uint32"},   {"int", 4, true, true, "int32"},
+    {"unsigned_long", 8, true, false, "uint64"},  {"long", 8, true, true, "int64"},
+    {"vtktypeuint64", 8, true, false, "uint64"},  {"vtktypeint64", 8, true, true, "int64"},
+    {"vtkidtype", 8, true, true, "int64"},        {"float", 4, false, true, "float32"},
+    {"double", 8, false, true, "float64"},
 };
 
 // One big-endian value of type t at p.
@@ -101,7 +102,7 @@ const char* vtkCellName(int64_t type) {
 class VtkLegacyParser {
  public:
   explicit VtkLegacyParser(const std::filesystem::path& file) : s_(file) {}
-  TetMesh parse();
+  GridData parse();
 
  private:
   const VtkType& type(std::string_view name, size_t pos);
@@ -119,7 +120,10 @@ class VtkLegacyParser {
   void readFieldArrays(bool keep);
   void skipMetadata();
   void addField(const std::string& name, int components, std::vector<double> values, size_t pos);
-  TetMesh build();
+  GridData build();
+  RegularGrid buildLattice();
+  // The fields as read, their sizes checked against the points and the source cells.
+  std::vector<MeshField> takeFields(size_t points, size_t sourceCells);
 
   Scanner s_;
   bool binary_ = false;
@@ -131,6 +135,8 @@ class VtkLegacyParser {
   bool haveDims_ = false;
   size_t dimsPos_ = 0;
   glm::dvec3 origin_{0.0}, spacing_{1.0};
+  size_t spacingPos_ = 0;
+  std::string sampleType_;  // the first attribute's stored type
   std::array<Located, 3> axes_;  // rectilinear coordinates
   std::array<bool, 3> haveAxis_{false, false, false};
   std::vector<int64_t> cellOffsets_, cellConn_;
@@ -242,7 +248,7 @@ void VtkLegacyParser::readCells(size_t tokenPos) {
     return;
   }
   // Classic layout: per cell its point count, then its point ids.
-  static const VtkType kInt32{"int", 4, true, true};
+  static const VtkType kInt32{"int", 4, true, true, "int32"};
   const Located raw = readArray(size, kInt32, "CELLS", true, true);
   cellOffsets_.assign(1, 0);
   cellPos_.clear();
@@ -268,7 +274,7 @@ void VtkLegacyParser::readCells(size_t tokenPos) {
 
 void VtkLegacyParser::readCellTypes() {
   const size_t n = countToken("cell type count");
-  static const VtkType kInt32{"int", 4, true, true};
+  static const VtkType kInt32{"int", 4, true, true, "int32"};
   cellTypes_ = readArray(n, kInt32, "CELL_TYPES", true, true);
   haveTypes_ = true;
 }
@@ -328,6 +334,7 @@ void VtkLegacyParser::readAttribute(std::string_view kw, size_t kwPos) {
     return std::ref(type(s_.token("data type"), p));
   };
   auto readTuples = [&](const std::string& name, int comps, const VtkType& t) {
+    if (sampleType_.empty()) sampleType_ = t.sampleType;
     Located v = readArray(sectionCount_ * size_t(comps), t, std::string(kw) + " '" + name + "'", false, false);
     addField(name, comps, std::move(v.values), kwPos);
   };
@@ -367,7 +374,7 @@ void VtkLegacyParser::readAttribute(std::string_view kw, size_t kwPos) {
     const size_t at = s_.pos();
     const int64_t comps = s_.integer("colour components");
     if (comps < 1 || comps > 4) s_.fail(at, "COLOR_SCALARS components must be 1 to 4");
-    static const VtkType kUChar{"unsigned_char", 1, true, false}, kFloat{"float", 4, false, true};
+    static const VtkType kUChar{"unsigned_char", 1, true, false, "uint8"}, kFloat{"float", 4, false, true, "float32"};
     Located v = readArray(sectionCount_ * size_t(comps), binary_ ? kUChar : kFloat, "COLOR_SCALARS", false, false);
     if (binary_)
       for (double& x : v.values) x /= 255.0;
@@ -376,7 +383,7 @@ void VtkLegacyParser::readAttribute(std::string_view kw, size_t kwPos) {
     // A colour table for SCALARS, not data on the mesh: read past it.
     s_.token("lookup table name");
     const size_t n = countToken("lookup table size");
-    static const VtkType kUChar{"unsigned_char", 1, true, false}, kFloat{"float", 4, false, true};
+    static const VtkType kUChar{"unsigned_char", 1, true, false, "uint8"}, kFloat{"float", 4, false, true, "float32"};
     readArray(4 * n, binary_ ? kUChar : kFloat, "LOOKUP_TABLE", false, false);
   } else if (equalsIgnoreCase(kw, "FIELD")) {
     readFieldArrays(true);
@@ -385,7 +392,7 @@ void VtkLegacyParser::readAttribute(std::string_view kw, size_t kwPos) {
   }
 }
 
-TetMesh VtkLegacyParser::parse() {
+GridData VtkLegacyParser::parse() {
   const std::string_view header = s_.restOfLine();
   if (header.size() < 14 || !equalsIgnoreCase(header.substr(0, 14), "# vtk DataFile"))
     s_.failAtLine(0, "not a VTK legacy file: expected '# vtk DataFile Version x.x' on line 1");
@@ -453,13 +460,14 @@ TetMesh VtkLegacyParser::parse() {
       origin_ = vec3("ORIGIN");
     } else if ((equalsIgnoreCase(kw, "SPACING") || equalsIgnoreCase(kw, "ASPECT_RATIO")) &&
                dataset_ == Dataset::StructuredPoints) {
+      spacingPos_ = kwPos;
       spacing_ = vec3(kw);
     } else if (dataset_ == Dataset::Rectilinear && kw.size() == 13 &&
                equalsIgnoreCase(kw.substr(1), "_COORDINATES") && (kw[0] | 0x20) >= 'x' && (kw[0] | 0x20) <= 'z') {
       const int axis = (kw[0] | 0x20) - 'x';
       const size_t n = countToken("coordinate count");
       const size_t tpos = s_.pos();
-      axes_[size_t(axis)] = readArray(n, type(s_.token("coordinate type"), tpos), kw, false, false, true);
+      axes_[size_t(axis)] = readArray(n, type(s_.token("coordinate type"), tpos), kw, false, true, true);
       haveAxis_[size_t(axis)] = true;
     } else if (equalsIgnoreCase(kw, "FIELD")) {
       readFieldArrays(false);
@@ -472,7 +480,8 @@ TetMesh VtkLegacyParser::parse() {
   return build();
 }
 
-TetMesh VtkLegacyParser::build() {
+GridData VtkLegacyParser::build() {
+  if (dataset_ == Dataset::StructuredPoints || dataset_ == Dataset::Rectilinear) return buildLattice();
   TetMesh mesh;
   MeshDiagnostics& diag = mesh.diagnostics;
   std::vector<int64_t> tetSource;
@@ -520,42 +529,16 @@ TetMesh VtkLegacyParser::build() {
   } else {
     if (!haveDims_) s_.fail(end, "no DIMENSIONS");
     const int64_t np = dims_[0] * dims_[1] * dims_[2];
-    if (dataset_ == Dataset::StructuredGrid) {
-      if (!havePoints_) s_.fail(end, "no POINTS section");
-      if (np != int64_t(points_.size()))
-        s_.fail(dimsPos_, "DIMENSIONS give " + std::to_string(np) + " points, POINTS has " +
-                              std::to_string(points_.size()));
-      mesh.points = std::move(points_);
-    } else {
-      // Generated points: refuse grids far larger than the file could hold data for.
-      if (np > std::max<int64_t>(int64_t(s_.size()), int64_t(1) << 24))
-        s_.fail(dimsPos_, "DIMENSIONS give " + std::to_string(np) + " points, more than a file of " +
-                              std::to_string(s_.size()) + " bytes can describe");
-      std::array<std::vector<double>, 3> coord;
-      for (size_t a = 0; a < 3; ++a) {
-        if (dataset_ == Dataset::Rectilinear) {
-          if (!haveAxis_[a]) s_.fail(end, std::string(1, char('X' + a)) + "_COORDINATES missing");
-          if (int64_t(axes_[a].values.size()) != dims_[a])
-            s_.fail(axes_[a].start, std::string(1, char('X' + a)) + "_COORDINATES has " +
-                                        std::to_string(axes_[a].values.size()) + " values, DIMENSIONS say " +
-                                        std::to_string(dims_[a]));
-          coord[a] = axes_[a].values;
-        } else {
-          for (int64_t i = 0; i < dims_[a]; ++i) coord[a].push_back(origin_[int(a)] + double(i) * spacing_[int(a)]);
-        }
-      }
-      mesh.points.reserve(size_t(np));
-      for (int64_t k = 0; k < dims_[2]; ++k)
-        for (int64_t j = 0; j < dims_[1]; ++j)
-          for (int64_t i = 0; i < dims_[0]; ++i)
-            mesh.points.push_back({coord[0][size_t(i)], coord[1][size_t(j)], coord[2][size_t(k)]});
-    }
+    if (!havePoints_) s_.fail(end, "no POINTS section");
+    if (np != int64_t(points_.size()))
+      s_.fail(dimsPos_, "DIMENSIONS give " + std::to_string(np) + " points, POINTS has " +
+                            std::to_string(points_.size()));
+    mesh.points = std::move(points_);
     if (dims_[0] < 2 || dims_[1] < 2 || dims_[2] < 2)
       s_.fail(dimsPos_, "DIMENSIONS " + std::to_string(dims_[0]) + " " + std::to_string(dims_[1]) + " " +
                             std::to_string(dims_[2]) + " describe no volume cells (each must be at least 2)");
     sourceCells = size_t((dims_[0] - 1) * (dims_[1] - 1) * (dims_[2] - 1));
-    const char* name = dataset_ == Dataset::StructuredGrid ? "hexahedron" : "voxel";
-    diag.source_cells[name] += int64_t(sourceCells);
+    diag.source_cells["hexahedron"] += int64_t(sourceCells);
     appendStructuredGridAsTets({int(dims_[0]), int(dims_[1]), int(dims_[2])}, mesh.points, {}, mesh.tets, diag,
                                tetSource);
   }
@@ -563,33 +546,73 @@ TetMesh VtkLegacyParser::build() {
     s_.fail(end, "no volume cells (tetra, voxel, hexahedron, wedge or pyramid) in the file");
   if (diag.skipped_cells > 0)
     diag.notes.push_back("skipped " + std::to_string(diag.skipped_cells) + " non-volume cells");
+  for (MeshField& f : takeFields(mesh.points.size(), sourceCells))
+    mesh.fields.push_back(f.location == FieldLocation::Vertex ? std::move(f) : cellFieldPerTet(f, tetSource));
+  return mesh;
+}
 
+RegularGrid VtkLegacyParser::buildLattice() {
+  const size_t end = s_.size();
+  if (!haveDims_) s_.fail(end, "no DIMENSIONS");
+  if (dims_[0] < 2 || dims_[1] < 2 || dims_[2] < 2)
+    s_.fail(dimsPos_, "DIMENSIONS " + std::to_string(dims_[0]) + " " + std::to_string(dims_[1]) + " " +
+                          std::to_string(dims_[2]) + " describe no volume cells (each must be at least 2)");
+  const int64_t np = dims_[0] * dims_[1] * dims_[2];
+  // Refuse lattices far larger than the file could hold data for.
+  if (np > std::max<int64_t>(int64_t(s_.size()), int64_t(1) << 24))
+    s_.fail(dimsPos_, "DIMENSIONS give " + std::to_string(np) + " points, more than a file of " +
+                          std::to_string(s_.size()) + " bytes can describe");
+  RegularGrid grid;
+  const std::string file = s_.name();
+  for (size_t a = 0; a < 3; ++a) {
+    grid.dims[a] = int(dims_[a]);
+    const std::string axis(1, char('X' + a));
+    if (dataset_ == Dataset::Rectilinear) {
+      if (!haveAxis_[a]) s_.fail(end, axis + "_COORDINATES missing");
+      if (int64_t(axes_[a].values.size()) != dims_[a])
+        s_.fail(axes_[a].start, axis + "_COORDINATES has " + std::to_string(axes_[a].values.size()) +
+                                    " values, DIMENSIONS say " + std::to_string(dims_[a]));
+      setLatticeAxis(grid, int(a), axes_[a].values, file, s_.place(axes_[a].at(0)));
+    } else {
+      setLatticeAxis(grid, int(a), equallySpaced(grid.dims[a], spacing_[int(a)]), file, s_.place(spacingPos_));
+    }
+  }
+  if (dataset_ == Dataset::StructuredPoints) grid.origin = origin_;
+  grid.rectilinear = dataset_ == Dataset::Rectilinear;
+  grid.sampleType = sampleType_;
+  grid.fields = takeFields(size_t(np), size_t(grid.cellCount()));
+  validateGrid(grid, file);
+  return grid;
+}
+
+std::vector<MeshField> VtkLegacyParser::takeFields(size_t points, size_t sourceCells) {
   for (const SectionHeader& h : sections_) {
     const bool point = h.section == Section::Point;
-    const size_t expected = point ? mesh.points.size() : sourceCells;
+    const size_t expected = point ? points : sourceCells;
     if (h.count != expected)
       s_.fail(h.pos, std::string(point ? "POINT_DATA " : "CELL_DATA ") + std::to_string(h.count) + " for " +
                          std::to_string(expected) + (point ? " points" : " cells"));
   }
+  std::vector<MeshField> fields;
   for (RawField& f : pointFields_) {
-    if (f.field.values.size() != mesh.points.size() * size_t(f.field.components))
+    if (f.field.values.size() != points * size_t(f.field.components))
       s_.fail(f.pos, "POINT_DATA '" + f.field.name + "' has " +
                          std::to_string(f.field.values.size() / size_t(f.field.components)) + " values for " +
-                         std::to_string(mesh.points.size()) + " points");
-    mesh.fields.push_back(std::move(f.field));
+                         std::to_string(points) + " points");
+    fields.push_back(std::move(f.field));
   }
   for (RawField& f : cellFields_) {
     const size_t nc = size_t(f.field.components);
     if (f.field.values.size() != sourceCells * nc)
       s_.fail(f.pos, "CELL_DATA '" + f.field.name + "' has " + std::to_string(f.field.values.size() / nc) +
                          " values for " + std::to_string(sourceCells) + " cells");
-    mesh.fields.push_back(cellFieldPerTet(f.field, tetSource));
+    fields.push_back(std::move(f.field));
   }
-  return mesh;
+  return fields;
 }
 
 }  // namespace
 
-TetMesh readVtkLegacy(const std::filesystem::path& file) { return VtkLegacyParser(file).parse(); }
+GridData readVtkLegacy(const std::filesystem::path& file) { return VtkLegacyParser(file).parse(); }
 
 }  // namespace vkvr

@@ -238,6 +238,9 @@ const char* nameOf(E v, const EnumName<E> (&names)[N]) {
 }
 
 const std::vector<std::string> kFormats = {"vtk", "vtu", "off", "ucd", "plot3d"};
+// The formats that can hold a regular or rectilinear lattice (legacy vtk only
+// for STRUCTURED_POINTS and RECTILINEAR_GRID, which loadVolumes checks).
+const std::vector<std::string> kLatticeFormats = {"vtk"};
 const std::vector<std::string> kMirrorAxes = {"x", "y", "z"};
 
 // ---- sections ------------------------------------------------------------
@@ -307,8 +310,14 @@ GridSpec readGrid(const Context& ctx, const json& j, const std::string& ptr) {
       g.symmetry.push_back(ms);
     }
   }
-  if (const json* v = o.get("interpolation"))
-    g.interpolation = readChoice(ctx, *v, o.at("interpolation"), {"linear"});
+  if (const json* v = o.get("interpolation")) {
+    g.interpolation = readChoice(ctx, *v, o.at("interpolation"), {"linear", "trilinear"});
+    if (g.interpolation == "trilinear" &&
+        std::find(kLatticeFormats.begin(), kLatticeFormats.end(), g.format) == kLatticeFormats.end())
+      fail(ctx, o.at("interpolation"), "trilinear interpolation needs a regular or rectilinear grid (formats " +
+                                           joinNames(kLatticeFormats) + "); format \"" + g.format +
+                                           "\" holds unstructured or curvilinear cells: use \"linear\"");
+  }
   if (const json* v = o.get("reader_options")) g.reader_options = readStringMap(ctx, *v, o.at("reader_options"));
   if (const json* v = o.get("nonfinite")) g.nonfinite = readChoice(ctx, *v, o.at("nonfinite"), {"error", "zero"});
   o.finish();

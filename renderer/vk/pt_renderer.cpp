@@ -135,6 +135,11 @@ void checkSupported(const Spec& spec, const Approximations& a, size_t maxPoints)
     throw InputError(src, "/objects", "method pt draws volumes only; remove the objects or use method exact");
   if (spec.image.samples_per_pixel != 1)
     throw InputError(src, "/image/samples_per_pixel", "method pt renders one sample per pixel");
+  for (size_t n = 0; n < spec.dataset.grids.size(); ++n)
+    if (spec.dataset.grids[n].interpolation != "linear")
+      throw InputError(src, "/dataset/grids/" + std::to_string(n) + "/interpolation",
+                       "method pt projects linear tetrahedra; a \"" + spec.dataset.grids[n].interpolation +
+                           "\" grid needs method exact (or interpolation \"linear\", its conforming tet split)");
 }
 
 // The planes of a tet's faces (face k opposite corner k), each oriented so

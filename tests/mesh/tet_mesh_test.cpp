@@ -91,7 +91,7 @@ TEST(Topology, OneHexSplitHasTwelveBoundaryTriangles) {
 TEST(Topology, SpxBoundaryMatchesAnIndependentFaceCount) {
   const auto file = test::sharedData("spx/spx.vtk");
   if (!std::filesystem::exists(file)) GTEST_SKIP() << "no shared data at " << file;
-  const TetMesh m = readVtkLegacy(file);
+  const TetMesh m = toTetMesh(readVtkLegacy(file));
   const TetTopology topo = buildTopology(m);
   EXPECT_EQ(int64_t(topo.boundary.size()), test::facesSeen(m, 1));
   EXPECT_EQ(topo.boundary.size(), 2760u);  // also counted with a Python script over the raw CELLS

@@ -11,7 +11,7 @@ namespace {
 // AVS-UCD table gives), with node ids 10..21 and cell ids 1,2,3,7,9.
 TEST(Ucd, MixedCellsInUcdOrderBecomeTheSameMeshAsVtk) {
   const TetMesh u = readUcd(test::testData("mesh/mixed.inp"));
-  const TetMesh v = readVtkLegacy(test::testData("mesh/mixed.vtk"));
+  const TetMesh v = toTetMesh(readVtkLegacy(test::testData("mesh/mixed.vtk")));
   EXPECT_EQ(u.points, v.points);
   EXPECT_EQ(u.tets, v.tets);  // same vertex sets and ids, so the same conforming split
   EXPECT_EQ(u.diagnostics.inverted_cells, 0);  // the UCD permutations give valid VTK cells
@@ -84,7 +84,7 @@ TEST(Ucd, SpxCopyIsTheSameMeshWithOneDegenerateTet) {
   // Same geometry as spx.vtk (translated): same volume up to the one tet spx.inp lacks.
   const auto vtk = test::sharedData("spx/spx.vtk");
   if (std::filesystem::exists(vtk)) {
-    EXPECT_NEAR(test::meshVolume(m), test::meshVolume(readVtkLegacy(vtk)), 0.01);
+    EXPECT_NEAR(test::meshVolume(m), test::meshVolume(toTetMesh(readVtkLegacy(vtk))), 0.01);
   }
 }
 

@@ -158,6 +158,65 @@ TEST(LoadVolumes, UnknownFormatIsAnInputError) {
   test::expectInputError([&] { loadVolumes(spec); }, "mixed.vtk", {"unknown mesh format 'stl'"});
 }
 
+// tests/data/mesh/image.vtk: 3 x 3 x 2 samples from (1, 2, 3), spacing
+// (0.5, 1, 2), density = the sample index (255 for the last).
+Spec imageSpec(const std::string& interpolation) {
+  GridSpec g;
+  g.path = test::testData("mesh/image.vtk");
+  g.format = "vtk";
+  g.field = "density";
+  g.interpolation = interpolation;
+  Spec spec;
+  spec.source = "image_spec.json";
+  spec.dataset.grids = {g};
+  return spec;
+}
+
+TEST(LoadVolumes, TrilinearKeepsTheLatticeAndPlacesIt) {
+  Spec spec = imageSpec("trilinear");
+  glm::dmat4 m(1.0);
+  m[0][0] = 2;
+  m[3] = glm::dvec4(0, 0, 10, 1);
+  spec.dataset.grids[0].transform = m;
+  const Volume v = loadOne(spec);
+  ASSERT_TRUE(v.trilinear());
+  EXPECT_TRUE(v.mesh.tets.empty());
+  EXPECT_EQ(v.cellCount(), 4);
+  EXPECT_TRUE(v.lattice->fields.empty());
+  ASSERT_EQ(v.scalar.size(), 18u);
+  EXPECT_EQ(v.scalar[17], 255.0);
+  // Sample (2, 2, 1) at lattice (1, 2, 2): file space (2, 4, 5), then x doubled and z + 10.
+  const glm::dvec4 w = v.worldFromLattice * glm::dvec4(v.lattice->latticePoint(2, 2, 1), 1.0);
+  EXPECT_EQ(glm::dvec3(w), glm::dvec3(4, 4, 15));
+  // The same data under linear interpolation: the tet split of the same box.
+  const Volume t = loadOne(imageSpec("linear"));
+  EXPECT_FALSE(t.trilinear());
+  EXPECT_EQ(t.mesh.tets.size(), 24u);
+  EXPECT_EQ(t.scalar.size(), 18u);
+}
+
+TEST(LoadVolumes, TrilinearMirrorImagesAreVolumesOfTheirOwn) {
+  Spec spec = imageSpec("trilinear");
+  spec.dataset.grids[0].symmetry = {{0, 0.0}, {2, 1.0}};
+  const auto v = loadVolumes(spec);
+  ASSERT_EQ(v.size(), 4u);
+  const glm::dvec3 p = v[0].lattice->latticePoint(0, 0, 0);  // file space (1, 2, 3)
+  EXPECT_EQ(glm::dvec3(v[1].worldFromLattice * glm::dvec4(p, 1)), glm::dvec3(-1, 2, 3));
+  EXPECT_EQ(glm::dvec3(v[2].worldFromLattice * glm::dvec4(p, 1)), glm::dvec3(1, 2, -1));
+  EXPECT_EQ(glm::dvec3(v[3].worldFromLattice * glm::dvec4(p, 1)), glm::dvec3(-1, 2, -1));
+  EXPECT_LT(glm::determinant(glm::dmat3(v[1].worldFromLattice)), 0.0);
+  spec.limits.max_cells = 15;  // 4 cells x 4 images
+  test::expectInputError([&] { loadVolumes(spec); }, "image.vtk", {"4 cells x 2^2", "max_cells = 15"});
+}
+
+TEST(LoadVolumes, TrilinearRefusesMeshesNamingTheKey) {
+  Spec spec = mixedSpec();
+  spec.source = "mixed_spec.json";
+  spec.dataset.grids[0].interpolation = "trilinear";
+  test::expectInputError([&] { loadVolumes(spec); }, "mixed_spec.json",
+                         {"/dataset/grids/0/interpolation", "regular or rectilinear", "mixed.vtk", "\"linear\""});
+}
+
 TEST(LoadVolumes, EveryReaderIsReachedThroughTheFormat) {
   GridSpec g;
   g.path = test::testData("mesh/mixed.inp");

@@ -56,7 +56,7 @@ void expectMixedMesh(const TetMesh& m) {
 }
 
 TEST(VtkLegacy, AsciiUnstructuredGridWithEveryVolumeCellType) {
-  const TetMesh m = readVtkLegacy(test::testData("mesh/mixed.vtk"));
+  const TetMesh m = toTetMesh(readVtkLegacy(test::testData("mesh/mixed.vtk")));
   expectMixedMesh(m);
   std::vector<double> index(12);
   std::iota(index.begin(), index.end(), 0.0);
@@ -127,13 +127,13 @@ std::string binaryMixed(bool modern, std::vector<size_t>* cellsAt = nullptr) {
 }
 
 TEST(VtkLegacy, BinaryBigEndianClassicCells) {
-  const TetMesh m = readVtkLegacy(test::writeTemp("mixed_binary.vtk", binaryMixed(false)));
+  const TetMesh m = toTetMesh(readVtkLegacy(test::writeTemp("mixed_binary.vtk", binaryMixed(false))));
   expectMixedMesh(m);
   EXPECT_EQ(field(m, "index").values[11], 211.0);  // unsigned_char, not sign-extended
 }
 
 TEST(VtkLegacy, BinaryBigEndianOffsetsConnectivityCells) {
-  expectMixedMesh(readVtkLegacy(test::writeTemp("mixed_binary51.vtk", binaryMixed(true))));
+  expectMixedMesh(toTetMesh(readVtkLegacy(test::writeTemp("mixed_binary51.vtk", binaryMixed(true)))));
 }
 
 TEST(VtkLegacy, AsciiOffsetsConnectivityCells) {
@@ -143,11 +143,11 @@ TEST(VtkLegacy, AsciiOffsetsConnectivityCells) {
   t.replace(t.find(classic), classic.size(),
             "CELLS 6 26\nOFFSETS vtktypeint64\n0 8 14 19 23 26\nCONNECTIVITY vtktypeint64\n"
             "0 1 2 3 4 5 6 7 1 9 5 2 10 6 4 5 6 7 8 4 5 8 11 0 1 2\n");
-  expectMixedMesh(readVtkLegacy(test::writeTemp("mixed51.vtk", t)));
+  expectMixedMesh(toTetMesh(readVtkLegacy(test::writeTemp("mixed51.vtk", t))));
 }
 
 TEST(VtkLegacy, StructuredGridCellAndPointData) {
-  const TetMesh m = readVtkLegacy(test::testData("mesh/grid.vtk"));
+  const TetMesh m = toTetMesh(readVtkLegacy(test::testData("mesh/grid.vtk")));
   EXPECT_EQ(m.points.size(), 12u);
   EXPECT_EQ(m.points[5], glm::dvec3(2, 1, 0));  // i fastest
   EXPECT_EQ(m.tets.size(), 12u);
@@ -159,7 +159,7 @@ TEST(VtkLegacy, StructuredGridCellAndPointData) {
 }
 
 TEST(VtkLegacy, StructuredPointsFromOriginAndSpacing) {
-  const TetMesh m = readVtkLegacy(test::testData("mesh/image.vtk"));
+  const TetMesh m = toTetMesh(readVtkLegacy(test::testData("mesh/image.vtk")));
   ASSERT_EQ(m.points.size(), 18u);
   EXPECT_EQ(m.points[0], glm::dvec3(1, 2, 3));
   EXPECT_EQ(m.points[17], glm::dvec3(2, 4, 5));
@@ -173,10 +173,66 @@ TEST(VtkLegacy, RectilinearGrid) {
   const std::string t =
       "# vtk DataFile Version 3.0\nr\nASCII\nDATASET RECTILINEAR_GRID\nDIMENSIONS 2 3 2\n"
       "X_COORDINATES 2 float\n0 2\nY_COORDINATES 3 double\n0 1 3\nZ_COORDINATES 2 float\n-1 1\n";
-  const TetMesh m = readVtkLegacy(test::writeTemp("rect.vtk", t));
+  const TetMesh m = toTetMesh(readVtkLegacy(test::writeTemp("rect.vtk", t)));
   EXPECT_EQ(m.points.size(), 12u);
   EXPECT_EQ(m.points[5], glm::dvec3(2, 3, -1));
   EXPECT_NEAR(meshVolume(m), 2.0 * 3.0 * 2.0, 1e-12);
+}
+
+// ---- Lattices stay lattices (for trilinear interpolation).
+
+const RegularGrid& lattice(const GridData& d) {
+  if (!std::holds_alternative<RegularGrid>(d)) throw std::runtime_error("not a lattice");
+  return std::get<RegularGrid>(d);
+}
+
+TEST(VtkLegacy, StructuredPointsAreALattice) {
+  const GridData d = readVtkLegacy(test::testData("mesh/image.vtk"));
+  const RegularGrid& g = lattice(d);
+  EXPECT_EQ(g.dims, (std::array<int, 3>{3, 3, 2}));
+  EXPECT_EQ(g.coords[0], (std::vector<double>{0, 0.5, 1}));
+  EXPECT_EQ(g.coords[2], (std::vector<double>{0, 2}));
+  EXPECT_FALSE(g.rectilinear);
+  EXPECT_EQ(g.sampleType, "uint8");
+  EXPECT_EQ(g.point(2, 2, 1), glm::dvec3(2, 4, 5));
+  ASSERT_EQ(g.fields.size(), 1u);
+  EXPECT_EQ(g.fields[0].values.size(), 18u);
+  EXPECT_EQ(g.fields[0].values[17], 255.0);
+}
+
+TEST(VtkLegacy, NegativeSpacingAndDecreasingCoordinatesFoldIntoTheAxes) {
+  const std::string sp =
+      "# vtk DataFile Version 3.0\nn\nASCII\nDATASET STRUCTURED_POINTS\nDIMENSIONS 2 2 3\n"
+      "ORIGIN 1 0 0\nSPACING -0.5 1 1\nCELL_DATA 2\nSCALARS c float\nLOOKUP_TABLE default\n4 5\n";
+  const GridData a = readVtkLegacy(test::writeTemp("negative_spacing.vtk", sp));
+  const RegularGrid& g = lattice(a);
+  EXPECT_EQ(g.coords[0], (std::vector<double>{0, 0.5}));
+  EXPECT_EQ(g.point(1, 0, 0), glm::dvec3(0.5, 0, 0));  // still 1 + 1 * (-0.5)
+  ASSERT_EQ(g.fields.size(), 1u);
+  EXPECT_EQ(g.fields[0].location, FieldLocation::Cell);
+  EXPECT_EQ(g.fields[0].values, (std::vector<double>{4, 5}));  // per cell, not per tet
+  const std::string rect =
+      "# vtk DataFile Version 3.0\nr\nASCII\nDATASET RECTILINEAR_GRID\nDIMENSIONS 3 2 2\n"
+      "X_COORDINATES 3 float\n3 1 0\nY_COORDINATES 2 float\n0 1\nZ_COORDINATES 2 float\n0 1\n";
+  const GridData b = readVtkLegacy(test::writeTemp("decreasing.vtk", rect));
+  const RegularGrid& r = lattice(b);
+  EXPECT_TRUE(r.rectilinear);
+  EXPECT_EQ(r.coords[0], (std::vector<double>{-3, -1, 0}));
+  EXPECT_EQ(r.point(1, 1, 1), glm::dvec3(1, 1, 1));
+  EXPECT_NEAR(meshVolume(toTetMesh(b)), 3.0, 1e-12);
+}
+
+TEST(VtkLegacy, LatticeAxesMustBeStrictlyMonotonic) {
+  const std::string zero =
+      "# vtk DataFile Version 3.0\nz\nASCII\nDATASET STRUCTURED_POINTS\nDIMENSIONS 2 2 2\n"
+      "ORIGIN 0 0 0\nSPACING 1 0 1\n";
+  const auto f = test::writeTemp("zero_spacing.vtk", zero);
+  expectInputError([&] { readVtkLegacy(f); }, f.string(), {"line 7", "y coordinates", "strictly monotonic"});
+  const std::string zigzag =
+      "# vtk DataFile Version 3.0\nr\nASCII\nDATASET RECTILINEAR_GRID\nDIMENSIONS 3 2 2\n"
+      "X_COORDINATES 3 float\n0 2 1\nY_COORDINATES 2 float\n0 1\nZ_COORDINATES 2 float\n0 1\n";
+  const auto g = test::writeTemp("zigzag.vtk", zigzag);
+  expectInputError([&] { readVtkLegacy(g); }, g.string(), {"line 7", "x coordinates", "samples 1 and 2"});
 }
 
 // ---- Corrupted files: each must give an InputError naming the file and the line.
@@ -309,7 +365,7 @@ class VtkLegacyRealData : public testing::Test {
   TetMesh read(const std::string& rel) {
     const auto file = test::sharedData(rel);
     if (!std::filesystem::exists(file)) return {};
-    return readVtkLegacy(file);
+    return toTetMesh(readVtkLegacy(file));
   }
 };
 
@@ -335,7 +391,7 @@ TEST_F(VtkLegacyRealData, Spx) {
 
 TEST_F(VtkLegacyRealData, BundledSpxIsTheSharedOne) {
   const auto bundled = std::filesystem::path(VKVR_SOURCE_DIR) / "data/spx/spx.vtk";
-  const TetMesh m = readVtkLegacy(bundled);
+  const TetMesh m = toTetMesh(readVtkLegacy(bundled));
   EXPECT_EQ(m.points.size(), 2896u);
   EXPECT_EQ(m.tets.size(), 12936u);
   SKIP_WITHOUT("spx/spx.vtk");
@@ -372,6 +428,18 @@ TEST_F(VtkLegacyRealData, TetraMesh) {
   EXPECT_EQ(m.tets.size(), 160u);
   EXPECT_EQ(m.diagnostics.inverted_cells, 80);
   expectRange(field(m, "scalars"), 0, 4);
+}
+
+TEST_F(VtkLegacyRealData, IronProtIsA68CubedLattice) {
+  SKIP_WITHOUT("ironprot_pt_reference/ironProt.vtk");
+  const GridData d = readVtkLegacy(test::sharedData("ironprot_pt_reference/ironProt.vtk"));
+  const RegularGrid& g = lattice(d);
+  EXPECT_EQ(g.dims, (std::array<int, 3>{68, 68, 68}));
+  EXPECT_EQ(g.coords[1][67], 67.0);
+  EXPECT_EQ(g.origin, glm::dvec3(0.0));
+  EXPECT_EQ(g.sampleType, "uint8");
+  ASSERT_EQ(g.fields.size(), 1u);
+  EXPECT_EQ(g.fields[0].values.size(), 68u * 68u * 68u);
 }
 
 TEST_F(VtkLegacyRealData, IronProtStructuredPointsSixTetsPerVoxel) {

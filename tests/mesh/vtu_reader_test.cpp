@@ -440,7 +440,7 @@ TEST(VtuCorrupt, BadCellsAndCountsNameThePlace) {
 TEST(VtuRealData, PostVtkRewrittenAsVtuMatchesTheLegacyReader) {
   const fs::path vtk = fs::path(VKVR_SHARED_DATA) / "lox_post_tets_vtk/post.vtk";
   if (!fs::exists(vtk)) GTEST_SKIP() << "no shared data at " << vtk;
-  const TetMesh legacy = readVtkLegacy(vtk);
+  const TetMesh legacy = toTetMesh(readVtkLegacy(vtk));
   ASSERT_EQ(legacy.points.size(), 2288u);
   ASSERT_EQ(legacy.tets.size(), 8750u);
   const MeshField* pressure = legacy.findField("Pressure");
