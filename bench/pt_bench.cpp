@@ -18,8 +18,8 @@
 
 #include "exact/exact_integrator.h"
 #include "spec/spec.h"
-#include "vk/approximations.h"
-#include "vk/pt_renderer.h"
+#include "vk/pt/approximations.h"
+#include "vk/pt/pt_renderer.h"
 
 using namespace vkvr;
 

@@ -17,8 +17,8 @@
 #include "report.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
-#include "vk/approximations.h"
-#include "vk/pt_renderer.h"
+#include "vk/pt/approximations.h"
+#include "vk/pt/pt_renderer.h"
 
 namespace vkvr::harness {
 namespace fs = std::filesystem;

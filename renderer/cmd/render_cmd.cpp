@@ -19,8 +19,8 @@
 #include "spec/spec.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
-#include "vk/approximations.h"
-#include "vk/pt_renderer.h"
+#include "vk/pt/approximations.h"
+#include "vk/pt/pt_renderer.h"
 
 namespace vkvr::cmd {
 namespace {

@@ -6,7 +6,7 @@
 
 #include "util/error.h"
 
-namespace vkvr::pt {
+namespace vkvr::gpu {
 namespace {
 
 const char* kNoDevice =
@@ -152,8 +152,16 @@ Buffer::Buffer(const Context& ctx, vk::DeviceSize sz, vk::BufferUsageFlags usage
   if (hostVisible) mapped = memory.mapMemory(0, VK_WHOLE_SIZE);
 }
 
+Buffer& ensureSize(Buffer& b, const Context& ctx, vk::DeviceSize size, vk::BufferUsageFlags usage, bool hostVisible) {
+  if (b.size < size) {
+    b = Buffer();  // the old memory goes before the new is allocated
+    b = Buffer(ctx, size, usage, hostVisible);
+  }
+  return b;
+}
+
 vk::raii::ShaderModule shaderModule(const Context& ctx, std::span<const uint32_t> spirv) {
   return vk::raii::ShaderModule(ctx.device(), {{}, spirv.size_bytes(), spirv.data()});
 }
 
-}  // namespace vkvr::pt
+}  // namespace vkvr::gpu

@@ -11,7 +11,7 @@
 
 #include <vulkan/vulkan_raii.hpp>
 
-namespace vkvr::pt {
+namespace vkvr::gpu {
 
 struct DeviceInfo {
   int index = 0;
@@ -92,6 +92,12 @@ struct Buffer {
   T* data() const { return static_cast<T*>(mapped); }
 };
 
+// b, replaced by a new buffer when smaller than size: renderers keep their
+// buffers from frame to frame, so a frame writes into pages already mapped
+// (fresh ones cost a fault and zeroing each). A buffer serves one role, so
+// its usage and memory never change.
+Buffer& ensureSize(Buffer& b, const Context& ctx, vk::DeviceSize size, vk::BufferUsageFlags usage, bool hostVisible);
+
 vk::raii::ShaderModule shaderModule(const Context& ctx, std::span<const uint32_t> spirv);
 
-}  // namespace vkvr::pt
+}  // namespace vkvr::gpu

@@ -23,7 +23,7 @@ TEST(Study, ParsesSweepsAndRefusesBadOnes) {
 
 TEST(Study, ClassifiesEachVariantAgainstTheExactBenchmark) {
   try {
-    pt::Context probe("");
+    gpu::Context probe("");
   } catch (const std::exception& e) {
     GTEST_SKIP() << "no Vulkan device: " << e.what();
   }

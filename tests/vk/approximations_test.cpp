@@ -5,7 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "util/error.h"
-#include "vk/approximations.h"
+#include "vk/pt/approximations.h"
 
 namespace vkvr::pt {
 namespace {

@@ -27,15 +27,15 @@ struct Case {
 };
 
 // Runs optics_probe.comp over the cases: per case (emitted, transmittance) and psi.
-std::vector<glm::vec4> runProbe(const pt::Context& ctx, const std::vector<Case>& cases) {
+std::vector<glm::vec4> runProbe(const gpu::Context& ctx, const std::vector<Case>& cases) {
   const vk::raii::Device& dev = ctx.device();
   std::vector<Probe> in;
   for (const Case& c : cases)
     in.push_back({glm::vec4(float(c.piece.length), float(c.piece.tauFront), float(c.piece.tauBack), float(int(c.model))),
                   glm::vec4(glm::vec3(c.piece.colorFront), float(int(c.glow))), glm::vec4(glm::vec3(c.piece.colorBack), 0)});
-  pt::Buffer inBuf(ctx, sizeof(Probe) * in.size(), vk::BufferUsageFlagBits::eStorageBuffer, true);
+  gpu::Buffer inBuf(ctx, sizeof(Probe) * in.size(), vk::BufferUsageFlagBits::eStorageBuffer, true);
   std::memcpy(inBuf.mapped, in.data(), sizeof(Probe) * in.size());
-  pt::Buffer outBuf(ctx, 2 * sizeof(glm::vec4) * in.size(), vk::BufferUsageFlagBits::eStorageBuffer, true);
+  gpu::Buffer outBuf(ctx, 2 * sizeof(glm::vec4) * in.size(), vk::BufferUsageFlagBits::eStorageBuffer, true);
 
   std::vector<vk::DescriptorSetLayoutBinding> bindings = {
       {0, vk::DescriptorType::eStorageBuffer, 1, vk::ShaderStageFlagBits::eCompute},
@@ -50,7 +50,7 @@ std::vector<glm::vec4> runProbe(const pt::Context& ctx, const std::vector<Case>&
                            {});
   vk::PushConstantRange range(vk::ShaderStageFlagBits::eCompute, 0, 4);
   vk::raii::PipelineLayout layout(dev, vk::PipelineLayoutCreateInfo({}, *setLayout, range));
-  vk::raii::ShaderModule module = pt::shaderModule(ctx, spirv::koptics_probe_comp);
+  vk::raii::ShaderModule module = gpu::shaderModule(ctx, spirv::koptics_probe_comp);
   vk::raii::Pipeline pipeline(dev, nullptr,
                               vk::ComputePipelineCreateInfo({}, {{}, vk::ShaderStageFlagBits::eCompute, *module, "main"}, *layout));
   const uint32_t n = uint32_t(in.size());

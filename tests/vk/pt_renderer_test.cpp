@@ -12,7 +12,7 @@
 #include "exact/exact_integrator.h"
 #include "pt_test_scenes.h"
 #include "util/error.h"
-#include "vk/approximations.h"
+#include "vk/pt/approximations.h"
 
 namespace vkvr {
 namespace {

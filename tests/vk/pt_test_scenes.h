@@ -13,7 +13,7 @@
 
 #include "mesh/tet_mesh.h"
 #include "spec/spec.h"
-#include "vk/pt_renderer.h"
+#include "vk/pt/pt_renderer.h"
 
 namespace vkvr::test {
 

@@ -9,7 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "pt_test_scenes.h"
-#include "vk/visibility_sort.h"
+#include "vk/pt/visibility_sort.h"
 
 namespace vkvr::pt {
 namespace {

@@ -1,4 +1,4 @@
-#include "vk/approximations.h"
+#include "vk/pt/approximations.h"
 
 #include <charconv>
 #include <set>

@@ -1,4 +1,4 @@
-#include "vk/pt_renderer.h"
+#include "vk/pt/pt_renderer.h"
 
 #include <algorithm>
 #include <array>
@@ -10,7 +10,6 @@
 #include <span>
 #include <tuple>
 
-#include <glm/gtc/packing.hpp>
 #include <nlohmann/json.hpp>
 
 #include "camera/camera.h"
@@ -21,9 +20,15 @@
 #include "util/error.h"
 #include "util/parallel.h"
 #include "vk/context.h"
-#include "vk/visibility_sort.h"
+#include "vk/framebuffer.h"
+#include "vk/pt/visibility_sort.h"
 
 namespace vkvr::pt {
+using gpu::Buffer;
+using gpu::Context;
+using gpu::ensureSize;
+using gpu::shaderModule;
+
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -218,34 +223,6 @@ vk::Format formatOf(FramebufferFormat f) {
   }
   return vk::Format::eR32G32B32A32Sfloat;
 }
-size_t texelBytes(FramebufferFormat f) { return f == FramebufferFormat::Rgba32f ? 16 : f == FramebufferFormat::Rgba16f ? 8 : 4; }
-
-void writeTexel(FramebufferFormat f, void* dst, const glm::vec4& c) {
-  if (f == FramebufferFormat::Rgba32f) std::memcpy(dst, &c, 16);
-  else if (f == FramebufferFormat::Rgba16f) {
-    const uint16_t h[4] = {glm::packHalf1x16(c.r), glm::packHalf1x16(c.g), glm::packHalf1x16(c.b), glm::packHalf1x16(c.a)};
-    std::memcpy(dst, h, 8);
-  } else {
-    uint8_t b[4];
-    for (int k = 0; k < 4; ++k) b[k] = uint8_t(std::lround(std::clamp(c[k], 0.0f, 1.0f) * 255.0f));
-    std::memcpy(dst, b, 4);
-  }
-}
-glm::vec4 readTexel(FramebufferFormat f, const void* src) {
-  glm::vec4 c;
-  if (f == FramebufferFormat::Rgba32f) std::memcpy(&c, src, 16);
-  else if (f == FramebufferFormat::Rgba16f) {
-    uint16_t h[4];
-    std::memcpy(h, src, 8);
-    for (int k = 0; k < 4; ++k) c[k] = glm::unpackHalf1x16(h[k]);
-  } else {
-    uint8_t b[4];
-    std::memcpy(b, src, 4);
-    for (int k = 0; k < 4; ++k) c[k] = b[k] / 255.0f;
-  }
-  return c;
-}
-
 std::vector<float> psiTable(int n) {
   std::vector<float> t(size_t(n) * size_t(n), 0.0f);
   auto depth = [n](int i) { const double g = double(i) / (n - 1); return g / (1.0 - g); };
@@ -487,18 +464,6 @@ struct PtRenderer::Buffers {
   uint32_t indexedTets = 0;                // for this many tets
 };
 
-namespace {
-// b, replaced by a new buffer when smaller than size (a buffer serves one role,
-// so its usage and memory never change).
-Buffer& atLeast(Buffer& b, const Context& ctx, vk::DeviceSize size, vk::BufferUsageFlags usage, bool hostVisible) {
-  if (b.size < size) {
-    b = Buffer();  // the old memory goes before the new is allocated
-    b = Buffer(ctx, size, usage, hostVisible);
-  }
-  return b;
-}
-}  // namespace
-
 PtRenderer::PtRenderer(const std::string& device, FramebufferAccess access)
     : context_(std::make_unique<Context>(device)), access_(access), buffers_(std::make_unique<Buffers>()) {}
 PtRenderer::~PtRenderer() = default;
@@ -541,7 +506,7 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   // written straight into the mapped texel buffer; which tets the simple-tet
   // pipeline may draw; which cover a sample point.
   const auto storage = vk::BufferUsageFlagBits::eStorageBuffer;
-  Buffer& tetBuf = atLeast(buffers_->tets, ctx, sizeof(GpuTet) * std::max<size_t>(nTets, 1),
+  Buffer& tetBuf = ensureSize(buffers_->tets, ctx, sizeof(GpuTet) * std::max<size_t>(nTets, 1),
                            vk::BufferUsageFlagBits::eUniformTexelBuffer, true);
   GpuTet* const gpuTets = tetBuf.data<GpuTet>();
   if (nTets == 0) *gpuTets = GpuTet{};
@@ -610,7 +575,7 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   const std::vector<float> psiValues = a.integration == Integration::PreIntegrated ? preintegrated(spec, mesh, a.tableSize)
                                                                                    : psiTable(psiN);
 
-  Buffer& orderBuf = atLeast(buffers_->order, ctx, 4 * std::max<size_t>(nDrawn, 1), storage, true);
+  Buffer& orderBuf = ensureSize(buffers_->order, ctx, 4 * std::max<size_t>(nDrawn, 1), storage, true);
   if (nDrawn) std::memcpy(orderBuf.mapped, drawOrder.data(), 4 * size_t(nDrawn));
   Buffer tfBuf(ctx, sizeof(glm::vec4) * tf.size(), vk::BufferUsageFlagBits::eUniformBuffer, true);
   std::memcpy(tfBuf.mapped, tf.data(), sizeof(glm::vec4) * tf.size());
@@ -618,9 +583,9 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   std::memcpy(psiBuf.mapped, psiValues.data(), 4 * psiValues.size());
   const uint32_t chunkTets = uint32_t(std::max<uint64_t>(1, std::min<uint64_t>({nDrawn, kChunkTets, maxTexels / kLineTexels})));
   const uint32_t chunks = (nDrawn + chunkTets - 1) / chunkTets;
-  Buffer& vertBuf = atLeast(buffers_->vertices, ctx, sizeof(GpuVertex) * kSlotsPerTet * chunkTets,
+  Buffer& vertBuf = ensureSize(buffers_->vertices, ctx, sizeof(GpuVertex) * kSlotsPerTet * chunkTets,
                             storage | vk::BufferUsageFlagBits::eVertexBuffer, false);
-  Buffer& linesBuf = atLeast(buffers_->lines, ctx, sizeof(GpuTetLines) * chunkTets,
+  Buffer& linesBuf = ensureSize(buffers_->lines, ctx, sizeof(GpuTetLines) * chunkTets,
                              storage | vk::BufferUsageFlagBits::eUniformTexelBuffer, false);
   // The draws: per chunk, one per run of tets (in visibility order) that share a pipeline.
   std::vector<DrawCommand> draws;
@@ -643,13 +608,13 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
     }
   }
   st.draws = int64_t(draws.size());
-  Buffer& indirectBuf = atLeast(buffers_->indirect, ctx, sizeof(DrawCommand) * std::max<size_t>(draws.size(), 1),
+  Buffer& indirectBuf = ensureSize(buffers_->indirect, ctx, sizeof(DrawCommand) * std::max<size_t>(draws.size(), 1),
                                 vk::BufferUsageFlagBits::eIndirectBuffer, true);
   if (!draws.empty()) std::memcpy(indirectBuf.mapped, draws.data(), sizeof(DrawCommand) * draws.size());
   // Indexed: lavapipe shades each of a tet's five vertices once, not once per triangle.
   // The indices are the same every frame: written again only for another
   // pattern or more tets (a larger buffer is a new one).
-  Buffer& indexBuf = atLeast(buffers_->indices, ctx, 4 * indicesPerTet * chunkTets, vk::BufferUsageFlagBits::eIndexBuffer, true);
+  Buffer& indexBuf = ensureSize(buffers_->indices, ctx, 4 * indicesPerTet * chunkTets, vk::BufferUsageFlagBits::eIndexBuffer, true);
   if (buffers_->indexPattern != tetIndices.data() || buffers_->indexedTets < chunkTets) {
     for (uint32_t t = 0; t < chunkTets; ++t)
       for (uint32_t i = 0; i < indicesPerTet; ++i)
@@ -663,45 +628,11 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   // linear, host-visible image (lavapipe does), the background is written and
   // the picture read in place (FramebufferAccess); otherwise both go through a
   // buffer and a copy (on lavapipe the direct way is ~10 % faster at 1024^2).
-  const vk::Format format = formatOf(a.framebuffer);
-  const auto formatProperties = ctx.physicalDevice().getFormatProperties(format);
-  if (!(formatProperties.optimalTilingFeatures & vk::FormatFeatureFlagBits::eColorAttachmentBlend))
-    throw std::runtime_error(std::string("device cannot blend into ") + vk::to_string(format));
-  auto makeImage = [&](bool linear) {
-    return vk::raii::Image(dev, vk::ImageCreateInfo({}, vk::ImageType::e2D, format, vk::Extent3D(uint32_t(W), uint32_t(H), 1), 1,
-                                                    1, vk::SampleCountFlagBits::e1,
-                                                    linear ? vk::ImageTiling::eLinear : vk::ImageTiling::eOptimal,
-                                                    vk::ImageUsageFlagBits::eColorAttachment |
-                                                        vk::ImageUsageFlagBits::eTransferSrc |
-                                                        vk::ImageUsageFlagBits::eTransferDst,
-                                                    vk::SharingMode::eExclusive, {},
-                                                    linear ? vk::ImageLayout::ePreinitialized : vk::ImageLayout::eUndefined));
-  };
-  bool direct = access_ == FramebufferAccess::Auto &&
-                bool(formatProperties.linearTilingFeatures & vk::FormatFeatureFlagBits::eColorAttachmentBlend);
-  vk::raii::Image image = makeImage(direct);
-  if (direct && !ctx.findMemoryType(image.getMemoryRequirements().memoryTypeBits, kHostMemory)) image = makeImage(direct = false);
-  const auto imageReq = image.getMemoryRequirements();
-  vk::raii::DeviceMemory imageMem(
-      dev, {imageReq.size, ctx.memoryType(imageReq.memoryTypeBits, direct ? kHostMemory : vk::MemoryPropertyFlagBits::eDeviceLocal)});
-  image.bindMemory(*imageMem, 0);
-  vk::raii::ImageView view(dev, vk::ImageViewCreateInfo({}, *image, vk::ImageViewType::e2D, format, {},
-                                                        {vk::ImageAspectFlagBits::eColor, 0, 1, 0, 1}));
-  const size_t texel = texelBytes(a.framebuffer);
-  Buffer* const staging = direct ? nullptr
-                                  : &atLeast(buffers_->pixels, ctx, texel * size_t(W) * size_t(H),
-                                             vk::BufferUsageFlagBits::eTransferSrc | vk::BufferUsageFlagBits::eTransferDst, true);
-  // Where pixel (x, y) of the framebuffer lies in host memory.
-  char* const base = static_cast<char*>(direct ? imageMem.mapMemory(0, VK_WHOLE_SIZE) : staging->mapped);
-  const vk::SubresourceLayout pixelLayout = direct ? image.getSubresourceLayout({vk::ImageAspectFlagBits::eColor, 0, 0})
-                                              : vk::SubresourceLayout(0, 0, texel * size_t(W));
-  auto texelAt = [&](int x, int y) { return base + pixelLayout.offset + size_t(y) * pixelLayout.rowPitch + texel * size_t(x); };
-  auto storedRow = [&](int y) { return camera.bottomLeftOrigin() ? H - 1 - y : y; };
-  for (int y = 0; y < H; ++y)
-    for (int x = 0; x < W; ++x)
-      writeTexel(a.framebuffer, texelAt(x, y), glm::vec4(glm::vec3(backgroundColor(spec.background, x, storedRow(y))), 1.0f));
+  gpu::Framebuffer fb(ctx, camera, formatOf(a.framebuffer), vk::ImageUsageFlagBits::eColorAttachment,
+                      vk::FormatFeatureFlagBits::eColorAttachmentBlend, access_, buffers_->pixels);
+  fb.writeBackground(spec.background);
   st.deviceBytes = tetBuf.size + orderBuf.size + tfBuf.size + psiBuf.size + vertBuf.size + linesBuf.size +
-                   indirectBuf.size + indexBuf.size + imageReq.size + (staging ? staging->size : 0);
+                   indirectBuf.size + indexBuf.size + fb.bytes();
 
   const SpecConstants sc{int32_t(a.integration), a.tf == TransferOrder::Pre, a.interp == Interpolation::Screen,
                          a.opacity == OpacityModel::Linear, int32_t(spec.optical_model.model),
@@ -714,7 +645,7 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   const auto& graphicsPipeline = pipes.graphics;
   const vk::ShaderStageFlags allStages = kAllStages;
   const vk::Rect2D scissor({0, 0}, {uint32_t(W), uint32_t(H)});
-  vk::raii::Framebuffer framebuffer(dev, vk::FramebufferCreateInfo({}, *renderPass, *view, uint32_t(W), uint32_t(H), 1));
+  vk::raii::Framebuffer framebuffer(dev, vk::FramebufferCreateInfo({}, *renderPass, *fb.view(), uint32_t(W), uint32_t(H), 1));
 
   // Descriptors: one set for all three stages.
   std::vector<vk::DescriptorPoolSize> poolSizes;
@@ -753,28 +684,11 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   vk::raii::QueryPool queryPool(dev, vk::QueryPoolCreateInfo({}, vk::QueryType::eTimestamp, queries));
   st.setupMs = msSince(t0);
 
-  const vk::ImageSubresourceRange range(vk::ImageAspectFlagBits::eColor, 0, 1, 0, 1);
-  const vk::BufferImageCopy copyRegion(0, 0, 0, {vk::ImageAspectFlagBits::eColor, 0, 0, 1}, {0, 0, 0},
-                                       vk::Extent3D(uint32_t(W), uint32_t(H), 1));
   const auto t1 = Clock::now();
   ctx.submitAndWait([&](const vk::raii::CommandBuffer& cb) {
     cb.resetQueryPool(*queryPool, 0, queries);
-    const auto attachmentAccess = vk::AccessFlagBits::eColorAttachmentRead | vk::AccessFlagBits::eColorAttachmentWrite;
-    if (direct) {
-      vk::ImageMemoryBarrier toColor(vk::AccessFlagBits::eHostWrite, attachmentAccess, vk::ImageLayout::ePreinitialized,
-                                     vk::ImageLayout::eColorAttachmentOptimal, VK_QUEUE_FAMILY_IGNORED, VK_QUEUE_FAMILY_IGNORED,
-                                     *image, range);
-      cb.pipelineBarrier(vk::PipelineStageFlagBits::eHost, vk::PipelineStageFlagBits::eColorAttachmentOutput, {}, {}, {}, toColor);
-    } else {
-      vk::ImageMemoryBarrier toDst({}, vk::AccessFlagBits::eTransferWrite, vk::ImageLayout::eUndefined,
-                                   vk::ImageLayout::eTransferDstOptimal, VK_QUEUE_FAMILY_IGNORED, VK_QUEUE_FAMILY_IGNORED, *image, range);
-      cb.pipelineBarrier(vk::PipelineStageFlagBits::eTopOfPipe, vk::PipelineStageFlagBits::eTransfer, {}, {}, {}, toDst);
-      cb.copyBufferToImage(*staging->buffer, *image, vk::ImageLayout::eTransferDstOptimal, copyRegion);
-      vk::ImageMemoryBarrier toColor(vk::AccessFlagBits::eTransferWrite, attachmentAccess, vk::ImageLayout::eTransferDstOptimal,
-                                     vk::ImageLayout::eColorAttachmentOptimal, VK_QUEUE_FAMILY_IGNORED, VK_QUEUE_FAMILY_IGNORED,
-                                     *image, range);
-      cb.pipelineBarrier(vk::PipelineStageFlagBits::eTransfer, vk::PipelineStageFlagBits::eColorAttachmentOutput, {}, {}, {}, toColor);
-    }
+    fb.recordUpload(cb, vk::ImageLayout::eColorAttachmentOptimal, vk::PipelineStageFlagBits::eColorAttachmentOutput,
+                    vk::AccessFlagBits::eColorAttachmentRead | vk::AccessFlagBits::eColorAttachmentWrite);
     for (uint32_t c = 0; c < chunks; ++c) {
       pc.counts.x = c * chunkTets;
       pc.counts.y = std::min(chunkTets, nDrawn - c * chunkTets);
@@ -809,21 +723,8 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
     }
     const uint32_t q = 4 * std::max(chunks, 1u);
     cb.writeTimestamp(vk::PipelineStageFlagBits::eTopOfPipe, *queryPool, q);
-    if (direct) {
-      // The host reads a linear image in the general layout.
-      vk::ImageMemoryBarrier toHost(vk::AccessFlagBits::eColorAttachmentWrite, vk::AccessFlagBits::eHostRead,
-                                    vk::ImageLayout::eColorAttachmentOptimal, vk::ImageLayout::eGeneral,
-                                    VK_QUEUE_FAMILY_IGNORED, VK_QUEUE_FAMILY_IGNORED, *image, range);
-      cb.pipelineBarrier(vk::PipelineStageFlagBits::eColorAttachmentOutput, vk::PipelineStageFlagBits::eHost, {}, {}, {}, toHost);
-    } else {
-      vk::ImageMemoryBarrier toSrc(vk::AccessFlagBits::eColorAttachmentWrite, vk::AccessFlagBits::eTransferRead,
-                                   vk::ImageLayout::eColorAttachmentOptimal, vk::ImageLayout::eTransferSrcOptimal,
-                                   VK_QUEUE_FAMILY_IGNORED, VK_QUEUE_FAMILY_IGNORED, *image, range);
-      cb.pipelineBarrier(vk::PipelineStageFlagBits::eColorAttachmentOutput, vk::PipelineStageFlagBits::eTransfer, {}, {}, {}, toSrc);
-      cb.copyImageToBuffer(*image, vk::ImageLayout::eTransferSrcOptimal, *staging->buffer, copyRegion);
-      vk::MemoryBarrier toHost(vk::AccessFlagBits::eTransferWrite, vk::AccessFlagBits::eHostRead);
-      cb.pipelineBarrier(vk::PipelineStageFlagBits::eTransfer, vk::PipelineStageFlagBits::eHost, {}, toHost, {}, {});
-    }
+    fb.recordDownload(cb, vk::ImageLayout::eColorAttachmentOptimal, vk::PipelineStageFlagBits::eColorAttachmentOutput,
+                      vk::AccessFlagBits::eColorAttachmentWrite);
     cb.writeTimestamp(vk::PipelineStageFlagBits::eTransfer, *queryPool, q + 1);
   });
   const double gpuMs = msSince(t1);
@@ -845,16 +746,7 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
 
   // Read back: alpha = 1 - transmittance; rows as the image origin says.
   const auto t2 = Clock::now();
-  result.image = ImageRGBA(W, H);
-  for (int y = 0; y < H; ++y)
-    for (int x = 0; x < W; ++x) {
-      const glm::vec4 c = readTexel(a.framebuffer, texelAt(x, y));
-      float* out = result.image.at(x, storedRow(y));
-      out[0] = c.r;
-      out[1] = c.g;
-      out[2] = c.b;
-      out[3] = 1.0f - c.a;
-    }
+  result.image = fb.readBack();
   st.readbackMs += msSince(t2);
   st.totalMs = msSince(start);
   return result;

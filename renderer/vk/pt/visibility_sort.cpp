@@ -1,4 +1,4 @@
-#include "vk/visibility_sort.h"
+#include "vk/pt/visibility_sort.h"
 
 #include <algorithm>
 #include <cstring>

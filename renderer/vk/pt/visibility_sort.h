@@ -17,7 +17,7 @@
 #include <glm/glm.hpp>
 
 #include "mesh/tet_mesh.h"
-#include "vk/approximations.h"
+#include "vk/pt/approximations.h"
 
 namespace vkvr::pt {
 

@@ -16,11 +16,14 @@
 #include "image/image.h"
 #include "mesh/tet_mesh.h"
 #include "spec/spec.h"
-#include "vk/approximations.h"
+#include "vk/framebuffer_access.h"
+#include "vk/pt/approximations.h"
+
+namespace vkvr::gpu {
+class Context;
+}
 
 namespace vkvr::pt {
-
-class Context;
 
 struct PtStats {
   int64_t tets = 0;             // tetrahedra submitted
@@ -38,11 +41,7 @@ struct PtResult {
   PtStats stats;
 };
 
-// How the host reaches the framebuffer: Auto writes the background into and
-// reads the picture from a linear, host-visible image where the device blends
-// into one (lavapipe does), else through a buffer and two copies; Staged always
-// takes the buffer (the portable path, kept testable).
-enum class FramebufferAccess { Auto, Staged };
+using gpu::FramebufferAccess;  // vk/framebuffer_access.h: how the host reaches the framebuffer
 
 class PtRenderer {
  public:
@@ -55,13 +54,13 @@ class PtRenderer {
   PtResult render(const Spec& spec, const std::vector<Volume>& volumes, const Approximations& settings);
 
   std::string deviceName() const;
-  const Context& context() const { return *context_; }
+  const gpu::Context& context() const { return *context_; }
   // The most transfer-function points the shaders take on this device (they
   // hold the table in a uniform buffer); render refuses more.
   size_t maxTransferFunctionPoints() const;
 
  private:
-  std::unique_ptr<Context> context_;
+  std::unique_ptr<gpu::Context> context_;
   FramebufferAccess access_;
   struct Pipelines;  // compiled once per distinct setting (shader compilation dominates small frames)
   std::vector<std::unique_ptr<Pipelines>> pipelines_;
