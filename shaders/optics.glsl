@@ -231,3 +231,17 @@ vec4 integratePiece(float L, float tauFront, float tauBack, vec3 cFront, vec3 cB
   float P = psi(a, b);
   return vec4(cFront * (1.0 - P) + cBack * (P - T), T);
 }
+
+// A homogeneous piece (tau and colour constant over its length L): the
+// closed form of integratePiece with equal ends, for the ray marcher's fixed
+// steps. 1 - T from oneMinusExp where the depth is small (nothing cancels).
+vec4 homogeneousPiece(float L, float tau, vec3 c, int model, int glow) {
+  float y = tau * L;
+  if (model == kEmissionOnly) return vec4(glow == kGlowWilliamsMax ? c * y : c * L, 1.0);
+  float absorbed = y <= kSmallDepth ? oneMinusExp(y) : 1.0 - exp(-y);  // 1 - T
+  if (model == kAbsorptionOnly) return vec4(0.0, 0.0, 0.0, 1.0 - absorbed);
+  // Williams-Max: int_0^L kappa tau e^{-tau x} dx = kappa (1 - T); g = c:
+  // c L (1 - T) / y, with (1 - T) / y -> 1 as y -> 0.
+  vec3 e = glow == kGlowWilliamsMax ? c * absorbed : c * (L * (y > 0.0 ? absorbed / y : 1.0));
+  return vec4(e, 1.0 - absorbed);
+}

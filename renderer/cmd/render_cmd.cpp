@@ -1,6 +1,6 @@
-// vkvr render SPEC -o OUT.exr [--method exact|pt] [--threads N]
+// vkvr render SPEC -o OUT.exr [--method exact|pt|raymarch] [--threads N]
 //                 [--width W --height H] [--png PREVIEW.png]
-//                 [--approx key=value,...] [--device SELECTOR]   (pt only)
+//                 [--approx key=value,...] [--device SELECTOR]   (pt, raymarch)
 // Renders a generation spec. The method comes from --method, else from the
 // spec's renderer.method; every method returns an image and its renderer
 // header, and the writing (EXR with the resolved spec, optional PNG) is shared.
@@ -21,13 +21,15 @@
 #include "util/error.h"
 #include "vk/pt/approximations.h"
 #include "vk/pt/pt_renderer.h"
+#include "vk/raymarch/approximations.h"
+#include "vk/raymarch/raymarch_renderer.h"
 
 namespace vkvr::cmd {
 namespace {
 
 struct RenderOptions {
   std::string spec, out, method, png;
-  std::string approx, device;  // pt: approximation overrides, Vulkan device
+  std::string approx, device;  // pt, raymarch: approximation overrides, Vulkan device
   int threads = 0;
   std::optional<int> width, height;
 };
@@ -69,12 +71,37 @@ Rendered renderPtMethod(const Spec& spec, const std::vector<Volume>& volumes, co
   return r;
 }
 
+Rendered renderRaymarchMethod(const Spec& spec, const std::vector<Volume>& volumes, const RenderOptions& o) {
+  const raymarch::Approximations settings = raymarch::parseApproximations(spec.renderer.approximations, o.spec);
+  raymarch::RaymarchRenderer renderer(o.device);
+  const raymarch::RaymarchResult result = renderer.render(spec, volumes, settings);
+  const raymarch::RaymarchStats& s = result.stats;
+  Rendered r;
+  r.image = result.image;
+  r.renderer = nlohmann::json::parse(raymarch::rendererAttribute(settings, renderer.deviceName(), VKVR_VERSION, s));
+  r.summary = std::to_string(s.lattice[0]) + " x " + std::to_string(s.lattice[1]) + " x " + std::to_string(s.lattice[2]) +
+              " lattice on " + renderer.deviceName() + ": " +
+              (settings.step == raymarch::Step::Cells ? std::to_string(s.cells) + " cell segments"
+                                                      : std::to_string(s.samples) + " samples") +
+              ", upload " + std::to_string(s.uploadMs) + " ms, march " + std::to_string(s.marchMs) + " ms, read-back " +
+              std::to_string(s.readbackMs) + " ms";
+  return r;
+}
+
+// Checks approximation settings with the parser of the method that takes them.
+void checkApproximations(const std::string& method, const std::map<std::string, std::string>& settings,
+                         const std::string& source) {
+  if (method == "raymarch") raymarch::parseApproximations(settings, source);
+  else pt::parseApproximations(settings, source);
+}
+
 // The one place that picks the renderer.
 Rendered renderWithMethod(const std::string& method, const Spec& spec, const std::vector<Volume>& volumes,
                           const RenderOptions& o) {
   if (method == "exact") return renderExactMethod(spec, volumes, o);
   if (method == "pt") return renderPtMethod(spec, volumes, o);
-  throw InputError(o.spec, "--method", "unknown or unavailable method '" + method + "' (expected exact or pt)");
+  if (method == "raymarch") return renderRaymarchMethod(spec, volumes, o);
+  throw InputError(o.spec, "--method", "unknown or unavailable method '" + method + "' (expected exact, pt or raymarch)");
 }
 
 void run(const RenderOptions& o) {
@@ -85,10 +112,11 @@ void run(const RenderOptions& o) {
     throw InputError("", "--width/--height", "more pixels than limits.max_pixels allows");
   spec.renderer.method = o.method.empty() ? spec.renderer.method : o.method;
   // --approx overrides the spec's settings key by key; the EXR's spec records the result.
-  const auto overrides = pt::splitApproximationList(o.approx);
-  pt::parseApproximations(overrides, "--approx");  // errors name the command line, not the spec
+  const auto overrides = spec.renderer.method == "raymarch" ? raymarch::splitApproximationList(o.approx)
+                                                            : pt::splitApproximationList(o.approx);
+  checkApproximations(spec.renderer.method, overrides, "--approx");  // errors name the command line, not the spec
   for (const auto& [key, value] : overrides) spec.renderer.approximations[key] = value;
-  if (spec.renderer.method == "pt") pt::parseApproximations(spec.renderer.approximations, o.spec);  // fail before loading
+  if (spec.renderer.method != "exact") checkApproximations(spec.renderer.method, spec.renderer.approximations, o.spec);  // fail before loading
   checkWritable(o.out);
   if (!o.png.empty()) checkWritable(o.png);
 
@@ -107,16 +135,18 @@ void registerRenderCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("render", "Render a generation spec to an EXR image");
   cmd->add_option("spec", o->spec, "Generation spec (JSON)")->required();
   cmd->add_option("-o,--output", o->out, "Output EXR (written atomically)")->required();
-  cmd->add_option("--method", o->method, "exact | pt (default: the spec's renderer.method)")
-      ->check(CLI::IsMember({"exact", "pt"}));
+  cmd->add_option("--method", o->method, "exact | pt | raymarch (default: the spec's renderer.method)")
+      ->check(CLI::IsMember({"exact", "pt", "raymarch"}));
   cmd->add_option("--threads", o->threads, "Worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--width", o->width, "Override image.width")->check(CLI::PositiveNumber);
   cmd->add_option("--height", o->height, "Override image.height")->check(CLI::PositiveNumber);
   cmd->add_option("--png", o->png, "Also write an 8-bit PNG preview (clamped; never compared)");
   cmd->add_option("--approx", o->approx,
                   "pt: approximation settings key=value,... (override the spec's renderer.approximations):\n" +
-                      pt::approximationHelp());
-  cmd->add_option("--device", o->device, "pt: Vulkan device (index or name substring; see vkvr devices)");
+                      pt::approximationHelp() +
+                      "raymarch: approximation settings key=value,... (override the spec's renderer.approximations):\n" +
+                      raymarch::approximationHelp());
+  cmd->add_option("--device", o->device, "pt, raymarch: Vulkan device (index or name substring; see vkvr devices)");
   cmd->callback([o] { run(*o); });
 }
 

@@ -502,7 +502,7 @@ ImageSpec readImage(const Context& ctx, const json& j, const std::string& ptr, c
 RendererSpec readRenderer(const Context& ctx, const json& j, const std::string& ptr) {
   SpecObject o(ctx, j, ptr, {"method", "approximations"});
   RendererSpec r;
-  if (const json* v = o.get("method")) r.method = readChoice(ctx, *v, o.at("method"), {"exact", "pt"});
+  if (const json* v = o.get("method")) r.method = readChoice(ctx, *v, o.at("method"), {"exact", "pt", "raymarch"});
   if (const json* v = o.get("approximations")) r.approximations = readStringMap(ctx, *v, o.at("approximations"));
   o.finish();
   return r;

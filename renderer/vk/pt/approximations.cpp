@@ -1,8 +1,5 @@
 #include "vk/pt/approximations.h"
 
-#include <charconv>
-#include <set>
-
 #include <nlohmann/json.hpp>
 
 #include "util/error.h"
@@ -26,46 +23,27 @@ const std::vector<ApproximationKey>& approximationKeys() {
 }
 
 std::string approximationHelp() {
-  std::string s;
-  for (const auto& k : approximationKeys()) s += "  " + k.key + "=" + k.values + "\n      " + k.meaning + "\n";
-  s += "  default: integration=exact,tf=post,interp=perspective,framebuffer=rgba32f,opacity=exp,sort=mpvonc\n";
-  return s;
+  return gpu::approximationHelp(approximationKeys(),
+                                "integration=exact,tf=post,interp=perspective,framebuffer=rgba32f,opacity=exp,sort=mpvonc");
 }
 
 namespace {
 
 [[noreturn]] void badValue(const std::string& source, const std::string& key, const std::string& value) {
-  for (const auto& k : approximationKeys())
-    if (k.key == key)
-      throw InputError(source, key, "unknown value '" + value + "'; expected one of " + k.values);
-  throw InputError(source, key, "unknown key");  // unreachable: keys are checked first
+  gpu::badValue(approximationKeys(), source, key, value);
 }
 
 // "psi:64" -> 64; N must be an integer in [2, max] (psi: 4096; preint: 128,
 // its N^3 table of four floats is then 32 MiB).
 int tableSize(const std::string& source, const std::string& value, size_t colon, int max) {
-  const std::string n = value.substr(colon + 1);
-  int v = 0;
-  const auto [p, ec] = std::from_chars(n.data(), n.data() + n.size(), v);
-  if (ec != std::errc() || p != n.data() + n.size() || v < 2 || v > max)
-    throw InputError(source, "integration",
-                     "table size in '" + value + "' must be an integer from 2 to " + std::to_string(max));
-  return v;
+  return gpu::integerSetting(source, "integration", value, value.substr(colon + 1), 2, max, "table size");
 }
 
 }  // namespace
 
 Approximations parseApproximations(const std::map<std::string, std::string>& settings,
                                    const std::string& source) {
-  std::set<std::string> known;
-  for (const auto& k : approximationKeys()) known.insert(k.key);
-  for (const auto& [key, value] : settings) {
-    if (!known.count(key)) {
-      std::string list;
-      for (const auto& k : approximationKeys()) list += (list.empty() ? "" : ", ") + k.key;
-      throw InputError(source, key, "unknown approximation key; valid keys: " + list);
-    }
-  }
+  gpu::checkKeys(settings, approximationKeys(), source);
 
   Approximations a;
   if (auto it = settings.find("preset"); it != settings.end()) {
@@ -117,26 +95,7 @@ Approximations parseApproximations(const std::map<std::string, std::string>& set
 }
 
 std::map<std::string, std::string> splitApproximationList(const std::string& list) {
-  std::map<std::string, std::string> out;
-  size_t start = 0;
-  while (start <= list.size()) {
-    const size_t end = std::min(list.find(',', start), list.size());
-    const std::string item = list.substr(start, end - start);
-    if (!item.empty()) {
-      const size_t eq = item.find('=');
-      if (eq == std::string::npos || eq == 0)
-        throw InputError("--approx", item, "expected key=value (valid keys: " + [] {
-          std::string l;
-          for (const auto& k : approximationKeys()) l += (l.empty() ? "" : ", ") + k.key;
-          return l;
-        }() + ")");
-      const std::string key = item.substr(0, eq);
-      if (!out.emplace(key, item.substr(eq + 1)).second)
-        throw InputError("--approx", key, "key given twice");
-    }
-    start = end + 1;
-  }
-  return out;
+  return gpu::splitApproximationList(list, approximationKeys());
 }
 
 nlohmann::json toJson(const Approximations& a) {

@@ -10,6 +10,8 @@
 
 #include <nlohmann/json_fwd.hpp>
 
+#include "vk/approximation_keys.h"
+
 namespace vkvr::pt {
 
 enum class Integration { Exact, Psi, PreIntegrated, Average, Gouraud };
@@ -32,12 +34,7 @@ struct Approximations {
   bool quantizeVertexColors = false;
 };
 
-// One key and the values it accepts, for --help and error messages.
-struct ApproximationKey {
-  std::string key;
-  std::string values;  // e.g. "exact|psi:N|preint:N|average|gouraud"
-  std::string meaning;
-};
+using gpu::ApproximationKey;  // vk/approximation_keys.h
 const std::vector<ApproximationKey>& approximationKeys();
 std::string approximationHelp();  // one line per key
 

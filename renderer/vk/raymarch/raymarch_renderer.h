@@ -1,0 +1,78 @@
+// The Vulkan ray marcher for regular and rectilinear grids (headless; a
+// compute shader, shaders/raymarch.comp). Named stages: upload (the lattice's
+// scalar into a 3-D image in the chosen storage precision, kept for the next
+// frame while the data are the same; the transfer function, the jitter tile,
+// the pre-integration table), march (one invocation per pixel, front to back
+// over the background), read-back (vk/framebuffer.h, as the PT renderer).
+// step=cells integrates every cell exactly; the other settings are the
+// sampling approximations of fixed-step marchers (docs/raymarch.md).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "image/image.h"
+#include "mesh/tet_mesh.h"
+#include "spec/spec.h"
+#include "vk/framebuffer_access.h"
+#include "vk/raymarch/approximations.h"
+
+namespace vkvr::gpu {
+class Context;
+}
+
+namespace vkvr::raymarch {
+
+struct RaymarchStats {
+  int64_t samples = 0;         // fixed steps: samples taken, over all rays
+  int64_t cells = 0;           // step=cells: cell segments integrated
+  int64_t rays = 0;            // pixels
+  std::array<int, 3> lattice{0, 0, 0};
+  double stepLength = 0;       // fixed steps: the step in world units
+  double voxel = 0;            // the lattice's smallest cell edge in world units ("vox")
+  double opacityUnit = 1;      // u of the opacity model: 1 / max extinction
+  VolumeFormat volume = VolumeFormat::R32f;  // the 3-D image's precision, as used
+  int transferPoints = 0;      // points of the transfer function the shader reads
+  bool volumeUploaded = false; // false: the 3-D image of the previous frame served
+  double uploadMs = 0, marchMs = 0, readbackMs = 0, setupMs = 0, totalMs = 0;
+  uint64_t deviceBytes = 0;    // images and buffers the frame used
+};
+
+struct RaymarchResult {
+  ImageRGBA image;
+  RaymarchStats stats;
+};
+
+class RaymarchRenderer {
+ public:
+  // device: as gpu::Context ("" = first usable, an index, or a name substring).
+  explicit RaymarchRenderer(const std::string& device = "", gpu::FramebufferAccess access = gpu::FramebufferAccess::Auto);
+  ~RaymarchRenderer();
+
+  // Renders the spec's one trilinear volume with the given settings. Throws
+  // InputError for what this renderer cannot draw, naming the spec key.
+  RaymarchResult render(const Spec& spec, const std::vector<Volume>& volumes, const Approximations& settings);
+
+  std::string deviceName() const;
+  const gpu::Context& context() const { return *context_; }
+
+ private:
+  std::unique_ptr<gpu::Context> context_;
+  gpu::FramebufferAccess access_;
+  struct Pipeline;  // compiled once per distinct setting
+  std::vector<std::unique_ptr<Pipeline>> pipelines_;
+  struct Resources;  // samplers, the 3-D image and buffers kept from frame to frame
+  std::unique_ptr<Resources> resources_;
+  const Pipeline& pipelineFor(const void* specConstants, size_t size);
+};
+
+// The kRendererAttribute JSON: method raymarch, every setting, what they
+// resolved to (step in world units, opacity unit, storage), device, version
+// and the frame's counts.
+std::string rendererAttribute(const Approximations& settings, const std::string& device, const std::string& version,
+                              const RaymarchStats& stats);
+
+}  // namespace vkvr::raymarch

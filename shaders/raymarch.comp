@@ -1,0 +1,273 @@
+#version 450
+// The ray marcher (renderer/vk/raymarch): one invocation per pixel casts the
+// spec's ray (camera conventions of renderer/camera) through a regular or
+// rectilinear lattice held in a 3-D image and composites front to back over
+// the background already in the framebuffer. The march runs in the lattice's
+// space S: index space for a regular grid (samples at integer points), lattice
+// coordinates for a rectilinear one (cells bounded by coordTexels); the ray
+// parameter t is world distance from the ray's origin, so steps and segment
+// lengths are world lengths whatever the lattice's spacing and placement.
+//   step=cells: the cells along the ray (3-D DDA), each integrated exactly
+//   (trilinear_cell.glsl). step=D: fixed steps, each a homogeneous piece
+//   (riemann, trapezoid) or a pre-integrated one (preint:N).
+// The framebuffer texel is (light reaching the eye, transmittance).
+#extension GL_GOOGLE_include_directive : require
+
+layout(local_size_x = 8, local_size_y = 8) in;
+
+layout(constant_id = 0) const bool kCells = true;          // step=cells, else fixed steps
+layout(constant_id = 1) const bool kViewPlanes = false;    // origin=view_planes
+layout(constant_id = 2) const bool kJitter = false;        // jitter=white|blue
+layout(constant_id = 3) const int kIntegration = 0;        // 0 riemann, 1 trapezoid, 2 preint
+layout(constant_id = 4) const bool kOpacityLinear = false; // opacity=linear
+layout(constant_id = 5) const bool kCorrection = true;     // correction=on
+layout(constant_id = 6) const int kFilter = 0;             // 0 trilinear, 1 hardware, 2 nearest
+layout(constant_id = 7) const bool kRectilinear = false;
+layout(constant_id = 8) const bool kPerspective = false;
+layout(constant_id = 9) const int kModel = 0;              // optics.glsl's kAbsorptionEmission, ...
+layout(constant_id = 10) const int kGlow = 0;
+layout(constant_id = 11) const bool kUniformTable = false; // tf_table=N
+layout(constant_id = 12) const bool kEarlyTermination = false;
+
+const int kRiemann = 0, kTrapezoid = 1, kPreIntegrated = 2;
+const int kTrilinear = 0, kHardware = 1, kNearest = 2;
+
+layout(binding = 0) uniform sampler3D volume;  // the scalar, decoded s = decode.x + decode.y * texel
+layout(binding = 1, rgba32f) uniform image2D framebuffer;
+layout(binding = 2) uniform samplerBuffer transferTexels;  // raymarch_tf.glsl
+layout(binding = 3) uniform samplerBuffer jitterTexels;    // the N x N tile, row by row, offsets in [0, 1)
+layout(binding = 4) uniform samplerBuffer coordTexels;     // rectilinear: each axis's coordinates
+layout(std140, binding = 5) uniform Frame {
+  vec4 eye;          // the eye in S
+  vec4 camU, camV, camW;  // the camera's world basis u, v, w mapped into S (linear part)
+  vec4 window;       // left, right, bottom, top on the view plane
+  vec4 viewport;     // W, H, and the sample point's offset in the pixel (x, y)
+  vec4 depthRange;   // near, far, view_plane_distance
+  vec4 boxLo, boxHi; // the lattice's extent in S
+  ivec4 dims;        // samples per axis; w: transfer-function points
+  ivec4 coordStart;  // rectilinear: where each axis starts in coordTexels; w: the jitter tile's N
+  vec4 decode;       // s = x + y * texel; z, w: kUniformTable's first point and spacing
+  vec4 march;        // x: step (along the ray, or between view planes); y: opacity unit u; z: early termination A; w: preint table's step length
+  vec4 empty;        // x: the table is zero (no extinction, no glow) for s <= x, y: and for s >= y
+  vec4 preint;       // sMin, sMax, N of the pre-integration table
+} frame;
+layout(std430, binding = 6) buffer Counters { uint samples; uint cells; } counters;
+layout(binding = 7) uniform samplerBuffer preintTexels;    // N x N (emitted rgb, transmittance), front fastest
+
+#include "optics.glsl"
+#include "raymarch_tf.glsl"
+#include "trilinear_cell.glsl"
+
+// --- the lattice -----------------------------------------------------------
+
+float boundary(int axis, int i) {
+  return kRectilinear ? texelFetch(coordTexels, frame.coordStart[axis] + i).x : float(i);
+}
+
+// The cell of S-coordinate x along an axis: the last boundary <= x, within [0, n - 2].
+int cellOf(int axis, float x) {
+  int n = frame.dims[axis];
+  if (!kRectilinear) return clamp(int(floor(x)), 0, n - 2);
+  int lo = 0, hi = n - 2;
+  while (lo < hi) {
+    int mid = (lo + hi + 1) / 2;
+    if (boundary(axis, mid) <= x) lo = mid;
+    else hi = mid - 1;
+  }
+  return lo;
+}
+
+float decoded(float texel) { return frame.decode.x + frame.decode.y * texel; }
+float sampleAt(ivec3 i) { return decoded(texelFetch(volume, i, 0).r); }
+
+// The index-space position of S-point p (equal for a regular lattice; per
+// axis through the coordinates for a rectilinear one), clamped to the lattice.
+vec3 indexOf(vec3 p) {
+  vec3 f;
+  for (int a = 0; a < 3; ++a) {
+    int n = frame.dims[a];
+    float x = clamp(p[a], frame.boxLo[a], frame.boxHi[a]);
+    if (kRectilinear) {
+      int i = cellOf(a, x);
+      float b0 = boundary(a, i), b1 = boundary(a, i + 1);
+      f[a] = float(i) + (x - b0) / (b1 - b0);
+    } else {
+      f[a] = x;
+    }
+  }
+  return f;
+}
+
+// The scalar at S-point p, as filter says.
+float fieldAt(vec3 p) {
+  vec3 f = indexOf(p);
+  if (kFilter == kHardware) return decoded(texture(volume, (f + 0.5) / vec3(frame.dims.xyz)).r);
+  if (kFilter == kNearest) return sampleAt(ivec3(floor(f + 0.5)));
+  ivec3 i = min(ivec3(floor(f)), frame.dims.xyz - 2);
+  vec3 w = f - vec3(i);
+  float c00 = mix(sampleAt(i), sampleAt(i + ivec3(1, 0, 0)), w.x);
+  float c10 = mix(sampleAt(i + ivec3(0, 1, 0)), sampleAt(i + ivec3(1, 1, 0)), w.x);
+  float c01 = mix(sampleAt(i + ivec3(0, 0, 1)), sampleAt(i + ivec3(1, 0, 1)), w.x);
+  float c11 = mix(sampleAt(i + ivec3(0, 1, 1)), sampleAt(i + ivec3(1, 1, 1)), w.x);
+  return mix(mix(c00, c10, w.y), mix(c01, c11, w.y), w.z);
+}
+
+// --- fixed steps -----------------------------------------------------------
+
+// -ln(1 - a) for an opacity a < 1, by its series where 1 - a would round.
+float depthOfOpacity(float a) {
+  if (a < 0.01) return a * (1.0 + a * (0.5 + a * (1.0 / 3.0 + a * 0.25)));
+  return -log(1.0 - a);
+}
+
+// The optical depth a step of length dRay is given: the opacity model's
+// opacity for the unit u, alpha_u = 1 - exp(-tau u) or min(tau u, 1),
+// corrected for the step, 1 - (1 - alpha_u)^(dRay / u), or left as it is.
+float stepDepth(float tau, float dRay) {
+  float u = frame.march.y;
+  if (kOpacityLinear) {
+    float a = tau * u;
+    if (a >= 1.0) return 1e30;
+    float d = depthOfOpacity(a);
+    return kCorrection ? d * dRay / u : d;
+  }
+  return tau * (kCorrection ? dRay : u);
+}
+
+// A fixed step's (emitted, transmittance) from the scalars at its front and
+// back end (riemann takes the back end's sample alone).
+vec4 stepLight(float sFront, float sBack, float dRay) {
+  if (kIntegration == kPreIntegrated) {
+    float n1 = frame.preint.z - 1.0;
+    vec2 g = clamp((vec2(sFront, sBack) - frame.preint.x) / (frame.preint.y - frame.preint.x), 0.0, 1.0) * n1;
+    vec2 i0 = min(floor(g), vec2(n1 - 1.0));
+    vec2 f = g - i0;
+    int n = int(frame.preint.z), x = int(i0.x), y = int(i0.y);
+    vec4 e = mix(mix(texelFetch(preintTexels, y * n + x), texelFetch(preintTexels, y * n + x + 1), f.x),
+                 mix(texelFetch(preintTexels, (y + 1) * n + x), texelFetch(preintTexels, (y + 1) * n + x + 1), f.x), f.y);
+    // The table holds steps of length march.w; another length scales the
+    // transmittance by the power and the emission in proportion to the opacity.
+    float r = kCorrection ? dRay / frame.march.w : 1.0;
+    if (r != 1.0) {
+      float t = pow(max(e.w, 0.0), r);
+      e.rgb *= 1.0 - e.w > 1e-6 ? (1.0 - t) / (1.0 - e.w) : r;
+      e.w = t;
+    }
+    return e;
+  }
+  vec4 b = tfEvaluate(sBack);
+  vec3 c = b.rgb;
+  float tau = b.w;
+  if (kIntegration == kTrapezoid) {
+    vec4 a = tfEvaluate(sFront);
+    tau = 0.5 * (a.w + b.w);
+    // Williams-Max glow kappa tau averages: the colour is the tau-weighted mean.
+    c = kGlow == kGlowWilliamsMax && a.w + b.w > 0.0 ? (a.rgb * a.w + b.rgb * b.w) / (a.w + b.w) : 0.5 * (a.rgb + b.rgb);
+  }
+  return homogeneousPiece(dRay, stepDepth(tau, dRay) / dRay, c, kModel, kGlow);
+}
+
+// --- the ray ---------------------------------------------------------------
+
+void main() {
+  ivec2 pixel = ivec2(gl_GlobalInvocationID.xy);
+  if (pixel.x >= int(frame.viewport.x) || pixel.y >= int(frame.viewport.y)) return;
+  gTfCount = frame.dims.w;
+  gTfMin = frame.decode.z;
+  gTfStep = frame.decode.w;
+
+  // The ray through the pixel's sample point (Camera::rayThrough), in S.
+  vec2 px = vec2(pixel) + frame.viewport.zw;
+  float wx = frame.window.x + px.x * (frame.window.y - frame.window.x) / frame.viewport.x;
+  float wy = frame.window.w - px.y * (frame.window.w - frame.window.z) / frame.viewport.y;
+  vec3 origin, dir;
+  float depthPerT;
+  if (kPerspective) {
+    float d = frame.depthRange.z;
+    float len = sqrt(wx * wx + wy * wy + d * d);
+    origin = frame.eye.xyz;
+    dir = (wx * frame.camU.xyz + wy * frame.camV.xyz - d * frame.camW.xyz) / len;
+    depthPerT = d / len;
+  } else {
+    origin = frame.eye.xyz + wx * frame.camU.xyz + wy * frame.camV.xyz;
+    dir = -frame.camW.xyz;
+    depthPerT = 1.0;
+  }
+  float t0 = frame.depthRange.x / depthPerT, t1 = frame.depthRange.y / depthPerT;
+  for (int a = 0; a < 3; ++a) {  // the lattice's box (slabs)
+    if (dir[a] != 0.0) {
+      float ta = (frame.boxLo[a] - origin[a]) / dir[a], tb = (frame.boxHi[a] - origin[a]) / dir[a];
+      t0 = max(t0, min(ta, tb));
+      t1 = min(t1, max(ta, tb));
+    } else if (origin[a] < frame.boxLo[a] || origin[a] > frame.boxHi[a]) {
+      t1 = -1.0;
+    }
+  }
+
+  vec4 texel = imageLoad(framebuffer, pixel);  // the background, transmittance 1
+  vec3 C = vec3(0.0);
+  float T = 1.0;
+  float A = frame.march.z;
+  uint taken = 0u;
+  if (t1 > t0 && kCells) {
+    ivec3 cell;
+    vec3 tNext;
+    ivec3 stepDir;
+    vec3 p0 = origin + t0 * dir;
+    for (int a = 0; a < 3; ++a) {
+      cell[a] = cellOf(a, p0[a]);
+      stepDir[a] = dir[a] > 0.0 ? 1 : -1;
+      tNext[a] = dir[a] != 0.0 ? (boundary(a, cell[a] + (dir[a] > 0.0 ? 1 : 0)) - origin[a]) / dir[a] : 1e30;
+    }
+    float t = t0;
+    while (t < t1) {
+      float tn = min(tNext.x, min(tNext.y, tNext.z));
+      float te = min(tn, t1);
+      if (te > t) {
+        vec3 lo = vec3(boundary(0, cell.x), boundary(1, cell.y), boundary(2, cell.z));
+        vec3 size = vec3(boundary(0, cell.x + 1), boundary(1, cell.y + 1), boundary(2, cell.z + 1)) - lo;
+        vec3 a = clamp((origin + t * dir - lo) / size, 0.0, 1.0);
+        vec3 b = clamp((origin + te * dir - lo) / size, 0.0, 1.0);
+        float v[8];
+        float vMin = 1e30, vMax = -1e30;
+        for (int k = 0; k < 8; ++k) {
+          v[k] = sampleAt(cell + ivec3(k & 1, (k >> 1) & 1, k >> 2));
+          vMin = min(vMin, v[k]);
+          vMax = max(vMax, v[k]);
+        }
+        // Empty space: the table gives nothing anywhere in the cell's range.
+        if (!(vMax <= frame.empty.x || vMin >= frame.empty.y)) integrateCell(v, a, b - a, te - t, kModel, kGlow, C, T);
+        ++taken;
+        if (kEarlyTermination && 1.0 - T > A) break;
+      }
+      if (tn >= t1) break;
+      int axis = tNext.x == tn ? 0 : tNext.y == tn ? 1 : 2;
+      cell[axis] += stepDir[axis];
+      if (cell[axis] < 0 || cell[axis] > frame.dims[axis] - 2) break;
+      tNext[axis] = (boundary(axis, cell[axis] + (stepDir[axis] > 0 ? 1 : 0)) - origin[axis]) / dir[axis];
+      t = te;
+    }
+    atomicAdd(counters.cells, taken);
+  } else if (t1 > t0) {
+    // The first sample one step (or the pixel's jitter offset) past the entry,
+    // or on the first view plane (depth (m + jitter) step) at or past it.
+    float jitter = kJitter ? texelFetch(jitterTexels, (pixel.y % frame.coordStart.w) * frame.coordStart.w +
+                                                           pixel.x % frame.coordStart.w).x
+                           : (kViewPlanes ? 0.0 : 1.0);
+    float step = frame.march.x;
+    float dRay = kViewPlanes ? step / depthPerT : step;
+    float t = kViewPlanes ? (ceil(t0 * depthPerT / step - jitter) + jitter) * dRay : t0 + jitter * dRay;
+    float sFront = kIntegration == kRiemann ? 0.0 : fieldAt(origin + max(t - dRay, t0) * dir);
+    for (; t <= t1; t += dRay) {
+      float s = fieldAt(origin + t * dir);
+      vec4 light = stepLight(sFront, s, dRay);
+      C += T * light.rgb;
+      T *= light.w;
+      sFront = s;
+      ++taken;
+      if (kEarlyTermination && 1.0 - T > A) break;
+    }
+    atomicAdd(counters.samples, taken);
+  }
+  imageStore(framebuffer, pixel, vec4(C + T * texel.rgb, T));
+}
