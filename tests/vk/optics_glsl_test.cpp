@@ -2,13 +2,19 @@
 // renderer/optics/optics.cpp (double): the segment integral and Psi agree on
 // a grid of segment parameters spanning thin to opaque pieces, rising,
 // falling and constant extinction, for every optical model and glow the PT
-// renderer draws, plus Wilhelms-Van Gelder pieces at the GLSL regime boundaries.
+// renderer draws, plus Wilhelms-Van Gelder pieces at the GLSL regime boundaries;
+// the ray marcher's homogeneous steps and its exact per-cell integral
+// (shaders/trilinear_cell.glsl, through shaders/trilinear_probe.comp).
+#include <array>
 #include <cmath>
 #include <cstring>
+#include <random>
+#include <span>
 
 #include <gtest/gtest.h>
 
 #include "optics/optics.h"
+#include "transfer/transfer_function.h"
 #include "pt_test_scenes.h"
 #include "spirv.h"
 #include "vk/context.h"
@@ -26,44 +32,62 @@ struct Case {
   Glow glow;
 };
 
-// Runs optics_probe.comp over the cases: per case (emitted, transmittance) and psi.
-std::vector<glm::vec4> runProbe(const gpu::Context& ctx, const std::vector<Case>& cases) {
+// Runs a probe shader once per input element: binding 0 the inputs, 1 the
+// outputs (outPer vec4 per input), 2 (where given) a uniform texel buffer of
+// vec4; push constants: the count, then `extra`.
+template <class In>
+std::vector<glm::vec4> runShader(const gpu::Context& ctx, std::span<const uint32_t> spirv, const std::vector<In>& in,
+                                 size_t outPer, const std::vector<glm::vec4>& texels = {}, int32_t extra = 0) {
   const vk::raii::Device& dev = ctx.device();
-  std::vector<Probe> in;
-  for (const Case& c : cases)
-    in.push_back({glm::vec4(float(c.piece.length), float(c.piece.tauFront), float(c.piece.tauBack), float(int(c.model))),
-                  glm::vec4(glm::vec3(c.piece.colorFront), float(int(c.glow))), glm::vec4(glm::vec3(c.piece.colorBack), 0)});
-  gpu::Buffer inBuf(ctx, sizeof(Probe) * in.size(), vk::BufferUsageFlagBits::eStorageBuffer, true);
-  std::memcpy(inBuf.mapped, in.data(), sizeof(Probe) * in.size());
-  gpu::Buffer outBuf(ctx, 2 * sizeof(glm::vec4) * in.size(), vk::BufferUsageFlagBits::eStorageBuffer, true);
+  gpu::Buffer inBuf(ctx, sizeof(In) * in.size(), vk::BufferUsageFlagBits::eStorageBuffer, true);
+  std::memcpy(inBuf.mapped, in.data(), sizeof(In) * in.size());
+  gpu::Buffer outBuf(ctx, outPer * sizeof(glm::vec4) * in.size(), vk::BufferUsageFlagBits::eStorageBuffer, true);
+  gpu::Buffer texelBuf(ctx, sizeof(glm::vec4) * std::max<size_t>(texels.size(), 1), vk::BufferUsageFlagBits::eUniformTexelBuffer, true);
+  if (!texels.empty()) std::memcpy(texelBuf.mapped, texels.data(), sizeof(glm::vec4) * texels.size());
+  const bool withTexels = !texels.empty();
 
   std::vector<vk::DescriptorSetLayoutBinding> bindings = {
       {0, vk::DescriptorType::eStorageBuffer, 1, vk::ShaderStageFlagBits::eCompute},
       {1, vk::DescriptorType::eStorageBuffer, 1, vk::ShaderStageFlagBits::eCompute}};
+  if (withTexels) bindings.emplace_back(2, vk::DescriptorType::eUniformTexelBuffer, 1, vk::ShaderStageFlagBits::eCompute);
   vk::raii::DescriptorSetLayout setLayout(dev, vk::DescriptorSetLayoutCreateInfo({}, bindings));
-  vk::DescriptorPoolSize poolSize(vk::DescriptorType::eStorageBuffer, 2);
-  vk::raii::DescriptorPool pool(dev, vk::DescriptorPoolCreateInfo(vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet, 1, poolSize));
+  const vk::DescriptorPoolSize poolSizes[2] = {{vk::DescriptorType::eStorageBuffer, 2}, {vk::DescriptorType::eUniformTexelBuffer, 1}};
+  vk::raii::DescriptorPool pool(dev, vk::DescriptorPoolCreateInfo(vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet, 1, poolSizes));
   vk::raii::DescriptorSets sets(dev, vk::DescriptorSetAllocateInfo(*pool, *setLayout));
   vk::DescriptorBufferInfo i0(*inBuf.buffer, 0, VK_WHOLE_SIZE), i1(*outBuf.buffer, 0, VK_WHOLE_SIZE);
-  dev.updateDescriptorSets({vk::WriteDescriptorSet(*sets[0], 0, 0, vk::DescriptorType::eStorageBuffer, nullptr, i0),
-                            vk::WriteDescriptorSet(*sets[0], 1, 0, vk::DescriptorType::eStorageBuffer, nullptr, i1)},
-                           {});
-  vk::PushConstantRange range(vk::ShaderStageFlagBits::eCompute, 0, 4);
+  const vk::raii::BufferView texelView(dev, vk::BufferViewCreateInfo({}, *texelBuf.buffer, vk::Format::eR32G32B32A32Sfloat, 0, VK_WHOLE_SIZE));
+  const vk::BufferView texelHandle = *texelView;
+  std::vector<vk::WriteDescriptorSet> writes = {
+      vk::WriteDescriptorSet(*sets[0], 0, 0, vk::DescriptorType::eStorageBuffer, nullptr, i0),
+      vk::WriteDescriptorSet(*sets[0], 1, 0, vk::DescriptorType::eStorageBuffer, nullptr, i1)};
+  if (withTexels) writes.emplace_back(*sets[0], 2, 0, 1, vk::DescriptorType::eUniformTexelBuffer, nullptr, nullptr, &texelHandle);
+  dev.updateDescriptorSets(writes, {});
+  vk::PushConstantRange range(vk::ShaderStageFlagBits::eCompute, 0, 8);
   vk::raii::PipelineLayout layout(dev, vk::PipelineLayoutCreateInfo({}, *setLayout, range));
-  vk::raii::ShaderModule module = gpu::shaderModule(ctx, spirv::koptics_probe_comp);
+  vk::raii::ShaderModule module = gpu::shaderModule(ctx, spirv);
   vk::raii::Pipeline pipeline(dev, nullptr,
                               vk::ComputePipelineCreateInfo({}, {{}, vk::ShaderStageFlagBits::eCompute, *module, "main"}, *layout));
   const uint32_t n = uint32_t(in.size());
+  const std::array<int32_t, 2> counts = {int32_t(n), extra};
   ctx.submitAndWait([&](const vk::raii::CommandBuffer& cb) {
     cb.bindPipeline(vk::PipelineBindPoint::eCompute, *pipeline);
     cb.bindDescriptorSets(vk::PipelineBindPoint::eCompute, *layout, 0, {*sets[0]}, {});
-    cb.pushConstants<uint32_t>(*layout, vk::ShaderStageFlagBits::eCompute, 0, n);
+    cb.pushConstants<std::array<int32_t, 2>>(*layout, vk::ShaderStageFlagBits::eCompute, 0, counts);
     cb.dispatch((n + 63) / 64, 1, 1);
     vk::MemoryBarrier toHost(vk::AccessFlagBits::eShaderWrite, vk::AccessFlagBits::eHostRead);
     cb.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader, vk::PipelineStageFlagBits::eHost, {}, toHost, {}, {});
   });
   const auto* out = outBuf.data<glm::vec4>();
-  return std::vector<glm::vec4>(out, out + 2 * n);
+  return std::vector<glm::vec4>(out, out + outPer * n);
+}
+
+// Runs optics_probe.comp over the cases: per case (emitted, transmittance) and psi.
+std::vector<glm::vec4> runProbe(const gpu::Context& ctx, const std::vector<Case>& cases) {
+  std::vector<Probe> in;
+  for (const Case& c : cases)
+    in.push_back({glm::vec4(float(c.piece.length), float(c.piece.tauFront), float(c.piece.tauBack), float(int(c.model))),
+                  glm::vec4(glm::vec3(c.piece.colorFront), float(int(c.glow))), glm::vec4(glm::vec3(c.piece.colorBack), 0)});
+  return runShader(ctx, spirv::koptics_probe_comp, in, 2);
 }
 
 TEST(OpticsGlsl, SegmentIntegralAndPsiAgreeWithTheCppOptics) {
@@ -146,6 +170,147 @@ TEST(OpticsGlsl, SegmentIntegralAndPsiAgreeWithTheCppOptics) {
   std::printf("GLSL vs C++ optics over %zu pieces: worst emitted error %.3g (relative to 1+|E|), worst psi error %.3g; "
               "thin absorption-emission pieces: emitted %.3g relative to E\n",
               cases.size(), worstLight, worstPsi, worstThin);
+}
+
+// trilinear_probe.comp's Probe: one cell segment and one homogeneous piece.
+struct CellProbe {
+  glm::vec4 corners0, corners1, entry, span, glow, color;
+};
+
+// The cell's segment by brute force: `steps` midpoint pieces, each
+// homogeneous at the trilinear interpolant with the table evaluated
+// pointwise, composited front to back.
+PieceLight bruteForceCell(const std::array<double, 8>& v, const glm::dvec3& entry, const glm::dvec3& exit, double L,
+                          const TransferFunction& tf, OpticalModel model, Glow glow, int steps) {
+  PieceLight total;
+  const double h = L / steps;
+  for (int k = 0; k < steps; ++k) {
+    const glm::dvec3 u = glm::mix(entry, exit, (k + 0.5) / steps);
+    double s = 0;
+    for (int c = 0; c < 8; ++c)
+      s += v[size_t(c)] * (c & 1 ? u.x : 1 - u.x) * (c & 2 ? u.y : 1 - u.y) * (c & 4 ? u.z : 1 - u.z);
+    const TransferSample t = tf.evaluate(s);
+    const double tau = model == OpticalModel::EmissionOnly ? 0.0 : t.extinction;
+    const double T = std::exp(-tau * h), weight = tau * h > 1e-9 ? (1 - T) / tau : h;
+    const glm::dvec3 g = glow == Glow::WilliamsMax ? t.color * t.extinction : t.color;
+    if (model != OpticalModel::AbsorptionOnly) total.emitted += total.transmittance * g * weight;
+    total.transmittance *= T;
+  }
+  return total;
+}
+
+// The ray marcher's homogeneous steps (optics.glsl homogeneousPiece) are
+// integratePiece with equal ends.
+TEST(OpticsGlsl, HomogeneousPieceIsIntegratePieceWithEqualEnds) {
+  VKVR_REQUIRE_VULKAN();
+  std::vector<CellProbe> in;
+  std::vector<std::tuple<RayPiece, OpticalModel, Glow>> cases;
+  for (int m = 0; m < 5; ++m) {
+    const OpticalModel model = m < 2 ? OpticalModel::AbsorptionEmission : m < 4 ? OpticalModel::EmissionOnly : OpticalModel::AbsorptionOnly;
+    const Glow glow = m % 2 ? Glow::WilhelmsVanGelder : Glow::WilliamsMax;
+    for (double L : {1e-3, 0.05, 0.5, 1.0, 4.0})
+      for (double tau : {0.0, 0.01, 0.2, 0.99, 1.01, 3.0, 12.0, 60.0}) {
+        RayPiece p;
+        p.length = L;
+        p.tauFront = p.tauBack = tau;
+        p.colorFront = p.colorBack = {0.9, 0.4, 0.05};
+        cases.emplace_back(p, model, glow);
+        CellProbe probe{};
+        probe.span.w = float(int(model));
+        probe.glow = glm::vec4(float(int(glow)), float(L), float(tau), 0);
+        probe.color = glm::vec4(glm::vec3(p.colorFront), 0);
+        probe.entry.w = 0;  // an empty cell segment
+        in.push_back(probe);
+      }
+  }
+  const std::vector<glm::vec4> tf = {glm::vec4(0, 0, 0, 0), glm::vec4(0, 0, 0, 0)};  // one point, s = 0
+  const auto gpu = runShader(test::renderer()->context(), spirv::ktrilinear_probe_comp, in, 2, tf, 1);
+  double worst = 0;
+  for (size_t i = 0; i < cases.size(); ++i) {
+    const auto& [piece, model, glow] = cases[i];
+    const PieceLight ref = integratePiece(piece, model, glow);
+    for (int k = 0; k < 3; ++k) {
+      const double rel = std::fabs(gpu[2 * i + 1][k] - ref.emitted[k]) / std::max(1e-30, std::fabs(ref.emitted[k]));
+      const double err = std::fabs(gpu[2 * i + 1][k] - ref.emitted[k]) / (1 + std::fabs(ref.emitted[k]));
+      worst = std::max(worst, err);
+      EXPECT_LE(err, 1e-6) << "case " << i;
+      if (ref.emitted[k] > 0) {
+        EXPECT_LE(rel, 2e-6) << "case " << i << " L=" << piece.length << " tau=" << piece.tauFront;
+      }
+    }
+    EXPECT_NEAR(gpu[2 * i + 1].w, ref.transmittance, 1e-6) << "case " << i;
+  }
+  std::printf("homogeneousPiece vs integratePiece over %zu pieces: worst %.3g (relative to 1+|E|)\n", cases.size(), worst);
+}
+
+// The ray marcher's exact per-cell integral (trilinear_cell.glsl, float) on
+// random cells and segments, against a 50000-step brute-force march of the
+// defining integral (double) with a transfer function that has kinks and a
+// discontinuity.
+TEST(OpticsGlsl, TrilinearCellAgreesWithABruteForceIntegral) {
+  VKVR_REQUIRE_VULKAN();
+  TransferFunctionSpec spec;
+  const auto point = [](double s, glm::dvec3 c, double tau) { return TransferPoint{s, c, tau}; };
+  spec.points = {point(0.2, {0.1, 0.2, 0.9}, 0.2), point(0.45, {0.9, 0.3, 0.1}, 2.5), point(0.55, {0.2, 0.9, 0.3}, 0.4),
+                 point(0.55, {1.0, 1.0, 0.2}, 1.2), point(0.8, {0.5, 0.1, 0.6}, 3.0)};
+  const TransferFunction tf(spec);
+  std::vector<glm::vec4> texels;
+  for (const auto& p : spec.points) texels.push_back(glm::vec4(glm::vec3(p.color), float(p.extinction)));
+  for (const auto& p : spec.points) texels.push_back(glm::vec4(float(p.s), 0, 0, 0));
+
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  struct Cell {
+    std::array<double, 8> v;
+    glm::dvec3 entry, exit;
+    double L;
+    OpticalModel model;
+    Glow glow;
+  };
+  std::vector<Cell> cells;
+  std::vector<CellProbe> in;
+  const std::pair<OpticalModel, Glow> models[] = {{OpticalModel::AbsorptionEmission, Glow::WilliamsMax},
+                                                  {OpticalModel::AbsorptionEmission, Glow::WilhelmsVanGelder},
+                                                  {OpticalModel::EmissionOnly, Glow::WilliamsMax},
+                                                  {OpticalModel::AbsorptionOnly, Glow::WilliamsMax}};
+  for (int i = 0; i < 240; ++i) {
+    Cell c;
+    for (double& x : c.v) x = 0.1 + 0.8 * unit(rng);
+    // Entry and exit on two different faces, or one end inside (near/far planes).
+    const auto onFace = [&](int face) {
+      glm::dvec3 p(unit(rng), unit(rng), unit(rng));
+      p[face / 2] = face % 2;
+      return p;
+    };
+    const int f0 = int(unit(rng) * 6), f1 = (f0 + 1 + int(unit(rng) * 5)) % 6;
+    c.entry = i % 10 == 0 ? glm::dvec3(unit(rng), unit(rng), unit(rng)) : onFace(f0);
+    c.exit = onFace(f1);
+    c.L = 0.05 + 2.0 * unit(rng);
+    std::tie(c.model, c.glow) = models[i % 4];
+    cells.push_back(c);
+    CellProbe p{};
+    p.corners0 = glm::vec4(c.v[0], c.v[1], c.v[2], c.v[3]);
+    p.corners1 = glm::vec4(c.v[4], c.v[5], c.v[6], c.v[7]);
+    p.entry = glm::vec4(glm::vec3(c.entry), float(c.L));
+    p.span = glm::vec4(glm::vec3(c.exit - c.entry), float(int(c.model)));
+    p.glow = glm::vec4(float(int(c.glow)), 0, 0, 0);
+    in.push_back(p);
+  }
+  const auto gpu = runShader(test::renderer()->context(), spirv::ktrilinear_probe_comp, in, 2, texels, int32_t(spec.points.size()));
+  double worst = 0;
+  for (size_t i = 0; i < cells.size(); ++i) {
+    const Cell& c = cells[i];
+    const PieceLight ref = bruteForceCell(c.v, c.entry, c.exit, c.L, tf, c.model, c.glow, 50000);
+    for (int k = 0; k < 3; ++k) {
+      const double err = std::fabs(gpu[2 * i][k] - ref.emitted[k]) / (1 + std::fabs(ref.emitted[k]));
+      worst = std::max(worst, err);
+      EXPECT_LE(err, 2e-5) << "cell " << i << " model " << int(c.model) << " glow " << int(c.glow) << ": " << gpu[2 * i][k]
+                           << " vs " << ref.emitted[k];
+    }
+    worst = std::max(worst, double(std::fabs(gpu[2 * i].w - ref.transmittance)));
+    EXPECT_NEAR(gpu[2 * i].w, ref.transmittance, 2e-5) << "cell " << i;
+  }
+  std::printf("trilinear_cell.glsl vs a brute-force march over %zu cells: worst %.3g\n", cells.size(), worst);
 }
 
 }  // namespace
