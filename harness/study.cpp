@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
+#include <optional>
 #include <sstream>
+#include <tuple>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -19,6 +21,8 @@
 #include "util/error.h"
 #include "vk/pt/approximations.h"
 #include "vk/pt/pt_renderer.h"
+#include "vk/raymarch/approximations.h"
+#include "vk/raymarch/raymarch_renderer.h"
 
 namespace vkvr::harness {
 namespace fs = std::filesystem;
@@ -86,9 +90,44 @@ std::string csvField(const std::string& s) {
   return s.find_first_of(",\"") == std::string::npos ? s : "\"" + s + "\"";
 }
 
+
+// A study's variants: the spec's Vulkan method, one renderer for all of them.
+class VariantRenderer {
+ public:
+  VariantRenderer(const std::string& method, const std::string& device) : raymarching_(method == "raymarch") {
+    if (raymarching_) raymarch_.emplace(device);
+    else pt_.emplace(device);
+  }
+  static void check(const std::string& method, const std::map<std::string, std::string>& settings,
+                    const std::string& source) {
+    if (method == "raymarch") raymarch::parseApproximations(settings, source);
+    else pt::parseApproximations(settings, source);
+  }
+  const char* method() const { return raymarching_ ? "raymarch" : "pt"; }
+  // The image, its kRendererAttribute and the frame time.
+  std::tuple<ImageRGBA, std::string, double> render(const Spec& variant, const std::vector<Volume>& volumes,
+                                                    const std::string& label) {
+    if (raymarching_) {
+      const auto settings = raymarch::parseApproximations(variant.renderer.approximations, label);
+      raymarch::RaymarchResult r = raymarch_->render(variant, volumes, settings);
+      return {std::move(r.image), raymarch::rendererAttribute(settings, raymarch_->deviceName(), VKVR_VERSION, r.stats),
+              r.stats.uploadMs + r.stats.setupMs + r.stats.marchMs + r.stats.readbackMs};
+    }
+    const auto settings = pt::parseApproximations(variant.renderer.approximations, label);
+    pt::PtResult r = pt_->render(variant, volumes, settings);
+    return {std::move(r.image), pt::rendererAttribute(settings, pt_->deviceName(), VKVR_VERSION, r.stats),
+            r.stats.classifyMs + r.stats.sortMs + r.stats.rasterMs + r.stats.readbackMs};
+  }
+
+ private:
+  bool raymarching_;
+  std::optional<pt::PtRenderer> pt_;
+  std::optional<raymarch::RaymarchRenderer> raymarch_;
+};
+
 }  // namespace
 
-Sweep parseSweep(const std::string& text) {
+Sweep parseSweep(const std::string& text, const std::string& method) {
   const size_t eq = text.find('=');
   if (eq == std::string::npos || eq == 0 || eq + 1 == text.size())
     throw InputError("", "--sweep " + text, "expected KEY=v1,v2,...");
@@ -96,8 +135,14 @@ Sweep parseSweep(const std::string& text) {
   std::stringstream values(text.substr(eq + 1));
   for (std::string v; std::getline(values, v, ',');)
     if (!v.empty()) s.values.push_back(v);
-  // Every value must be a valid setting before anything renders.
-  for (const std::string& v : s.values) pt::parseApproximations({{s.key, v}}, "--sweep");
+  // Every value must be a valid setting before anything renders. Fixed-step
+  // keys of the ray marcher are checked with a fixed step (the spec gives it).
+  for (const std::string& v : s.values) {
+    std::map<std::string, std::string> setting = {{s.key, v}};
+    if (method == "raymarch" && s.key != "step") setting.emplace("step", "1vox");
+    if (method == "raymarch" && s.key == "jitter_tile") setting.emplace("jitter", "blue");
+    VariantRenderer::check(method, setting, "--sweep");
+  }
   return s;
 }
 
@@ -129,7 +174,7 @@ std::vector<StudyRow> runStudy(const fs::path& specFile, const StudyOptions& opt
 
   CompareOptions compareOptions;
   compareOptions.background = spec.background;
-  pt::PtRenderer renderer(options.device);
+  VariantRenderer renderer(spec.renderer.method, options.device);
   std::vector<StudyRow> rows;
   for (const Sweep& sweep : options.sweeps) {
     for (const std::string& value : sweep.values) {
@@ -138,19 +183,19 @@ std::vector<StudyRow> runStudy(const fs::path& specFile, const StudyOptions& opt
       row.value = value;
       row.label = sweep.key + "=" + value;
       Spec variant = spec;
-      variant.renderer.method = "pt";
-      variant.renderer.approximations = {{sweep.key, value}};
-      const pt::Approximations settings = pt::parseApproximations(variant.renderer.approximations, row.label);
+      variant.renderer.method = renderer.method();
+      // The ray marcher's variants keep the spec's settings (its fixed step,
+      // which the sampling keys need) and change one.
+      if (variant.renderer.method != "raymarch") variant.renderer.approximations.clear();
+      variant.renderer.approximations[sweep.key] = value;
       note(row.label);
-      const pt::PtResult result = renderer.render(variant, volumes, settings);
-      row.frameMs = result.stats.classifyMs + result.stats.sortMs + result.stats.rasterMs + result.stats.readbackMs;
+      auto [image, rendererHeader, frameMs] = renderer.render(variant, volumes, row.label);
+      row.frameMs = frameMs;
       const std::string name = slug(sweep.key) + "_" + slug(value);
       const fs::path dir = outDir / "variants" / name;
       fs::create_directories(dir);
-      writeExr(dir / "image.exr", result.image,
-               {{kSpecAttribute, toJsonString(variant)},
-                {kRendererAttribute, pt::rendererAttribute(settings, renderer.deviceName(), VKVR_VERSION, result.stats)}});
-      writePngPreview(dir / "image.png", result.image);
+      writeExr(dir / "image.exr", image, {{kSpecAttribute, toJsonString(variant)}, {kRendererAttribute, rendererHeader}});
+      writePngPreview(dir / "image.png", image);
       const Comparison c = compareImages(loadImage(dir / "image.exr"), loadedBenchmark, compareOptions);
       json j = toJson(c);
       const ComparisonAlignment alignment = alignComparison(c, spec, volumes);
@@ -194,8 +239,11 @@ std::vector<StudyRow> runStudy(const fs::path& specFile, const StudyOptions& opt
       "body{font-family:sans-serif;margin:2em}table{border-collapse:collapse}td,th{border:1px solid #ccc;"
       "padding:3px 8px;text-align:right}img{margin:4px;vertical-align:top}</style></head><body>"
       "<h1>Approximation study: " + specFile.filename().string() + "</h1>"
-      "<p>Each variant is the projected-tetrahedra renderer with one setting changed from the all-exact "
-      "default, compared by the harness with the exact benchmark (combined channel). M_noise: the sum of "
+      "<p>Each variant is the " + std::string(renderer.method() == std::string("raymarch")
+                                                  ? "ray marcher with one setting changed from the spec's settings"
+                                                  : "projected-tetrahedra renderer with one setting changed from the "
+                                                    "all-exact default") +
+      ", compared by the harness with the exact benchmark (combined channel). M_noise: the sum of "
       "the isolated, pixel-to-pixel part of the difference; M_bias_overall: the median shift times the "
       "number of pixels; M_struc: the sum of the coherent remainder (shapes, bands, edges). The alignment "
       "says where the structured difference lies.</p><p><img src=\"benchmark.png\" width=256> benchmark "

@@ -1,8 +1,9 @@
 // The approximation study (issue 7): "study the changes caused by modifying
 // particular parameter values" (Williams & Uselton 1996). One spec, one exact
-// benchmark, and for each swept value one projected-tetrahedra variant that
-// differs from the all-exact default in that one setting; each variant is
-// classified against the benchmark by the harness.
+// benchmark, and for each swept value one variant by the spec's Vulkan method
+// (projected tetrahedra; the ray marcher where the spec's renderer.method is
+// raymarch) that differs from the all-exact default in that one setting; each
+// variant is classified against the benchmark by the harness.
 #pragma once
 
 #include <filesystem>
@@ -16,12 +17,13 @@
 namespace vkvr::harness {
 
 struct Sweep {
-  std::string key;                  // a PT approximation key (integration, sort, ...)
+  std::string key;                  // an approximation key of the method (integration, sort, step, ...)
   std::vector<std::string> values;  // one variant per value
 };
 
-// Parses "KEY=v1,v2,..." (InputError naming the argument otherwise).
-Sweep parseSweep(const std::string& text);
+// Parses "KEY=v1,v2,..." and checks every value as a setting of the method
+// (pt or raymarch): InputError naming the argument otherwise.
+Sweep parseSweep(const std::string& text, const std::string& method = "pt");
 
 struct StudyOptions {
   std::vector<Sweep> sweeps;

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "cmd/commands.h"
+#include "spec/spec.h"
 #include "study.h"
 
 namespace vkvr::cmd {
@@ -16,8 +17,9 @@ void registerStudyCommand(CLI::App& app) {
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
-      "study", "Render one projected-tetrahedra variant per swept approximation value, compare each with the "
-               "exact benchmark, and write a table, plots and an HTML index");
+      "study", "Render one variant per swept approximation value (projected tetrahedra, or the ray marcher for a "
+               "spec whose renderer.method is raymarch), compare each with the exact benchmark, and write a table, "
+               "plots and an HTML index");
   cmd->add_option("spec", o->spec, "Generation spec (JSON)")->required();
   cmd->add_option("--sweep", o->sweeps, "KEY=v1,v2,... (repeatable; each variant changes one setting)")->required();
   cmd->add_option("--out", o->out, "Output folder")->required();
@@ -25,7 +27,8 @@ void registerStudyCommand(CLI::App& app) {
   cmd->add_option("--threads", o->threads, "Threads for the exact benchmark (default: all cores)");
   cmd->callback([o] {
     harness::StudyOptions options;
-    for (const std::string& s : o->sweeps) options.sweeps.push_back(harness::parseSweep(s));
+    const std::string method = loadSpec(o->spec).renderer.method;  // whose settings the sweeps are
+    for (const std::string& s : o->sweeps) options.sweeps.push_back(harness::parseSweep(s, method));
     options.device = o->device;
     options.threads = o->threads;
     options.progress = ::isatty(2) == 1;

@@ -1,6 +1,8 @@
 # Regression thresholds (issue 7): for every (scene, setting) pair in
-# tests/thresholds.json, ctest renders the projected-tetrahedra image and runs
-# `harness compare` against the scene's exact benchmark with --max gates.
+# tests/thresholds.json, ctest renders the image of the scene's method (pt
+# unless the scene names "method", e.g. raymarch, whose settings are
+# "raymarch_settings") and runs `harness compare` against the scene's
+# benchmark (exact unless the scene names "benchmark") with --max gates.
 # Benchmarks are rendered at test time (fixture per scene) at the scene's
 # test resolution. Labelled "regression": `ctest -L regression` runs just them.
 set(thresholds ${CMAKE_SOURCE_DIR}/tests/thresholds.json)
@@ -16,9 +18,13 @@ foreach(i RANGE ${last})
   string(JSON scene MEMBER "${doc}" scenes ${i})
   string(JSON spec GET "${doc}" scenes ${scene} spec)
   string(JSON size GET "${doc}" scenes ${scene} size)
+  string(JSON benchmark ERROR_VARIABLE none GET "${doc}" scenes ${scene} benchmark)
+  if(none)
+    set(benchmark exact)
+  endif()
   set(spec ${CMAKE_SOURCE_DIR}/${spec})
   add_test(NAME regression.${scene}.benchmark
-           COMMAND ${vkvr} render ${spec} -o ${out}/${scene}_benchmark.exr --method exact
+           COMMAND ${vkvr} render ${spec} -o ${out}/${scene}_benchmark.exr --method ${benchmark}
                    --width ${size} --height ${size})
   set_tests_properties(regression.${scene}.benchmark PROPERTIES
     FIXTURES_SETUP bench_${scene} LABELS regression)
@@ -29,7 +35,15 @@ math(EXPR last "${ncases} - 1")
 foreach(i RANGE ${last})
   string(JSON scene GET "${doc}" cases ${i} scene)
   string(JSON setting GET "${doc}" cases ${i} setting)
-  string(JSON approx GET "${doc}" settings ${setting})
+  string(JSON method ERROR_VARIABLE none GET "${doc}" scenes ${scene} method)
+  if(none)
+    set(method pt)
+  endif()
+  if(method STREQUAL "raymarch")
+    string(JSON approx GET "${doc}" raymarch_settings ${setting})
+  else()
+    string(JSON approx GET "${doc}" settings ${setting})
+  endif()
   string(JSON spec GET "${doc}" scenes ${scene} spec)
   string(JSON size GET "${doc}" scenes ${scene} size)
   set(spec ${CMAKE_SOURCE_DIR}/${spec})
@@ -47,7 +61,7 @@ foreach(i RANGE ${last})
     list(APPEND gates --max ${key}=${value})
   endforeach()
   add_test(NAME regression.${scene}.${setting}.render
-           COMMAND ${vkvr} render ${spec} -o ${image} --method pt ${approx_args}
+           COMMAND ${vkvr} render ${spec} -o ${image} --method ${method} ${approx_args}
                    --width ${size} --height ${size})
   set_tests_properties(regression.${scene}.${setting}.render PROPERTIES
     FIXTURES_SETUP pt_${scene}_${setting} LABELS regression)

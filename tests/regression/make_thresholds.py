@@ -1,11 +1,13 @@
 #!/usr/bin/env python3
 """Measures every (scene, setting) pair and writes tests/thresholds.json.
 
-    python3 tests/regression/make_thresholds.py BUILD_DIR [--jobs 2]
+    python3 tests/regression/make_thresholds.py BUILD_DIR [--jobs 2] [--scenes NAME ...]
 
-For each scene it renders the exact benchmark at the scene's test size, then the
-projected-tetrahedra image for each setting, runs `harness compare` and reads the
-combined-channel metrics. Each gate is set to MARGIN times the measured value, but
+For each scene it renders the benchmark at the scene's test size (the exact
+integrator, or the scene's "benchmark" method), then the image of the scene's
+method (projected tetrahedra, or the ray marcher) for each of that method's
+settings, runs `harness compare` and reads the combined-channel metrics. With
+--scenes only those scenes are measured; the other scenes' cases are kept. Each gate is set to MARGIN times the measured value, but
 never below the floor for that metric (the level below which a difference means
 nothing: float32 round-off for the all-exact setting). The file records the measured
 value beside every threshold, so a reviewer sees the margin.
@@ -29,7 +31,15 @@ SCENES = {
     "torus": ("specs/torus.json", 128),
     "cube_ortho": ("tests/data/regression/cube_ortho.json", 128),
     "cube_persp": ("tests/data/regression/cube_persp.json", 128),
+    "blobs_raymarch": ("tests/data/regression/blobs_raymarch.json", 128),
+    "ironprot_raymarch": ("specs/ironprot.json", 96),
 }
+# The ray-marcher scenes: their variants are method raymarch, and their
+# benchmark is the ray marcher's step=cells (exact per cell in float, within
+# 1e-4 of a brute-force march: tests/vk/raymarch_renderer_test.cpp) until the
+# exact integrator integrates trilinear cells (issue 17).
+METHODS = {"blobs_raymarch": "raymarch", "ironprot_raymarch": "raymarch"}
+BENCHMARKS = {"blobs_raymarch": "raymarch", "ironprot_raymarch": "raymarch"}
 
 # One approximation at a time against the all-exact default, plus VTK's combination.
 SETTINGS = {
@@ -46,6 +56,29 @@ SETTINGS = {
     "sort_centroid": "sort=centroid",
     "sort_none": "sort=none",
     "vtk": "preset=vtk",
+}
+
+# The ray marcher's: one approximation at a time against step=cells (the
+# fixed-step ones at one voxel, so that each changes one thing from VTK's way of
+# sampling), plus VTK's combination.
+RAYMARCH_SETTINGS = {
+    "cells": "",
+    "step1": "step=1vox",
+    "step025": "step=0.25vox",
+    "view_planes": "step=1vox,origin=view_planes",
+    "jitter_blue": "step=1vox,jitter=blue",
+    "jitter_white": "step=1vox,jitter=white",
+    "trapezoid": "step=1vox,integration=trapezoid",
+    "preint256": "step=1vox,integration=preint:256",
+    "opacity_linear": "step=1vox,opacity=linear",
+    "no_correction": "step=0.5vox,correction=off",
+    "tf64": "tf_table=64",
+    "hardware": "step=0.25vox,filter=hardware",
+    "nearest": "step=0.25vox,filter=nearest",
+    "r16": "volume=r16",
+    "r8": "volume=r8",
+    "early_termination": "early_termination=0.9",
+    "vtk_gpu": "preset=vtk_gpu",
 }
 
 MARGIN = 1.25
@@ -66,7 +99,9 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("build", type=pathlib.Path)
     ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--scenes", nargs="+", choices=list(SCENES), help="measure only these; keep the others' cases")
     args = ap.parse_args()
+    measured_scenes = args.scenes or list(SCENES)
     vkvr = args.build / "renderer/cmd/vkvr"
     harness = args.build / "harness/harness"
     tmp = pathlib.Path(tempfile.mkdtemp(prefix="vkvr-thresholds-"))
@@ -74,15 +109,18 @@ def main():
     def bench(scene):
         spec, size = SCENES[scene]
         out = tmp / f"{scene}_benchmark.exr"
-        run([vkvr, "render", ROOT / spec, "-o", out, "--method", "exact", "--width", str(size), "--height", str(size)])
+        run([vkvr, "render", ROOT / spec, "-o", out, "--method", BENCHMARKS.get(scene, "exact"), "--width", str(size),
+             "--height", str(size)])
         return out
 
     def case(scene, setting):
         spec, size = SCENES[scene]
         img = tmp / f"{scene}_{setting}.exr"
-        cmd = [vkvr, "render", ROOT / spec, "-o", img, "--method", "pt", "--width", str(size), "--height", str(size)]
-        if SETTINGS[setting]:
-            cmd += ["--approx", SETTINGS[setting]]
+        method = METHODS.get(scene, "pt")
+        approx = (RAYMARCH_SETTINGS if method == "raymarch" else SETTINGS)[setting]
+        cmd = [vkvr, "render", ROOT / spec, "-o", img, "--method", method, "--width", str(size), "--height", str(size)]
+        if approx:
+            cmd += ["--approx", approx]
         run(cmd)
         js = tmp / f"{scene}_{setting}.json"
         run([harness, "compare", img, tmp / f"{scene}_benchmark.exr", "--spec", ROOT / spec, "--json", js])
@@ -93,10 +131,13 @@ def main():
         return scene, setting, d["nonbackground_pixels"], measured, c["dominant"], label
 
     with concurrent.futures.ThreadPoolExecutor(args.jobs) as ex:
-        list(ex.map(bench, SCENES))
-        results = list(ex.map(lambda p: case(*p), [(s, t) for s in SCENES for t in SETTINGS]))
+        list(ex.map(bench, measured_scenes))
+        pairs = [(s, t) for s in measured_scenes
+                 for t in (RAYMARCH_SETTINGS if METHODS.get(s, "pt") == "raymarch" else SETTINGS)]
+        results = list(ex.map(lambda p: case(*p), pairs))
 
-    cases = []
+    old = json.loads((ROOT / "tests/thresholds.json").read_text()) if args.scenes else {"cases": []}
+    cases = [c for c in old["cases"] if c["scene"] not in measured_scenes]
     for scene, setting, n, measured, dominant, label in results:
         gates, why = {}, []
         for key, value in measured.items():
@@ -113,14 +154,18 @@ def main():
         print(f"{scene:11s} {setting:15s} " + " ".join(f"{k}={v:.3g}" for k, v in measured.items()))
 
     doc = {
-        "about": "Regression thresholds: ctest renders each scene's exact benchmark and each setting's "
-                 "projected-tetrahedra image, then gates `harness compare` on these combined-channel "
-                 "metrics. Regenerate with tests/regression/make_thresholds.py BUILD_DIR after an "
-                 "intended change, and review the diff.",
+        "about": "Regression thresholds: ctest renders each scene's benchmark (exact, or the scene's "
+                 "benchmark method) and each setting's image by the scene's method (pt unless named), then "
+                 "gates `harness compare` on these combined-channel metrics. Regenerate with "
+                 "tests/regression/make_thresholds.py BUILD_DIR [--scenes ...] after an intended change, "
+                 "and review the diff.",
         "margin": MARGIN,
         "floors": FLOORS,
-        "scenes": {k: {"spec": v[0], "size": v[1]} for k, v in SCENES.items()},
+        "scenes": {k: dict({"spec": v[0], "size": v[1]},
+                           **({"method": METHODS[k], "benchmark": BENCHMARKS[k]} if k in METHODS else {}))
+                   for k, v in SCENES.items()},
         "settings": SETTINGS,
+        "raymarch_settings": RAYMARCH_SETTINGS,
         "cases": cases,
     }
     (ROOT / "tests/thresholds.json").write_text(json.dumps(doc, indent=1) + "\n")

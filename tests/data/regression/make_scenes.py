@@ -23,3 +23,27 @@ lines += [f"{x:.17g} {y:.17g} {z:.17g}" for x, y, z in pts]
 lines += [f"POINT_DATA {n**3}", "SCALARS s double 1", "LOOKUP_TABLE default"]
 lines += [f"{v:.17g}" for v in vals]
 (here / "cube.vtk").write_text("\n".join(lines) + "\n")
+
+# blobs.vtk: a 41x41x41 STRUCTURED_POINTS lattice on [-1, 1]^3 (BINARY, float32), for the
+# ray marcher under trilinear interpolation: three Gaussian blobs over a gentle ramp,
+#   s = 0.3 + 0.15 x + sum_b a_b exp(-|p - c_b|^2 / (2 r_b^2)),
+# smooth, so that a narrow transfer-function band makes thin iso-shells (where fixed
+# steps make wood grain) and a narrow peak is missed by a coarse table.
+import struct
+
+n = 41
+blobs = [((-0.35, -0.2, 0.1), 0.35, 0.55), ((0.4, 0.25, -0.2), 0.3, 0.45), ((0.05, 0.45, 0.45), 0.2, 0.35)]
+data = bytearray()
+for k in range(n):
+    for j in range(n):
+        for i in range(n):
+            x, y, z = (-1 + 2 * i / (n - 1), -1 + 2 * j / (n - 1), -1 + 2 * k / (n - 1))
+            s = 0.3 + 0.15 * x
+            for (cx, cy, cz), r, a in blobs:
+                s += a * 2.718281828459045 ** (-((x - cx) ** 2 + (y - cy) ** 2 + (z - cz) ** 2) / (2 * r * r))
+            data += struct.pack(">f", s)
+header = ("# vtk DataFile Version 3.0\nvkvr regression scene: three Gaussian blobs over a ramp (make_scenes.py)\n"
+          f"BINARY\nDATASET STRUCTURED_POINTS\nDIMENSIONS {n} {n} {n}\nORIGIN -1 -1 -1\n"
+          f"SPACING {2 / (n - 1)} {2 / (n - 1)} {2 / (n - 1)}\nPOINT_DATA {n ** 3}\nSCALARS s float 1\n"
+          "LOOKUP_TABLE default\n")
+(here / "blobs.vtk").write_bytes(header.encode("ascii") + bytes(data) + b"\n")
