@@ -28,11 +28,12 @@ layout(constant_id = 9) const int kModel = 0;              // optics.glsl's kAbs
 layout(constant_id = 10) const int kGlow = 0;
 layout(constant_id = 11) const bool kUniformTable = false; // tf_table=N
 layout(constant_id = 12) const bool kEarlyTermination = false;
+layout(constant_id = 13) const bool kVolumeInBuffer = false;   // the scalar fetched from volumeTexels, not volume
 
 const int kRiemann = 0, kTrapezoid = 1, kPreIntegrated = 2;
 const int kTrilinear = 0, kHardware = 1, kNearest = 2;
 
-layout(binding = 0) uniform sampler3D volume;  // the scalar, decoded s = decode.x + decode.y * texel
+layout(binding = 0) uniform sampler3D volume;  // the scalar, decoded s = decode.x + decode.y * stored
 layout(binding = 1, rgba32f) uniform image2D framebuffer;
 layout(binding = 2) uniform samplerBuffer transferTexels;  // raymarch_tf.glsl
 layout(binding = 3) uniform samplerBuffer jitterTexels;    // the N x N tile, row by row, offsets in [0, 1)
@@ -53,6 +54,7 @@ layout(std140, binding = 5) uniform Frame {
 } frame;
 layout(std430, binding = 6) buffer Counters { uint samples; uint cells; } counters;
 layout(binding = 7) uniform samplerBuffer preintTexels;    // N x N (emitted rgb, transmittance), front fastest
+layout(binding = 8) uniform samplerBuffer volumeTexels;    // the scalar, i fastest (lattice_storage.h)
 
 #include "optics.glsl"
 #include "raymarch_tf.glsl"
@@ -77,8 +79,12 @@ int cellOf(int axis, float x) {
   return lo;
 }
 
-float decoded(float texel) { return frame.decode.x + frame.decode.y * texel; }
-float sampleAt(ivec3 i) { return decoded(texelFetch(volume, i, 0).r); }
+float decoded(float stored) { return frame.decode.x + frame.decode.y * stored; }
+float texel(ivec3 i) {
+  return kVolumeInBuffer ? texelFetch(volumeTexels, i.x + frame.dims.x * (i.y + frame.dims.y * i.z)).r
+                         : texelFetch(volume, i, 0).r;
+}
+float sampleAt(ivec3 i) { return decoded(texel(i)); }
 
 // The index-space position of S-point p (equal for a regular lattice; per
 // axis through the coordinates for a rectilinear one), clamped to the lattice.
@@ -103,13 +109,14 @@ float fieldAt(vec3 p) {
   vec3 f = indexOf(p);
   if (kFilter == kHardware) return decoded(texture(volume, (f + 0.5) / vec3(frame.dims.xyz)).r);
   if (kFilter == kNearest) return sampleAt(ivec3(floor(f + 0.5)));
+  // The stored texels interpolated, then decoded once (the decoding is affine).
   ivec3 i = min(ivec3(floor(f)), frame.dims.xyz - 2);
   vec3 w = f - vec3(i);
-  float c00 = mix(sampleAt(i), sampleAt(i + ivec3(1, 0, 0)), w.x);
-  float c10 = mix(sampleAt(i + ivec3(0, 1, 0)), sampleAt(i + ivec3(1, 1, 0)), w.x);
-  float c01 = mix(sampleAt(i + ivec3(0, 0, 1)), sampleAt(i + ivec3(1, 0, 1)), w.x);
-  float c11 = mix(sampleAt(i + ivec3(0, 1, 1)), sampleAt(i + ivec3(1, 1, 1)), w.x);
-  return mix(mix(c00, c10, w.y), mix(c01, c11, w.y), w.z);
+  float c00 = mix(texel(i), texel(i + ivec3(1, 0, 0)), w.x);
+  float c10 = mix(texel(i + ivec3(0, 1, 0)), texel(i + ivec3(1, 1, 0)), w.x);
+  float c01 = mix(texel(i + ivec3(0, 0, 1)), texel(i + ivec3(1, 0, 1)), w.x);
+  float c11 = mix(texel(i + ivec3(0, 1, 1)), texel(i + ivec3(1, 1, 1)), w.x);
+  return decoded(mix(mix(c00, c10, w.y), mix(c01, c11, w.y), w.z));
 }
 
 // --- fixed steps -----------------------------------------------------------

@@ -6,7 +6,8 @@
 // division). The includer declares
 //   layout(constant_id = ...) const bool kUniformTable;
 //   uniform samplerBuffer transferTexels;  texel i < n: (rgb, tau) of point i,
-//                                          texel n + i: (s_i, 0, 0, 0)
+//                                          texel n + i: (s_i, 1 / (s_i+1 - s_i), 0, 0)
+//                                          (0 where s_i+1 = s_i and for the last)
 // and sets gTfCount, gTfMin and gTfStep (kUniformTable: s_i = gTfMin + i gTfStep)
 // before any call.
 
@@ -50,9 +51,9 @@ struct TfLine {
 TfLine tfLine(int k) {
   if (k < 0) return TfLine(tfValue(0), vec4(0.0), 0.0);
   if (k >= gTfCount - 1) return TfLine(tfValue(gTfCount - 1), vec4(0.0), 0.0);
-  float s0 = tfScalar(k), s1 = tfScalar(k + 1);
+  vec2 point = kUniformTable ? vec2(gTfMin + float(k) * gTfStep, 1.0 / gTfStep) : texelFetch(transferTexels, gTfCount + k).xy;
   vec4 v0 = tfValue(k);
-  return TfLine(v0, (tfValue(k + 1) - v0) / (s1 - s0), s0);
+  return TfLine(v0, (tfValue(k + 1) - v0) * point.y, point.x);
 }
 
 vec4 tfEvaluate(float s) {

@@ -18,6 +18,7 @@
 #include "pt_test_scenes.h"
 #include "spirv.h"
 #include "vk/context.h"
+#include "vk/raymarch/raymarch_renderer.h"
 
 namespace vkvr {
 namespace {
@@ -254,9 +255,7 @@ TEST(OpticsGlsl, TrilinearCellAgreesWithABruteForceIntegral) {
   spec.points = {point(0.2, {0.1, 0.2, 0.9}, 0.2), point(0.45, {0.9, 0.3, 0.1}, 2.5), point(0.55, {0.2, 0.9, 0.3}, 0.4),
                  point(0.55, {1.0, 1.0, 0.2}, 1.2), point(0.8, {0.5, 0.1, 0.6}, 3.0)};
   const TransferFunction tf(spec);
-  std::vector<glm::vec4> texels;
-  for (const auto& p : spec.points) texels.push_back(glm::vec4(glm::vec3(p.color), float(p.extinction)));
-  for (const auto& p : spec.points) texels.push_back(glm::vec4(float(p.s), 0, 0, 0));
+  const std::vector<glm::vec4> texels = raymarch::transferTexels(spec);
 
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> unit(0.0, 1.0);

@@ -17,6 +17,7 @@
 #include "vk/context.h"
 #include "vk/framebuffer.h"
 #include "vk/raymarch/jitter_pattern.h"
+#include "vk/raymarch/lattice_storage.h"
 
 namespace vkvr::raymarch {
 using gpu::Buffer;
@@ -42,7 +43,7 @@ struct SpecConstants {
   int32_t filter;
   uint32_t rectilinear, perspective;
   int32_t model, glow;
-  uint32_t uniformTable, earlyTermination;
+  uint32_t uniformTable, earlyTermination, volumeInBuffer;
 };
 constexpr uint32_t kSpecConstants = sizeof(SpecConstants) / 4;
 struct Counters {
@@ -58,19 +59,9 @@ constexpr vk::DescriptorType kBindingTypes[] = {
     vk::DescriptorType::eUniformBuffer,         // 5: Frame
     vk::DescriptorType::eStorageBuffer,         // 6: Counters
     vk::DescriptorType::eUniformTexelBuffer,    // 7: pre-integration table
+    vk::DescriptorType::eUniformTexelBuffer,    // 8: the scalar as a texel buffer (LatticeStorage)
 };
 constexpr uint32_t kBindings = std::size(kBindingTypes);
-
-vk::Format formatOf(VolumeFormat f) {
-  switch (f) {
-    case VolumeFormat::R32f: return vk::Format::eR32Sfloat;
-    case VolumeFormat::R16: return vk::Format::eR16Unorm;
-    case VolumeFormat::R8: return vk::Format::eR8Unorm;
-  }
-  return vk::Format::eR32Sfloat;
-}
-size_t texelBytes(VolumeFormat f) { return f == VolumeFormat::R32f ? 4 : f == VolumeFormat::R16 ? 2 : 1; }
-const char* nameOf(VolumeFormat f) { return f == VolumeFormat::R32f ? "r32f" : f == VolumeFormat::R16 ? "r16" : "r8"; }
 
 // preset=vtk_gpu: the precision the file stores, as VTK uploads its data.
 VolumeFormat storedFormat(const std::string& sampleType) {
@@ -112,9 +103,6 @@ void checkSupported(const Spec& spec, const std::vector<Volume>& volumes, const 
                        "device's 3-D images hold at most " + std::to_string(maxDim) + "; use method exact");
   const VolumeFormat format = a.volumeAsStored ? storedFormat(v.lattice->sampleType) : a.volume;
   const auto features = ctx.physicalDevice().getFormatProperties(formatOf(format)).optimalTilingFeatures;
-  if (!(features & vk::FormatFeatureFlagBits::eSampledImage))
-    throw InputError(src, "/renderer/approximations/volume",
-                     std::string("this device cannot sample ") + nameOf(format) + " 3-D images; choose another volume=");
   if (a.step == Step::Fixed && a.filter == Filter::Hardware &&
       !(features & vk::FormatFeatureFlagBits::eSampledImageFilterLinear))
     throw InputError(src, "/renderer/approximations/filter",
@@ -183,20 +171,6 @@ glm::vec2 emptyRange(const TransferFunctionSpec& tf, const OpticalModelSpec& opt
   return r;
 }
 
-// A 64-bit fingerprint of the 3-D image's content, to keep it between frames.
-uint64_t fingerprint(const std::vector<double>& values, const std::array<int, 3>& dims, VolumeFormat f, double lo,
-                     double hi) {
-  uint64_t h = 1469598103934665603ull ^ uint64_t(f);
-  const auto mix = [&h](uint64_t v) {
-    h ^= v + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2);
-  };
-  for (int d : dims) mix(uint64_t(d));
-  uint64_t bits;
-  for (double v : {lo, hi}) std::memcpy(&bits, &v, 8), mix(bits);
-  for (double v : values) std::memcpy(&bits, &v, 8), mix(bits);
-  return h;
-}
-
 }  // namespace
 
 struct RaymarchRenderer::Pipeline {
@@ -207,21 +181,17 @@ struct RaymarchRenderer::Pipeline {
 };
 
 struct RaymarchRenderer::Resources {
+  explicit Resources(const Context& ctx) : lattice(ctx) {}
   vk::raii::Sampler linear{nullptr}, nearest{nullptr};
-  // The 3-D image, kept while the next frame's data and format are the same.
-  uint64_t volumeKey = 0;
-  vk::raii::Image volume{nullptr};
-  vk::raii::DeviceMemory volumeMemory{nullptr};
-  vk::raii::ImageView volumeView{nullptr};
-  vk::DeviceSize volumeBytes = 0;
-  Buffer upload, pixels, transfer, jitter, coords, preint;
+  LatticeStorage lattice;
+  Buffer pixels, transfer, jitter, coords, preint;
   std::vector<float> jitterTile;  // the tile in `jitter`, for jitterKind/jitterN
   Jitter jitterKind = Jitter::None;
   int jitterN = 0;
 };
 
 RaymarchRenderer::RaymarchRenderer(const std::string& device, gpu::FramebufferAccess access)
-    : context_(std::make_unique<Context>(device)), access_(access), resources_(std::make_unique<Resources>()) {
+    : context_(std::make_unique<Context>(device)), access_(access), resources_(std::make_unique<Resources>(*context_)) {
   const auto sampler = [this](vk::Filter filter) {
     const auto clamp = vk::SamplerAddressMode::eClampToEdge;
     return vk::raii::Sampler(context_->device(),
@@ -309,66 +279,21 @@ RaymarchResult RaymarchRenderer::render(const Spec& spec, const std::vector<Volu
                            " samples across the volume; at most 1e6 per ray");
   }
 
-  // The 3-D image, in the chosen precision: r32f holds the scalar, r16 and
-  // r8 the scalar normalised over the data's range (decoded in the shader).
+  // The scalar on the device, in the chosen precision: r32f holds it, r16 and
+  // r8 its place in the data's range (decoded in the shader).
   st.volume = a.volumeAsStored ? storedFormat(grid.sampleType) : a.volume;
   const double range = sMax > sMin ? sMax - sMin : 0.0;
   const glm::vec2 decode = st.volume == VolumeFormat::R32f ? glm::vec2(0.0f, 1.0f) : glm::vec2(float(sMin), float(range));
-  const uint64_t key = fingerprint(vol.scalar, grid.dims, st.volume, sMin, sMax);
-  const vk::Extent3D extent(uint32_t(grid.dims[0]), uint32_t(grid.dims[1]), uint32_t(grid.dims[2]));
-  if (!*res.volume || res.volumeKey != key) {
-    const auto uploadStart = Clock::now();
-    res.volumeView = nullptr;
-    res.volume = nullptr;
-    res.volumeMemory = nullptr;
-    const vk::Format format = formatOf(st.volume);
-    res.volume = vk::raii::Image(dev, vk::ImageCreateInfo({}, vk::ImageType::e3D, format, extent, 1, 1, vk::SampleCountFlagBits::e1,
-                                                          vk::ImageTiling::eOptimal,
-                                                          vk::ImageUsageFlagBits::eSampled | vk::ImageUsageFlagBits::eTransferDst));
-    const auto req = res.volume.getMemoryRequirements();
-    res.volumeMemory = vk::raii::DeviceMemory(dev, {req.size, ctx.memoryType(req.memoryTypeBits, vk::MemoryPropertyFlagBits::eDeviceLocal)});
-    res.volume.bindMemory(*res.volumeMemory, 0);
-    res.volumeView = vk::raii::ImageView(dev, vk::ImageViewCreateInfo({}, *res.volume, vk::ImageViewType::e3D, format, {},
-                                                                      {vk::ImageAspectFlagBits::eColor, 0, 1, 0, 1}));
-    res.volumeBytes = req.size;
-    const size_t count = vol.scalar.size(), bytes = texelBytes(st.volume);
-    Buffer& staging = ensureSize(res.upload, ctx, count * bytes, vk::BufferUsageFlagBits::eTransferSrc, true);
-    char* out = static_cast<char*>(staging.mapped);
-    const VolumeFormat f = st.volume;
-    parallelRanges(uint32_t(count), [&](uint32_t begin, uint32_t end) {
-      for (uint32_t i = begin; i < end; ++i) {
-        const double s = vol.scalar[i];
-        if (f == VolumeFormat::R32f) {
-          const float v = float(s);
-          std::memcpy(out + 4 * size_t(i), &v, 4);
-        } else {
-          const double unit = range > 0 ? (s - sMin) / range : 0.0;
-          if (f == VolumeFormat::R16) {
-            const uint16_t q = uint16_t(std::lround(unit * 65535.0));
-            std::memcpy(out + 2 * size_t(i), &q, 2);
-          } else {
-            out[i] = char(uint8_t(std::lround(unit * 255.0)));
-          }
-        }
-      }
-    });
-    const vk::ImageSubresourceRange whole(vk::ImageAspectFlagBits::eColor, 0, 1, 0, 1);
-    ctx.submitAndWait([&](const vk::raii::CommandBuffer& cb) {
-      cb.pipelineBarrier(vk::PipelineStageFlagBits::eTopOfPipe, vk::PipelineStageFlagBits::eTransfer, {}, {}, {},
-                         vk::ImageMemoryBarrier({}, vk::AccessFlagBits::eTransferWrite, vk::ImageLayout::eUndefined,
-                                                vk::ImageLayout::eTransferDstOptimal, VK_QUEUE_FAMILY_IGNORED,
-                                                VK_QUEUE_FAMILY_IGNORED, *res.volume, whole));
-      cb.copyBufferToImage(*staging.buffer, *res.volume, vk::ImageLayout::eTransferDstOptimal,
-                           vk::BufferImageCopy(0, 0, 0, {vk::ImageAspectFlagBits::eColor, 0, 0, 1}, {0, 0, 0}, extent));
-      cb.pipelineBarrier(vk::PipelineStageFlagBits::eTransfer, vk::PipelineStageFlagBits::eComputeShader, {}, {}, {},
-                         vk::ImageMemoryBarrier(vk::AccessFlagBits::eTransferWrite, vk::AccessFlagBits::eShaderRead,
-                                                vk::ImageLayout::eTransferDstOptimal, vk::ImageLayout::eShaderReadOnlyOptimal,
-                                                VK_QUEUE_FAMILY_IGNORED, VK_QUEUE_FAMILY_IGNORED, *res.volume, whole));
-    });
-    res.volumeKey = key;
-    st.volumeUploaded = true;
-    st.uploadMs = msSince(uploadStart);
-  }
+  const bool hardware = a.step == Step::Fixed && a.filter == Filter::Hardware;
+  const bool inBuffer = !hardware && res.lattice.fitsBuffer(vol, st.volume);
+  if (!inBuffer && !(ctx.physicalDevice().getFormatProperties(formatOf(st.volume)).optimalTilingFeatures &
+                     vk::FormatFeatureFlagBits::eSampledImage))
+    throw InputError(src, "/renderer/approximations/volume",
+                     std::string("this device can neither sample ") + nameOf(st.volume) +
+                         " 3-D images nor hold the lattice in a texel buffer; choose another volume=");
+  const auto uploadStart = Clock::now();
+  st.volumeUploaded = res.lattice.update(vol, st.volume, inBuffer, sMin, sMax);
+  if (st.volumeUploaded) st.uploadMs = msSince(uploadStart);
 
   const auto setupStart = Clock::now();
   const uint64_t maxTexels = ctx.limits().maxTexelBufferElements;
@@ -382,16 +307,12 @@ RaymarchResult RaymarchRenderer::render(const Spec& spec, const std::vector<Volu
     return out;
   };
 
-  // The transfer function: (rgb, tau) per point, then the points' s.
+  // The transfer function: (rgb, tau) per point, then the points' s and the
+  // reciprocal of the gap to the next (raymarch_tf.glsl).
   const TransferFunctionSpec tfSpec = shaderTransferFunction(spec, a, sMin, sMax);
   const int n = int(tfSpec.points.size());
   st.transferPoints = n;
-  std::vector<glm::vec4> tfTexels(2 * size_t(n));
-  for (int i = 0; i < n; ++i) {
-    const TransferPoint& p = tfSpec.points[size_t(i)];
-    tfTexels[size_t(i)] = glm::vec4(glm::vec3(p.color), float(p.extinction));
-    tfTexels[size_t(n + i)] = glm::vec4(float(p.s), 0.0f, 0.0f, 0.0f);
-  }
+  const std::vector<glm::vec4> tfTexels = transferTexels(tfSpec);
   Buffer& tfBuf = texelBuffer(res.transfer, tfTexels.data(), tfTexels.size(), sizeof(glm::vec4), "the transfer function");
 
   // The jitter tile, made once per kind and size.
@@ -479,7 +400,8 @@ RaymarchResult RaymarchRenderer::render(const Spec& spec, const std::vector<Volu
                          int32_t(spec.optical_model.model),
                          int32_t(spec.optical_model.glow),
                          a.tfTable > 0,
-                         a.earlyTermination > 0};
+                         a.earlyTermination > 0,
+                         inBuffer};
   const Pipeline& pipe = pipelineFor(&sc, sizeof sc);
 
   gpu::Framebuffer framebuffer(ctx, camera, vk::Format::eR32G32B32A32Sfloat, vk::ImageUsageFlagBits::eStorage,
@@ -501,11 +423,11 @@ RaymarchResult RaymarchRenderer::render(const Spec& spec, const std::vector<Volu
                              jitterView = view(jitterBuf, vk::Format::eR32Sfloat),
                              coordView = view(coordBuf, vk::Format::eR32Sfloat),
                              preintView = view(preintBuf, vk::Format::eR32G32B32A32Sfloat);
-  const bool hardware = a.step == Step::Fixed && a.filter == Filter::Hardware;
-  const vk::DescriptorImageInfo volumeInfo(hardware ? *res.linear : *res.nearest, *res.volumeView,
+  const vk::DescriptorImageInfo volumeInfo(hardware ? *res.linear : *res.nearest, *res.lattice.imageView(),
                                            vk::ImageLayout::eShaderReadOnlyOptimal);
   const vk::DescriptorImageInfo imageInfo({}, *framebuffer.view(), vk::ImageLayout::eGeneral);
   const vk::DescriptorBufferInfo frameInfo(*frameBuf.buffer, 0, VK_WHOLE_SIZE), counterInfo(*counterBuf.buffer, 0, VK_WHOLE_SIZE);
+  const vk::BufferView latticeHandle = res.lattice.bufferView();
   const vk::BufferView tfViewHandle = *tfView, jitterViewHandle = *jitterView, coordViewHandle = *coordView,
                        preintViewHandle = *preintView;
   const vk::DescriptorSet set = *sets[0];
@@ -517,9 +439,10 @@ RaymarchResult RaymarchRenderer::render(const Spec& spec, const std::vector<Volu
        vk::WriteDescriptorSet(set, 4, 0, 1, kBindingTypes[4], nullptr, nullptr, &coordViewHandle),
        vk::WriteDescriptorSet(set, 5, 0, 1, kBindingTypes[5], nullptr, &frameInfo),
        vk::WriteDescriptorSet(set, 6, 0, 1, kBindingTypes[6], nullptr, &counterInfo),
-       vk::WriteDescriptorSet(set, 7, 0, 1, kBindingTypes[7], nullptr, nullptr, &preintViewHandle)},
+       vk::WriteDescriptorSet(set, 7, 0, 1, kBindingTypes[7], nullptr, nullptr, &preintViewHandle),
+       vk::WriteDescriptorSet(set, 8, 0, 1, kBindingTypes[8], nullptr, nullptr, &latticeHandle)},
       {});
-  st.deviceBytes = res.volumeBytes + tfBuf.size + jitterBuf.size + coordBuf.size + preintBuf.size + frameBuf.size +
+  st.deviceBytes = res.lattice.bytes() + tfBuf.size + jitterBuf.size + coordBuf.size + preintBuf.size + frameBuf.size +
                    counterBuf.size + framebuffer.bytes();
 
   const bool timestamps = ctx.limits().timestampComputeAndGraphics;
@@ -561,6 +484,18 @@ RaymarchResult RaymarchRenderer::render(const Spec& spec, const std::vector<Volu
   st.cells = counterBuf.data<Counters>()->cells;
   st.totalMs = msSince(start);
   return result;
+}
+
+std::vector<glm::vec4> transferTexels(const TransferFunctionSpec& tf) {
+  const size_t n = tf.points.size();
+  std::vector<glm::vec4> texels(2 * n);
+  for (size_t i = 0; i < n; ++i) {
+    const TransferPoint& p = tf.points[i];
+    texels[i] = glm::vec4(glm::vec3(p.color), float(p.extinction));
+    const double gap = i + 1 < n ? tf.points[i + 1].s - p.s : 0.0;
+    texels[n + i] = glm::vec4(float(p.s), gap > 0 ? float(1.0 / gap) : 0.0f, 0.0f, 0.0f);
+  }
+  return texels;
 }
 
 std::string rendererAttribute(const Approximations& settings, const std::string& device, const std::string& version,

@@ -69,6 +69,10 @@ class RaymarchRenderer {
   const Pipeline& pipelineFor(const void* specConstants, size_t size);
 };
 
+// The transfer function as shaders/raymarch_tf.glsl reads it: (rgb, tau) per
+// point, then per point (s, 1 / (s_next - s) or 0, 0, 0).
+std::vector<glm::vec4> transferTexels(const TransferFunctionSpec& tf);
+
 // The kRendererAttribute JSON: method raymarch, every setting, what they
 // resolved to (step in world units, opacity unit, storage), device, version
 // and the frame's counts.
