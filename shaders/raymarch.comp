@@ -84,6 +84,19 @@ float texel(ivec3 i) {
   return kVolumeInBuffer ? texelFetch(volumeTexels, i.x + frame.dims.x * (i.y + frame.dims.y * i.z)).r
                          : texelFetch(volume, i, 0).r;
 }
+// The stored texels of the cell at i and its seven neighbours up the axes.
+float[8] cellTexels(ivec3 i) {
+  if (kVolumeInBuffer) {  // one index, then offsets
+    int dx = frame.dims.x, dxy = dx * frame.dims.y, b = i.x + dx * i.y + dxy * i.z;
+    return float[](texelFetch(volumeTexels, b).r, texelFetch(volumeTexels, b + 1).r, texelFetch(volumeTexels, b + dx).r,
+                   texelFetch(volumeTexels, b + dx + 1).r, texelFetch(volumeTexels, b + dxy).r,
+                   texelFetch(volumeTexels, b + dxy + 1).r, texelFetch(volumeTexels, b + dxy + dx).r,
+                   texelFetch(volumeTexels, b + dxy + dx + 1).r);
+  }
+  float v[8];
+  for (int k = 0; k < 8; ++k) v[k] = texelFetch(volume, i + ivec3(k & 1, (k >> 1) & 1, k >> 2), 0).r;
+  return v;
+}
 float sampleAt(ivec3 i) { return decoded(texel(i)); }
 
 // The index-space position of S-point p (equal for a regular lattice; per
@@ -112,10 +125,8 @@ float fieldAt(vec3 p) {
   // The stored texels interpolated, then decoded once (the decoding is affine).
   ivec3 i = min(ivec3(floor(f)), frame.dims.xyz - 2);
   vec3 w = f - vec3(i);
-  float c00 = mix(texel(i), texel(i + ivec3(1, 0, 0)), w.x);
-  float c10 = mix(texel(i + ivec3(0, 1, 0)), texel(i + ivec3(1, 1, 0)), w.x);
-  float c01 = mix(texel(i + ivec3(0, 0, 1)), texel(i + ivec3(1, 0, 1)), w.x);
-  float c11 = mix(texel(i + ivec3(0, 1, 1)), texel(i + ivec3(1, 1, 1)), w.x);
+  float v[8] = cellTexels(i);
+  float c00 = mix(v[0], v[1], w.x), c10 = mix(v[2], v[3], w.x), c01 = mix(v[4], v[5], w.x), c11 = mix(v[6], v[7], w.x);
   return decoded(mix(mix(c00, c10, w.y), mix(c01, c11, w.y), w.z));
 }
 
@@ -141,35 +152,37 @@ float stepDepth(float tau, float dRay) {
   return tau * (kCorrection ? dRay : u);
 }
 
-// A fixed step's (emitted, transmittance) from the scalars at its front and
-// back end (riemann takes the back end's sample alone).
-vec4 stepLight(float sFront, float sBack, float dRay) {
-  if (kIntegration == kPreIntegrated) {
-    float n1 = frame.preint.z - 1.0;
-    vec2 g = clamp((vec2(sFront, sBack) - frame.preint.x) / (frame.preint.y - frame.preint.x), 0.0, 1.0) * n1;
-    vec2 i0 = min(floor(g), vec2(n1 - 1.0));
-    vec2 f = g - i0;
-    int n = int(frame.preint.z), x = int(i0.x), y = int(i0.y);
-    vec4 e = mix(mix(texelFetch(preintTexels, y * n + x), texelFetch(preintTexels, y * n + x + 1), f.x),
-                 mix(texelFetch(preintTexels, (y + 1) * n + x), texelFetch(preintTexels, (y + 1) * n + x + 1), f.x), f.y);
-    // The table holds steps of length march.w; another length scales the
-    // transmittance by the power and the emission in proportion to the opacity.
-    float r = kCorrection ? dRay / frame.march.w : 1.0;
-    if (r != 1.0) {
-      float t = pow(max(e.w, 0.0), r);
-      e.rgb *= 1.0 - e.w > 1e-6 ? (1.0 - t) / (1.0 - e.w) : r;
-      e.w = t;
-    }
-    return e;
+// A pre-integrated step's (emitted, transmittance): the table's entry for
+// its front and back scalars.
+vec4 preintegratedStep(float sFront, float sBack, float dRay) {
+  float n1 = frame.preint.z - 1.0;
+  vec2 g = clamp((vec2(sFront, sBack) - frame.preint.x) / (frame.preint.y - frame.preint.x), 0.0, 1.0) * n1;
+  vec2 i0 = min(floor(g), vec2(n1 - 1.0));
+  vec2 f = g - i0;
+  int n = int(frame.preint.z), x = int(i0.x), y = int(i0.y);
+  vec4 e = mix(mix(texelFetch(preintTexels, y * n + x), texelFetch(preintTexels, y * n + x + 1), f.x),
+               mix(texelFetch(preintTexels, (y + 1) * n + x), texelFetch(preintTexels, (y + 1) * n + x + 1), f.x), f.y);
+  // The table holds steps of length march.w; another length scales the
+  // transmittance by the power and the emission in proportion to the opacity.
+  float r = kCorrection ? dRay / frame.march.w : 1.0;
+  if (r != 1.0) {
+    float t = pow(max(e.w, 0.0), r);
+    e.rgb *= 1.0 - e.w > 1e-6 ? (1.0 - t) / (1.0 - e.w) : r;
+    e.w = t;
   }
-  vec4 b = tfEvaluate(sBack);
-  vec3 c = b.rgb;
-  float tau = b.w;
+  return e;
+}
+
+// A homogeneous step's (emitted, transmittance) from the table's (rgb, tau)
+// at its back end (riemann) or averaged from both ends (trapezoid).
+vec4 homogeneousStep(vec4 front, vec4 back, float dRay) {
+  vec3 c = back.rgb;
+  float tau = back.w;
   if (kIntegration == kTrapezoid) {
-    vec4 a = tfEvaluate(sFront);
-    tau = 0.5 * (a.w + b.w);
+    tau = 0.5 * (front.w + back.w);
     // Williams-Max glow kappa tau averages: the colour is the tau-weighted mean.
-    c = kGlow == kGlowWilliamsMax && a.w + b.w > 0.0 ? (a.rgb * a.w + b.rgb * b.w) / (a.w + b.w) : 0.5 * (a.rgb + b.rgb);
+    c = kGlow == kGlowWilliamsMax && front.w + back.w > 0.0 ? (front.rgb * front.w + back.rgb * back.w) / (front.w + back.w)
+                                                            : 0.5 * (front.rgb + back.rgb);
   }
   return homogeneousPiece(dRay, stepDepth(tau, dRay) / dRay, c, kModel, kGlow);
 }
@@ -263,11 +276,24 @@ void main() {
                            : (kViewPlanes ? 0.0 : 1.0);
     float step = frame.march.x;
     float dRay = kViewPlanes ? step / depthPerT : step;
-    float t = kViewPlanes ? (ceil(t0 * depthPerT / step - jitter) + jitter) * dRay : t0 + jitter * dRay;
-    float sFront = kIntegration == kRiemann ? 0.0 : fieldAt(origin + max(t - dRay, t0) * dir);
-    for (; t <= t1; t += dRay) {
+    float tStart = kViewPlanes ? (ceil(t0 * depthPerT / step - jitter) + jitter) * dRay : t0 + jitter * dRay;
+    // The step before the first ends at its sample or, where that lies
+    // before the entry, at the entry (the field is not defined outside).
+    float sFront = kIntegration == kRiemann ? 0.0 : fieldAt(origin + max(tStart - dRay, t0) * dir);
+    TfCursor cursor = tfCursor();
+    vec4 front = kIntegration == kTrapezoid ? tfAt(cursor, sFront) : vec4(0.0);
+    for (int k = 0;; ++k) {
+      float t = tStart + float(k) * dRay;
+      if (t > t1) break;
       float s = fieldAt(origin + t * dir);
-      vec4 light = stepLight(sFront, s, dRay);
+      vec4 light;
+      if (kIntegration == kPreIntegrated) {
+        light = preintegratedStep(sFront, s, dRay);
+      } else {
+        vec4 back = tfAt(cursor, s);
+        light = homogeneousStep(front, back, dRay);
+        front = back;
+      }
       C += T * light.rgb;
       T *= light.w;
       sFront = s;

@@ -60,3 +60,22 @@ vec4 tfEvaluate(float s) {
   TfLine l = tfLine(tfPieceAbove(s));
   return l.at + l.slope * (s - l.base);
 }
+
+// The table's piece at the last lookup, kept along a ray: a fixed-step
+// march's scalar changes little from sample to sample, so most lookups stay
+// in the piece [lo, hi) of the last and need neither the search nor fetches.
+struct TfCursor {
+  TfLine line;
+  float lo, hi;
+};
+TfCursor tfCursor() { return TfCursor(TfLine(vec4(0.0), vec4(0.0), 0.0), 1.0, 0.0); }  // empty: the first lookup searches
+
+vec4 tfAt(inout TfCursor c, float s) {
+  if (!(s >= c.lo && s < c.hi)) {
+    int k = tfPieceAbove(s);
+    c.line = tfLine(k);
+    c.lo = k < 0 ? -3.4e38 : tfScalar(k);
+    c.hi = k + 1 < gTfCount ? tfScalar(k + 1) : 3.4e38;
+  }
+  return c.line.at + c.line.slope * (s - c.line.base);
+}
