@@ -47,10 +47,15 @@ Rendered renderExactMethod(const Spec& spec, const std::vector<Volume>& volumes,
   r.image = renderExact(spec, volumes, options, &stats);
   r.renderer = {{"method", "exact"},
                 {"version", VKVR_VERSION},
-                {"integration", "closed-form piece integrals, split at every transfer-function breakpoint"},
+                {"integration",
+                 "closed-form piece integrals, split at every transfer-function breakpoint; trilinear cells cut "
+                 "at every breakpoint root of their cubic, pieces by Gauss-Legendre rules on parts of optical "
+                 "depth <= 1 (about 1e-12 relative)"},
                 {"samples_per_pixel", spec.image.samples_per_pixel}};
   r.summary = std::to_string(stats.rays) + " rays, " + std::to_string(stats.steps) + " tet steps (" +
-              std::to_string(stats.degenerateSteps) + " in a face plane), " + std::to_string(stats.seconds) + " s";
+              std::to_string(stats.degenerateSteps) + " in a face plane), " + std::to_string(stats.latticeCells) +
+              " lattice cells (" + std::to_string(stats.clearCells) + " clear, stepped over), " +
+              std::to_string(stats.seconds) + " s";
   return r;
 }
 

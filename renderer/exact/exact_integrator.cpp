@@ -3,59 +3,147 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <optional>
 #include <thread>
 
+#include "exact/lattice_walk.h"
 #include "exact/progress.h"
 #include "exact/ray_walk.h"
+#include "optics/cubic_piece.h"
 #include "optics/optics.h"
+#include "optics/trilinear_cell.h"
 #include "transfer/transfer_function.h"
 #include "util/error.h"
+#include "util/parallel.h"
 
 namespace vkvr {
 namespace {
 
-// A piece of ray on which tau and colour are linear (one grid's segment
-// between transfer-function breakpoints); front = smaller t.
+using bernstein::Poly;
+
+// A piece of ray on which tau and colour are polynomials in t: linear (a
+// tet's segment between transfer-function breakpoints, or a cell of cell
+// data) or cubic (a trilinear cell's); front = smaller t. Bernstein
+// coefficients over [t0, t1]: for a linear piece only the ends, tau[0] and
+// tau[3] (colour likewise), are set.
 struct Piece {
   double t0, t1;
-  double tau0, tau1;
-  glm::dvec3 c0, c1;
+  bool cubic;
+  Poly<double, 4> tau;
+  Poly<glm::dvec3, 4> color;
 };
+
+Piece linearPiece(double t0, double t1, double tau0, double tau1, const glm::dvec3& c0, const glm::dvec3& c1) {
+  Piece p{t0, t1, false, {}, {}};
+  p.tau[0] = tau0;
+  p.tau[3] = tau1;
+  p.color[0] = c0;
+  p.color[3] = c1;
+  return p;
+}
+
+// The cubic form of a piece (a linear one raised to degree three).
+template <class T>
+Poly<T, 4> asCubic(const Piece& p, const Poly<T, 4>& b) {
+  if (p.cubic) return b;
+  return bernstein::elevate<4>(Poly<T, 2>{b[0], b[3]});
+}
 
 struct ThreadState {
   std::vector<RayWalker::Scratch> scratch;  // per volume
   std::vector<TetSegment> segments;
   std::vector<Piece> pieces;
-  std::vector<double> fractions, events;
+  std::vector<double> fractions, events, cuts;
   std::vector<TransferFunction::LinearPiece> linear;
+  std::vector<CellPiece> cellPieces;
   std::vector<size_t> active;
   std::vector<PieceLight> lights;
   RayWalker::Counters counters;
-  int64_t pieceCount = 0;
+  int64_t pieceCount = 0, latticeCells = 0, clearCells = 0;
 };
+
+// One volume as the integrator walks it: by tet adjacency, or through its
+// lattice cells, with the cells known to add nothing marked.
+struct VolumeWalk {
+  const Volume* volume = nullptr;
+  std::optional<RayWalker> tets;
+  std::optional<LatticeWalker> lattice;
+  std::vector<uint8_t> clear;  // per lattice cell: extinction and glow vanish on its whole value range
+};
+
+// The cells of a lattice on whose value range (the corner range bounds a
+// trilinear cell's values) the table gives no extinction and no glow.
+std::vector<uint8_t> clearCells(const Volume& v, const TransferFunction& tf, OpticalModel model, Glow glow) {
+  const RegularGrid& g = *v.lattice;
+  const bool colorToo = glow == Glow::WilhelmsVanGelder && model != OpticalModel::AbsorptionOnly;
+  const int64_t nx = g.dims[0], ny = g.dims[1], cx = nx - 1, cy = ny - 1;
+  std::vector<uint8_t> clear(size_t(g.cellCount()));
+  parallelRanges(uint32_t(clear.size()), [&](uint32_t begin, uint32_t end) {
+    for (uint32_t c = begin; c < end; ++c) {
+      if (v.location == FieldLocation::Cell) {
+        clear[c] = tf.vanishesOn(v.scalar[c], v.scalar[c], colorToo);
+        continue;
+      }
+      const int64_t i = c % cx, j = (c / cx) % cy, k = c / (cx * cy);
+      const int64_t base = i + nx * (j + ny * k);
+      double lo = v.scalar[size_t(base)], hi = lo;
+      for (int64_t dk = 0; dk < 2; ++dk)
+        for (int64_t dj = 0; dj < 2; ++dj)
+          for (int64_t di = 0; di < 2; ++di) {
+            const double s = v.scalar[size_t(base + di + nx * (dj + ny * dk))];
+            lo = std::min(lo, s);
+            hi = std::max(hi, s);
+          }
+      clear[c] = tf.vanishesOn(lo, hi, colorToo);
+    }
+  });
+  return clear;
+}
 
 class RayIntegrator {
  public:
   RayIntegrator(const Spec& spec, const std::vector<Volume>& volumes, const Camera& camera)
       : tf_(spec.transfer_function), model_(spec.optical_model.model), glow_(spec.optical_model.glow) {
-    walkers_.reserve(volumes.size());
-    for (const Volume& v : volumes) walkers_.emplace_back(v, camera);
+    walks_.resize(volumes.size());
+    for (size_t v = 0; v < volumes.size(); ++v) {
+      VolumeWalk& w = walks_[v];
+      w.volume = &volumes[v];
+      if (volumes[v].trilinear()) {
+        w.lattice.emplace(volumes[v]);
+        w.clear = clearCells(volumes[v], tf_, model_, glow_);
+      } else {
+        w.tets.emplace(volumes[v], camera);
+      }
+    }
   }
 
-  size_t volumeCount() const { return walkers_.size(); }
+  size_t volumeCount() const { return walks_.size(); }
 
   // Intensity reaching the eye along the ray (background included) and the
   // total transmittance.
   void trace(const Ray& ray, double px, double py, const glm::dvec3& background, ThreadState& ts,
              glm::dvec3& intensity, double& transmittance) const {
     ts.pieces.clear();
-    for (size_t v = 0; v < walkers_.size(); ++v) {
-      ts.segments.clear();
-      walkers_[v].segments(ray, px, py, ts.scratch[v], ts.segments, ts.counters);
-      for (const TetSegment& s : ts.segments) appendPieces(s, ray.tMin, ray.tMax, ts);
+    ts.lights.clear();
+    if (walks_.size() == 1 && walks_[0].lattice) {
+      // One lattice: its cells are disjoint and in depth order, so each
+      // cell's light is its own interval (the same numbers the union below
+      // would add up, without collecting the pieces).
+      latticeLights(walks_[0], ray, ts);
+    } else {
+      for (size_t v = 0; v < walks_.size(); ++v) {
+        const VolumeWalk& w = walks_[v];
+        if (w.lattice) {
+          appendLatticePieces(w, ray, ts);
+          continue;
+        }
+        ts.segments.clear();
+        w.tets->segments(ray, px, py, ts.scratch[v], ts.segments, ts.counters);
+        for (const TetSegment& s : ts.segments) appendPieces(s, ray.tMin, ray.tMax, ts);
+      }
+      ts.pieceCount += int64_t(ts.pieces.size());
+      integrateUnion(ts);
     }
-    ts.pieceCount += int64_t(ts.pieces.size());
-    integrateUnion(ts);
     intensity = background;
     transmittance = 1.0;
     for (auto it = ts.lights.rbegin(); it != ts.lights.rend(); ++it) {  // back to front
@@ -83,31 +171,145 @@ class RayIntegrator {
     for (const TransferFunction::LinearPiece& p : ts.linear) {
       const double ta = p.f0 == 0.0 ? t0 : t0 + p.f0 * (t1 - t0), tb = p.f1 == 1.0 ? t1 : t0 + p.f1 * (t1 - t0);
       if (tb > ta)
-        ts.pieces.push_back({ta, tb, p.ends.atLo.extinction, p.ends.atHi.extinction, p.ends.atLo.color,
-                             p.ends.atHi.color});
+        ts.pieces.push_back(linearPiece(ta, tb, p.ends.atLo.extinction, p.ends.atHi.extinction, p.ends.atLo.color,
+                                        p.ends.atHi.color));
     }
+  }
+
+  // The scalar segment of one lattice cell, corners gathered.
+  static TrilinearSegment cellSegment(const Volume& v, const LatticeSegment& seg) {
+    const RegularGrid& g = *v.lattice;
+    const int64_t nx = g.dims[0], nxy = nx * g.dims[1];
+    const int64_t base = seg.cell.x + nx * seg.cell.y + nxy * seg.cell.z;
+    TrilinearSegment t;
+    for (int c = 0; c < 8; ++c)
+      t.corner[size_t(c)] = v.scalar[size_t(base + (c & 1) + nx * ((c >> 1) & 1) + nxy * (c >> 2))];
+    t.entry = seg.entry;
+    t.exit = seg.exit;
+    t.length = seg.tBack - seg.tFront;
+    return t;
+  }
+
+  static int64_t cellIndex(const Volume& v, const glm::ivec3& c) {
+    const RegularGrid& g = *v.lattice;
+    return c.x + int64_t(g.dims[0] - 1) * (c.y + int64_t(g.dims[1] - 1) * c.z);
+  }
+
+  // Calls visit(segment, cell index) for every cell of the lattice the ray
+  // crosses, front to back, except the clear ones (nothing to add).
+  template <class Visit>
+  void forEachCell(const VolumeWalk& w, const Ray& ray, ThreadState& ts, Visit&& visit) const {
+    LatticeWalker::Walk walk;
+    if (!w.lattice->start(ray, walk)) return;
+    LatticeSegment seg;
+    while (w.lattice->next(walk, seg)) {
+      ++ts.latticeCells;
+      const int64_t c = cellIndex(*w.volume, seg.cell);
+      if (w.clear[size_t(c)]) {
+        ++ts.clearCells;
+        continue;
+      }
+      visit(seg, c);
+    }
+  }
+
+  void latticeLights(const VolumeWalk& w, const Ray& ray, ThreadState& ts) const {
+    const Volume& v = *w.volume;
+    forEachCell(w, ray, ts, [&](const LatticeSegment& seg, int64_t c) {
+      if (v.location == FieldLocation::Cell) {
+        const TransferSample m = tf_.evaluate(v.scalar[size_t(c)]);
+        ts.lights.push_back(integratePiece({seg.tBack - seg.tFront, m.extinction, m.extinction, m.color, m.color},
+                                           model_, glow_));
+      } else {
+        ts.lights.push_back(integrateTrilinearSegment(cellSegment(v, seg), tf_, model_, glow_, ts.cuts));
+      }
+    });
+  }
+
+  void appendLatticePieces(const VolumeWalk& w, const Ray& ray, ThreadState& ts) const {
+    const Volume& v = *w.volume;
+    forEachCell(w, ray, ts, [&](const LatticeSegment& seg, int64_t c) {
+      if (v.location == FieldLocation::Cell) {
+        const TransferSample m = tf_.evaluate(v.scalar[size_t(c)]);
+        ts.pieces.push_back(linearPiece(seg.tFront, seg.tBack, m.extinction, m.extinction, m.color, m.color));
+        return;
+      }
+      ts.cellPieces.clear();
+      cellPieces(cellSegment(v, seg), tf_, ts.cuts, ts.cellPieces);
+      const double len = seg.tBack - seg.tFront;
+      for (const CellPiece& p : ts.cellPieces) {
+        const double t0 = p.x0 == 0.0 ? seg.tFront : seg.tFront + p.x0 * len;
+        const double t1 = p.x1 == 1.0 ? seg.tBack : seg.tFront + p.x1 * len;
+        if (t1 > t0) ts.pieces.push_back({t0, t1, true, p.piece.tau, p.piece.color});
+      }
+    });
+  }
+
+  // A piece's light on its own (no other piece covers any of it).
+  PieceLight integrateAlone(const Piece& p) const {
+    if (p.cubic) return integratePiece(CubicRayPiece{p.t1 - p.t0, p.tau, p.color}, model_, glow_);
+    return integratePiece(RayPiece{p.t1 - p.t0, p.tau[0], p.tau[3], p.color[0], p.color[3]}, model_, glow_);
+  }
+
+  // The sum of the pieces covering [e0, e1] (each covers all of it): their
+  // extinctions add and so do their glows. Linear pieces alone keep the
+  // closed forms of optics.h; with a cubic among them all are summed as
+  // cubics (cubic_piece.h).
+  PieceLight integrateCovering(const std::vector<Piece>& pieces, const std::vector<size_t>& covering, double e0,
+                               double e1) const {
+    bool cubic = false;
+    for (size_t i : covering) cubic = cubic || pieces[i].cubic;
+    // The fraction of piece p at t, exact at its own ends (the common case).
+    auto fraction = [](const Piece& p, double t) {
+      return t == p.t0 ? 0.0 : t == p.t1 ? 1.0 : (t - p.t0) / (p.t1 - p.t0);
+    };
+    if (!cubic) {
+      GlowPiece sum;
+      sum.length = e1 - e0;
+      for (size_t i : covering) {
+        const Piece& p = pieces[i];
+        const double f0 = fraction(p, e0), f1 = fraction(p, e1);
+        auto at = [](double f, const auto& v0, const auto& v1) {
+          return f == 0.0 ? v0 : f == 1.0 ? v1 : v0 + (v1 - v0) * f;
+        };
+        RayPiece rp;
+        rp.length = sum.length;
+        rp.tauFront = at(f0, p.tau[0], p.tau[3]);
+        rp.tauBack = at(f1, p.tau[0], p.tau[3]);
+        rp.colorFront = at(f0, p.color[0], p.color[3]);
+        rp.colorBack = at(f1, p.color[0], p.color[3]);
+        const GlowPiece g = glowPieceOf(rp, glow_);
+        sum.tauFront += g.tauFront;
+        sum.tauBack += g.tauBack;
+        for (int k = 0; k < 3; ++k) sum.glowBernstein[k] += g.glowBernstein[k];
+      }
+      return integrateGlowPiece(sum, model_);
+    }
+    CubicGlowPiece sum;
+    sum.length = e1 - e0;
+    for (size_t i : covering) {
+      const Piece& p = pieces[i];
+      const double f0 = fraction(p, e0), f1 = fraction(p, e1);
+      const CubicRayPiece rp{sum.length, bernstein::restrict(asCubic(p, p.tau), f0, f1),
+                             bernstein::restrict(asCubic(p, p.color), f0, f1)};
+      const CubicGlowPiece g = glowPieceOf(rp, glow_);
+      for (size_t k = 0; k < 4; ++k) sum.tau[k] += g.tau[k];
+      for (size_t k = 0; k < 7; ++k) sum.glow[k] += g.glow[k];
+    }
+    return integrateGlowPiece(sum, model_);
   }
 
   // The union of all pieces, front to back: on each interval between
   // consecutive piece ends, extinction and glow of the pieces covering it add.
   void integrateUnion(ThreadState& ts) const {
     auto& pieces = ts.pieces;
-    ts.lights.clear();
     // One volume's walks give pieces in depth order that touch end to end:
     // each is then an interval of its own, integrated directly (the same
     // numbers the general sweep below would add up, without its sorting).
     bool disjoint = true;
     for (size_t i = 1; i < pieces.size() && disjoint; ++i) disjoint = pieces[i].t0 >= pieces[i - 1].t1;
     if (disjoint) {
-      for (const Piece& p : pieces) {
-        RayPiece rp;
-        rp.length = p.t1 - p.t0;
-        rp.tauFront = p.tau0;
-        rp.tauBack = p.tau1;
-        rp.colorFront = p.c0;
-        rp.colorBack = p.c1;
-        ts.lights.push_back(integrateGlowPiece(glowPieceOf(rp, glow_), model_));
-      }
+      for (const Piece& p : pieces) ts.lights.push_back(integrateAlone(p));
       return;
     }
     std::stable_sort(pieces.begin(), pieces.end(), [](const Piece& a, const Piece& b) { return a.t0 < b.t0; });
@@ -125,43 +327,18 @@ class RayIntegrator {
       while (next < pieces.size() && pieces[next].t0 <= e0) ts.active.push_back(next++);
       std::erase_if(ts.active, [&](size_t i) { return pieces[i].t1 <= e0; });
       if (ts.active.empty()) continue;
-      GlowPiece sum;
-      sum.length = e1 - e0;
-      for (size_t i : ts.active) {
-        const Piece& p = pieces[i];
-        // Exact at the piece's own ends (the common, non-overlapping case).
-        auto at = [&](double t, double v0, double v1) {
-          return t == p.t0 ? v0 : t == p.t1 ? v1 : v0 + (v1 - v0) * ((t - p.t0) / (p.t1 - p.t0));
-        };
-        auto atc = [&](double t, const glm::dvec3& v0, const glm::dvec3& v1) {
-          return t == p.t0 ? v0 : t == p.t1 ? v1 : v0 + (v1 - v0) * ((t - p.t0) / (p.t1 - p.t0));
-        };
-        RayPiece rp;
-        rp.length = sum.length;
-        rp.tauFront = at(e0, p.tau0, p.tau1);
-        rp.tauBack = at(e1, p.tau0, p.tau1);
-        rp.colorFront = atc(e0, p.c0, p.c1);
-        rp.colorBack = atc(e1, p.c0, p.c1);
-        const GlowPiece g = glowPieceOf(rp, glow_);
-        sum.tauFront += g.tauFront;
-        sum.tauBack += g.tauBack;
-        for (int k = 0; k < 3; ++k) sum.glowBernstein[k] += g.glowBernstein[k];
-      }
-      ts.lights.push_back(integrateGlowPiece(sum, model_));
+      ts.lights.push_back(integrateCovering(pieces, ts.active, e0, e1));
     }
   }
 
   TransferFunction tf_;
   OpticalModel model_;
   Glow glow_;
-  std::vector<RayWalker> walkers_;
+  std::vector<VolumeWalk> walks_;
 };
 
-void refuseWhatCannotBeIntegrated(const Spec& spec, const std::vector<Volume>& volumes) {
+void refuseWhatCannotBeIntegrated(const Spec& spec) {
   const std::string file = spec.source.string();
-  for (const Volume& v : volumes)
-    if (v.trilinear())
-      throw InputError(file, "/dataset/grids", "trilinear cells are not integrated yet");
   if (!spec.objects.empty())
     throw InputError(file, "/objects", "the exact integrator renders volumes only; remove the objects");
   if (spec.lighting.model != "none")
@@ -177,7 +354,7 @@ void refuseWhatCannotBeIntegrated(const Spec& spec, const std::vector<Volume>& v
 
 ImageRGBA renderExact(const Spec& spec, const std::vector<Volume>& volumes, const ExactOptions& options,
                       ExactStats* stats) {
-  refuseWhatCannotBeIntegrated(spec, volumes);
+  refuseWhatCannotBeIntegrated(spec);
   const auto start = std::chrono::steady_clock::now();
   const Camera camera(spec.view, spec.image);
   const RayIntegrator integrator(spec, volumes, camera);
@@ -239,6 +416,8 @@ ImageRGBA renderExact(const Spec& spec, const std::vector<Volume>& volumes, cons
       stats->steps += ts.counters.steps;
       stats->degenerateSteps += ts.counters.degenerateSteps;
       stats->pieces += ts.pieceCount;
+      stats->latticeCells += ts.latticeCells;
+      stats->clearCells += ts.clearCells;
     }
     stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }

@@ -52,8 +52,9 @@ struct GridSpec {
   // "zero" (replace by 0 and report the count).
   std::string nonfinite = "error";
   // Intra-cell interpolation (the paper's "intra-cell interpolation
-  // information"): "linear" in each tetrahedron of the conforming tet split
-  // for vertex data, constant per cell for cell data. The only one rendered.
+  // information"): "linear" in each tetrahedron of the conforming tet split,
+  // or "trilinear" in each cell of a lattice (regular and rectilinear grids
+  // only; rendered by the exact integrator). Cell data: constant per cell.
   std::string interpolation = "linear";
   bool operator==(const GridSpec&) const = default;
 };

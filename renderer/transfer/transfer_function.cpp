@@ -77,4 +77,31 @@ void TransferFunction::linearPieces(double s0, double s1, std::vector<double>& f
   }
 }
 
+TransferFunction::Affine TransferFunction::affineAt(double s) const {
+  const int i = pieceAt(s);
+  Affine a;
+  a.s = s;
+  if (i < 0 || i + 1 >= static_cast<int>(points_.size())) {
+    a.at = sampleOf(i < 0 ? points_.front() : points_.back());
+    return a;  // slope zero
+  }
+  const TransferPoint &p = points_[size_t(i)], &q = points_[size_t(i) + 1];
+  const double inv = 1.0 / (q.s - p.s);  // s_i < s_{i+1}: pieceAt returns the last entry at s_i
+  a.at = lerp(p, q, s);
+  a.slope = {(q.color - p.color) * inv, (q.extinction - p.extinction) * inv};
+  return a;
+}
+
+bool TransferFunction::vanishesOn(double lo, double hi, bool colorToo) const {
+  auto zero = [&](const TransferSample& v) { return v.extinction == 0.0 && (!colorToo || v.color == glm::dvec3(0.0)); };
+  if (!zero(evaluate(lo)) || !zero(evaluate(hi))) return false;
+  // Piecewise linear: between lo and hi its extremes are at the entries
+  // (both sides of a discontinuity are entries of their own).
+  auto it = std::lower_bound(points_.begin(), points_.end(), lo,
+                             [](const TransferPoint& p, double v) { return p.s < v; });
+  for (; it != points_.end() && it->s <= hi; ++it)
+    if (!zero(sampleOf(*it))) return false;
+  return true;
+}
+
 }  // namespace vkvr

@@ -54,6 +54,26 @@ class TransferFunction {
   };
   void linearPieces(double s0, double s1, std::vector<double>& fractions, std::vector<LinearPiece>& pieces) const;
 
+  // The table piece governing values just above s (one-sided at a
+  // discontinuity, constant outside the table) as an affine function of the
+  // scalar, extended beyond its piece rather than clamped:
+  //     value(x) = at + slope * (x - s).
+  // Applied to the Bernstein coefficients of a polynomial scalar (which may
+  // lie outside the piece even where the scalar does not) it gives those of
+  // extinction and colour.
+  struct Affine {
+    double s = 0.0;
+    TransferSample at, slope;
+    TransferSample operator()(double x) const {
+      return {at.color + (x - s) * slope.color, at.extinction + (x - s) * slope.extinction};
+    }
+  };
+  Affine affineAt(double s) const;
+
+  // Whether extinction (and, with colorToo, colour) is zero at every scalar
+  // in [lo, hi]: a cell whose values lie there adds nothing to a ray.
+  bool vanishesOn(double lo, double hi, bool colorToo) const;
+
  private:
   // The table piece governing values just above s (index of the last entry
   // with s_i <= s; -1 below the table).
