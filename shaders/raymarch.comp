@@ -256,7 +256,7 @@ void main() {
           vMax = max(vMax, v[k]);
         }
         // Empty space: the table gives nothing anywhere in the cell's range.
-        if (!(vMax <= frame.empty.x || vMin >= frame.empty.y)) integrateCell(v, a, b - a, te - t, kModel, kGlow, C, T);
+        if (!(vMax <= frame.empty.x || vMin >= frame.empty.y)) integrateCell(v, a, b, te - t, kModel, kGlow, C, T);
         ++taken;
         if (kEarlyTermination && 1.0 - T > A) break;
       }

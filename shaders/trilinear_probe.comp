@@ -15,7 +15,7 @@ layout(binding = 2) uniform samplerBuffer transferTexels;  // raymarch_tf.glsl's
 struct Probe {
   vec4 corners0, corners1;  // the cell's corner values, index i + 2j + 4k
   vec4 entry;               // xyz: the entry in cell coordinates; w: the segment's world length
-  vec4 span;                // xyz: exit - entry; w: optical model
+  vec4 exit;                // xyz: the exit in cell coordinates; w: optical model
   vec4 glow;                // x: glow; y, z: homogeneous piece length and tau
   vec4 color;               // the homogeneous piece's colour
 };
@@ -30,10 +30,10 @@ void main() {
   Probe p = probes[i];
   float v[8] = float[](p.corners0.x, p.corners0.y, p.corners0.z, p.corners0.w, p.corners1.x, p.corners1.y, p.corners1.z,
                        p.corners1.w);
-  int model = int(p.span.w), glow = int(p.glow.x);
+  int model = int(p.exit.w), glow = int(p.glow.x);
   vec3 C = vec3(0.0);
   float T = 1.0;
-  integrateCell(v, p.entry.xyz, p.span.xyz, p.entry.w, model, glow, C, T);
+  integrateCell(v, p.entry.xyz, p.exit.xyz, p.entry.w, model, glow, C, T);
   results[2u * i] = vec4(C, T);
   results[2u * i + 1u] = homogeneousPiece(p.glow.y, p.glow.z, p.color.rgb, model, glow);
 }

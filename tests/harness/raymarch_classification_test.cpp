@@ -1,9 +1,8 @@
 // The paper's classification on real ray-marcher renders (issue 18): the
 // constructed blobs scene (tests/data/regression/blobs_raymarch.json: a thin
 // high-extinction shell and a narrow peak) at 512^2, each sampling
-// approximation against the ray marcher's step=cells image (exact per cell,
-// within 1e-4 of a brute-force march: tests/vk/raymarch_renderer_test.cpp),
-// through the harness's stages. The view-, grid- and tf-alignment labels of
+// approximation against the exact integrator's benchmark, through the
+// harness's stages. The view-, grid- and tf-alignment labels of
 // these cases are not asserted: the harness's masks are drawn from tet meshes
 // and are empty for a lattice (issue 19 takes view alignment); the test prints
 // the scores it has.
@@ -14,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "analysis.h"
+#include "exact/exact_integrator.h"
 #include "mesh/tet_mesh.h"
 #include "spec/spec.h"
 #include "vk/raymarch/approximations.h"
@@ -45,7 +45,7 @@ class RaymarchClassification : public ::testing::Test {
     spec = new Spec(loadSpec(std::filesystem::path(VKVR_SOURCE_DIR) / "tests/data/regression/blobs_raymarch.json"));
     spec->image.width = spec->image.height = 512;
     volumes = new std::vector<Volume>(loadVolumes(*spec));
-    benchmark = new LoadedImage(loaded(renderer->render(*spec, *volumes, {}).image, "cells"));
+    benchmark = new LoadedImage(loaded(renderExact(*spec, *volumes, ExactOptions{}), "exact"));
   }
   static void TearDownTestSuite() {
     delete benchmark;

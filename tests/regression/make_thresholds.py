@@ -34,12 +34,10 @@ SCENES = {
     "blobs_raymarch": ("tests/data/regression/blobs_raymarch.json", 128),
     "ironprot_raymarch": ("specs/ironprot.json", 96),
 }
-# The ray-marcher scenes: their variants are method raymarch, and their
-# benchmark is the ray marcher's step=cells (exact per cell in float, within
-# 1e-4 of a brute-force march: tests/vk/raymarch_renderer_test.cpp) until the
-# exact integrator integrates trilinear cells (issue 17).
+# The ray-marcher scenes: their variants are method raymarch (the benchmark,
+# as for every scene, the exact integrator's).
 METHODS = {"blobs_raymarch": "raymarch", "ironprot_raymarch": "raymarch"}
-BENCHMARKS = {"blobs_raymarch": "raymarch", "ironprot_raymarch": "raymarch"}
+BENCHMARKS = {}
 
 # One approximation at a time against the all-exact default, plus VTK's combination.
 SETTINGS = {
@@ -58,8 +56,8 @@ SETTINGS = {
     "vtk": "preset=vtk",
 }
 
-# The ray marcher's: one approximation at a time against step=cells (the
-# fixed-step ones at one voxel, so that each changes one thing from VTK's way of
+# The ray marcher's: one approximation at a time against the all-exact
+# step=cells (the fixed-step ones at one voxel, so that each changes one thing from VTK's way of
 # sampling), plus VTK's combination.
 RAYMARCH_SETTINGS = {
     "cells": "",
@@ -162,7 +160,8 @@ def main():
         "margin": MARGIN,
         "floors": FLOORS,
         "scenes": {k: dict({"spec": v[0], "size": v[1]},
-                           **({"method": METHODS[k], "benchmark": BENCHMARKS[k]} if k in METHODS else {}))
+                           **({"method": METHODS[k]} if k in METHODS else {}),
+                           **({"benchmark": BENCHMARKS[k]} if k in BENCHMARKS else {}))
                    for k, v in SCENES.items()},
         "settings": SETTINGS,
         "raymarch_settings": RAYMARCH_SETTINGS,

@@ -4,7 +4,8 @@
 // falling and constant extinction, for every optical model and glow the PT
 // renderer draws, plus Wilhelms-Van Gelder pieces at the GLSL regime boundaries;
 // the ray marcher's homogeneous steps and its exact per-cell integral
-// (shaders/trilinear_cell.glsl, through shaders/trilinear_probe.comp).
+// (shaders/trilinear_cell.glsl, through shaders/trilinear_probe.comp) against
+// optics/trilinear_cell.h.
 #include <array>
 #include <cmath>
 #include <cstring>
@@ -14,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include "optics/optics.h"
+#include "optics/trilinear_cell.h"
 #include "transfer/transfer_function.h"
 #include "pt_test_scenes.h"
 #include "spirv.h"
@@ -175,30 +177,8 @@ TEST(OpticsGlsl, SegmentIntegralAndPsiAgreeWithTheCppOptics) {
 
 // trilinear_probe.comp's Probe: one cell segment and one homogeneous piece.
 struct CellProbe {
-  glm::vec4 corners0, corners1, entry, span, glow, color;
+  glm::vec4 corners0, corners1, entry, exit, glow, color;
 };
-
-// The cell's segment by brute force: `steps` midpoint pieces, each
-// homogeneous at the trilinear interpolant with the table evaluated
-// pointwise, composited front to back.
-PieceLight bruteForceCell(const std::array<double, 8>& v, const glm::dvec3& entry, const glm::dvec3& exit, double L,
-                          const TransferFunction& tf, OpticalModel model, Glow glow, int steps) {
-  PieceLight total;
-  const double h = L / steps;
-  for (int k = 0; k < steps; ++k) {
-    const glm::dvec3 u = glm::mix(entry, exit, (k + 0.5) / steps);
-    double s = 0;
-    for (int c = 0; c < 8; ++c)
-      s += v[size_t(c)] * (c & 1 ? u.x : 1 - u.x) * (c & 2 ? u.y : 1 - u.y) * (c & 4 ? u.z : 1 - u.z);
-    const TransferSample t = tf.evaluate(s);
-    const double tau = model == OpticalModel::EmissionOnly ? 0.0 : t.extinction;
-    const double T = std::exp(-tau * h), weight = tau * h > 1e-9 ? (1 - T) / tau : h;
-    const glm::dvec3 g = glow == Glow::WilliamsMax ? t.color * t.extinction : t.color;
-    if (model != OpticalModel::AbsorptionOnly) total.emitted += total.transmittance * g * weight;
-    total.transmittance *= T;
-  }
-  return total;
-}
 
 // The ray marcher's homogeneous steps (optics.glsl homogeneousPiece) are
 // integratePiece with equal ends.
@@ -217,7 +197,7 @@ TEST(OpticsGlsl, HomogeneousPieceIsIntegratePieceWithEqualEnds) {
         p.colorFront = p.colorBack = {0.9, 0.4, 0.05};
         cases.emplace_back(p, model, glow);
         CellProbe probe{};
-        probe.span.w = float(int(model));
+        probe.exit.w = float(int(model));
         probe.glow = glm::vec4(float(int(glow)), float(L), float(tau), 0);
         probe.color = glm::vec4(glm::vec3(p.colorFront), 0);
         probe.entry.w = 0;  // an empty cell segment
@@ -244,11 +224,13 @@ TEST(OpticsGlsl, HomogeneousPieceIsIntegratePieceWithEqualEnds) {
   std::printf("homogeneousPiece vs integratePiece over %zu pieces: worst %.3g (relative to 1+|E|)\n", cases.size(), worst);
 }
 
-// The ray marcher's exact per-cell integral (trilinear_cell.glsl, float) on
-// random cells and segments, against a 50000-step brute-force march of the
-// defining integral (double) with a transfer function that has kinks and a
-// discontinuity.
-TEST(OpticsGlsl, TrilinearCellAgreesWithABruteForceIntegral) {
+// The ray marcher's exact per-cell integral (trilinear_cell.glsl, float)
+// against its C++ twin (optics/trilinear_cell.h integrateTrilinearSegment,
+// double, itself within 1e-12 of the defining integral) on random cells and
+// segments: ends on two faces or inside (the near and far planes), corners
+// that put several table points in a cell (kinks and a discontinuity), every
+// optical model and glow.
+TEST(OpticsGlsl, TrilinearCellAgreesWithTheCppCellIntegral) {
   VKVR_REQUIRE_VULKAN();
   TransferFunctionSpec spec;
   const auto point = [](double s, glm::dvec3 c, double tau) { return TransferPoint{s, c, tau}; };
@@ -259,57 +241,59 @@ TEST(OpticsGlsl, TrilinearCellAgreesWithABruteForceIntegral) {
 
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
-  struct Cell {
-    std::array<double, 8> v;
-    glm::dvec3 entry, exit;
-    double L;
-    OpticalModel model;
-    Glow glow;
-  };
-  std::vector<Cell> cells;
-  std::vector<CellProbe> in;
   const std::pair<OpticalModel, Glow> models[] = {{OpticalModel::AbsorptionEmission, Glow::WilliamsMax},
                                                   {OpticalModel::AbsorptionEmission, Glow::WilhelmsVanGelder},
                                                   {OpticalModel::EmissionOnly, Glow::WilliamsMax},
+                                                  {OpticalModel::EmissionOnly, Glow::WilhelmsVanGelder},
                                                   {OpticalModel::AbsorptionOnly, Glow::WilliamsMax}};
-  for (int i = 0; i < 240; ++i) {
-    Cell c;
-    for (double& x : c.v) x = 0.1 + 0.8 * unit(rng);
-    // Entry and exit on two different faces, or one end inside (near/far planes).
+  std::vector<std::tuple<TrilinearSegment, OpticalModel, Glow>> cells;
+  std::vector<CellProbe> in;
+  for (int i = 0; i < 1000; ++i) {
+    TrilinearSegment seg;
+    // Mostly values around the table's points; a tenth far above its last.
+    for (double& x : seg.corner) x = i % 10 == 9 ? 0.5 + 2.0 * unit(rng) : 0.1 + 0.8 * unit(rng);
     const auto onFace = [&](int face) {
       glm::dvec3 p(unit(rng), unit(rng), unit(rng));
       p[face / 2] = face % 2;
       return p;
     };
     const int f0 = int(unit(rng) * 6), f1 = (f0 + 1 + int(unit(rng) * 5)) % 6;
-    c.entry = i % 10 == 0 ? glm::dvec3(unit(rng), unit(rng), unit(rng)) : onFace(f0);
-    c.exit = onFace(f1);
-    c.L = 0.05 + 2.0 * unit(rng);
-    std::tie(c.model, c.glow) = models[i % 4];
-    cells.push_back(c);
+    seg.entry = i % 7 == 0 ? glm::dvec3(unit(rng), unit(rng), unit(rng)) : onFace(f0);
+    seg.exit = i % 11 == 0 ? glm::dvec3(unit(rng), unit(rng), unit(rng)) : onFace(f1);
+    seg.length = 0.02 + 3.0 * unit(rng);
+    const auto [model, glow] = models[i % 5];
+    cells.emplace_back(seg, model, glow);
     CellProbe p{};
-    p.corners0 = glm::vec4(c.v[0], c.v[1], c.v[2], c.v[3]);
-    p.corners1 = glm::vec4(c.v[4], c.v[5], c.v[6], c.v[7]);
-    p.entry = glm::vec4(glm::vec3(c.entry), float(c.L));
-    p.span = glm::vec4(glm::vec3(c.exit - c.entry), float(int(c.model)));
-    p.glow = glm::vec4(float(int(c.glow)), 0, 0, 0);
+    p.corners0 = glm::vec4(seg.corner[0], seg.corner[1], seg.corner[2], seg.corner[3]);
+    p.corners1 = glm::vec4(seg.corner[4], seg.corner[5], seg.corner[6], seg.corner[7]);
+    p.entry = glm::vec4(glm::vec3(seg.entry), float(seg.length));
+    p.exit = glm::vec4(glm::vec3(seg.exit), float(int(model)));
+    p.glow = glm::vec4(float(int(glow)), 0, 0, 0);
     in.push_back(p);
   }
   const auto gpu = runShader(test::renderer()->context(), spirv::ktrilinear_probe_comp, in, 2, texels, int32_t(spec.points.size()));
   double worst = 0;
+  std::vector<double> cuts;
   for (size_t i = 0; i < cells.size(); ++i) {
-    const Cell& c = cells[i];
-    const PieceLight ref = bruteForceCell(c.v, c.entry, c.exit, c.L, tf, c.model, c.glow, 50000);
+    const auto& [seg, model, glow] = cells[i];
+    // The probe takes the corners and ends in float; so does the reference.
+    TrilinearSegment asFloat = seg;
+    for (double& x : asFloat.corner) x = float(x);
+    asFloat.entry = glm::dvec3(glm::vec3(seg.entry));
+    asFloat.exit = glm::dvec3(glm::vec3(seg.exit));
+    asFloat.length = float(seg.length);
+    const PieceLight ref = integrateTrilinearSegment(asFloat, tf, model, glow, cuts);
     for (int k = 0; k < 3; ++k) {
       const double err = std::fabs(gpu[2 * i][k] - ref.emitted[k]) / (1 + std::fabs(ref.emitted[k]));
       worst = std::max(worst, err);
-      EXPECT_LE(err, 2e-5) << "cell " << i << " model " << int(c.model) << " glow " << int(c.glow) << ": " << gpu[2 * i][k]
+      EXPECT_LE(err, 5e-6) << "cell " << i << " model " << int(model) << " glow " << int(glow) << ": " << gpu[2 * i][k]
                            << " vs " << ref.emitted[k];
     }
     worst = std::max(worst, double(std::fabs(gpu[2 * i].w - ref.transmittance)));
-    EXPECT_NEAR(gpu[2 * i].w, ref.transmittance, 2e-5) << "cell " << i;
+    EXPECT_NEAR(gpu[2 * i].w, ref.transmittance, 5e-6) << "cell " << i;
   }
-  std::printf("trilinear_cell.glsl vs a brute-force march over %zu cells: worst %.3g\n", cells.size(), worst);
+  std::printf("trilinear_cell.glsl vs integrateTrilinearSegment over %zu cells: worst %.3g (relative to 1+|E|)\n",
+              cells.size(), worst);
 }
 
 }  // namespace

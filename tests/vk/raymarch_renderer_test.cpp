@@ -9,7 +9,10 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include "camera/camera.h"
+#include "exact/exact_integrator.h"
 #include "optics/optics.h"
 #include "pt_test_scenes.h"
 #include "raymarch_test_scenes.h"
@@ -290,19 +293,17 @@ void bentTransfer(Spec& s) {
 
 class TrilinearField : public ::testing::TestWithParam<SceneCase> {};
 
-// Max abs error of step=cells against the brute-force march, for each glow
-// (absorption-emission) or, with allModels, every model and glow.
-void expectBruteForceMatch(const SceneCase& c, bool allModels) {
+// step=cells against the brute-force march (independent of both the shader's
+// and the exact integrator's piecewise integration), every model and glow.
+void expectBruteForceMatch(const SceneCase& c) {
   Spec s = cubeSpec(c.projection, 20);
   bentTransfer(s);
   const Volume v = latticeVolume({5, 6, 5}, bentField, c.rectilinear, c.placed ? tilted() : glm::dmat4(1.0));
-  std::vector<OpticalModelSpec> models = {{OpticalModel::AbsorptionEmission, Glow::WilliamsMax},
-                                          {OpticalModel::AbsorptionEmission, Glow::WilhelmsVanGelder}};
-  if (allModels)
-    models.insert(models.end(), {{OpticalModel::EmissionOnly, Glow::WilliamsMax},
-                                 {OpticalModel::EmissionOnly, Glow::WilhelmsVanGelder},
-                                 {OpticalModel::AbsorptionOnly, Glow::WilliamsMax}});
-  for (const OpticalModelSpec& m : models) {
+  for (const OpticalModelSpec& m : std::vector<OpticalModelSpec>{{OpticalModel::AbsorptionEmission, Glow::WilliamsMax},
+                                                                 {OpticalModel::AbsorptionEmission, Glow::WilhelmsVanGelder},
+                                                                 {OpticalModel::EmissionOnly, Glow::WilliamsMax},
+                                                                 {OpticalModel::EmissionOnly, Glow::WilhelmsVanGelder},
+                                                                 {OpticalModel::AbsorptionOnly, Glow::WilliamsMax}}) {
     s.optical_model = m;
     const auto r = march(s, {v});
     const auto [err, n] = worstPixel(r.image, s, v, [&](const Ray& ray, double, double, int, int) {
@@ -315,14 +316,61 @@ void expectBruteForceMatch(const SceneCase& c, bool allModels) {
   }
 }
 
-TEST_P(TrilinearField, CellsMatchABruteForceMarch) {
+// step=cells is the all-exact setting: it matches the CPU benchmark
+// (renderExact) to 1e-4, every optical model and glow.
+TEST_P(TrilinearField, CellsMatchTheExactIntegrator) {
   VKVR_REQUIRE_RAYMARCHER();
-  expectBruteForceMatch(GetParam(), false);
+  const SceneCase& c = GetParam();
+  Spec s = cubeSpec(c.projection, 32);
+  bentTransfer(s);
+  const Volume v = latticeVolume({6, 7, 5}, bentField, c.rectilinear, c.placed ? tilted() : glm::dmat4(1.0));
+  for (const OpticalModelSpec& m : std::vector<OpticalModelSpec>{{OpticalModel::AbsorptionEmission, Glow::WilliamsMax},
+                                                                 {OpticalModel::AbsorptionEmission, Glow::WilhelmsVanGelder},
+                                                                 {OpticalModel::EmissionOnly, Glow::WilliamsMax},
+                                                                 {OpticalModel::EmissionOnly, Glow::WilhelmsVanGelder},
+                                                                 {OpticalModel::AbsorptionOnly, Glow::WilliamsMax}}) {
+    s.optical_model = m;
+    // Every pixel whose ray meets the lattice (emission only leaves alpha 0).
+    const ImageRGBA exact = renderExact(s, {v}, ExactOptions{});
+    const auto [err, n] = worstPixel(march(s, {v}).image, s, v, [&](const Ray&, double, double, int i, int j) {
+      const float* p = exact.at(i, j);
+      return glm::dvec4(p[0], p[1], p[2], p[3]);
+    });
+    EXPECT_GT(n, 200);
+    EXPECT_LE(err, 1e-4) << "model " << int(m.model) << " glow " << int(m.glow);
+    std::printf("trilinear field, model %d glow %d: max abs %.3g over %d pixels against renderExact\n", int(m.model),
+                int(m.glow), err, n);
+  }
+}
+
+// The real data: ironProt (68^3, unsigned char) under the transfer function of
+// VTK's test, orthographic and perspective, against renderExact.
+TEST(RaymarchRenderer, CellsMatchTheExactIntegratorOnIronProt) {
+  VKVR_REQUIRE_RAYMARCHER();
+  const std::filesystem::path file = std::filesystem::path(VKVR_SOURCE_DIR) / "specs/ironprot.json";
+  if (!std::filesystem::exists(std::filesystem::path(VKVR_SHARED_DATA) / "ironprot_pt_reference/ironProt.vtk"))
+    GTEST_SKIP() << "no ../shared/data/ironprot_pt_reference";
+  Spec s = loadSpec(file);
+  s.image.width = s.image.height = 48;
+  const std::vector<Volume> vols = loadVolumes(s);
+  for (const Projection projection : {Projection::Perspective, Projection::Orthographic}) {
+    Spec v = s;
+    if (projection == Projection::Orthographic) {
+      v.view.projection = Projection::Orthographic;
+      v.view.left = v.view.bottom = -48, v.view.right = v.view.top = 48;
+    }
+    const auto d = difference(march(v, vols).image, renderExact(v, vols, ExactOptions{}));
+    EXPECT_GT(d.pixels, 300);  // of 48^2: the protein covers about a sixth
+    EXPECT_LE(d.maxAbs, 1e-4) << (projection == Projection::Perspective ? "perspective" : "orthographic");
+    std::printf("ironProt %s 48^2: max abs %.3g, mean %.3g over %lld pixels against renderExact\n",
+                projection == Projection::Perspective ? "perspective" : "orthographic", d.maxAbs, d.meanAbs,
+                (long long)d.pixels);
+  }
 }
 
 TEST(RaymarchRenderer, CellsMatchABruteForceMarchInEveryOpticalModel) {
   VKVR_REQUIRE_RAYMARCHER();
-  expectBruteForceMatch({Projection::Perspective, true, true}, true);
+  expectBruteForceMatch({Projection::Perspective, true, true});
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, TrilinearField, ::testing::ValuesIn(kSceneCases), caseName);
