@@ -8,10 +8,13 @@ target_link_libraries(vkvr_renderer
   PRIVATE vkvr_warnings Threads::Threads ZLIB::ZLIB OpenEXR::OpenEXR PkgConfig::CERF
           opencv_core opencv_imgcodecs Vulkan::Vulkan vkvr_shaders)
 
-foreach(dir util spec mesh image camera transfer optics exact vk study)
+foreach(dir util spec mesh image camera transfer optics exact vk render study)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# The version every image header records (render/render.cpp).
+target_compile_definitions(vkvr_renderer PRIVATE VKVR_VERSION="${PROJECT_VERSION}")
 
 add_subdirectory(cmd)
