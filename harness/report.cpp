@@ -4,12 +4,15 @@
 
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <random>
 #include <sstream>
 
 #include "difference.h"
+#include "output_files.h"
+#include "report_viewer.h"
 #include "util/error.h"
 
 namespace vkvr::harness {
@@ -17,18 +20,6 @@ namespace vkvr::harness {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string html(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '<') o += "&lt;";
-    else if (c == '>') o += "&gt;";
-    else if (c == '&') o += "&amp;";
-    else if (c == '"') o += "&quot;";
-    else o += c;
-  }
-  return o;
-}
 
 std::string num(double v) {
   if (!std::isfinite(v)) return "–";
@@ -38,10 +29,22 @@ std::string num(double v) {
   return os.str();
 }
 
-void save(const fs::path& dir, const std::string& name, const cv::Mat& image) {
-  if (!cv::imwrite((dir / name).string(), image))
-    throw InputError((dir / name).string(), "", "cannot write report image");
-}
+// The static pictures, each a PNG embedded in the page as a data: URI.
+class Pictures {
+ public:
+  void save(const std::string& name, const cv::Mat& image) {
+    std::vector<uchar> png;
+    if (!cv::imencode(".png", image, png)) throw InputError(name, "", "cannot encode report picture");
+    uris_[name] = "data:image/png;base64," + base64(std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+  }
+  std::string img(const std::string& name, const std::string& caption) const {
+    return "<figure><img src=\"" + uris_.at(name) + "\" alt=\"" + htmlEscape(caption) + "\"><figcaption>" + htmlEscape(caption) +
+           "</figcaption></figure>\n";
+  }
+
+ private:
+  std::map<std::string, std::string> uris_;
+};
 
 cv::Mat preview(const cv::Mat& r, const cv::Mat& g, const cv::Mat& b) {
   cv::Mat bgr, out;
@@ -105,7 +108,7 @@ std::string metricRow(const std::string& name, double value) {
   std::string why;
   for (const auto& [k, v] : kExplanations)
     if (k == name) why = v;
-  return "<tr><td>" + html(name) + "</td><td>" + num(value) + "</td><td>" + html(why) + "</td></tr>\n";
+  return "<tr><td>" + htmlEscape(name) + "</td><td>" + num(value) + "</td><td>" + htmlEscape(why) + "</td></tr>\n";
 }
 
 std::string aggregateTable(const AggregateMetrics& m) {
@@ -113,11 +116,6 @@ std::string aggregateTable(const AggregateMetrics& m) {
          metricRow("max", m.max) + metricRow("mean", m.mean) + metricRow("midmean", m.midmean) +
          metricRow("geomean", m.geomean) + metricRow("median", m.median) + metricRow("rms", m.rms) +
          metricRow("std", m.std) + metricRow("variance", m.variance) + "</table>\n";
-}
-
-std::string img(const std::string& file, const std::string& caption) {
-  return "<figure><img src=\"" + file + "\" alt=\"" + html(caption) + "\"><figcaption>" + html(caption) +
-         "</figcaption></figure>\n";
 }
 
 }  // namespace
@@ -155,7 +153,7 @@ cv::Mat plotHistogram(const Histogram& h, const std::string& title, double norma
 }
 
 void writeReport(const fs::path& dir, const Comparison& c, const nlohmann::json& json,
-                 const std::array<cv::Mat, 4>& alignmentOverlays) {
+                 const std::array<cv::Mat, 4>& alignmentOverlays, const std::vector<ReportOverlay>& overlays) {
   fs::path parent = dir.parent_path();
   if (parent.empty()) parent = ".";
   std::error_code ec;
@@ -166,21 +164,24 @@ void writeReport(const fs::path& dir, const Comparison& c, const nlohmann::json&
   try {
     fs::create_directories(tmp);
     const auto& ca = c.channels;
-    save(tmp, "A.png", preview(ca[0].a, ca[1].a, ca[2].a));
-    save(tmp, "B.png", preview(ca[0].b, ca[1].b, ca[2].b));
-    save(tmp, "mask.png", c.mask);
+    Pictures pictures;
+    pictures.save("A.png", preview(ca[0].a, ca[1].a, ca[2].a));
+    pictures.save("B.png", preview(ca[0].b, ca[1].b, ca[2].b));
+    pictures.save("mask.png", c.mask);
     std::ostringstream body;
-    body << "<h1>harness compare</h1>\n<p>A (under test): <code>" << html(c.fileA)
-         << "</code><br>B (benchmark): <code>" << html(c.fileB) << "</code><br>" << c.size.width << "×"
+    body << "<h1>harness compare</h1>\n<p>A (under test): <code>" << htmlEscape(c.fileA)
+         << "</code><br>B (benchmark): <code>" << htmlEscape(c.fileB) << "</code><br>" << c.size.width << "×"
          << c.size.height << " pixels, " << c.nonbackgroundPixels
          << " non-background (pixels equal to the background in both images count nowhere). Noise filters: <code>"
-         << html(toString(c.options.cascade)) << "</code>.</p>\n"
+         << htmlEscape(toString(c.options.cascade)) << "</code>.</p>\n"
          << "<p>The difference D = A − B is split into three kinds (Williams &amp; Uselton 1996): "
             "<b>noise</b> X (speckle removed by an edge-preserving filter, giving the noise-filtered difference NF), "
             "<b>bias</b> (an overall brightness shift) and <b>structured difference</b> SD = NF − M_bias "
             "(coherent shapes that change what the picture says).</p>\n"
-         << "<div class=row>" << img("A.png", "A") << img("B.png", "B")
-         << img("mask.png", "non-background mask") << "</div>\n";
+         << "<div class=row>" << pictures.img("A.png", "A") << pictures.img("B.png", "B")
+         << pictures.img("mask.png", "non-background mask") << "</div>\n"
+         << viewerHtml(c, json, overlays)
+         << "<noscript><p>The interactive viewer needs JavaScript; every picture below is static.</p></noscript>\n";
 
     body << "<h2>Summary</h2>\n<table><tr><th>channel</th><th>rms</th><th>M_noise</th><th>M_bias</th>"
             "<th>M_bias_overall</th><th>M_struc</th><th>dominant</th><th>shares noise / bias / structured</th></tr>\n";
@@ -190,7 +191,7 @@ void writeReport(const fs::path& dir, const Comparison& c, const nlohmann::json&
            << num(ch.structured.M_struc) << "</td><td><b>" << ch.verdict.dominant << "</b></td><td>"
            << num(ch.verdict.noise) << " / " << num(ch.verdict.bias) << " / " << num(ch.verdict.structured)
            << "</td></tr>\n";
-    body << "</table>\n<p>" << html([] {
+    body << "</table>\n<p>" << htmlEscape([] {
       for (const auto& [k, v] : kExplanations)
         if (k == "dominant") return v;
       return std::string();
@@ -205,8 +206,8 @@ void writeReport(const fs::path& dir, const Comparison& c, const nlohmann::json&
     } else {
       body << "<table><tr><th>parameter</th><th>A</th><th>B</th></tr>\n";
       for (const auto& d : c.specDiff.differences)
-        body << "<tr><td><code>" << html(d.key) << "</code></td><td>" << html(d.a.dump()) << "</td><td>"
-             << html(d.b.dump()) << "</td></tr>\n";
+        body << "<tr><td><code>" << htmlEscape(d.key) << "</code></td><td>" << htmlEscape(d.a.dump()) << "</td><td>"
+             << htmlEscape(d.b.dump()) << "</td></tr>\n";
       body << "</table>\n";
     }
 
@@ -218,32 +219,32 @@ void writeReport(const fs::path& dir, const Comparison& c, const nlohmann::json&
     for (const auto& ch : ca) {
       const std::string p = ch.name + "_";
       const cv::Mat& overlay = alignmentOverlays[size_t(&ch - ca.data())];
-      if (!overlay.empty()) save(tmp, p + "alignment.png", overlay);
-      save(tmp, p + "diff_abs.png", displayAbsolute(ch.D));
-      save(tmp, p + "diff_clamped.png", displayClamped(ch.D));
-      save(tmp, p + "diff_scaled.png", displayScaled(ch.D));
-      save(tmp, p + "diff_signed.png", displaySigned(ch.D));
-      save(tmp, p + "nf.png", displayScaled(ch.NF));
-      save(tmp, p + "noise.png", displayScaled(ch.X));
-      save(tmp, p + "structured.png", displayScaled(ch.SD));
-      save(tmp, p + "blobs.png", blobOverlay(ch));
-      save(tmp, p + "noise_tiles.png", tileMap(ch.noiseTiles, c.size));
-      save(tmp, p + "hist_diff.png", plotHistogram(ch.differenceHistogram, ch.name + ": D = A - B"));
-      save(tmp, p + "hist_noise.png",
+      if (!overlay.empty()) pictures.save(p + "alignment.png", overlay);
+      pictures.save(p + "diff_abs.png", displayAbsolute(ch.D));
+      pictures.save(p + "diff_clamped.png", displayClamped(ch.D));
+      pictures.save(p + "diff_scaled.png", displayScaled(ch.D));
+      pictures.save(p + "diff_signed.png", displaySigned(ch.D));
+      pictures.save(p + "nf.png", displayScaled(ch.NF));
+      pictures.save(p + "noise.png", displayScaled(ch.X));
+      pictures.save(p + "structured.png", displayScaled(ch.SD));
+      pictures.save(p + "blobs.png", blobOverlay(ch));
+      pictures.save(p + "noise_tiles.png", tileMap(ch.noiseTiles, c.size));
+      pictures.save(p + "hist_diff.png", plotHistogram(ch.differenceHistogram, ch.name + ": D = A - B"));
+      pictures.save(p + "hist_noise.png",
            plotHistogram(ch.noiseDistribution.histogram, ch.name + ": noise X (red: normal fit)",
                          ch.noiseDistribution.mean, ch.noiseDistribution.std));
-      save(tmp, p + "hist_nf.png", plotHistogram(ch.nfHistogram, ch.name + ": noise-filtered NF (mode = M_bias2)"));
+      pictures.save(p + "hist_nf.png", plotHistogram(ch.nfHistogram, ch.name + ": noise-filtered NF (mode = M_bias2)"));
 
       const auto& nd = ch.noiseDistribution;
       body << "<h2>Channel " << ch.name << ": dominant " << ch.verdict.dominant << "</h2>\n"
-           << "<h3>Aggregate difference D</h3>\n<div class=row>" << img(p + "diff_abs.png", "(a) |D|")
-           << img(p + "diff_clamped.png", "(b) D clamped to ±0.5, + 0.5")
-           << img(p + "diff_scaled.png", "(c) D / 0.5 + 0.5 (grey = no difference)")
-           << img(p + "diff_signed.png", "(d) red: A brighter, blue: A darker") << img(p + "hist_diff.png", "histogram of D")
+           << "<h3>Aggregate difference D</h3>\n<div class=row>" << pictures.img(p + "diff_abs.png", "(a) |D|")
+           << pictures.img(p + "diff_clamped.png", "(b) D clamped to ±0.5, + 0.5")
+           << pictures.img(p + "diff_scaled.png", "(c) D / 0.5 + 0.5 (grey = no difference)")
+           << pictures.img(p + "diff_signed.png", "(d) red: A brighter, blue: A darker") << pictures.img(p + "hist_diff.png", "histogram of D")
            << "</div>\n"
            << aggregateTable(ch.aggregate) << "<h3>Noise</h3>\n<div class=row>"
-           << img(p + "noise.png", "noise X = D − NF") << img(p + "nf.png", "noise-filtered NF")
-           << img(p + "hist_noise.png", "histogram of X") << img(p + "noise_tiles.png", "where the noise lies (mean |X| per tile)")
+           << pictures.img(p + "noise.png", "noise X = D − NF") << pictures.img(p + "nf.png", "noise-filtered NF")
+           << pictures.img(p + "hist_noise.png", "histogram of X") << pictures.img(p + "noise_tiles.png", "where the noise lies (mean |X| per tile)")
            << "</div>\n<table><tr><th>metric</th><th>value</th><th>meaning</th></tr>\n"
            << metricRow("M_noise", ch.M_noise) << metricRow("snr", ch.snr ? *ch.snr : NAN)
            << metricRow("ks_normal", nd.ks_normal) << metricRow("ks_uniform", nd.ks_uniform)
@@ -251,20 +252,20 @@ void writeReport(const fs::path& dir, const Comparison& c, const nlohmann::json&
            << "</td><td>0 for normal noise, −1.2 for uniform noise; large positive values mean spikes or edges.</td></tr>\n"
            << "<tr><td>tile variation</td><td>" << num(ch.noiseTiles.variation)
            << "</td><td>Near 0 when the noise is spread evenly over the picture, large when it is concentrated.</td></tr>\n"
-           << "</table>\n<h3>Bias</h3>\n<div class=row>" << img(p + "hist_nf.png", "histogram of NF") << "</div>\n"
+           << "</table>\n<h3>Bias</h3>\n<div class=row>" << pictures.img(p + "hist_nf.png", "histogram of NF") << "</div>\n"
            << "<table><tr><th>metric</th><th>value</th><th>meaning</th></tr>\n" << metricRow("M_bias", ch.bias.M_bias)
            << metricRow("M_bias_overall", ch.bias.M_bias_overall) << metricRow("M_bias2", ch.bias.M_bias2)
            << "</table>\n<h3>Structured difference</h3>\n<div class=row>"
-           << img(p + "structured.png", "SD = NF − M_bias") << img(p + "blobs.png", "blobs (boxes, colour per threshold)")
+           << pictures.img(p + "structured.png", "SD = NF − M_bias") << pictures.img(p + "blobs.png", "blobs (boxes, colour per threshold)")
            << (overlay.empty() ? std::string()
-                               : img(p + "alignment.png",
+                               : pictures.img(p + "alignment.png",
                                      "|SD| with projected mesh edges (green) and TF-breakpoint contours (magenta); "
                                      "alignment: " + json["channels"][ch.name]["structured"]["alignment"].value("label", "")))
            << "</div>\n<table><tr><th>metric</th><th>value</th><th>meaning</th></tr>\n"
            << metricRow("M_struc", ch.structured.M_struc)
            << "<tr><td>rms / mean |SD|</td><td>" << num(ch.structured.rms) << " / " << num(ch.structured.mean)
            << "</td><td>The structured difference per pixel.</td></tr>\n</table>\n"
-           << "<p>" << html(kExplanations[17].second) << "</p>\n<table><tr><th>threshold</th><th>blobs</th>"
+           << "<p>" << htmlEscape(kExplanations[17].second) << "</p>\n<table><tr><th>threshold</th><th>blobs</th>"
               "<th>largest (pixels, bbox x y w h, peak)</th></tr>\n";
       for (const auto& level : ch.blobs) {
         body << "<tr><td>" << num(level.threshold) << "</td><td>" << level.count << "</td><td>";

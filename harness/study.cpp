@@ -8,11 +8,11 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "alignment_stage.h"
-#include "analysis.h"
+#include "comparison_run.h"
 #include "exact/exact_integrator.h"
 #include "image/image.h"
 #include "json_output.h"
+#include "output_files.h"
 #include "mesh/tet_mesh.h"
 #include "report.h"
 #include "util/atomic_file.h"
@@ -25,21 +25,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
-
-// File-system-safe name of a variant (psi:16 -> psi-16).
-std::string slug(const std::string& s) {
-  std::string out;
-  for (char c : s) out += std::isalnum(static_cast<unsigned char>(c)) ? c : '-';
-  return out;
-}
-
-void writeText(const fs::path& file, const std::string& text) {
-  writeAtomically(file, [&](const fs::path& tmp) {
-    std::ofstream out(tmp);
-    out << text;
-    if (!out) throw InputError(file.string(), "", "cannot write");
-  });
-}
 
 // A bar chart of one metric over the variants of one sweep (log scale when
 // the values span more than two decades, since approximations differ by
@@ -82,10 +67,6 @@ void writePng(const fs::path& file, const cv::Mat& img) {
   });
 }
 
-std::string csvField(const std::string& s) {
-  return s.find_first_of(",\"") == std::string::npos ? s : "\"" + s + "\"";
-}
-
 }  // namespace
 
 Sweep parseSweep(const std::string& text) {
@@ -106,7 +87,8 @@ std::vector<StudyRow> runStudy(const fs::path& specFile, const StudyOptions& opt
   if (options.sweeps.empty()) throw InputError("", "--sweep", "at least one sweep is needed");
   fs::create_directories(outDir / "variants");
   checkWritable(outDir / "index.html");
-  const std::vector<Volume> volumes = loadVolumes(spec);
+  const BenchmarkScene scene = loadBenchmarkScene(spec);
+  const std::vector<Volume>& volumes = scene.volumes;
   auto note = [&](const std::string& line) {
     if (options.progress) std::fprintf(stderr, "study: %s\n", line.c_str());
   };
@@ -127,8 +109,6 @@ std::vector<StudyRow> runStudy(const fs::path& specFile, const StudyOptions& opt
   writePngPreview(outDir / "benchmark.png", benchmark);
   const LoadedImage loadedBenchmark = loadImage(benchmarkFile);
 
-  CompareOptions compareOptions;
-  compareOptions.background = spec.background;
   pt::PtRenderer renderer(options.device);
   std::vector<StudyRow> rows;
   for (const Sweep& sweep : options.sweeps) {
@@ -151,13 +131,10 @@ std::vector<StudyRow> runStudy(const fs::path& specFile, const StudyOptions& opt
                {{kSpecAttribute, toJsonString(variant)},
                 {kRendererAttribute, pt::rendererAttribute(settings, renderer.deviceName(), VKVR_VERSION, result.stats)}});
       writePngPreview(dir / "image.png", result.image);
-      const Comparison c = compareImages(loadImage(dir / "image.exr"), loadedBenchmark, compareOptions);
-      json j = toJson(c);
-      const ComparisonAlignment alignment = alignComparison(c, spec, volumes);
-      addAlignmentJson(j, alignment, volumes);
-      writeReport(dir / "report", c, j, alignmentOverlays(alignment, c));
-      writeText(dir / "compare.json", j.dump(2) + "\n");
-      row.combined = j["channels"]["combined"];
+      const ComparisonRun run = runComparison(loadImage(dir / "image.exr"), loadedBenchmark, {}, &scene);
+      writeRunReport(dir / "report", run);
+      writeText(dir / "compare.json", run.json.dump(2) + "\n");
+      row.combined = run.json["channels"]["combined"];
       row.dominant = row.combined.value("dominant", "");
       const json& label = row.combined["structured"]["alignment"];
       row.alignment = label.is_object() ? label.value("label", "") : "";

@@ -2,6 +2,7 @@
 // codes (0 gates hold, 1 a gate exceeded, 2 usage/input error) and its JSON.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
 #include <limits>
@@ -161,7 +162,7 @@ TEST(HarnessCli, SpecBackgroundDefinesTheMask) {
   EXPECT_GT(readJson(json)["nonbackground_pixels"].get<int>(), 100);
 }
 
-TEST(HarnessCli, ReportIsASelfContainedFolder) {
+TEST(HarnessCli, ReportIsOneSelfContainedPage) {
   const fs::path base = writePair("bias", 0.03125f);
   const fs::path dir = kDir / "report";
   const CliRun r = harness("compare " + pair(base) + " --report " + dir.string());
@@ -172,17 +173,122 @@ TEST(HarnessCli, ReportIsASelfContainedFolder) {
   const std::string page = ss.str();
   EXPECT_NE(page.find("M_struc"), std::string::npos);
   EXPECT_NE(page.find("vkvr.spec/view/near"), std::string::npos);
-  // Every referenced file is in the folder, and nothing points outside it.
+  // Every picture is embedded; the one link is the JSON beside the page.
   const std::regex ref("(src|href)=\"([^\"]+)\"");
   int images = 0;
   for (auto it = std::sregex_iterator(page.begin(), page.end(), ref); it != std::sregex_iterator(); ++it) {
     const std::string target = (*it)[2];
     EXPECT_EQ(std::string::npos, target.find("://")) << target;
-    EXPECT_TRUE(fs::exists(dir / target)) << target;
-    ++images;
+    if ((*it)[1] == "src") {
+      EXPECT_EQ(0u, target.rfind("data:image/png;base64,", 0)) << target.substr(0, 40);
+      ++images;
+    } else {
+      EXPECT_TRUE(fs::exists(dir / target)) << target;
+    }
   }
   EXPECT_GT(images, 40);
+  // The interactive viewer's data and script are in the page.
+  for (const char* id : {"id=\"vkvr-viewer\"", "id=\"vkvr-manifest\"", "id=\"vkvr-planes\"", "id=\"vkvr-result\""})
+    EXPECT_NE(page.find(id), std::string::npos) << id;
+  std::vector<std::string> files;
+  for (const auto& e : fs::directory_iterator(dir)) files.push_back(e.path().filename().string());
+  std::sort(files.begin(), files.end());
+  EXPECT_EQ((std::vector<std::string>{"index.html", "result.json"}), files);
   // No temporary folder is left beside it.
   for (const auto& e : fs::directory_iterator(kDir))
     EXPECT_EQ(std::string::npos, e.path().filename().string().find("report.tmp")) << e.path();
+}
+
+namespace {
+
+// Folder A and folder B with the pairs one (A brighter by 1/32), two (equal)
+// and, when `orphan`, three in A only.
+std::pair<fs::path, fs::path> writeFolders(const std::string& name, bool orphan) {
+  const fs::path a = kDir / (name + "_A"), b = kDir / (name + "_B");
+  fs::remove_all(a), fs::remove_all(b);
+  fs::create_directories(a), fs::create_directories(b);
+  for (const auto& [pairName, bias] : {std::pair{"one", 0.03125f}, {"two", 0.0f}}) {
+    const fs::path base = writePair(pairName, bias);
+    fs::copy_file(base.string() + "_a.exr", a / (std::string(pairName) + ".exr"));
+    fs::copy_file(base.string() + "_b.exr", b / (std::string(pairName) + ".exr"));
+  }
+  if (orphan) fs::copy_file(a / "one.exr", a / "three.exr");
+  return {a, b};
+}
+
+}  // namespace
+
+TEST(HarnessCli, FolderPairGivesOneSummaryAndAnExitStatusOverAll) {
+  const auto [a, b] = writeFolders("folders", false);
+  const fs::path out = kDir / "summary", csv = kDir / "summary.csv", json = kDir / "summary.json";
+  CliRun r = harness("compare " + a.string() + " " + b.string() + " --report " + out.string() + " --csv " +
+                     csv.string() + " --json " + json.string() + " --max bias.M_bias=0.05");
+  ASSERT_EQ(0, r.status) << r.err << r.out;
+  EXPECT_NE(r.out.find("[2/2] two.exr: ok"), std::string::npos) << r.out;
+  const nlohmann::json summary = readJson(json);
+  ASSERT_EQ(2u, summary["pairs"].size());
+  EXPECT_EQ("one.exr", summary["pairs"][0]["name"]);
+  EXPECT_EQ(0, summary["exit_status"]);
+  // Each pair's result is what `harness compare A B --json` writes for it.
+  const fs::path single = kDir / "one.json";
+  ASSERT_EQ(0, harness("compare " + (a / "one.exr").string() + " " + (b / "one.exr").string() + " --json " +
+                       single.string()).status);
+  EXPECT_EQ(readJson(single)["channels"], summary["pairs"][0]["result"]["channels"]);
+  EXPECT_NEAR(0.03125, summary["pairs"][0]["result"]["channels"]["combined"]["bias"]["M_bias"].get<double>(), 1e-6);
+  // The CSV: a header and one row per pair; the index links every pair's report.
+  std::ifstream in(csv);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  ASSERT_EQ(3u, lines.size());
+  EXPECT_EQ(0u, lines[0].rfind("name,status,a,b,nonbackground_pixels,rms", 0)) << lines[0];
+  EXPECT_EQ(0u, lines[2].rfind("two.exr,ok,", 0)) << lines[2];
+  std::ifstream html(out / "index.html");
+  std::stringstream page;
+  page << html.rdbuf();
+  for (const auto& p : summary["pairs"]) {
+    const std::string report = p["report"];
+    EXPECT_NE(page.str().find("href=\"" + report + "\""), std::string::npos) << report;
+    EXPECT_TRUE(fs::exists(out / report)) << report;
+  }
+  EXPECT_TRUE(fs::exists(out / "summary.csv"));
+  EXPECT_TRUE(fs::exists(out / "summary.json"));
+
+  // A gate exceeded by one pair: exit 1, the pair marked.
+  r = harness("compare " + a.string() + " " + b.string() + " --json " + json.string() + " --max bias.M_bias=0.01");
+  EXPECT_EQ(1, r.status) << r.err << r.out;
+  EXPECT_EQ("exceeded", readJson(json)["pairs"][0]["status"]);
+  EXPECT_EQ("ok", readJson(json)["pairs"][1]["status"]);
+  // A file without its counterpart: the others are still compared, exit 2.
+  const auto [a3, b3] = writeFolders("orphan", true);
+  r = harness("compare " + a3.string() + " " + b3.string() + " --json " + json.string());
+  EXPECT_EQ(2, r.status) << r.err << r.out;
+  const nlohmann::json withOrphan = readJson(json);
+  ASSERT_EQ(3u, withOrphan["pairs"].size());
+  EXPECT_EQ("three.exr", withOrphan["pairs"][1]["name"]);
+  EXPECT_EQ("error", withOrphan["pairs"][1]["status"]);
+  EXPECT_NE(withOrphan["pairs"][1]["error"].get<std::string>().find("only in"), std::string::npos);
+  EXPECT_EQ("ok", withOrphan["pairs"][2]["status"]);
+  // A bad gate key is a usage error before anything is written.
+  fs::remove(json);
+  EXPECT_EQ(2, harness("compare " + a.string() + " " + b.string() + " --json " + json.string() +
+                       " --max nothing.here=1").status);
+  EXPECT_FALSE(fs::exists(json));
+}
+
+TEST(HarnessCli, PairListIsReadRelativeToItsFolderAndBadLinesAreNamed) {
+  const auto [a, b] = writeFolders("list", false);
+  const fs::path list = kDir / "pairs.txt", json = kDir / "list.json";
+  std::ofstream(list) << "# under test, benchmark\n" << a.filename().string() << "/one.exr\t"
+                      << b.filename().string() << "/one.exr\n\n"
+                      << (a / "two.exr").string() << " " << (b / "two.exr").string() << "  # absolute\n";
+  const CliRun r = harness("compare --pairs " + list.string() + " --json " + json.string());
+  ASSERT_EQ(0, r.status) << r.err << r.out;
+  EXPECT_EQ(2u, readJson(json)["pairs"].size());
+  std::ofstream(list) << "one.exr\n";
+  const CliRun bad = harness("compare --pairs " + list.string());
+  EXPECT_EQ(2, bad.status);
+  EXPECT_NE(bad.err.find("line 1"), std::string::npos) << bad.err;
+  // Both forms at once, or a folder beside a file, are usage errors.
+  EXPECT_EQ(2, harness("compare " + pair(writePair("bias", 0.0f)) + " --pairs " + list.string()).status);
+  EXPECT_EQ(2, harness("compare " + a.string() + " " + (b / "one.exr").string()).status);
 }
