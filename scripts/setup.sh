@@ -10,6 +10,8 @@ packages=(
   nlohmann-json3-dev libcli11-dev libcerf-dev zlib1g-dev
   clang libclang-rt-14-dev
   python3-vtk9 python3-numpy xvfb xauth
+  python3-dev python3-venv python3-pip pybind11-dev python3-pybind11 python3-pytest python3-matplotlib
+  chromium
 )
 
 missing=()
@@ -25,3 +27,20 @@ if ((${#missing[@]})); then
   $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
 fi
 echo "vkvr setup: all ${#packages[@]} packages present"
+
+# The Python tests' pinned tools (python/requirements-test.txt: scikit-build-core
+# for `pip install ./python`, Playwright for the report's browser test, NVIDIA
+# FLIP as a peer), downloaded once as wheels so that ctest installs them with
+# no network. Skipped when the wheels of these exact pins are already there.
+cd "$(dirname "$0")/.."
+wheels=.python-wheels
+pins=python/requirements-test.txt
+if ! cmp -s "$pins" "$wheels/requirements-test.txt" 2>/dev/null; then
+  rm -rf "$wheels.tmp"
+  /usr/bin/python3 -m pip download --quiet --disable-pip-version-check --only-binary=:all: \
+    --dest "$wheels.tmp" -r "$pins"
+  cp "$pins" "$wheels.tmp/requirements-test.txt"
+  rm -rf "$wheels"
+  mv "$wheels.tmp" "$wheels"
+fi
+echo "vkvr setup: Python test wheels in $wheels"
