@@ -284,7 +284,7 @@ void writeReport(const fs::path& dir, const Comparison& c, const nlohmann::json&
       js << json.dump(2) << '\n';
       std::ofstream out(tmp / "index.html");
       out << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>harness compare</title>\n<style>"
-             "body{font-family:sans-serif;max-width:1200px;margin:auto}table{border-collapse:collapse;margin:8px 0}"
+             "body{font-family:sans-serif;max-width:1400px;margin:auto}table{border-collapse:collapse;margin:8px 0}"
              "td,th{border:1px solid #ccc;padding:3px 6px;text-align:left;vertical-align:top}"
              ".row{display:flex;flex-wrap:wrap;gap:8px}figure{margin:0}img{max-width:280px;image-rendering:pixelated}"
              "figcaption{font-size:80%}</style></head><body>\n"

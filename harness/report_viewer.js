@@ -230,7 +230,7 @@
     drawUi();
   }
 
-  const LOUPE_RADIUS = 7, LOUPE_SIZE = 150;
+  const LOUPE_RADIUS = 7;
 
   function drawUi() {
     for (const p of visiblePanels()) {
@@ -259,6 +259,8 @@
 
   function drawLoupe(p, ctx, z) {
     const { x, y } = state.pointer;
+    // 15 x 15 pixels, at most 150 screen pixels and under half the view.
+    const LOUPE_SIZE = Math.min(150, Math.round(0.45 * p.ui.width));
     const cx = (x + 0.5) * z, cy = (y + 0.5) * z, n = 2 * LOUPE_RADIUS + 1, cell = LOUPE_SIZE / n;
     let lx = cx + 16, ly = cy + 16;
     if (lx + LOUPE_SIZE > p.ui.width) lx = cx - 16 - LOUPE_SIZE;
