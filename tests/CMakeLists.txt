@@ -24,7 +24,7 @@ function(vkvr_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}")
 endfunction()
 
-foreach(area util spec mesh image camera transfer optics exact vk harness cli tools reliability python)
+foreach(area util spec mesh image camera transfer optics exact vk render harness cli tools reliability python)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/*_test.cpp)
   foreach(src ${sources})
     get_filename_component(name ${src} NAME_WE)

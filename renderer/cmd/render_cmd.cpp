@@ -56,8 +56,8 @@ void registerRenderCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("render", "Render a generation spec to an EXR image");
   cmd->add_option("spec", o->spec, "Generation spec (JSON)")->required();
   cmd->add_option("-o,--output", o->out, "Output EXR (written atomically)")->required();
-  cmd->add_option("--method", o->method, "exact | pt (default: the spec's renderer.method)")
-      ->check(CLI::IsMember({"exact", "pt"}));
+  cmd->add_option("--method", o->method,
+                  "one of " + renderMethodNames() + " (default: the spec's renderer.method)");
   cmd->add_option("--threads", o->threads, "Worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--width", o->width, "Override image.width")->check(CLI::PositiveNumber);
   cmd->add_option("--height", o->height, "Override image.height")->check(CLI::PositiveNumber);

@@ -44,12 +44,23 @@ using RenderMethod = RenderResult (*)(const Spec&, const std::vector<Volume>&, c
 // Every method by its name in spec.renderer.method / --method.
 const std::map<std::string, RenderMethod> kMethods = {{"exact", renderExactMethod}, {"pt", renderPtMethod}};
 
-std::string methodNames() {
+}  // namespace
+
+std::string renderMethodNames() {
   std::string names;
   for (const auto& [name, method] : kMethods) names += (names.empty() ? "" : ", ") + name;
   return names;
 }
 
+namespace {
+// spec.renderer.method's renderer; InputError at `where` for an unknown name.
+RenderMethod findMethod(const Spec& spec, const std::string& where) {
+  const auto method = kMethods.find(spec.renderer.method);
+  if (method == kMethods.end())
+    throw InputError(spec.source.string(), where,
+                     "unknown method '" + spec.renderer.method + "' (expected one of " + renderMethodNames() + ")");
+  return method->second;
+}
 }  // namespace
 
 Spec resolveRenderSpec(Spec spec, const RenderRequest& request) {
@@ -60,9 +71,7 @@ Spec resolveRenderSpec(Spec spec, const RenderRequest& request) {
   if (int64_t(spec.image.width) * spec.image.height > spec.limits.max_pixels)
     throw InputError("", "--width/--height", "more pixels than limits.max_pixels allows");
   if (!request.method.empty()) spec.renderer.method = request.method;
-  if (!kMethods.count(spec.renderer.method))
-    throw InputError(spec.source.string(), request.method.empty() ? "/renderer/method" : "method",
-                     "unknown method '" + spec.renderer.method + "' (expected one of " + methodNames() + ")");
+  findMethod(spec, request.method.empty() ? "/renderer/method" : "method");
   // The overrides are checked on their own first, so that errors name them
   // rather than the spec; the image's spec records the merged settings.
   pt::parseApproximations(request.approximations, request.approximationsSource);
@@ -72,11 +81,7 @@ Spec resolveRenderSpec(Spec spec, const RenderRequest& request) {
 }
 
 RenderResult renderSpec(const Spec& spec, const std::vector<Volume>& volumes, const RenderRequest& request) {
-  const auto method = kMethods.find(spec.renderer.method);
-  if (method == kMethods.end())
-    throw InputError(spec.source.string(), "/renderer/method",
-                     "unknown method '" + spec.renderer.method + "' (expected one of " + methodNames() + ")");
-  return method->second(spec, volumes, request);
+  return findMethod(spec, "/renderer/method")(spec, volumes, request);
 }
 
 std::map<std::string, std::string> renderAttributes(const Spec& spec, const RenderResult& result) {

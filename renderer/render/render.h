@@ -43,6 +43,9 @@ struct RenderResult {
 // Throws InputError for an unknown method or what the method cannot draw.
 RenderResult renderSpec(const Spec& spec, const std::vector<Volume>& volumes, const RenderRequest& request);
 
+// The methods by name, "exact, pt", for help texts.
+std::string renderMethodNames();
+
 // The string header attributes every image vkvr renders carries.
 std::map<std::string, std::string> renderAttributes(const Spec& spec, const RenderResult& result);
 
