@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <fstream>
 #include <sstream>
+#include <tuple>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -104,6 +105,11 @@ Sweep parseSweep(const std::string& text) {
 std::vector<StudyRow> runStudy(const fs::path& specFile, const StudyOptions& options, const fs::path& outDir) {
   const Spec spec = loadSpec(specFile);
   if (options.sweeps.empty()) throw InputError("", "--sweep", "at least one sweep is needed");
+  if (options.frames < kMinStudyFrames)
+    throw InputError("", "--frames", "at least " + std::to_string(kMinStudyFrames) + " timed frames per variant, got " +
+                                         std::to_string(options.frames));
+  // The variants start from the spec's settings (all exact when it gives none).
+  pt::parseApproximations(spec.renderer.approximations, specFile.string());
   fs::create_directories(outDir / "variants");
   checkWritable(outDir / "index.html");
   const std::vector<Volume> volumes = loadVolumes(spec);
@@ -139,11 +145,20 @@ std::vector<StudyRow> runStudy(const fs::path& specFile, const StudyOptions& opt
       row.label = sweep.key + "=" + value;
       Spec variant = spec;
       variant.renderer.method = "pt";
-      variant.renderer.approximations = {{sweep.key, value}};
+      variant.renderer.approximations[sweep.key] = value;
       const pt::Approximations settings = pt::parseApproximations(variant.renderer.approximations, row.label);
       note(row.label);
+      // Warm: the first frame (pipeline creation, shader compilation) apart, then the median of the others.
       const pt::PtResult result = renderer.render(variant, volumes, settings);
-      row.frameMs = result.stats.classifyMs + result.stats.sortMs + result.stats.rasterMs + result.stats.readbackMs;
+      row.firstFrameMs = result.stats.totalMs;
+      if (options.onFrame) options.onFrame({row.label, false, row.firstFrameMs});
+      std::vector<double> timed;
+      for (int f = 0; f < options.frames; ++f) {
+        timed.push_back(renderer.render(variant, volumes, settings).stats.totalMs);
+        if (options.onFrame) options.onFrame({row.label, true, timed.back()});
+      }
+      std::nth_element(timed.begin(), timed.begin() + timed.size() / 2, timed.end());
+      row.frameMs = timed[timed.size() / 2];
       const std::string name = slug(sweep.key) + "_" + slug(value);
       const fs::path dir = outDir / "variants" / name;
       fs::create_directories(dir);
@@ -167,42 +182,55 @@ std::vector<StudyRow> runStudy(const fs::path& specFile, const StudyOptions& opt
   }
 
   // Table.
-  std::string csv = "key,value,frame_ms,rms,max,M_noise,M_bias,M_bias_overall,M_struc,dominant,alignment\n";
+  std::string csv = "key,value,first_frame_ms,frame_ms,rms,max,M_noise,M_bias,M_bias_overall,M_struc,dominant,alignment\n";
   json table = json::array();
   for (const StudyRow& r : rows) {
     const json& c = r.combined;
     const double rms = c["aggregate"]["rms"], mx = c["aggregate"]["max"], noise = c["noise"]["M_noise"],
                  bias = c["bias"]["M_bias"], biasAll = c["bias"]["M_bias_overall"], struc = c["structured"]["M_struc"];
     char buf[512];
-    std::snprintf(buf, sizeof buf, "%s,%s,%.3f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%s,%s\n", csvField(r.key).c_str(),
-                  csvField(r.value).c_str(), r.frameMs, rms, mx, noise, bias, biasAll, struc, r.dominant.c_str(),
-                  r.alignment.c_str());
+    std::snprintf(buf, sizeof buf, "%s,%s,%.3f,%.3f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%s,%s\n", csvField(r.key).c_str(),
+                  csvField(r.value).c_str(), r.firstFrameMs, r.frameMs, rms, mx, noise, bias, biasAll, struc,
+                  r.dominant.c_str(), r.alignment.c_str());
     csv += buf;
-    table.push_back({{"key", r.key}, {"value", r.value}, {"frame_ms", r.frameMs}, {"rms", rms}, {"max", mx},
+    table.push_back({{"key", r.key}, {"value", r.value}, {"first_frame_ms", r.firstFrameMs}, {"frame_ms", r.frameMs},
+                     {"rms", rms}, {"max", mx},
                      {"M_noise", noise}, {"M_bias", bias}, {"M_bias_overall", biasAll}, {"M_struc", struc},
                      {"dominant", r.dominant}, {"alignment", r.alignment}, {"report", r.report}});
   }
   writeText(outDir / "table.csv", csv);
   writeText(outDir / "table.json",
             json{{"spec", fs::absolute(specFile).string()}, {"benchmark_seconds", exactStats.seconds},
+                 {"base_approximations", spec.renderer.approximations},
+                 {"timed_frames", options.frames},
+                 {"frame_ms", "median of the timed frames, each the whole frame, after one untimed first frame"},
+                 {"first_frame_ms", "the first frame, which includes creating the variant's pipelines and the "
+                                    "driver's shader compilation at their first draw"},
                  {"variants", table}}
                     .dump(2) + "\n");
 
+  std::string base;
+  for (const auto& [key, value] : spec.renderer.approximations) base += (base.empty() ? "" : ", ") + key + "=" + value;
   // Plots: per sweep, each metric against the swept value.
   std::string html =
       "<!doctype html><html><head><meta charset=\"utf-8\"><title>vkvr study</title><style>"
       "body{font-family:sans-serif;margin:2em}table{border-collapse:collapse}td,th{border:1px solid #ccc;"
       "padding:3px 8px;text-align:right}img{margin:4px;vertical-align:top}</style></head><body>"
       "<h1>Approximation study: " + specFile.filename().string() + "</h1>"
-      "<p>Each variant is the projected-tetrahedra renderer with one setting changed from the all-exact "
-      "default, compared by the harness with the exact benchmark (combined channel). M_noise: the sum of "
+      "<p>Each variant is the projected-tetrahedra renderer with one setting changed from " +
+      (base.empty() ? std::string("the all-exact default") : "the spec's settings (" + base + ")") +
+      ", compared by the harness with the exact benchmark (combined channel). M_noise: the sum of "
       "the isolated, pixel-to-pixel part of the difference; M_bias_overall: the median shift times the "
       "number of pixels; M_struc: the sum of the coherent remainder (shapes, bands, edges). The alignment "
-      "says where the structured difference lies.</p><p><img src=\"benchmark.png\" width=256> benchmark "
+      "says where the structured difference lies.</p><p>Frame times: <b>frame ms</b> is the warm frame, the "
+      "median of " + std::to_string(options.frames) + " frames rendered after a first, untimed one; <b>first "
+      "frame ms</b> is that first frame, which also creates the variant's pipelines and pays for the driver's "
+      "shader compilation at their first draw (on a CPU driver such as lavapipe, most of it). Compare "
+      "variants' speed by frame ms.</p><p><img src=\"benchmark.png\" width=256> benchmark "
       "(exact integrator)</p>";
   for (const Sweep& sweep : options.sweeps) {
     std::vector<std::string> labels, notes;
-    std::vector<double> noise, bias, struc, frame;
+    std::vector<double> noise, bias, struc, frame, first;
     for (const StudyRow& r : rows)
       if (r.key == sweep.key) {
         labels.push_back(r.value);
@@ -211,12 +239,15 @@ std::vector<StudyRow> runStudy(const fs::path& specFile, const StudyOptions& opt
         bias.push_back(r.combined["bias"]["M_bias_overall"]);
         struc.push_back(r.combined["structured"]["M_struc"]);
         frame.push_back(r.frameMs);
+        first.push_back(r.firstFrameMs);
       }
     html += "<h2>" + sweep.key + "</h2><p>";
-    for (auto [metric, values] : {std::pair{"M_noise", &noise}, {"M_bias_overall", &bias}, {"M_struc", &struc},
-                                  {"frame_ms", &frame}}) {
+    for (auto [metric, values, title] :
+         {std::tuple{"M_noise", &noise, "M_noise"}, {"M_bias_overall", &bias, "M_bias_overall"},
+          {"M_struc", &struc, "M_struc"}, {"frame_ms", &frame, "warm frame ms (median)"},
+          {"first_frame_ms", &first, "first frame ms (with compilation)"}}) {
       const std::string png = "plot_" + slug(sweep.key) + "_" + metric + ".png";
-      writePng(outDir / png, plotBars(sweep.key + ": " + metric, labels, *values, notes));
+      writePng(outDir / png, plotBars(sweep.key + ": " + title, labels, *values, notes));
       html += "<img src=\"" + png + "\">";
     }
     html += "</p><p>";
@@ -226,14 +257,16 @@ std::vector<StudyRow> runStudy(const fs::path& specFile, const StudyOptions& opt
                 "/image.png\" width=160 title=\"" + r.label + "\"></a>";
     html += "</p>";
   }
-  html += "<h2>Table</h2><table><tr><th>setting</th><th>frame ms</th><th>rms</th><th>max</th><th>M_noise</th>"
+  html += "<h2>Table</h2><table><tr><th>setting</th><th>frame ms (warm, median of " + std::to_string(options.frames) +
+          ")</th><th>first frame ms (with compilation)</th><th>rms</th><th>max</th><th>M_noise</th>"
           "<th>M_bias_overall</th><th>M_struc</th><th>dominant</th><th>alignment</th><th>report</th></tr>";
   for (const json& t : table) {
     char buf[640];
     std::snprintf(buf, sizeof buf,
-                  "<tr><td>%s=%s</td><td>%.1f</td><td>%.3g</td><td>%.3g</td><td>%.3g</td><td>%.3g</td><td>%.3g</td>"
-                  "<td>%s</td><td>%s</td><td><a href=\"%s\">report</a></td></tr>",
+                  "<tr><td>%s=%s</td><td>%.1f</td><td>%.1f</td><td>%.3g</td><td>%.3g</td><td>%.3g</td><td>%.3g</td>"
+                  "<td>%.3g</td><td>%s</td><td>%s</td><td><a href=\"%s\">report</a></td></tr>",
                   t["key"].get<std::string>().c_str(), t["value"].get<std::string>().c_str(), t["frame_ms"].get<double>(),
+                  t["first_frame_ms"].get<double>(),
                   t["rms"].get<double>(), t["max"].get<double>(), t["M_noise"].get<double>(),
                   t["M_bias_overall"].get<double>(), t["M_struc"].get<double>(), t["dominant"].get<std::string>().c_str(),
                   t["alignment"].get<std::string>().c_str(), t["report"].get<std::string>().c_str());

@@ -1,11 +1,15 @@
 // The approximation study (issue 7): "study the changes caused by modifying
 // particular parameter values" (Williams & Uselton 1996). One spec, one exact
 // benchmark, and for each swept value one projected-tetrahedra variant that
-// differs from the all-exact default in that one setting; each variant is
-// classified against the benchmark by the harness.
+// differs from the spec's settings (renderer.approximations; all exact when it
+// has none) in that one setting; each variant is classified against the
+// benchmark by the harness. Each variant's frame time is measured warm: one
+// untimed frame (which pays for pipeline creation and shader compilation,
+// reported as first_frame_ms), then the median of `frames` frames.
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -23,16 +27,28 @@ struct Sweep {
 // Parses "KEY=v1,v2,..." (InputError naming the argument otherwise).
 Sweep parseSweep(const std::string& text);
 
+// One PT frame of a variant, as rendered.
+struct StudyFrame {
+  std::string label;  // the variant's key=value
+  bool timed;         // false for the first frame, which the median leaves out
+  double ms;          // the whole frame (PtStats::totalMs)
+};
+
+inline constexpr int kMinStudyFrames = 3;
+
 struct StudyOptions {
   std::vector<Sweep> sweeps;
   std::string device;      // Vulkan device for the PT variants
   int threads = 0;         // exact benchmark threads (0: all)
+  int frames = kMinStudyFrames;  // timed frames per variant, after the first (>= kMinStudyFrames)
   bool progress = false;   // one line per variant on stderr
+  std::function<void(const StudyFrame&)> onFrame;  // called after every PT frame, in order
 };
 
 struct StudyRow {
   std::string key, value, label;  // label: key=value
-  double frameMs = 0;             // PT frame time (classification + sort + raster + read-back)
+  double firstFrameMs = 0;        // the first frame: pipeline creation and shader compilation included
+  double frameMs = 0;             // warm: the median of the timed frames
   nlohmann::json combined;        // the harness's combined-channel results
   std::string dominant, alignment;
   std::string report;             // the variant's report folder, relative to the study folder

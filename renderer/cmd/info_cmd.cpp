@@ -131,6 +131,11 @@ void registerInfoCommand(CLI::App& app) {
   info->add_option("--option", o->options, "reader option KEY=VALUE (PLOT3D: iblank, multigrid, gamma)");
   info->callback([o] {
     const std::string format = o->format.empty() ? guessFormat(*o) : o->format;
+    // Only the PLOT3D reader reads a solution file and options; others would ignore them.
+    for (const auto& [option, given] : {std::pair{"--solution", !o->solution.empty()}, {"--option", !o->options.empty()}})
+      if (given && format != "plot3d")
+        throw InputError("", option, "applies to PLOT3D grids only, and " + o->file + " is read as " + format +
+                                         "; drop " + option + (o->format.empty() ? ", or give --format plot3d" : ""));
     if (format == "exr")
       printExr(o->file);
     else

@@ -34,6 +34,12 @@ const std::vector<std::string>& derivedFieldNames() {
   return names;
 }
 
+bool dependsOnGamma(const std::string& field) {
+  for (const char* name : {"pressure", "temperature", "mach", "enthalpy", "entropy"})
+    if (field == name) return true;
+  return false;
+}
+
 MeshField vectorMagnitude(const MeshField& vector, std::string name) {
   if (vector.components != 3 || vector.values.size() % 3 != 0)
     throw InputError("", "field '" + vector.name + "'",

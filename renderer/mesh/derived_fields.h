@@ -50,6 +50,8 @@ FlowQuantities deriveFlowQuantities(const ConservedState& q, double gamma = kDef
 
 // Names of the fields addDerivedFields adds, in order.
 const std::vector<std::string>& derivedFieldNames();
+// Whether the field's values depend on gamma (the PLOT3D reader option).
+bool dependsOnGamma(const std::string& field);
 
 // |vector| per tuple of any 3-component field; same location as the input.
 MeshField vectorMagnitude(const MeshField& vector, std::string name);

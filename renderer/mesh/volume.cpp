@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 
+#include "mesh/derived_fields.h"
 #include "mesh/readers.h"
 #include "mesh/tet_mesh.h"
 #include "util/error.h"
@@ -135,6 +136,11 @@ std::vector<Volume> loadVolumes(const Spec& spec) {
   for (const GridSpec& grid : spec.dataset.grids) {
     const std::string file = grid.path.string();
     Volume v;
+    v.field = grid.derived ? *grid.derived : grid.field;
+    if (grid.reader_options.count("gamma") && !dependsOnGamma(v.field))
+      throw InputError(file, "reader option 'gamma'",
+                       "has no effect on field '" + v.field +
+                           "' (gamma enters pressure, temperature, mach, enthalpy and entropy only); remove it");
     v.mesh = readMesh(grid);
     TetMesh& mesh = v.mesh;
     if (mesh.tets.empty()) throw InputError(file, "", "no tetrahedra left after splitting and dropping degenerate cells");
@@ -147,7 +153,6 @@ std::vector<Volume> loadVolumes(const Spec& spec) {
     applyTransform(mesh, grid.transform, file);
     for (const MirrorSpec& m : grid.symmetry) applyMirror(mesh, m);
 
-    v.field = grid.derived ? *grid.derived : grid.field;
     v.location = grid.location;
     v.scalar = pickScalar(mesh, grid, v.field);
     int64_t nonfinite = 0;

@@ -17,6 +17,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "spec/render_method.h"
 #include "util/error.h"
 
 namespace vkvr {
@@ -309,7 +310,12 @@ GridSpec readGrid(const Context& ctx, const json& j, const std::string& ptr) {
   }
   if (const json* v = o.get("interpolation"))
     g.interpolation = readChoice(ctx, *v, o.at("interpolation"), {"linear"});
-  if (const json* v = o.get("reader_options")) g.reader_options = readStringMap(ctx, *v, o.at("reader_options"));
+  if (const json* v = o.get("reader_options")) {
+    g.reader_options = readStringMap(ctx, *v, o.at("reader_options"));
+    if (!g.reader_options.empty() && g.format != "plot3d")
+      fail(ctx, o.at("reader_options"), "the " + g.format + " reader takes no options (only plot3d's: iblank, "
+                                        "multigrid, gamma); remove them");
+  }
   if (const json* v = o.get("nonfinite")) g.nonfinite = readChoice(ctx, *v, o.at("nonfinite"), {"error", "zero"});
   o.finish();
   return g;
@@ -326,6 +332,15 @@ DatasetSpec readDataset(const Context& ctx, const json& j, const std::string& pt
   if (const json* v = o.get("handedness")) d.handedness = readEnum(ctx, *v, o.at("handedness"), kHandedness);
   if (const json* v = o.get("precision")) d.precision = readChoice(ctx, *v, o.at("precision"), {"float32", "float64"});
   o.finish();
+  // vkvr renders the file's coordinates as they are: left-handed data drawn
+  // through a handedness-keeping transform would come out mirrored.
+  if (d.handedness == Handedness::Left)
+    for (size_t k = 0; k < d.grids.size(); ++k)
+      if (glm::determinant(glm::dmat3(d.grids[k].transform)) > 0)
+        fail(ctx, o.at("handedness"),
+             "left-handed data are not converted, and grid " + std::to_string(k) +
+                 "'s transform keeps the handedness, so its image would be mirrored; give it a transform of "
+                 "negative determinant (e.g. z -> -z) that takes the data into the right-handed world");
   return d;
 }
 
@@ -399,6 +414,11 @@ LightingSpec readLighting(const Context& ctx, const json& j, const std::string& 
     }
   }
   o.finish();
+  // Under "none" no light reaches the volume: lights stated with it would be ignored.
+  const std::string unlit = "has no effect with model \"none\" (unshaded volumes); remove it, or state the "
+                            "model it lights with (which vkvr's renderers refuse)";
+  if (l.model == "none" && !l.lights.empty()) fail(ctx, o.at("lights"), unlit);
+  if (l.model == "none" && l.ambient != glm::dvec3(0.0)) fail(ctx, o.at("ambient"), unlit);
   return l;
 }
 
@@ -457,6 +477,10 @@ ViewSpec readView(const Context& ctx, const json& j, const std::string& ptr) {
     fail(ctx, o.at("near"), "expected near > 0 for a perspective projection, got " + num(v.near));
   if (!(v.near < v.far))
     fail(ctx, o.at("far"), "expected far > near, got near = " + num(v.near) + ", far = " + num(v.far));
+  if (v.projection == Projection::Orthographic && v.view_plane_distance != ViewSpec{}.view_plane_distance)
+    fail(ctx, o.at("view_plane_distance"),
+         "has no effect on an orthographic projection (the window alone fixes the image); remove it, or set "
+         "\"projection\": \"perspective\"");
   return v;
 }
 
@@ -482,6 +506,9 @@ ImageSpec readImage(const Context& ctx, const json& j, const std::string& ptr, c
   if (const json* v = o.get("format")) im.format = readChoice(ctx, *v, o.at("format"), {"exr"});
   if (const json* v = o.get("pixel_type")) im.pixel_type = readChoice(ctx, *v, o.at("pixel_type"), {"float32"});
   o.finish();
+  if (im.samples_per_pixel > 1 && im.sample == SamplePoint::Corner)
+    fail(ctx, o.at("sample"), "has no effect with samples_per_pixel " + std::to_string(im.samples_per_pixel) +
+                                  " (the sub-pixel centres are averaged); remove it, or set samples_per_pixel 1");
   const int64_t pixels = int64_t(im.width) * int64_t(im.height);
   if (pixels > limits.max_pixels)
     fail(ctx, ptr, "image of " + std::to_string(im.width) + " x " + std::to_string(im.height) + " = " +
@@ -493,9 +520,17 @@ ImageSpec readImage(const Context& ctx, const json& j, const std::string& ptr, c
 RendererSpec readRenderer(const Context& ctx, const json& j, const std::string& ptr) {
   SpecObject o(ctx, j, ptr, {"method", "approximations"});
   RendererSpec r;
-  if (const json* v = o.get("method")) r.method = readChoice(ctx, *v, o.at("method"), {"exact", "pt"});
+  std::vector<std::string> methods;
+  for (const RenderMethod& m : renderMethods()) methods.emplace_back(m.name);
+  if (const json* v = o.get("method")) r.method = readChoice(ctx, *v, o.at("method"), methods);
   if (const json* v = o.get("approximations")) r.approximations = readStringMap(ctx, *v, o.at("approximations"));
   o.finish();
+  // Settings the method would not read are refused, not ignored.
+  if (!r.approximations.empty() && !findRenderMethod(r.method)->approximations)
+    fail(ctx, o.at("approximations"),
+         "approximations apply to method " + methodsWith(&RenderMethod::approximations) + ", and this spec's method is " +
+             r.method + (o.has("method") ? "" : " (the default)") + "; set the method to " +
+             methodsWith(&RenderMethod::approximations) + ", or remove the approximations");
   return r;
 }
 

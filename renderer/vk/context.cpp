@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <chrono>
 #include <stdexcept>
 
 #include "util/error.h"
@@ -93,8 +94,13 @@ std::vector<DeviceInfo> listDevices() {
 }
 
 Context::Context(const std::string& selector) {
+  using Clock = std::chrono::steady_clock;
+  const auto ms = [](Clock::time_point since) { return std::chrono::duration<double, std::milli>(Clock::now() - since).count(); };
+  const auto start = Clock::now();
   validation_ = validationAvailable(context_);
   instance_ = makeInstance(context_, validation_);
+  instanceMs_ = ms(start);
+  const auto deviceStart = Clock::now();
   vk::raii::PhysicalDevices devices(instance_);
   if (devices.empty()) throw InputError("", "Vulkan", kNoDevice);
 
@@ -129,6 +135,7 @@ Context::Context(const std::string& selector) {
   device_ = vk::raii::Device(physical_, deviceInfo);
   queue_ = vk::raii::Queue(device_, family_, 0);
   pool_ = vk::raii::CommandPool(device_, {vk::CommandPoolCreateFlagBits::eResetCommandBuffer, family_});
+  deviceMs_ = ms(deviceStart);
 }
 
 std::optional<uint32_t> Context::findMemoryType(uint32_t typeBits, vk::MemoryPropertyFlags props) const {

@@ -43,6 +43,10 @@ class Context {
   const vk::raii::CommandPool& commandPool() const { return pool_; }
   uint32_t queueFamily() const { return family_; }
   bool validation() const { return validation_; }
+  // Wall time the constructor took to make the instance (loader and driver
+  // loaded) and to pick and open the device.
+  double instanceMs() const { return instanceMs_; }
+  double deviceMs() const { return deviceMs_; }
 
   // A memory type among typeBits with all of props: memoryType throws if none.
   std::optional<uint32_t> findMemoryType(uint32_t typeBits, vk::MemoryPropertyFlags props) const;
@@ -65,6 +69,7 @@ class Context {
  private:
   vk::raii::Context context_;
   bool validation_ = false;
+  double instanceMs_ = 0, deviceMs_ = 0;
   vk::raii::Instance instance_{nullptr};
   vk::raii::PhysicalDevice physical_{nullptr};
   DeviceInfo info_;

@@ -133,6 +133,8 @@ void checkSupported(const Spec& spec, const Approximations& a, size_t maxPoints)
                      "psi:N applies to absorption_emission with glow williams_max");
   if (!spec.objects.empty())
     throw InputError(src, "/objects", "method pt draws volumes only; remove the objects or use method exact");
+  if (spec.lighting.model != "none")
+    throw InputError(src, "/lighting/model", "method pt renders unshaded volumes (\"none\")");
   if (spec.image.samples_per_pixel != 1)
     throw InputError(src, "/image/samples_per_pixel", "method pt renders one sample per pixel");
 }
@@ -702,7 +704,9 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
                          a.opacity == OpacityModel::Linear, int32_t(spec.optical_model.model),
                          int32_t(spec.optical_model.glow), psiN, a.quantizeVertexColors, std::max(tauMax, 1e-30f), 0,
                          camera.perspective(), int32_t(tf.size())};
+  const auto pipelineStart = Clock::now();
   const Pipelines& pipes = pipelinesFor(&sc, sizeof(sc), int(a.framebuffer), simplePipeline);
+  st.pipelineMs = msSince(pipelineStart);
   const auto& renderPass = pipes.renderPass;
   const auto& layout = pipes.layout;
   const auto& computePipeline = pipes.compute;
@@ -746,7 +750,7 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   const bool timestamps = ctx.limits().timestampComputeAndGraphics;
   const uint32_t queries = 4 * std::max(chunks, 1u) + 2;
   vk::raii::QueryPool queryPool(dev, vk::QueryPoolCreateInfo({}, vk::QueryType::eTimestamp, queries));
-  st.setupMs = msSince(t0);
+  st.setupMs = msSince(t0) - st.pipelineMs;
 
   const vk::ImageSubresourceRange range(vk::ImageAspectFlagBits::eColor, 0, 1, 0, 1);
   const vk::BufferImageCopy copyRegion(0, 0, 0, {vk::ImageAspectFlagBits::eColor, 0, 0, 1}, {0, 0, 0},

@@ -30,6 +30,10 @@ struct PtStats {
   int64_t simpleTets = 0;       // tets drawn by the simple-tet pipeline (pt_common.glsl's kSimpleTets)
   int64_t draws = 0;            // indirect draws: one per run of tets that share a pipeline
   double sortMs = 0, classifyMs = 0, rasterMs = 0, readbackMs = 0, setupMs = 0, totalMs = 0;
+  // Creating this frame's pipelines (0 where an earlier frame made them). The
+  // driver may compile shaders later, at their first draw: on lavapipe that
+  // is in the first frame's rasterMs.
+  double pipelineMs = 0;
   uint64_t deviceBytes = 0;     // Vulkan buffers and images the frame used (as allocated, kept for the next)
 };
 

@@ -2,14 +2,37 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 
+#include <nlohmann/json.hpp>
+
+#include "image/image.h"
 #include "util/error.h"
 #include "vk/context.h"
 
 namespace vkvr::harness {
 namespace {
 namespace fs = std::filesystem;
+
+// Why no Vulkan device can be opened ("" when one can).
+std::string noVulkan() {
+  try {
+    pt::Context probe("");
+    return "";
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+}
+
+// An empty scratch folder for one test's study.
+fs::path scratch(const std::string& name) {
+  const fs::path out = fs::temp_directory_path() / ("vkvr-" + name + "-" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  return out;
+}
 
 TEST(Study, ParsesSweepsAndRefusesBadOnes) {
   const Sweep s = parseSweep("integration=exact,psi:16,gouraud");
@@ -22,13 +45,8 @@ TEST(Study, ParsesSweepsAndRefusesBadOnes) {
 }
 
 TEST(Study, ClassifiesEachVariantAgainstTheExactBenchmark) {
-  try {
-    pt::Context probe("");
-  } catch (const std::exception& e) {
-    GTEST_SKIP() << "no Vulkan device: " << e.what();
-  }
-  const fs::path out = fs::temp_directory_path() / ("vkvr-study-test-" + std::to_string(::getpid()));
-  fs::remove_all(out);
+  if (const std::string why = noVulkan(); !why.empty()) GTEST_SKIP() << "no Vulkan device: " << why;
+  const fs::path out = scratch("study-test");
   StudyOptions options;
   options.sweeps = {parseSweep("integration=exact,psi:64,gouraud")};
   const auto rows = runStudy(fs::path(VKVR_TEST_DATA) / "regression/cube_ortho.json", options, out);
@@ -46,6 +64,76 @@ TEST(Study, ClassifiesEachVariantAgainstTheExactBenchmark) {
   for (const char* f : {"index.html", "table.csv", "table.json", "benchmark.exr", "plot_integration_M_struc.png"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
   for (const auto& r : rows) EXPECT_TRUE(fs::exists(out / r.report)) << r.report;
+  fs::remove_all(out);
+}
+
+// Each variant's frame is timed warm: rendered once untimed (that frame pays
+// for pipeline creation and shader compilation), then `frames` times, and
+// frame_ms is the median of those; the frames are counted, not timed.
+TEST(Study, RendersEachVariantOnceUntimedThenItsTimedFrames) {
+  if (const std::string why = noVulkan(); !why.empty()) GTEST_SKIP() << "no Vulkan device: " << why;
+  const fs::path out = scratch("study-frames");
+  StudyOptions options;
+  options.sweeps = {parseSweep("integration=exact,gouraud"), parseSweep("sort=centroid")};
+  options.frames = 4;
+  std::vector<StudyFrame> frames;
+  options.onFrame = [&](const StudyFrame& f) { frames.push_back(f); };
+  const auto rows = runStudy(fs::path(VKVR_TEST_DATA) / "regression/cube_ortho.json", options, out);
+  ASSERT_EQ(rows.size(), 3u);
+  ASSERT_EQ(frames.size(), 3u * (1 + 4));
+  for (size_t v = 0; v < rows.size(); ++v) {
+    const StudyFrame* f = &frames[5 * v];
+    EXPECT_EQ(f[0].label, rows[v].label);
+    EXPECT_FALSE(f[0].timed) << rows[v].label << ": the first frame is not timed";
+    EXPECT_EQ(rows[v].firstFrameMs, f[0].ms);
+    std::vector<double> timed;
+    for (int k = 1; k <= 4; ++k) {
+      EXPECT_EQ(f[k].label, rows[v].label);
+      EXPECT_TRUE(f[k].timed);
+      timed.push_back(f[k].ms);
+    }
+    std::sort(timed.begin(), timed.end());
+    EXPECT_EQ(rows[v].frameMs, timed[2]);  // the median (the upper one of an even count)
+  }
+  EXPECT_EQ(rows[2].label, "sort=centroid");
+  // The table says which time is which.
+  const std::string csv = [&] {
+    std::ifstream in(out / "table.csv");
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  }();
+  EXPECT_EQ(csv.rfind("key,value,first_frame_ms,frame_ms,", 0), 0u) << csv;
+  std::ifstream html(out / "index.html");
+  const std::string index((std::istreambuf_iterator<char>(html)), {});
+  EXPECT_NE(index.find("frame ms (warm, median of 4)"), std::string::npos);
+  EXPECT_NE(index.find("first frame ms (with compilation)"), std::string::npos);
+  fs::remove_all(out);
+
+  options.frames = 2;
+  EXPECT_THROW(runStudy(fs::path(VKVR_TEST_DATA) / "regression/cube_ortho.json", options, out), InputError);
+}
+
+// The spec's own settings are the variants' base (they used to be dropped):
+// each variant changes one setting from them.
+TEST(Study, VariantsStartFromTheSpecsSettings) {
+  if (const std::string why = noVulkan(); !why.empty()) GTEST_SKIP() << "no Vulkan device: " << why;
+  const fs::path out = scratch("study-base");
+  fs::create_directories(out);
+  nlohmann::json doc = nlohmann::json::parse(std::ifstream(fs::path(VKVR_TEST_DATA) / "regression/cube_ortho.json"));
+  doc["dataset"]["grids"][0]["path"] = (fs::path(VKVR_TEST_DATA) / "regression/cube.vtk").string();
+  doc["image"] = {{"width", 32}, {"height", 32}};
+  doc["renderer"] = {{"method", "pt"}, {"approximations", {{"sort", "centroid"}}}};
+  const fs::path spec = out / "spec.json";
+  std::ofstream(spec) << doc.dump();
+  StudyOptions options;
+  options.sweeps = {parseSweep("integration=gouraud")};
+  const auto rows = runStudy(spec, options, out / "study");
+  ASSERT_EQ(rows.size(), 1u);
+  const ImageFile variant = readExr(out / "study/variants/integration_gouraud/image.exr");
+  const auto used = nlohmann::json::parse(variant.attributes.at(kSpecAttribute))["renderer"]["approximations"];
+  EXPECT_EQ(used, nlohmann::json({{"integration", "gouraud"}, {"sort", "centroid"}}));
+  const auto resolved = nlohmann::json::parse(variant.attributes.at(kRendererAttribute))["approximations"];
+  EXPECT_EQ(resolved["sort"], "centroid");
+  EXPECT_EQ(resolved["integration"], "gouraud");
   fs::remove_all(out);
 }
 

@@ -57,6 +57,25 @@ TEST(InfoCommand, BadInputExitsTwoNamingFileAndLine) {
   EXPECT_NE(r.out.find(file.string() + ": line 15: cell 3: point index 99 out of range"), std::string::npos) << r.out;
 }
 
+// Only the PLOT3D reader reads a solution file and options; for any other
+// format they are errors, not ignored (they used to be).
+TEST(InfoCommand, SolutionAndReaderOptionsOfANonPlot3dFormatAreErrors) {
+  const std::string mesh = test::testData("mesh/mixed.vtk").string();
+  const std::string q = test::testData("plot3d/single_be_f64.q").string();
+  for (const auto& [args, message] :
+       {std::pair{" --solution " + q, "--solution: applies to PLOT3D grids only, and " + mesh + " is read as vtk; "
+                                      "drop --solution, or give --format plot3d"},
+        {" --option iblank=no", "--option: applies to PLOT3D grids only"},
+        {" --format vtk --option gamma=1.3", "drop --option\n"}}) {
+    const CliResult r = vkvr("info " + mesh + args);
+    EXPECT_EQ(r.status, 2) << r.out;
+    EXPECT_NE(r.out.find(message), std::string::npos) << r.out;
+  }
+  const std::string xyz = test::testData("plot3d/single_be_f64.xyz").string();
+  const CliResult plot3d = vkvr("info " + xyz + " --solution " + q + " --option gamma=1.3");
+  EXPECT_EQ(plot3d.status, 0) << plot3d.out;
+}
+
 TEST(InfoCommand, DescribesAnExrAndItsSpecAttributes) {
   ImageRGBA img(3, 2);
   const auto file = std::filesystem::temp_directory_path() / ("vkvr_info_" + std::to_string(::getpid()) + ".exr");

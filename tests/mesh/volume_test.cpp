@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "mesh/mesh_test_util.h"
 #include "mesh/readers.h"
 
@@ -150,6 +152,32 @@ TEST(LoadVolumes, CellLimitIsCheckedWithMirrorsCounted) {
   EXPECT_NO_THROW(loadVolumes(spec));
   spec.dataset.grids[0].symmetry = {{0, 0.0}};
   test::expectInputError([&] { loadVolumes(spec); }, "mixed.vtk", {"max_cells = 12"});
+}
+
+// gamma enters only the derived quantities built from the pressure; for any
+// other field the option would change nothing, so it is refused.
+TEST(LoadVolumes, GammaForAFieldThatDoesNotDependOnItIsRefused) {
+  GridSpec g;
+  g.path = test::testData("plot3d/single_be_f64.xyz");
+  g.solution_path = test::testData("plot3d/single_be_f64.q");
+  g.format = "plot3d";
+  g.reader_options = {{"gamma", "1.3"}};
+  Spec spec;
+  for (const char* field : {"density", "velocity_magnitude", "kinetic_energy"}) {
+    g.field = field;
+    spec.dataset.grids = {g};
+    test::expectInputError([&] { loadVolumes(spec); }, "single_be_f64.xyz",
+                           {"reader option 'gamma'", "has no effect on field '" + std::string(field) + "'"});
+  }
+  // Where it matters it is read: the pressure p = (gamma - 1)(E - rho |v|^2 / 2) scales with gamma - 1.
+  g.field = "pressure";
+  spec.dataset.grids = {g};
+  const Volume at13 = loadOne(spec);
+  spec.dataset.grids[0].reader_options = {{"gamma", "1.5"}};
+  const Volume at15 = loadOne(spec);
+  ASSERT_EQ(at13.scalar.size(), at15.scalar.size());
+  for (size_t i = 0; i < at13.scalar.size(); ++i)
+    EXPECT_NEAR(at15.scalar[i], at13.scalar[i] * 0.5 / 0.3, 1e-9 * (1 + std::abs(at15.scalar[i])));
 }
 
 TEST(LoadVolumes, UnknownFormatIsAnInputError) {

@@ -208,7 +208,9 @@ TEST(Spec, TransformWritesBackRowMajor) {
 Spec everythingNonDefault() {
   json doc = fullDoc();
   doc["dataset"]["grids"][0]["location"] = "cell";
-  doc["dataset"]["grids"][0]["transform"] = json::parse("[0.5,0,0,1.25, 0,0.25,0,-3, 0,0,2,0.1, 0,0,0,1]");
+  // Left-handed data, each grid taken into the right-handed world by a mirroring transform.
+  doc["dataset"]["grids"][0]["transform"] = json::parse("[0.5,0,0,1.25, 0,0.25,0,-3, 0,0,-2,0.1, 0,0,0,1]");
+  doc["dataset"]["grids"][1]["transform"] = json::parse("[1,0,0,0, 0,1,0,0, 0,0,-1,0, 0,0,0,1]");
   doc["dataset"]["grids"][0]["symmetry"] = json::parse(R"([{"mirror": "y", "offset": 1.5}, {"mirror": "z"}])");
   doc["dataset"]["handedness"] = "left";
   doc["dataset"]["precision"] = "float32";
@@ -222,7 +224,7 @@ Spec everythingNonDefault() {
       "up": [0, 0, 1], "window": {"left": -0.3, "right": 0.7, "bottom": -0.2, "top": 0.4},
       "view_plane_distance": 0.75, "near": 0.5, "far": 12.5, "handedness": "left"})");
   doc["optical_model"] = json::parse(R"({"model": "emission_only", "glow": "wilhelms_van_gelder"})");
-  doc["image"] = json::parse(R"({"width": 300, "height": 200, "sample": "corner", "origin": "bottom_left",
+  doc["image"] = json::parse(R"({"width": 300, "height": 200, "origin": "bottom_left",
       "samples_per_pixel": 4, "format": "exr", "pixel_type": "float32"})");
   doc["renderer"] = json::parse(R"({"method": "pt", "approximations": {"sort": "centroid", "integration": "psi:64"}})");
   doc["limits"] = json::parse(R"({"max_pixels": 123456, "max_cells": 999})");
@@ -449,6 +451,27 @@ const ErrorCase kErrors[] = {
      "/lighting/lights/0/position", "a directional light has a direction only"},
     {"ObjectWithoutPath", R"([{"op":"add","path":"/objects/0","value":{"type":"opaque_mesh"}}])",
      "/objects/0/path", "missing"},
+    // what no renderer would read: refused, never ignored (docs/reliability.md)
+    {"ApproximationsWithMethodExact", R"([{"op":"add","path":"/renderer/approximations/sort","value":"centroid"}])",
+     "/renderer/approximations",
+     "approximations apply to method pt, and this spec's method is exact; set the method to pt, or remove"},
+    {"ApproximationsWithTheDefaultMethod",
+     R"([{"op":"replace","path":"/renderer","value":{"approximations":{"integration":"gouraud"}}}])",
+     "/renderer/approximations", "this spec's method is exact (the default); set the method to pt"},
+    {"LightsWithoutALightingModel",
+     R"([{"op":"add","path":"/lighting/lights","value":[{"type":"point","position":[0,0,0]}]}])",
+     "/lighting/lights", "has no effect with model \"none\""},
+    {"AmbientWithoutALightingModel", R"([{"op":"add","path":"/lighting/ambient","value":[0.2,0.2,0.2]}])",
+     "/lighting/ambient", "has no effect with model \"none\""},
+    {"CornerSampleWithSupersampling",
+     R"([{"op":"replace","path":"/image/sample","value":"corner"},{"op":"replace","path":"/image/samples_per_pixel","value":2}])",
+     "/image/sample", "has no effect with samples_per_pixel 2"},
+    {"ReaderOptionsOfAFormatWithout", R"([{"op":"add","path":"/dataset/grids/0/reader_options","value":{"iblank":"no"}}])",
+     "/dataset/grids/0/reader_options", "the vtk reader takes no options"},
+    {"ViewPlaneDistanceOrthographic", R"([{"op":"replace","path":"/view/view_plane_distance","value":2}])",
+     "/view/view_plane_distance", "has no effect on an orthographic projection"},
+    {"LeftHandedDataNotConverted", R"([{"op":"replace","path":"/dataset/handedness","value":"left"}])",
+     "/dataset/handedness", "grid 0's transform keeps the handedness, so its image would be mirrored"},
     // the version
     {"UnsupportedVersion", R"([{"op":"replace","path":"/spec_version","value":2}])", "/spec_version",
      "unsupported spec_version 2; this vkvr reads spec_version 1"},
