@@ -258,12 +258,12 @@ naming the file and the JSON pointer of the offending value.)")
   m.def(
       "render",
       [](const vkvr::Spec& spec, const std::string& method, const std::map<std::string, std::string>& approximations,
-         std::optional<int> width, std::optional<int> height, const std::string& device, int threads,
+         std::optional<int> width, std::optional<int> height, const std::string& device, std::optional<int> threads,
          bool progress) {
         vkvr::RenderRequest request;
         request.method = method;
         request.approximations = approximations;
-        request.approximationsSource = "approx";
+        request.names = {"method", "approx", "device", "threads"};
         request.width = width;
         request.height = height;
         request.device = device;

@@ -150,7 +150,7 @@ def write_exr(path: PathLike, image: Any, attributes: Optional[Mapping[str, str]
 
 
 def render(spec: SpecLike, method: Optional[str] = None, approx: Optional[Mapping[str, Any]] = None,
-           width: Optional[int] = None, height: Optional[int] = None, *, device: str = "", threads: int = 0,
+           width: Optional[int] = None, height: Optional[int] = None, *, device: str = "", threads: Optional[int] = None,
            progress: bool = False) -> Image:
     """Renders a generation spec as ``vkvr render`` does.
 
@@ -161,7 +161,9 @@ def render(spec: SpecLike, method: Optional[str] = None, approx: Optional[Mappin
         renderer.approximations key by key, e.g. {"integration": "psi:16"}.
     width, height: override image.width / image.height (the view is kept).
     device: the Vulkan device for "pt" ("" = the first usable; see `vkvr devices`).
-    threads: worker threads of "exact" (0 = all cores); the image does not depend on it.
+    threads: worker threads of "exact" (None = all cores); the image does not depend on it.
+        An option the method does not take (approx or device with "exact",
+        threads with "pt") raises InputError naming it, as `vkvr render` does.
 
     Returns the H x W x 4 float32 image; its ``spec`` is the resolved spec
     with the overrides, its ``attributes`` the header `vkvr render` writes.

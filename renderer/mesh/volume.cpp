@@ -6,6 +6,7 @@
 #include <charconv>
 #include <cmath>
 
+#include "mesh/derived_fields.h"
 #include "mesh/readers.h"
 #include "mesh/tet_mesh.h"
 #include "util/error.h"
@@ -217,6 +218,11 @@ std::vector<Volume> loadVolumes(const Spec& spec) {
   std::vector<Volume> volumes;
   for (size_t n = 0; n < spec.dataset.grids.size(); ++n) {
     const GridSpec& grid = spec.dataset.grids[n];
+    const std::string field = grid.derived ? *grid.derived : grid.field;
+    if (grid.reader_options.count("gamma") && !dependsOnGamma(field))
+      throw InputError(grid.path.string(), "reader option 'gamma'",
+                       "has no effect on field '" + field +
+                           "' (gamma enters pressure, temperature, mach, enthalpy and entropy only); remove it");
     GridData data = readGrid(grid);
     if (grid.interpolation == "trilinear") {
       RegularGrid* lattice = std::get_if<RegularGrid>(&data);

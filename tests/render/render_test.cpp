@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "exact/exact_integrator.h"
+#include "spec/render_method.h"
 #include "util/error.h"
 
 namespace vkvr {
@@ -40,12 +41,13 @@ TEST(Render, BadRequestsNameWhatIsWrong) {
     resolveRenderSpec(spec, unknown);
     FAIL() << "an unknown method was accepted";
   } catch (const InputError& e) {
-    EXPECT_EQ("method", e.where());
+    EXPECT_EQ("--method", e.where());
     EXPECT_NE(std::string(e.what()).find("expected one of exact, pt"), std::string::npos) << e.what();
   }
   RenderRequest badSetting;
+  badSetting.method = "pt";
   badSetting.approximations = {{"integration", "psi:1"}};
-  badSetting.approximationsSource = "approx";
+  badSetting.names.approximations = "approx";
   try {
     resolveRenderSpec(spec, badSetting);
     FAIL() << "psi:1 was accepted";
@@ -60,6 +62,43 @@ TEST(Render, BadRequestsNameWhatIsWrong) {
   RenderRequest empty;
   empty.width = 0;
   EXPECT_THROW(resolveRenderSpec(spec, empty), InputError);
+}
+
+TEST(Render, OptionsTheMethodWouldIgnoreAreRefusedInTheCallersSpelling) {
+  const Spec spec = loadSpec(kCube);  // method exact
+  RenderRequest approx;
+  approx.approximations = {{"sort", "none"}};
+  approx.names = {"method", "approx", "device", "threads"};
+  try {
+    resolveRenderSpec(spec, approx);
+    FAIL() << "approximations were accepted for method exact";
+  } catch (const InputError& e) {
+    EXPECT_EQ("approx", e.where());
+    EXPECT_NE(std::string(e.what()).find("add method pt"), std::string::npos) << e.what();
+  }
+  RenderRequest threads;
+  threads.method = "pt";
+  threads.threads = 2;
+  try {
+    resolveRenderSpec(spec, threads);
+    FAIL() << "--threads was accepted for method pt";
+  } catch (const InputError& e) {
+    EXPECT_EQ("--threads", e.where());
+    EXPECT_NE(std::string(e.what()).find("drop --threads, or use --method exact"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Render, EveryMethodOfTheTableHasARenderer) {
+  for (const RenderMethod& m : renderMethods()) {
+    RenderRequest request;
+    request.method = std::string(m.name);
+    request.width = 4;
+    request.height = 4;
+    const Spec spec = resolveRenderSpec(loadSpec(kCube), request);
+    const RenderResult r = renderSpec(spec, loadVolumes(spec), request);
+    EXPECT_EQ(std::string(m.name), r.renderer["method"]);
+    EXPECT_EQ(4, r.image.width);
+  }
 }
 
 TEST(Render, ExactMethodIsTheExactIntegratorAndTheHeaderRecordsTheSpec) {
