@@ -18,6 +18,9 @@ struct MeshField {
   FieldLocation location = FieldLocation::Vertex;
   int components = 1;
   std::vector<double> values;  // size = components * (points or tets)
+  // The type the file stores the values in ("uint8", ..., "float64";
+  // mesh/sample_type.h), or "" where the reader does not say.
+  std::string sampleType = {};
 };
 
 // What a reader found and did, for `vkvr info` and for honest reporting.

@@ -4,12 +4,11 @@
 // "CELLS n size" layout or the 5.x OFFSETS/CONNECTIVITY layout, and every
 // attribute kind of POINT_DATA / CELL_DATA kept as a MeshField.
 #include <algorithm>
-#include <bit>
 #include <cmath>
-#include <cstring>
 #include <limits>
 
 #include "mesh/readers.h"
+#include "mesh/sample_type.h"
 #include "mesh/scanner.h"
 #include "mesh/tetrahedralize.h"
 #include "util/error.h"
@@ -19,39 +18,18 @@ namespace {
 
 struct VtkType {
   const char* name;
-  int size;  // bytes in a BINARY block
-  bool integral;
-  bool isSigned;
-  const char* sampleType;  // RegularGrid::sampleType spelling
+  SampleType type;  // BINARY blocks hold it big-endian
 };
 
 constexpr VtkType kTypes[] = {
-    {"unsigned_char", 1, true, false, "uint8"},   {"char", 1, true, true, "int8"},
-    {"unsigned_short", 2, true, false, "uint16"}, {"short", 2, true, true, "int16"},
-    {"unsigned_int", 4, true, false, "uint32"},   {"int", 4, true, true, "int32"},
-    {"unsigned_long", 8, true, false, "uint64"},  {"long", 8, true, true, "int64"},
-    {"vtktypeuint64", 8, true, false, "uint64"},  {"vtktypeint64", 8, true, true, "int64"},
-    {"vtkidtype", 8, true, true, "int64"},        {"float", 4, false, true, "float32"},
-    {"double", 8, false, true, "float64"},
+    {"unsigned_char", SampleType::UInt8},  {"char", SampleType::Int8},
+    {"unsigned_short", SampleType::UInt16}, {"short", SampleType::Int16},
+    {"unsigned_int", SampleType::UInt32},  {"int", SampleType::Int32},
+    {"unsigned_long", SampleType::UInt64}, {"long", SampleType::Int64},
+    {"vtktypeuint64", SampleType::UInt64}, {"vtktypeint64", SampleType::Int64},
+    {"vtkidtype", SampleType::Int64},      {"float", SampleType::Float32},
+    {"double", SampleType::Float64},
 };
-
-// One big-endian value of type t at p.
-double decodeBigEndian(const VtkType& t, const char* p) {
-  unsigned char b[8];
-  for (int i = 0; i < t.size; ++i) b[i] = static_cast<unsigned char>(p[i]);
-  if constexpr (std::endian::native == std::endian::little) std::reverse(b, b + t.size);
-  auto as = [&](auto v) {
-    std::memcpy(&v, b, sizeof v);
-    return double(v);
-  };
-  if (!t.integral) return t.size == 4 ? as(float{}) : as(double{});
-  switch (t.size) {
-    case 1: return t.isSigned ? as(int8_t{}) : as(uint8_t{});
-    case 2: return t.isSigned ? as(int16_t{}) : as(uint16_t{});
-    case 4: return t.isSigned ? as(int32_t{}) : as(uint32_t{});
-    default: return t.isSigned ? as(int64_t{}) : as(uint64_t{});
-  }
-}
 
 // An integer read as a double, without undefined behaviour for garbage:
 // anything beyond +-2^62 becomes INT64_MIN, which every range check rejects.
@@ -119,7 +97,9 @@ class VtkLegacyParser {
   void readAttribute(std::string_view kw, size_t kwPos);
   void readFieldArrays(bool keep);
   void skipMetadata();
-  void addField(const std::string& name, int components, std::vector<double> values, size_t pos);
+  // sampleType: as stored, or "" where values are converted (colour scalars).
+  void addField(const std::string& name, int components, std::vector<double> values, size_t pos,
+                const std::string& sampleType);
   GridData build();
   RegularGrid buildLattice();
   // The fields as read, their sizes checked against the points and the source cells.
@@ -172,24 +152,25 @@ size_t VtkLegacyParser::countToken(std::string_view what, int64_t max) {
 
 Located VtkLegacyParser::readArray(size_t count, const VtkType& t, std::string_view what, bool integral,
                                    bool keepPositions, bool requireFinite) {
-  if (integral && !t.integral)
+  if (integral && !isIntegral(t.type))
     s_.fail(s_.pos(), std::string(what) + ": expected an integer data type, found " + t.name);
   beginData();
   Located out;
   if (binary_) {
-    if (count > s_.remaining() / size_t(t.size))
-      s_.failAtByte(s_.pos(), "short binary block: " + std::string(what) + " needs " +
-                                  std::to_string(count) + " x " + std::to_string(t.size) + " bytes, " +
-                                  std::to_string(s_.remaining()) + " left");
+    const size_t size = sampleSize(t.type);
+    if (count > s_.remaining() / size)
+      s_.failAtByte(s_.pos(), "short binary block: " + std::string(what) + " needs " + std::to_string(count) +
+                                  " x " + std::to_string(size) + " bytes, " + std::to_string(s_.remaining()) +
+                                  " left");
     out.start = s_.pos();
-    out.elemSize = t.size;
-    const char* p = s_.bytes(count * size_t(t.size), what);
+    out.elemSize = int(size);
+    const char* p = s_.bytes(count * size, what);
     out.values.resize(count);
-    for (size_t i = 0; i < count; ++i) {
-      out.values[i] = decodeBigEndian(t, p + i * size_t(t.size));
-      if (requireFinite && !std::isfinite(out.values[i]))
-        s_.failAtByte(out.at(i), std::string(what) + ": non-finite value (NaN or Inf)");
-    }
+    loadSamples(t.type, reinterpret_cast<const uint8_t*>(p), count, true, out.values.data());
+    if (requireFinite)
+      for (size_t i = 0; i < count; ++i)
+        if (!std::isfinite(out.values[i]))
+          s_.failAtByte(out.at(i), std::string(what) + ": non-finite value (NaN or Inf)");
     return out;
   }
   // ASCII: every value needs at least one character and a separator.
@@ -248,7 +229,7 @@ void VtkLegacyParser::readCells(size_t tokenPos) {
     return;
   }
   // Classic layout: per cell its point count, then its point ids.
-  static const VtkType kInt32{"int", 4, true, true, "int32"};
+  static const VtkType kInt32{"int", SampleType::Int32};
   const Located raw = readArray(size, kInt32, "CELLS", true, true);
   cellOffsets_.assign(1, 0);
   cellPos_.clear();
@@ -274,18 +255,20 @@ void VtkLegacyParser::readCells(size_t tokenPos) {
 
 void VtkLegacyParser::readCellTypes() {
   const size_t n = countToken("cell type count");
-  static const VtkType kInt32{"int", 4, true, true, "int32"};
+  static const VtkType kInt32{"int", SampleType::Int32};
   cellTypes_ = readArray(n, kInt32, "CELL_TYPES", true, true);
   haveTypes_ = true;
 }
 
-void VtkLegacyParser::addField(const std::string& name, int components, std::vector<double> values, size_t pos) {
+void VtkLegacyParser::addField(const std::string& name, int components, std::vector<double> values, size_t pos,
+                               const std::string& sampleType) {
   if (section_ == Section::None) return;  // dataset-level FIELD data describes no points or cells
   RawField f;
   f.field.name = name;
   f.field.location = section_ == Section::Point ? FieldLocation::Vertex : FieldLocation::Cell;
   f.field.components = components;
   f.field.values = std::move(values);
+  f.field.sampleType = sampleType;
   f.pos = pos;
   (section_ == Section::Point ? pointFields_ : cellFields_).push_back(std::move(f));
 }
@@ -317,7 +300,7 @@ void VtkLegacyParser::readFieldArrays(bool keep) {
       s_.fail(at, "FIELD array '" + name + "' has " + std::to_string(tuples) + " tuples, expected " +
                       std::to_string(sectionCount_));
     Located v = readArray(comps * tuples, t, "FIELD array '" + name + "'", false, false);
-    if (keep) addField(name, int(comps), std::move(v.values), at);
+    if (keep) addField(name, int(comps), std::move(v.values), at, sampleTypeName(t.type));
     if (equalsIgnoreCase(s_.peekToken(), "METADATA")) {
       s_.token("METADATA");
       skipMetadata();
@@ -334,9 +317,9 @@ void VtkLegacyParser::readAttribute(std::string_view kw, size_t kwPos) {
     return std::ref(type(s_.token("data type"), p));
   };
   auto readTuples = [&](const std::string& name, int comps, const VtkType& t) {
-    if (sampleType_.empty()) sampleType_ = t.sampleType;
+    if (sampleType_.empty()) sampleType_ = sampleTypeName(t.type);
     Located v = readArray(sectionCount_ * size_t(comps), t, std::string(kw) + " '" + name + "'", false, false);
-    addField(name, comps, std::move(v.values), kwPos);
+    addField(name, comps, std::move(v.values), kwPos, sampleTypeName(t.type));
   };
   if (equalsIgnoreCase(kw, "SCALARS")) {
     const auto tok = s_.lineTokens();
@@ -374,16 +357,16 @@ void VtkLegacyParser::readAttribute(std::string_view kw, size_t kwPos) {
     const size_t at = s_.pos();
     const int64_t comps = s_.integer("colour components");
     if (comps < 1 || comps > 4) s_.fail(at, "COLOR_SCALARS components must be 1 to 4");
-    static const VtkType kUChar{"unsigned_char", 1, true, false, "uint8"}, kFloat{"float", 4, false, true, "float32"};
+    static const VtkType kUChar{"unsigned_char", SampleType::UInt8}, kFloat{"float", SampleType::Float32};
     Located v = readArray(sectionCount_ * size_t(comps), binary_ ? kUChar : kFloat, "COLOR_SCALARS", false, false);
     if (binary_)
       for (double& x : v.values) x /= 255.0;
-    addField(name, int(comps), std::move(v.values), kwPos);
+    addField(name, int(comps), std::move(v.values), kwPos, "");
   } else if (equalsIgnoreCase(kw, "LOOKUP_TABLE")) {
     // A colour table for SCALARS, not data on the mesh: read past it.
     s_.token("lookup table name");
     const size_t n = countToken("lookup table size");
-    static const VtkType kUChar{"unsigned_char", 1, true, false, "uint8"}, kFloat{"float", 4, false, true, "float32"};
+    static const VtkType kUChar{"unsigned_char", SampleType::UInt8}, kFloat{"float", SampleType::Float32};
     readArray(4 * n, binary_ ? kUChar : kFloat, "LOOKUP_TABLE", false, false);
   } else if (equalsIgnoreCase(kw, "FIELD")) {
     readFieldArrays(true);
