@@ -1,8 +1,10 @@
-// Mesh file readers. Each returns the one TetMesh type (cells split into
-// positively oriented tets by mesh/tetrahedralize.h, all fields kept) and
-// throws InputError naming the file and the line or byte offset for bad
-// input (truncation, wrong counts, indices out of range, NaN coordinates,
-// unknown cell types, short binary blocks).
+// Grid file readers. Mesh readers return the one TetMesh type (cells split
+// into positively oriented tets by mesh/tetrahedralize.h, all fields kept);
+// lattice readers a RegularGrid, its samples point samples at the voxel
+// centres, placed in the file's physical coordinates. Every reader throws
+// InputError naming the file and the line, byte offset or XML element for
+// bad input (truncation, wrong counts, indices out of range, NaN
+// coordinates, unknown cell or sample types, short binary blocks).
 #pragma once
 
 #include <filesystem>
@@ -34,6 +36,34 @@ GridData readVtkLegacy(const std::filesystem::path& file);
 // zlib-compressed blocks.
 TetMesh readVtu(const std::filesystem::path& file);
 
+// VTK XML ImageData (.vti): WholeExtent, Origin, Spacing and Direction (the
+// rows of the 3x3 matrix, so that sample (i, j, k) lies at Origin +
+// Direction * (i sx, j sy, k sz) for extent indices i, j, k); every piece's
+// point and cell data, the encodings of the .vtu reader.
+RegularGrid readVti(const std::filesystem::path& file);
+
+// VTK XML RectilinearGrid (.vtr): per-piece <Coordinates> (three DataArrays,
+// x, y, z), point and cell data, as readVti.
+RegularGrid readVtr(const std::filesystem::path& file);
+
+// NRRD, attached (.nrrd) or detached (.nhdr naming its data file): 3-D only;
+// raw, gzip or ascii (text, txt) encodings; every integer type, float and
+// double, either endianness; placement from space origin + space directions,
+// or spacings (with axis mins as the origin where given); line skip and byte
+// skip. One field, "scalar".
+RegularGrid readNrrd(const std::filesystem::path& file);
+
+// NIfTI-1 single file (.nii, or gzip-compressed .nii.gz, detected by its
+// bytes): byte order from sizeof_hdr; the sform where sform_code > 0, else the
+// qform where qform_code > 0, else pixdim scaling; scl_slope/scl_inter where
+// the slope is non-zero; 3-D, or 4-D and up with one volume. One field,
+// "scalar".
+RegularGrid readNifti(const std::filesystem::path& file);
+
+// SLC (VTK's vtkSLCReader): 8-bit samples, raw or run-length encoded
+// slices, spacing from the header, origin 0. One field, "scalar".
+RegularGrid readSlc(const std::filesystem::path& file);
+
 // Tetrahedral OFF of the classic benchmark data: vertex and tet counts, then
 // "x y z scalar" per vertex, then four indices per tet. Field name "scalar".
 TetMesh readOff(const std::filesystem::path& file);
@@ -51,7 +81,8 @@ TetMesh readUcd(const std::filesystem::path& file);
 TetMesh readPlot3d(const std::filesystem::path& xyzFile, const std::filesystem::path& qFile,
                    const std::map<std::string, std::string>& options);
 
-// Dispatches on grid.format ("vtk", "vtu", "off", "ucd", "plot3d").
+// Dispatches on grid.format ("vtk", "vtu", "vti", "vtr", "nrrd", "nifti",
+// "slc", "off", "ucd", "plot3d").
 GridData readGrid(const GridSpec& grid);
 // readGrid, a lattice split into tets.
 TetMesh readMesh(const GridSpec& grid);

@@ -39,14 +39,33 @@ void setLatticeAxis(RegularGrid& grid, int a, std::vector<double> coords, const 
   grid.coords[size_t(a)] = std::move(coords);
 }
 
-void validateGrid(const RegularGrid& grid, const std::string& file) {
-  const auto& d = grid.dims;
+void setEquallySpaced(RegularGrid& grid, const glm::dmat3& step, const glm::dvec3& origin, const std::string& file,
+                      const std::string& where) {
+  for (int a = 0; a < 3; ++a) {
+    const double h = glm::length(step[a]);
+    if (!std::isfinite(h) || h == 0.0)
+      throw InputError(file, where, "the step along index axis " + std::to_string(a) + " is " +
+                                        (h == 0.0 ? "zero" : "not finite") + "; expected a non-zero vector");
+    grid.axes[a] = step[a] / h;
+    setLatticeAxis(grid, a, equallySpaced(grid.dims[size_t(a)], h), file, where);
+  }
+  if (!std::isfinite(origin.x) || !std::isfinite(origin.y) || !std::isfinite(origin.z))
+    throw InputError(file, where, "the position of the first sample is not finite");
+  grid.origin = origin;
+}
+
+void checkDimensions(const std::array<int, 3>& d, const std::string& file, const std::string& where) {
   if (d[0] < 2 || d[1] < 2 || d[2] < 2)
-    throw InputError(file, "dimensions",
+    throw InputError(file, where,
                      "dimensions " + std::to_string(d[0]) + " x " + std::to_string(d[1]) + " x " +
                          std::to_string(d[2]) + " describe no volume cells (each must be at least 2)");
   if (double(d[0]) * double(d[1]) * double(d[2]) > double(std::numeric_limits<int32_t>::max()))
-    throw InputError(file, "dimensions", "too many samples for 32-bit indices");
+    throw InputError(file, where, "too many samples for 32-bit indices");
+}
+
+void validateGrid(const RegularGrid& grid, const std::string& file) {
+  const auto& d = grid.dims;
+  checkDimensions(d, file, "dimensions");
   for (int a = 0; a < 3; ++a)
     if (grid.coords[size_t(a)].size() != size_t(d[size_t(a)]))
       throw InputError(file, "dimensions", std::string(1, char('x' + a)) + " axis has " +

@@ -58,6 +58,19 @@ std::vector<double> equallySpaced(int n, double h);
 void setLatticeAxis(RegularGrid& grid, int a, std::vector<double> coords, const std::string& file,
                     const std::string& where);
 
+// Sets an equally spaced lattice (grid.dims already set) from the file's
+// physical step along each index axis (the columns of step, spacing times
+// direction: an ImageData Direction scaled by Spacing, NRRD space directions,
+// a NIfTI s- or q-form) and the position of sample (0, 0, 0). Throws
+// InputError (file, where) for a zero or non-finite step or origin.
+void setEquallySpaced(RegularGrid& grid, const glm::dmat3& step, const glm::dvec3& origin, const std::string& file,
+                      const std::string& where);
+
+// Checks dimensions alone (each >= 2, total within 32-bit indices), so that
+// a reader can refuse them, naming where the file gives them (where), before
+// it allocates anything for them.
+void checkDimensions(const std::array<int, 3>& dims, const std::string& file, const std::string& where);
+
 // Checks dims (each >= 2, total within 32-bit indices), axes (finite,
 // invertible) and that every field has one value per sample or per cell.
 void validateGrid(const RegularGrid& grid, const std::string& file);

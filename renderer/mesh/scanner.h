@@ -68,6 +68,9 @@ class Scanner {
 // A token for an error message: at most 40 characters, non-printable bytes as '?'.
 std::string printable(std::string_view token);
 
+// The shortest text that reads back as v (0.5, not 0.500000), for messages.
+std::string shortNumber(double v);
+
 // Case-insensitive ASCII comparison (VTK keywords are case-insensitive).
 bool equalsIgnoreCase(std::string_view a, std::string_view b);
 

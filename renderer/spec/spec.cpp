@@ -237,10 +237,10 @@ const char* nameOf(E v, const EnumName<E> (&names)[N]) {
   return "?";
 }
 
-const std::vector<std::string> kFormats = {"vtk", "vtu", "off", "ucd", "plot3d"};
+const std::vector<std::string> kFormats = {"vtk", "vtu", "vti", "vtr", "nrrd", "nifti", "slc", "off", "ucd", "plot3d"};
 // The formats that can hold a regular or rectilinear lattice (legacy vtk only
 // for STRUCTURED_POINTS and RECTILINEAR_GRID, which loadVolumes checks).
-const std::vector<std::string> kLatticeFormats = {"vtk"};
+const std::vector<std::string> kLatticeFormats = {"vtk", "vti", "vtr", "nrrd", "nifti", "slc"};
 const std::vector<std::string> kMirrorAxes = {"x", "y", "z"};
 
 // ---- sections ------------------------------------------------------------

@@ -335,7 +335,7 @@ const ErrorCase kErrors[] = {
     {"ViewHandedness", R"([{"op":"replace","path":"/view/handedness","value":"up"}])", "/view/handedness",
      "expected one of right, left"},
     {"Format", R"([{"op":"replace","path":"/dataset/grids/0/format","value":"stl"}])", "/dataset/grids/0/format",
-     "expected one of vtk, vtu, off, ucd, plot3d"},
+     "expected one of vtk, vtu, vti, vtr, nrrd, nifti, slc, off, ucd, plot3d"},
     {"Nonfinite", R"([{"op":"replace","path":"/dataset/grids/1/nonfinite","value":"drop"}])",
      "/dataset/grids/1/nonfinite", "expected one of error, zero"},
     {"Interpolation", R"([{"op":"add","path":"/dataset/grids/0/interpolation","value":"cubic"}])",
