@@ -9,7 +9,7 @@ packages=(
   libglm-dev libopenexr-dev libopencv-dev libgtest-dev libgmock-dev
   nlohmann-json3-dev libcli11-dev libcerf-dev zlib1g-dev
   clang libclang-rt-14-dev
-  python3-vtk9 python3-numpy xvfb xauth
+  python3-vtk9 python3-numpy python3-venv xvfb xauth
 )
 
 missing=()
@@ -25,3 +25,18 @@ if ((${#missing[@]})); then
   $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
 fi
 echo "vkvr setup: all ${#packages[@]} packages present"
+
+# The reader tests' Python writers (pynrrd, nibabel: scripts/test-requirements.txt,
+# pinned) in a venv over Debian's python3, so that VTK (python3-vtk9) is there
+# too. tests/CMakeLists.txt points the tests at it (VKVR_TEST_PYTHON); they
+# fail, naming this script, where it is missing. Rebuilt when the list changes.
+root=$(cd "$(dirname "$0")/.." && pwd)
+venv=$root/.venv
+requirements=$root/scripts/test-requirements.txt
+if ! cmp -s "$requirements" "$venv/installed-requirements.txt"; then
+  rm -rf "$venv"
+  /usr/bin/python3 -m venv --system-site-packages "$venv"
+  "$venv/bin/python3" -m pip install -q --disable-pip-version-check --no-deps -r "$requirements"
+  cp "$requirements" "$venv/installed-requirements.txt"
+fi
+echo "vkvr setup: test venv $venv ($(grep -c '==' "$requirements") pinned packages)"

@@ -11,6 +11,11 @@ include(GoogleTest)
 # skip visibly (GTEST_SKIP) when absent.
 get_filename_component(VKVR_SHARED_DATA ${CMAKE_SOURCE_DIR}/../shared/data ABSOLUTE)
 set(VKVR_TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
+# The Python that runs the reader tests' writers (tests/mesh/writers: pynrrd,
+# nibabel, VTK), made by scripts/setup.sh. Tests that need it fail (not skip)
+# without it, naming scripts/setup.sh.
+set(VKVR_TEST_PYTHON ${CMAKE_SOURCE_DIR}/.venv/bin/python3 CACHE FILEPATH
+    "python of the test venv (scripts/setup.sh) with pynrrd, nibabel and VTK")
 
 function(vkvr_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
@@ -20,6 +25,7 @@ function(vkvr_add_test name)
   target_compile_definitions(${name} PRIVATE
     VKVR_SHARED_DATA="${VKVR_SHARED_DATA}" VKVR_TEST_DATA="${VKVR_TEST_DATA}"
     VKVR_SOURCE_DIR="${CMAKE_SOURCE_DIR}" VKVR_BINARY_DIR="${CMAKE_BINARY_DIR}"
+    VKVR_TEST_PYTHON="${VKVR_TEST_PYTHON}"
     VKVR_CLI="$<TARGET_FILE:vkvr>" $<$<TARGET_EXISTS:harness>:VKVR_HARNESS_CLI="$<TARGET_FILE:harness>">)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}")
 endfunction()

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "mesh/lattice_test_util.h"
 #include "mesh/mesh_test_util.h"
 #include "mesh/readers.h"
 
@@ -440,6 +441,22 @@ TEST_F(VtkLegacyRealData, IronProtIsA68CubedLattice) {
   EXPECT_EQ(g.sampleType, "uint8");
   ASSERT_EQ(g.fields.size(), 1u);
   EXPECT_EQ(g.fields[0].values.size(), 68u * 68u * 68u);
+}
+
+TEST_F(VtkLegacyRealData, IronProtReadsAsVtksStructuredPointsReaderReadsIt) {
+  SKIP_WITHOUT("ironprot_pt_reference/ironProt.vtk");
+  const auto file = test::sharedData("ironprot_pt_reference/ironProt.vtk");
+  const test::WriterRun& run = test::runWriter("vtk_read.py", file.string());
+  ASSERT_TRUE(run.error.empty()) << run.error;
+  const auto& vtk = run.manifest["files"][0];
+  const GridData d = readVtkLegacy(file);
+  const RegularGrid& g = lattice(d);
+  EXPECT_EQ(g.dims, (std::array<int, 3>{vtk["dims"][0], vtk["dims"][1], vtk["dims"][2]}));
+  EXPECT_EQ(g.point(0, 0, 0), glm::dvec3(vtk["first"][0], vtk["first"][1], vtk["first"][2]));
+  EXPECT_EQ(g.point(67, 67, 67), glm::dvec3(vtk["last"][0], vtk["last"][1], vtk["last"][2]));
+  EXPECT_EQ(g.sampleType, vtk["type"].get<std::string>());
+  EXPECT_EQ(g.fields[0].sampleType, "uint8");
+  EXPECT_EQ(g.fields[0].values, test::readDoubles(run.dir / "0.f64"));
 }
 
 TEST_F(VtkLegacyRealData, IronProtStructuredPointsSixTetsPerVoxel) {
