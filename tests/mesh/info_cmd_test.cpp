@@ -31,6 +31,37 @@ TEST(InfoCommand, DescribesAMesh) {
                       "inverted cells: 0 (reoriented)", "skipped non-volume cells: 1"});
 }
 
+TEST(InfoCommand, DescribesALattice) {
+  const CliResult r = vkvr("info " + test::testData("mesh/image.vtk").string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  expectLines(r.out, {"format: vtk", "lattice: regular", "dimensions: 3 x 3 x 2", "samples: 18", "cells: 4",
+                      "spacing: 0.5 1 2", "origin: 1 2 3", "axes: i (1, 0, 0) j (0, 1, 0) k (0, 0, 1)",
+                      "bounds: x [1, 2] y [2, 4] z [3, 5]", "sample type: uint8",
+                      "  density (vertex, 1 component, uint8) [0, 255]"});
+  EXPECT_EQ(r.out.find("tets:"), std::string::npos) << r.out;  // a lattice, not split
+}
+
+TEST(InfoCommand, LatticeFormatsFromTheirExtensions) {
+  const auto lattice = [](const std::string& name) { return test::testData("lattice/" + name).string(); };
+  CliResult r = vkvr("info " + lattice("directions.nrrd"));
+  expectLines(r.out, {"format: nrrd", "dimensions: 5 x 4 x 3", "origin: 10.5 -3 7.25", "sample type: int16",
+                      "  scalar (vertex, 1 component, int16) [-32768, 32767]"});
+  r = vkvr("info " + lattice("float32_big.nii.gz"));
+  expectLines(r.out, {"format: nifti", "dimensions: 4 x 3 x 2", "sample type: float32",
+                      "note: NIfTI: placed by the sform (aligned), coordinates in unstated units"});
+  r = vkvr("info " + lattice("vtr_binary.vtr"));
+  expectLines(r.out, {"format: vtr", "lattice: rectilinear",
+                      "spacing: rectilinear (x [0, 2.25] y [-3, 4.5] z [-1, 10] along the axes)",
+                      "axes: i (1, 0, 0) j (0, -1, 0) k (0, 0, 1)", "bounds: x [0, 2.25] y [-4.5, 3] z [-1, 10]",
+                      "  f32x3 (vertex, 3 components, float32) [-1.5, 23.38] [0.1, 1e+30] [-0.0025, 24.12]",
+                      "  cells (cell, 1 component, int32) [-2.14748e+09, 2.14748e+09]"});
+  r = vkvr("info " + lattice("vti_ascii.vti"));
+  expectLines(r.out, {"format: vti", "dimensions: 4 x 3 x 4", "spacing: 0.5 2 1.25", "origin: 3.5 -1 4",
+                      "axes: i (0, 1, 0) j (-1, 0, 0) k (0, 0, 1)"});
+  r = vkvr("info " + lattice("rle.slc"));
+  expectLines(r.out, {"format: slc", "dimensions: 6 x 5 x 4", "spacing: 0.5 1 2", "sample type: uint8"});
+}
+
 TEST(InfoCommand, FormatFromTheExtensionOrTheOption) {
   expectLines(vkvr("info " + test::testData("mesh/mixed.inp").string()).out, {"format: ucd", "tets: 12"});
   const CliResult off = vkvr("info " + test::testData("mesh/two_tets.off").string());
