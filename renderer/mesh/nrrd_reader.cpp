@@ -125,7 +125,6 @@ class NrrdReader {
   std::string path_, header_;
   std::map<std::string, Field> fields_;
   size_t dataOffset_ = std::string::npos;  // after the header's blank line, if there is one
-  size_t dataLine_ = 0;                    // the line the attached data starts on
 };
 
 void NrrdReader::parseHeader() {
@@ -147,7 +146,6 @@ void NrrdReader::parseHeader() {
   while (nextLine(text)) {
     if (text.empty()) {
       dataOffset_ = pos;
-      dataLine_ = line + 1;
       return;
     }
     if (text[0] == '#') continue;
@@ -374,11 +372,13 @@ std::vector<double> NrrdReader::readData(SampleType type, size_t count, std::str
     if (byteSkip == -1) {
       // The data are the last bytes of the decompressed stream.
       std::vector<uint8_t> chunk(1 << 16);
-      while (size_t got = z.read(chunk.data(), chunk.size())) data.insert(data.end(), chunk.begin(), chunk.begin() + ptrdiff_t(got));
+      while (const size_t got = z.read(chunk.data(), chunk.size()))
+        data.insert(data.end(), chunk.begin(), chunk.begin() + ptrdiff_t(got));
       if (data.size() < need)
         failByte(pos, "the decompressed data holds " + std::to_string(data.size()) + " bytes; " +
                           std::to_string(count) + " samples need " + std::to_string(need));
-      if (data.size() > need) note = std::to_string(data.size() - need) + " decompressed bytes before the data ignored";
+      if (data.size() > need)
+        note = std::to_string(data.size() - need) + " decompressed bytes before the data ignored";
       data.erase(data.begin(), data.end() - ptrdiff_t(need));
     } else {
       std::vector<uint8_t> skipped(size_t(std::min<int64_t>(byteSkip, 1 << 16)));

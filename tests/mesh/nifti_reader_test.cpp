@@ -60,7 +60,8 @@ TEST(NiftiWrittenByNibabel, RefusalsNameTheFieldAndItsByte) {
     } catch (const InputError& e) {
       EXPECT_EQ(e.file(), file.string());
       EXPECT_EQ(e.where().rfind(r["where"].get<std::string>(), 0), 0u) << e.what();
-      for (const auto& w : r["words"]) EXPECT_NE(std::string(e.what()).find(w.get<std::string>()), std::string::npos) << e.what();
+      for (const auto& w : r["words"])
+        EXPECT_NE(std::string(e.what()).find(w.get<std::string>()), std::string::npos) << e.what();
     }
   }
 }
@@ -73,7 +74,8 @@ TEST(NiftiReader, ScalingAndPlacementAreNoted) {
                       "NIfTI: values scaled by scl_slope 0.5, scl_inter -3"),
             scaled.diagnostics.notes.end());
   const RegularGrid q = readNifti(run.dir / "qform.nii");
-  EXPECT_EQ(q.diagnostics.notes.front().rfind("NIfTI: placed by the qform (scanner)", 0), 0u) << q.diagnostics.notes.front();
+  EXPECT_EQ(q.diagnostics.notes.front().rfind("NIfTI: placed by the qform (scanner)", 0), 0u)
+      << q.diagnostics.notes.front();
   EXPECT_LT(glm::determinant(q.axes), 0.0);  // qfac -1 with a proper rotation: a reflection
 }
 
