@@ -1,7 +1,7 @@
 # libFuzzer targets (clang only; configure with -DVKVR_FUZZ=ON, usually together
 # with -DVKVR_SANITIZE=ON). Each target gets a ctest entry labelled "fuzz" that
-# runs it for VKVR_FUZZ_SECONDS on a corpus seeded from tests/data and the real
-# data (fuzz/seeds/small.exr: an 8 x 8 `vkvr render` output with its header
+# runs it for VKVR_FUZZ_SECONDS on a corpus seeded from tests/data (the lattice
+# readers' from tests/data/lattice) and the real data (fuzz/seeds/small.exr: an 8 x 8 `vkvr render` output with its header
 # attributes); a crash fails the test and leaves the input in build/fuzz/artifacts/.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "VKVR_FUZZ needs clang (CC=clang CXX=clang++)")
@@ -34,6 +34,22 @@ vkvr_fuzz_target(fuzz_vtk_legacy SOURCES fuzz_mesh_readers.cpp
 vkvr_fuzz_target(fuzz_vtu SOURCES fuzz_mesh_readers.cpp
   DEFINES VKVR_FUZZ_READER=readVtu VKVR_FUZZ_EXT="vtu"
   SEEDS "${CMAKE_SOURCE_DIR}/tests/data/vtu/*.vtu" "${seeds_mesh}/*.vtu")
+set(lattice ${CMAKE_SOURCE_DIR}/tests/data/lattice)
+vkvr_fuzz_target(fuzz_vti SOURCES fuzz_mesh_readers.cpp
+  DEFINES VKVR_FUZZ_READER=readVti VKVR_FUZZ_EXT="vti"
+  SEEDS "${lattice}/*.vti")
+vkvr_fuzz_target(fuzz_vtr SOURCES fuzz_mesh_readers.cpp
+  DEFINES VKVR_FUZZ_READER=readVtr VKVR_FUZZ_EXT="vtr"
+  SEEDS "${lattice}/*.vtr")
+vkvr_fuzz_target(fuzz_nrrd SOURCES fuzz_mesh_readers.cpp
+  DEFINES VKVR_FUZZ_READER=readNrrd VKVR_FUZZ_EXT="nrrd"
+  SEEDS "${lattice}/*.nrrd")
+vkvr_fuzz_target(fuzz_nifti SOURCES fuzz_mesh_readers.cpp
+  DEFINES VKVR_FUZZ_READER=readNifti VKVR_FUZZ_EXT="nii"
+  SEEDS "${lattice}/*.nii" "${lattice}/*.nii.gz" "${shared}/nifti_stat_map/image_10426.nii.gz")
+vkvr_fuzz_target(fuzz_slc SOURCES fuzz_mesh_readers.cpp
+  DEFINES VKVR_FUZZ_READER=readSlc VKVR_FUZZ_EXT="slc"
+  SEEDS "${lattice}/*.slc" "${shared}/ironprot_pt_reference/neghip.slc")
 vkvr_fuzz_target(fuzz_off SOURCES fuzz_mesh_readers.cpp
   DEFINES VKVR_FUZZ_READER=readOff VKVR_FUZZ_EXT="off"
   SEEDS "${seeds_mesh}/*.off")

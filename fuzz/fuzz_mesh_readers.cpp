@@ -1,5 +1,5 @@
-// One libFuzzer target per mesh reader, selected at compile time by
-// VKVR_FUZZ_READER (see fuzz/CMakeLists.txt).
+// One libFuzzer target per mesh or lattice reader, selected at compile time
+// by VKVR_FUZZ_READER (see fuzz/CMakeLists.txt).
 #include <cstddef>
 #include <cstdint>
 

@@ -20,6 +20,11 @@ void readWithItsReader(const fs::path& file) {
   auto is = [&](const char* prefix) { return name.rfind(prefix, 0) == 0; };
   if (is("vtk_legacy_")) (void)readVtkLegacy(file);
   else if (is("vtu_")) (void)readVtu(file);
+  else if (is("vti_")) (void)readVti(file);
+  else if (is("vtr_")) (void)readVtr(file);
+  else if (is("nrrd_")) (void)readNrrd(file);
+  else if (is("nifti_")) (void)readNifti(file);
+  else if (is("slc_")) (void)readSlc(file);
   else if (is("off_")) (void)readOff(file);
   else if (is("ucd_")) (void)readUcd(file);
   else if (is("plot3d_grid_")) (void)readPlot3d(file, {}, {});
