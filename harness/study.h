@@ -2,11 +2,15 @@
 // particular parameter values" (Williams & Uselton 1996). One spec, one exact
 // benchmark, and for each swept value one variant by the spec's Vulkan method
 // (projected tetrahedra; the ray marcher where the spec's renderer.method is
-// raymarch) that differs from the all-exact default in that one setting; each
-// variant is classified against the benchmark by the harness.
+// raymarch) that differs from the spec's settings (renderer.approximations; all exact when it
+// has none) in that one setting; each variant is classified against the
+// benchmark by the harness. Each variant's frame time is measured warm: one
+// untimed frame (which pays for pipeline creation and shader compilation,
+// reported as first_frame_ms), then the median of `frames` frames.
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -25,16 +29,28 @@ struct Sweep {
 // (pt or raymarch): InputError naming the argument otherwise.
 Sweep parseSweep(const std::string& text, const std::string& method = "pt");
 
+// One frame of a variant, as rendered.
+struct StudyFrame {
+  std::string label;  // the variant's key=value
+  bool timed;         // false for the first frame, which the median leaves out
+  double ms;          // the whole frame (PtStats::totalMs, RaymarchStats::totalMs)
+};
+
+inline constexpr int kMinStudyFrames = 3;
+
 struct StudyOptions {
   std::vector<Sweep> sweeps;
   std::string device;      // Vulkan device for the PT variants
   int threads = 0;         // exact benchmark threads (0: all)
+  int frames = kMinStudyFrames;  // timed frames per variant, after the first (>= kMinStudyFrames)
   bool progress = false;   // one line per variant on stderr
+  std::function<void(const StudyFrame&)> onFrame;  // called after every variant frame, in order
 };
 
 struct StudyRow {
   std::string key, value, label;  // label: key=value
-  double frameMs = 0;             // PT frame time (classification + sort + raster + read-back)
+  double firstFrameMs = 0;        // the first frame: pipeline creation and shader compilation included
+  double frameMs = 0;             // warm: the median of the timed frames
   nlohmann::json combined;        // the harness's combined-channel results
   std::string dominant, alignment;
   std::string report;             // the variant's report folder, relative to the study folder

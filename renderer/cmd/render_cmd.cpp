@@ -1,28 +1,27 @@
-// vkvr render SPEC -o OUT.exr [--method exact|pt|raymarch] [--threads N]
-//                 [--width W --height H] [--png PREVIEW.png]
+// vkvr render SPEC -o OUT.exr [--method exact|pt|raymarch] [--threads N]   (exact)
+//                 [--width W --height H] [--png PREVIEW.png] [--verbose]
 //                 [--approx key=value,...] [--device SELECTOR]   (pt, raymarch)
 // Renders a generation spec. The method comes from --method, else from the
-// spec's renderer.method; every method returns an image and its renderer
-// header, and the writing (EXR with the resolved spec, optional PNG) is shared.
+// spec's renderer.method; render/render.h picks the renderer and refuses an
+// option the method does not take (spec/render_method.h), never ignoring it;
+// the writing (EXR with the resolved spec, optional PNG) is shared.
 #include <unistd.h>
 
+#include <chrono>
+#include <cstdio>
 #include <iostream>
 #include <optional>
 #include <string>
 
-#include <nlohmann/json.hpp>
-
 #include "cmd/commands.h"
-#include "exact/exact_integrator.h"
 #include "image/image.h"
 #include "mesh/tet_mesh.h"
+#include "render/render.h"
+#include "spec/render_method.h"
 #include "spec/spec.h"
 #include "util/atomic_file.h"
-#include "util/error.h"
 #include "vk/pt/approximations.h"
-#include "vk/pt/pt_renderer.h"
 #include "vk/raymarch/approximations.h"
-#include "vk/raymarch/raymarch_renderer.h"
 
 namespace vkvr::cmd {
 namespace {
@@ -30,104 +29,45 @@ namespace {
 struct RenderOptions {
   std::string spec, out, method, png;
   std::string approx, device;  // pt, raymarch: approximation overrides, Vulkan device
-  int threads = 0;
+  std::optional<int> threads;  // exact
   std::optional<int> width, height;
+  bool verbose = false;
 };
 
-struct Rendered {
-  ImageRGBA image;
-  nlohmann::json renderer;  // the vkvr.renderer header: method and settings (never the thread count)
-  std::string summary;      // one line for stdout
-};
-
-Rendered renderExactMethod(const Spec& spec, const std::vector<Volume>& volumes, const RenderOptions& o) {
-  ExactOptions options;
-  options.threads = o.threads;
-  options.progress = ::isatty(2) == 1;
-  ExactStats stats;
-  Rendered r;
-  r.image = renderExact(spec, volumes, options, &stats);
-  r.renderer = {{"method", "exact"},
-                {"version", VKVR_VERSION},
-                {"integration",
-                 "closed-form piece integrals, split at every transfer-function breakpoint; trilinear cells cut "
-                 "at every breakpoint root of their cubic, pieces by Gauss-Legendre rules on parts of optical "
-                 "depth <= 1 (about 1e-12 relative)"},
-                {"samples_per_pixel", spec.image.samples_per_pixel}};
-  r.summary = std::to_string(stats.rays) + " rays, " + std::to_string(stats.steps) + " tet steps (" +
-              std::to_string(stats.degenerateSteps) + " in a face plane), " + std::to_string(stats.latticeCells) +
-              " lattice cells (" + std::to_string(stats.clearCells) + " clear, stepped over), " +
-              std::to_string(stats.seconds) + " s";
-  return r;
-}
-
-Rendered renderPtMethod(const Spec& spec, const std::vector<Volume>& volumes, const RenderOptions& o) {
-  const pt::Approximations settings = pt::parseApproximations(spec.renderer.approximations, o.spec);
-  pt::PtRenderer renderer(o.device);
-  const pt::PtResult result = renderer.render(spec, volumes, settings);
-  const pt::PtStats& s = result.stats;
-  Rendered r;
-  r.image = result.image;
-  r.renderer = nlohmann::json::parse(pt::rendererAttribute(settings, renderer.deviceName(), VKVR_VERSION, s));
-  r.summary = std::to_string(s.tets) + " tets on " + renderer.deviceName() + ": sort " + std::to_string(s.sortMs) +
-              " ms, classify " + std::to_string(s.classifyMs) + " ms, rasterize " + std::to_string(s.rasterMs) +
-              " ms, read-back " + std::to_string(s.readbackMs) + " ms" +
-              (s.cyclesBroken ? ", " + std::to_string(s.cyclesBroken) + " visibility cycles broken" : "");
-  return r;
-}
-
-Rendered renderRaymarchMethod(const Spec& spec, const std::vector<Volume>& volumes, const RenderOptions& o) {
-  const raymarch::Approximations settings = raymarch::parseApproximations(spec.renderer.approximations, o.spec);
-  raymarch::RaymarchRenderer renderer(o.device);
-  const raymarch::RaymarchResult result = renderer.render(spec, volumes, settings);
-  const raymarch::RaymarchStats& s = result.stats;
-  Rendered r;
-  r.image = result.image;
-  r.renderer = nlohmann::json::parse(raymarch::rendererAttribute(settings, renderer.deviceName(), VKVR_VERSION, s));
-  r.summary = std::to_string(s.lattice[0]) + " x " + std::to_string(s.lattice[1]) + " x " + std::to_string(s.lattice[2]) +
-              " lattice on " + renderer.deviceName() + ": " +
-              (settings.step == raymarch::Step::Cells ? std::to_string(s.cells) + " cell segments"
-                                                      : std::to_string(s.samples) + " samples") +
-              ", upload " + std::to_string(s.uploadMs) + " ms, march " + std::to_string(s.marchMs) + " ms, read-back " +
-              std::to_string(s.readbackMs) + " ms";
-  return r;
-}
-
-// Checks approximation settings with the parser of the method that takes them.
-void checkApproximations(const std::string& method, const std::map<std::string, std::string>& settings,
-                         const std::string& source) {
-  if (method == "raymarch") raymarch::parseApproximations(settings, source);
-  else pt::parseApproximations(settings, source);
-}
-
-// The one place that picks the renderer.
-Rendered renderWithMethod(const std::string& method, const Spec& spec, const std::vector<Volume>& volumes,
-                          const RenderOptions& o) {
-  if (method == "exact") return renderExactMethod(spec, volumes, o);
-  if (method == "pt") return renderPtMethod(spec, volumes, o);
-  if (method == "raymarch") return renderRaymarchMethod(spec, volumes, o);
-  throw InputError(o.spec, "--method", "unknown or unavailable method '" + method + "' (expected exact, pt or raymarch)");
-}
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
 
 void run(const RenderOptions& o) {
-  Spec spec = loadSpec(o.spec);
-  if (o.width) spec.image.width = *o.width;
-  if (o.height) spec.image.height = *o.height;
-  if (int64_t(spec.image.width) * spec.image.height > spec.limits.max_pixels)
-    throw InputError("", "--width/--height", "more pixels than limits.max_pixels allows");
-  spec.renderer.method = o.method.empty() ? spec.renderer.method : o.method;
-  // --approx overrides the spec's settings key by key; the EXR's spec records the result.
-  const auto overrides = spec.renderer.method == "raymarch" ? raymarch::splitApproximationList(o.approx)
-                                                            : pt::splitApproximationList(o.approx);
-  checkApproximations(spec.renderer.method, overrides, "--approx");  // errors name the command line, not the spec
-  for (const auto& [key, value] : overrides) spec.renderer.approximations[key] = value;
-  if (spec.renderer.method != "exact") checkApproximations(spec.renderer.method, spec.renderer.approximations, o.spec);  // fail before loading
+  const auto loadStart = Clock::now();
+  RenderRequest request;
+  request.method = o.method;
+  Spec loaded = loadSpec(o.spec);
+  // The list is split by the keys of the method that takes it.
+  request.approximations = splitApproximations(o.method.empty() ? loaded.renderer.method : o.method, o.approx);
+  request.width = o.width;
+  request.height = o.height;
+  request.device = o.device;
+  request.threads = o.threads;
+  request.progress = ::isatty(2) == 1;
+  request.verbose = o.verbose;
+  const Spec spec = resolveRenderSpec(std::move(loaded), request);  // fails before loading
   checkWritable(o.out);
   if (!o.png.empty()) checkWritable(o.png);
 
+  const double specMs = msSince(loadStart);
+  const auto meshStart = Clock::now();
   const std::vector<Volume> volumes = loadVolumes(spec);
-  const Rendered r = renderWithMethod(spec.renderer.method, spec, volumes, o);
-  writeExr(o.out, r.image, {{kSpecAttribute, toJsonString(spec)}, {kRendererAttribute, r.renderer.dump()}});
+  const double meshMs = msSince(meshStart);
+  const RenderResult r = renderSpec(spec, volumes, request);
+  if (o.verbose) {
+    int64_t cells = 0;
+    for (const Volume& v : volumes) cells += v.cellCount();
+    char line[160];
+    std::snprintf(line, sizeof line, "load: spec %.1f ms, mesh %.1f ms (%lld cells)\n", specMs, meshMs,
+                  static_cast<long long>(cells));
+    std::cout << line << r.details;
+  }
+  writeExr(o.out, r.image, renderAttributes(spec, r));
   if (!o.png.empty()) writePngPreview(o.png, r.image);
   std::cout << "wrote " << o.out << " (" << r.image.width << " x " << r.image.height << ", "
             << spec.renderer.method << "): " << r.summary << "\n";
@@ -140,9 +80,14 @@ void registerRenderCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("render", "Render a generation spec to an EXR image");
   cmd->add_option("spec", o->spec, "Generation spec (JSON)")->required();
   cmd->add_option("-o,--output", o->out, "Output EXR (written atomically)")->required();
-  cmd->add_option("--method", o->method, "exact | pt | raymarch (default: the spec's renderer.method)")
-      ->check(CLI::IsMember({"exact", "pt", "raymarch"}));
-  cmd->add_option("--threads", o->threads, "Worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
+  std::vector<std::string> methods;
+  std::string methodHelp = "(default: the spec's renderer.method):";
+  for (const RenderMethod& m : renderMethods()) {
+    methods.emplace_back(m.name);
+    methodHelp += "\n  " + std::string(m.name) + ": " + std::string(m.what);
+  }
+  cmd->add_option("--method", o->method, methodHelp)->check(CLI::IsMember(methods));
+  cmd->add_option("--threads", o->threads, "exact: worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--width", o->width, "Override image.width")->check(CLI::PositiveNumber);
   cmd->add_option("--height", o->height, "Override image.height")->check(CLI::PositiveNumber);
   cmd->add_option("--png", o->png, "Also write an 8-bit PNG preview (clamped; never compared)");
@@ -152,6 +97,9 @@ void registerRenderCommand(CLI::App& app) {
                       "raymarch: approximation settings key=value,... (override the spec's renderer.approximations):\n" +
                       raymarch::approximationHelp());
   cmd->add_option("--device", o->device, "pt, raymarch: Vulkan device (index or name substring; see vkvr devices)");
+  cmd->add_flag("--verbose", o->verbose,
+                "Also print the start-up parts (spec, mesh, Vulkan instance and device) and, for pt and raymarch, "
+                "the first frame's stages beside the steady state's (a second, warm frame)");
   cmd->callback([o] { run(*o); });
 }
 
