@@ -344,27 +344,29 @@ TEST_P(TrilinearField, CellsMatchTheExactIntegrator) {
 }
 
 // The real data: ironProt (68^3, unsigned char) under the transfer function of
-// VTK's test, orthographic and perspective, against renderExact.
-TEST(RaymarchRenderer, CellsMatchTheExactIntegratorOnIronProt) {
+// VTK's test and neghip (66^3 SLC, unsigned char), orthographic and
+// perspective, against renderExact.
+TEST(RaymarchRenderer, CellsMatchTheExactIntegratorOnRealData) {
   VKVR_REQUIRE_RAYMARCHER();
-  const std::filesystem::path file = std::filesystem::path(VKVR_SOURCE_DIR) / "specs/ironprot.json";
   if (!std::filesystem::exists(std::filesystem::path(VKVR_SHARED_DATA) / "ironprot_pt_reference/ironProt.vtk"))
     GTEST_SKIP() << "no ../shared/data/ironprot_pt_reference";
-  Spec s = loadSpec(file);
-  s.image.width = s.image.height = 48;
-  const std::vector<Volume> vols = loadVolumes(s);
-  for (const Projection projection : {Projection::Perspective, Projection::Orthographic}) {
-    Spec v = s;
-    if (projection == Projection::Orthographic) {
-      v.view.projection = Projection::Orthographic;
-      v.view.left = v.view.bottom = -48, v.view.right = v.view.top = 48;
+  for (const char* name : {"ironprot.json", "neghip.json"}) {
+    Spec s = loadSpec(std::filesystem::path(VKVR_SOURCE_DIR) / "specs" / name);
+    s.image.width = s.image.height = 48;
+    const std::vector<Volume> vols = loadVolumes(s);
+    for (const Projection projection : {Projection::Perspective, Projection::Orthographic}) {
+      Spec v = s;
+      if (projection == Projection::Orthographic) {
+        v.view.projection = Projection::Orthographic;
+        v.view.left = v.view.bottom = -48, v.view.right = v.view.top = 48;
+      }
+      const auto d = difference(march(v, vols).image, renderExact(v, vols, ExactOptions{}));
+      const char* how = projection == Projection::Perspective ? "perspective" : "orthographic";
+      EXPECT_GT(d.pixels, 300) << name << " " << how;  // of 48^2: the protein covers a sixth or more
+      EXPECT_LE(d.maxAbs, 1e-4) << name << " " << how;
+      std::printf("%s %s 48^2: max abs %.3g, mean %.3g over %lld pixels against renderExact\n", name, how, d.maxAbs,
+                  d.meanAbs, (long long)d.pixels);
     }
-    const auto d = difference(march(v, vols).image, renderExact(v, vols, ExactOptions{}));
-    EXPECT_GT(d.pixels, 300);  // of 48^2: the protein covers about a sixth
-    EXPECT_LE(d.maxAbs, 1e-4) << (projection == Projection::Perspective ? "perspective" : "orthographic");
-    std::printf("ironProt %s 48^2: max abs %.3g, mean %.3g over %lld pixels against renderExact\n",
-                projection == Projection::Perspective ? "perspective" : "orthographic", d.maxAbs, d.meanAbs,
-                (long long)d.pixels);
   }
 }
 
