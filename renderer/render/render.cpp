@@ -41,6 +41,12 @@ RenderResult renderExactMethod(const Spec& spec, const std::vector<Volume>& volu
   return r;
 }
 
+// The Vulkan renderers' start-up, for details.
+std::string vulkanStartUp(const gpu::Context& context, const std::string& device) {
+  return format("Vulkan start-up: instance %.1f ms, device %.1f ms (%s)\n", context.instanceMs(), context.deviceMs(),
+                device.c_str());
+}
+
 // A PT frame's stages, for details.
 std::string ptStages(const pt::PtStats& s) {
   return format("%.1f ms: pipeline creation %.1f, sort %.1f, setup %.1f, classify %.1f, rasterize %.1f, read-back %.1f",
@@ -57,9 +63,8 @@ RenderResult renderPtMethod(const Spec& spec, const std::vector<Volume>& volumes
     // The same frame again shows the steady state: the driver compiles a
     // pipeline's shaders at its first draw (lavapipe), inside the first rasterize.
     const pt::PtStats warm = renderer.render(spec, volumes, settings).stats;
-    r.details = format("Vulkan start-up: instance %.1f ms, device %.1f ms (%s)\n", renderer.context().instanceMs(),
-                       renderer.context().deviceMs(), renderer.deviceName().c_str()) +
-                "first frame " + ptStages(s) + "\nsteady frame (the same frame again) " + ptStages(warm) + "\n" +
+    r.details = vulkanStartUp(renderer.context(), renderer.deviceName()) + "first frame " + ptStages(s) +
+                "\nsteady frame (the same frame again) " + ptStages(warm) + "\n" +
                 format("shader compilation at the first draw: about %.1f ms (first rasterize - steady rasterize)\n",
                        s.rasterMs - warm.rasterMs);
   }
@@ -87,10 +92,8 @@ RenderResult renderRaymarchMethod(const Spec& spec, const std::vector<Volume>& v
   if (request.verbose) {
     // The same frame again: the 3-D image and the pipeline are kept, as in an interactive session.
     const raymarch::RaymarchStats warm = renderer.render(spec, volumes, settings).stats;
-    r.details = format("Vulkan start-up: instance %.1f ms, device %.1f ms (%s)\n", renderer.context().instanceMs(),
-                       renderer.context().deviceMs(), renderer.deviceName().c_str()) +
-                "first frame " + raymarchStages(s) + "\nsteady frame (the same frame again) " + raymarchStages(warm) +
-                "\n";
+    r.details = vulkanStartUp(renderer.context(), renderer.deviceName()) + "first frame " + raymarchStages(s) +
+                "\nsteady frame (the same frame again) " + raymarchStages(warm) + "\n";
   }
   r.image = result.image;
   r.renderer = nlohmann::json::parse(raymarch::rendererAttribute(settings, renderer.deviceName(), VKVR_VERSION, s));

@@ -291,6 +291,13 @@ void bentTransfer(Spec& s) {
                                 point(0.8, {0.5, 0.1, 0.6}, 3.0)};
 }
 
+// Every optical model and glow the renderers draw.
+const std::vector<OpticalModelSpec> kEveryModel = {{OpticalModel::AbsorptionEmission, Glow::WilliamsMax},
+                                                   {OpticalModel::AbsorptionEmission, Glow::WilhelmsVanGelder},
+                                                   {OpticalModel::EmissionOnly, Glow::WilliamsMax},
+                                                   {OpticalModel::EmissionOnly, Glow::WilhelmsVanGelder},
+                                                   {OpticalModel::AbsorptionOnly, Glow::WilliamsMax}};
+
 class TrilinearField : public ::testing::TestWithParam<SceneCase> {};
 
 // step=cells against the brute-force march (independent of both the shader's
@@ -299,11 +306,7 @@ void expectBruteForceMatch(const SceneCase& c) {
   Spec s = cubeSpec(c.projection, 20);
   bentTransfer(s);
   const Volume v = latticeVolume({5, 6, 5}, bentField, c.rectilinear, c.placed ? tilted() : glm::dmat4(1.0));
-  for (const OpticalModelSpec& m : std::vector<OpticalModelSpec>{{OpticalModel::AbsorptionEmission, Glow::WilliamsMax},
-                                                                 {OpticalModel::AbsorptionEmission, Glow::WilhelmsVanGelder},
-                                                                 {OpticalModel::EmissionOnly, Glow::WilliamsMax},
-                                                                 {OpticalModel::EmissionOnly, Glow::WilhelmsVanGelder},
-                                                                 {OpticalModel::AbsorptionOnly, Glow::WilliamsMax}}) {
+  for (const OpticalModelSpec& m : kEveryModel) {
     s.optical_model = m;
     const auto r = march(s, {v});
     const auto [err, n] = worstPixel(r.image, s, v, [&](const Ray& ray, double, double, int, int) {
@@ -324,11 +327,7 @@ TEST_P(TrilinearField, CellsMatchTheExactIntegrator) {
   Spec s = cubeSpec(c.projection, 32);
   bentTransfer(s);
   const Volume v = latticeVolume({6, 7, 5}, bentField, c.rectilinear, c.placed ? tilted() : glm::dmat4(1.0));
-  for (const OpticalModelSpec& m : std::vector<OpticalModelSpec>{{OpticalModel::AbsorptionEmission, Glow::WilliamsMax},
-                                                                 {OpticalModel::AbsorptionEmission, Glow::WilhelmsVanGelder},
-                                                                 {OpticalModel::EmissionOnly, Glow::WilliamsMax},
-                                                                 {OpticalModel::EmissionOnly, Glow::WilhelmsVanGelder},
-                                                                 {OpticalModel::AbsorptionOnly, Glow::WilliamsMax}}) {
+  for (const OpticalModelSpec& m : kEveryModel) {
     s.optical_model = m;
     // Every pixel whose ray meets the lattice (emission only leaves alpha 0).
     const ImageRGBA exact = renderExact(s, {v}, ExactOptions{});
