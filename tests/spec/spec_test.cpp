@@ -456,7 +456,8 @@ const ErrorCase kErrors[] = {
     // what no renderer would read: refused, never ignored (docs/reliability.md)
     {"ApproximationsWithMethodExact", R"([{"op":"add","path":"/renderer/approximations/sort","value":"centroid"}])",
      "/renderer/approximations",
-     "approximations apply to method pt, and this spec's method is exact; set the method to pt, or remove"},
+     "approximations apply to method pt or raymarch, and this spec's method is exact; set the method to pt or "
+     "raymarch, or remove"},
     {"ApproximationsWithTheDefaultMethod",
      R"([{"op":"replace","path":"/renderer","value":{"approximations":{"integration":"gouraud"}}}])",
      "/renderer/approximations", "this spec's method is exact (the default); set the method to pt"},
