@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cassert>
+#include <cmath>
 
 namespace vkvr {
 namespace {
@@ -102,6 +103,45 @@ bool TransferFunction::vanishesOn(double lo, double hi, bool colorToo) const {
   for (; it != points_.end() && it->s <= hi; ++it)
     if (!zero(sampleOf(*it))) return false;
   return true;
+}
+
+std::vector<TransferFunction::Interval> TransferFunction::vanishingIntervals(bool colorToo) const {
+  // The real line is the breakpoints and the open gaps between them (and
+  // the two outer rays). The table is affine on a gap, so it vanishes on the
+  // whole gap or on at most one point of it, which is left out (the answer
+  // only shrinks: cells there are integrated, to nothing); a breakpoint
+  // vanishes on its own (evaluate: the entry above a jump). Runs of
+  // vanishing parts, in order, are the intervals: a run that begins or ends
+  // with a gap is open there.
+  const std::vector<double>& b = breakpoints_;
+  auto gapVanishes = [&](size_t k) {  // the gap below b[k] (k == b.size(): above the last)
+    const double lo = k == 0 ? b.front() - 2.0 : b[k - 1], hi = k == b.size() ? b.back() + 2.0 : b[k];
+    // Affine on the gap: zero at two interior points is zero throughout.
+    return vanishesOn(lo + (hi - lo) / 3, lo + (hi - lo) / 3, colorToo) &&
+           vanishesOn(hi - (hi - lo) / 3, hi - (hi - lo) / 3, colorToo);
+  };
+  std::vector<Interval> out;
+  bool open = false;  // the last part vanished, so out.back() is being extended
+  for (size_t k = 0; k <= b.size(); ++k) {
+    const double below = k == 0 ? -INFINITY : b[k - 1], above = k == b.size() ? INFINITY : b[k];
+    if (gapVanishes(k)) {
+      if (open) out.back().hi = above;
+      else out.push_back({below, above, true, true});
+      out.back().hiOpen = true;
+      open = true;
+    } else {
+      open = false;
+    }
+    if (k == b.size()) break;
+    if (vanishesOn(b[k], b[k], colorToo)) {
+      if (open) out.back().hiOpen = false;
+      else out.push_back({b[k], b[k], false, false});
+      open = true;
+    } else {
+      open = false;
+    }
+  }
+  return out;
 }
 
 }  // namespace vkvr

@@ -74,6 +74,17 @@ class TransferFunction {
   // in [lo, hi]: a cell whose values lie there adds nothing to a ray.
   bool vanishesOn(double lo, double hi, bool colorToo) const;
 
+  // The set where extinction (and, with colorToo, colour) is zero as maximal
+  // intervals, ascending, each end open or closed (an end at a jump out of
+  // zero is open; the outer ones may reach -inf or +inf): for lo <= hi,
+  // vanishesOn(lo, hi) iff one interval holds [lo, hi].
+  struct Interval {
+    double lo, hi;
+    bool loOpen = false, hiOpen = false;
+    bool holds(double a, double b) const { return (loOpen ? lo < a : lo <= a) && (hiOpen ? b < hi : b <= hi); }
+  };
+  std::vector<Interval> vanishingIntervals(bool colorToo) const;
+
  private:
   // The table piece governing values just above s (index of the last entry
   // with s_i <= s; -1 below the table).
