@@ -73,17 +73,24 @@ inline constexpr double binomial(size_t n, size_t k) {
   return r;
 }
 
+// The weights of multiply, C(n,i) C(m,j) / C(n+m, i+j), computed at compile time.
+template <size_t N, size_t M>
+inline constexpr auto kProductWeights = [] {
+  std::array<std::array<double, M>, N> w{};
+  for (size_t i = 0; i < N; ++i)
+    for (size_t j = 0; j < M; ++j) w[i][j] = binomial(N - 1, i) * binomial(M - 1, j) / binomial(N + M - 2, i + j);
+  return w;
+}();
+
 // p q: c_m = sum_{i+j=m} C(n,i) C(m',j) / C(n+m', m) a_i b_j (all weights
 // positive, so the product of non-negative coefficients stays non-negative).
 template <class A, class B, size_t N, size_t M>
 auto multiply(const Poly<A, N>& a, const Poly<B, M>& b) {
   using T = decltype(a[0] * b[0]);
-  constexpr size_t n = N - 1, m = M - 1;
   Poly<T, N + M - 1> out;
   out.fill(T(0.0));
-  for (size_t i = 0; i <= n; ++i)
-    for (size_t j = 0; j <= m; ++j)
-      out[i + j] += (binomial(n, i) * binomial(m, j) / binomial(n + m, i + j)) * (a[i] * b[j]);
+  for (size_t i = 0; i < N; ++i)
+    for (size_t j = 0; j < M; ++j) out[i + j] += kProductWeights<N, M>[i][j] * (a[i] * b[j]);
   return out;
 }
 
@@ -95,28 +102,6 @@ Poly<T, N + 1> integral(const Poly<T, N>& b) {
   out[0] = T(0.0);
   for (size_t k = 0; k < N; ++k) out[k + 1] = out[k] + b[k] / double(N);
   return out;
-}
-
-// The monomial coefficients a_j of p(x) = sum_j a_j x^j, for Horner's rule
-// where one polynomial is evaluated at many points:
-// a_j = C(n, j) sum_{i <= j} (-1)^(j-i) C(j, i) b_i.
-template <class T, size_t N>
-Poly<T, N> toMonomial(const Poly<T, N>& b) {
-  constexpr size_t n = N - 1;
-  Poly<T, N> a;
-  for (size_t j = 0; j <= n; ++j) {
-    T sum(0.0);
-    for (size_t i = 0; i <= j; ++i) sum += (((j - i) % 2) ? -binomial(j, i) : binomial(j, i)) * b[i];
-    a[j] = binomial(n, j) * sum;
-  }
-  return a;
-}
-
-template <class T, size_t N>
-T horner(const Poly<T, N>& a, double x) {
-  T r = a[N - 1];
-  for (size_t j = N - 1; j-- > 0;) r = r * x + a[j];
-  return r;
 }
 
 }  // namespace vkvr::bernstein

@@ -53,7 +53,7 @@ TEST(Bernstein, RestrictGivesTheSamePolynomialOnTheSubinterval) {
   EXPECT_EQ(bernstein::restrict(b, 0.0, 1.0), b);  // bitwise
 }
 
-TEST(Bernstein, ElevateMultiplyIntegrateAndMonomialAgreeWithThePowerBasis) {
+TEST(Bernstein, ElevateMultiplyAndIntegrateAgreeWithThePowerBasis) {
   std::mt19937 rng(3);
   for (int trial = 0; trial < 50; ++trial) {
     const auto a = randomPoly<4>(rng);
@@ -62,11 +62,9 @@ TEST(Bernstein, ElevateMultiplyIntegrateAndMonomialAgreeWithThePowerBasis) {
     const auto product = bernstein::multiply(a, b);
     static_assert(std::tuple_size_v<decltype(product)> == 6);
     const auto primitive = bernstein::integral(a);
-    const auto mono = bernstein::toMonomial(a);
     for (double x = 0; x <= 1; x += 0.0625) {
       EXPECT_NEAR(direct(up, x), direct(a, x), 1e-14);
       EXPECT_NEAR(direct(product, x), direct(a, x) * direct(b, x), 1e-14);
-      EXPECT_NEAR(bernstein::horner(mono, x), direct(a, x), 1e-14);
       // int_0^x p by Simpson's rule on 64 panels (exact for cubics).
       double simpson = 0;
       const double h = x / 64;
