@@ -1,7 +1,8 @@
 // Exact integrator benchmark: seconds and Mrays/s for a spec at a given size,
 // and peak memory. One JSON line per timed render; the mesh is loaded once
-// (not timed); each render's time covers building the boundary-face grid,
-// walking, integrating and compositing (all threads), not file writing.
+// (not timed); each render's time covers building the boundary-face grid
+// (tets) or marking the clear cells (lattices), walking, integrating and
+// compositing (all threads), not file writing.
 //
 //   exact_bench SPEC [--size N] [--repeat R] [--threads T]
 //
@@ -42,8 +43,8 @@ int main(int argc, char** argv) {
     const auto t0 = std::chrono::steady_clock::now();
     const std::vector<Volume> volumes = loadVolumes(spec);
     const double loadSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    size_t tets = 0;
-    for (const Volume& v : volumes) tets += v.mesh.tets.size();
+    size_t tets = 0, cells = 0;  // tets of linear grids, cells of trilinear lattices
+    for (const Volume& v : volumes) (v.trilinear() ? cells : tets) += size_t(v.cellCount());
     ExactOptions options;
     options.threads = threads;
     auto cpuSeconds = [] {
@@ -59,10 +60,14 @@ int main(int argc, char** argv) {
       rusage usage{};
       getrusage(RUSAGE_SELF, &usage);
       std::printf(
-          "{\"spec\": \"%s\", \"width\": %d, \"height\": %d, \"tets\": %zu, \"threads\": %d, \"load_seconds\": %.3f, "
-          "\"seconds\": %.4f, \"cpu_seconds\": %.4f, \"mrays_per_s\": %.4f, \"tet_steps\": %lld, \"peak_rss_mb\": %.1f}\n",
-          argv[1], spec.image.width, spec.image.height, tets, threads, loadSeconds, stats.seconds, cpu,
-          double(stats.rays) / stats.seconds * 1e-6, static_cast<long long>(stats.steps), usage.ru_maxrss / 1024.0);
+          "{\"spec\": \"%s\", \"width\": %d, \"height\": %d, \"tets\": %zu, \"cells\": %zu, \"threads\": %d, "
+          "\"load_seconds\": %.3f, \"seconds\": %.4f, \"cpu_seconds\": %.4f, \"mrays_per_s\": %.4f, \"tet_steps\": %lld, "
+          "\"lattice_cells\": %lld, \"clear_cells\": %lld, \"clear_bricks\": %lld, \"peak_rss_mb\": %.1f}\n",
+          argv[1], spec.image.width, spec.image.height, tets, cells, threads, loadSeconds, stats.seconds, cpu,
+          double(stats.rays) / stats.seconds * 1e-6, static_cast<long long>(stats.steps),
+          static_cast<long long>(stats.latticeCells), static_cast<long long>(stats.clearCells),
+          static_cast<long long>(stats.clearBricks),
+          usage.ru_maxrss / 1024.0);
       std::fflush(stdout);
     }
   } catch (const InputError& e) {

@@ -54,7 +54,8 @@ Rendered renderExactMethod(const Spec& spec, const std::vector<Volume>& volumes,
                 {"samples_per_pixel", spec.image.samples_per_pixel}};
   r.summary = std::to_string(stats.rays) + " rays, " + std::to_string(stats.steps) + " tet steps (" +
               std::to_string(stats.degenerateSteps) + " in a face plane), " + std::to_string(stats.latticeCells) +
-              " lattice cells (" + std::to_string(stats.clearCells) + " clear, stepped over), " +
+              " lattice cells (" + std::to_string(stats.clearCells) + " clear, stepped over) and " +
+              std::to_string(stats.clearBricks) + " clear bricks skipped, " +
               std::to_string(stats.seconds) + " s";
   return r;
 }

@@ -59,7 +59,7 @@ struct ThreadState {
   std::vector<size_t> active;
   std::vector<PieceLight> lights;
   RayWalker::Counters counters;
-  int64_t pieceCount = 0, latticeCells = 0, clearCells = 0;
+  int64_t pieceCount = 0, latticeCells = 0, clearCells = 0, clearBricks = 0;
 };
 
 // One volume as the integrator walks it: by tet adjacency, or through its
@@ -76,25 +76,32 @@ struct VolumeWalk {
 std::vector<uint8_t> clearCells(const Volume& v, const TransferFunction& tf, OpticalModel model, Glow glow) {
   const RegularGrid& g = *v.lattice;
   const bool colorToo = glow == Glow::WilhelmsVanGelder && model != OpticalModel::AbsorptionOnly;
-  const int64_t nx = g.dims[0], ny = g.dims[1], cx = nx - 1, cy = ny - 1;
-  std::vector<uint8_t> clear(size_t(g.cellCount()));
-  parallelRanges(uint32_t(clear.size()), [&](uint32_t begin, uint32_t end) {
-    for (uint32_t c = begin; c < end; ++c) {
+  const std::vector<TransferFunction::Interval> vanishing = tf.vanishingIntervals(colorToo);
+  std::vector<uint8_t> clear(size_t(g.cellCount()), 0);
+  if (vanishing.empty()) return clear;
+  auto isClear = [&](double lo, double hi) {
+    for (const TransferFunction::Interval& i : vanishing)
+      if (i.holds(lo, hi)) return true;
+    return false;
+  };
+  const int64_t nx = g.dims[0], nxy = nx * g.dims[1], cx = nx - 1, cy = g.dims[1] - 1, cz = g.dims[2] - 1;
+  // One row of cells (fixed j, k) at a time: the range of the four samples
+  // at each x first, then of two neighbouring x.
+  parallelRanges(uint32_t(cy * cz), [&](uint32_t begin, uint32_t end) {
+    std::vector<double> lo(static_cast<size_t>(nx)), hi(static_cast<size_t>(nx));
+    for (uint32_t row = begin; row < end; ++row) {
+      const int64_t j = row % cy, k = row / cy, first = cx * row;
       if (v.location == FieldLocation::Cell) {
-        clear[c] = tf.vanishesOn(v.scalar[c], v.scalar[c], colorToo);
+        for (int64_t i = 0; i < cx; ++i) clear[size_t(first + i)] = isClear(v.scalar[size_t(first + i)], v.scalar[size_t(first + i)]);
         continue;
       }
-      const int64_t i = c % cx, j = (c / cx) % cy, k = c / (cx * cy);
-      const int64_t base = i + nx * (j + ny * k);
-      double lo = v.scalar[size_t(base)], hi = lo;
-      for (int64_t dk = 0; dk < 2; ++dk)
-        for (int64_t dj = 0; dj < 2; ++dj)
-          for (int64_t di = 0; di < 2; ++di) {
-            const double s = v.scalar[size_t(base + di + nx * (dj + ny * dk))];
-            lo = std::min(lo, s);
-            hi = std::max(hi, s);
-          }
-      clear[c] = tf.vanishesOn(lo, hi, colorToo);
+      const double* s = v.scalar.data() + nx * j + nxy * k;
+      for (int64_t i = 0; i < nx; ++i) {
+        lo[size_t(i)] = std::min(std::min(s[i], s[i + nx]), std::min(s[i + nxy], s[i + nxy + nx]));
+        hi[size_t(i)] = std::max(std::max(s[i], s[i + nx]), std::max(s[i + nxy], s[i + nxy + nx]));
+      }
+      for (int64_t i = 0; i < cx; ++i)
+        clear[size_t(first + i)] = isClear(std::min(lo[size_t(i)], lo[size_t(i) + 1]), std::max(hi[size_t(i)], hi[size_t(i) + 1]));
     }
   });
   return clear;
@@ -109,8 +116,8 @@ class RayIntegrator {
       VolumeWalk& w = walks_[v];
       w.volume = &volumes[v];
       if (volumes[v].trilinear()) {
-        w.lattice.emplace(volumes[v]);
         w.clear = clearCells(volumes[v], tf_, model_, glow_);
+        w.lattice.emplace(volumes[v], w.clear);
       } else {
         w.tets.emplace(volumes[v], camera);
       }
@@ -177,7 +184,9 @@ class RayIntegrator {
   }
 
   // The scalar segment of one lattice cell, corners gathered.
-  static TrilinearSegment cellSegment(const Volume& v, const LatticeSegment& seg) {
+  static TrilinearSegment cellSegment(const VolumeWalk& w, const LatticeWalker::Walk& walk, LatticeSegment& seg) {
+    w.lattice->locate(walk, seg);
+    const Volume& v = *w.volume;
     const RegularGrid& g = *v.lattice;
     const int64_t nx = g.dims[0], nxy = nx * g.dims[1];
     const int64_t base = seg.cell.x + nx * seg.cell.y + nxy * seg.cell.z;
@@ -190,13 +199,8 @@ class RayIntegrator {
     return t;
   }
 
-  static int64_t cellIndex(const Volume& v, const glm::ivec3& c) {
-    const RegularGrid& g = *v.lattice;
-    return c.x + int64_t(g.dims[0] - 1) * (c.y + int64_t(g.dims[1] - 1) * c.z);
-  }
-
-  // Calls visit(segment, cell index) for every cell of the lattice the ray
-  // crosses, front to back, except the clear ones (nothing to add).
+  // Calls visit(walk, segment, cell index) for every cell of the lattice the
+  // ray crosses, front to back, except the clear ones (nothing to add).
   template <class Visit>
   void forEachCell(const VolumeWalk& w, const Ray& ray, ThreadState& ts, Visit&& visit) const {
     LatticeWalker::Walk walk;
@@ -204,38 +208,38 @@ class RayIntegrator {
     LatticeSegment seg;
     while (w.lattice->next(walk, seg)) {
       ++ts.latticeCells;
-      const int64_t c = cellIndex(*w.volume, seg.cell);
-      if (w.clear[size_t(c)]) {
+      if (w.clear[size_t(seg.index)]) {
         ++ts.clearCells;
         continue;
       }
-      visit(seg, c);
+      visit(walk, seg, seg.index);
     }
+    ts.clearBricks += walk.bricksSkipped;
   }
 
   void latticeLights(const VolumeWalk& w, const Ray& ray, ThreadState& ts) const {
     const Volume& v = *w.volume;
-    forEachCell(w, ray, ts, [&](const LatticeSegment& seg, int64_t c) {
+    forEachCell(w, ray, ts, [&](const LatticeWalker::Walk& walk, LatticeSegment& seg, int64_t c) {
       if (v.location == FieldLocation::Cell) {
         const TransferSample m = tf_.evaluate(v.scalar[size_t(c)]);
         ts.lights.push_back(integratePiece({seg.tBack - seg.tFront, m.extinction, m.extinction, m.color, m.color},
                                            model_, glow_));
       } else {
-        ts.lights.push_back(integrateTrilinearSegment(cellSegment(v, seg), tf_, model_, glow_, ts.cuts));
+        ts.lights.push_back(integrateTrilinearSegment(cellSegment(w, walk, seg), tf_, model_, glow_, ts.cuts));
       }
     });
   }
 
   void appendLatticePieces(const VolumeWalk& w, const Ray& ray, ThreadState& ts) const {
     const Volume& v = *w.volume;
-    forEachCell(w, ray, ts, [&](const LatticeSegment& seg, int64_t c) {
+    forEachCell(w, ray, ts, [&](const LatticeWalker::Walk& walk, LatticeSegment& seg, int64_t c) {
       if (v.location == FieldLocation::Cell) {
         const TransferSample m = tf_.evaluate(v.scalar[size_t(c)]);
         ts.pieces.push_back(linearPiece(seg.tFront, seg.tBack, m.extinction, m.extinction, m.color, m.color));
         return;
       }
       ts.cellPieces.clear();
-      cellPieces(cellSegment(v, seg), tf_, ts.cuts, ts.cellPieces);
+      cellPieces(cellSegment(w, walk, seg), tf_, ts.cuts, ts.cellPieces);
       const double len = seg.tBack - seg.tFront;
       for (const CellPiece& p : ts.cellPieces) {
         const double t0 = p.x0 == 0.0 ? seg.tFront : seg.tFront + p.x0 * len;
@@ -418,6 +422,7 @@ ImageRGBA renderExact(const Spec& spec, const std::vector<Volume>& volumes, cons
       stats->pieces += ts.pieceCount;
       stats->latticeCells += ts.latticeCells;
       stats->clearCells += ts.clearCells;
+      stats->clearBricks += ts.clearBricks;
     }
     stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }

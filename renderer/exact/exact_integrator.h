@@ -31,8 +31,9 @@ struct ExactOptions {
 struct ExactStats {
   int64_t rays = 0, walks = 0, steps = 0, pieces = 0;
   int64_t degenerateSteps = 0;  // see RayWalker::Counters
-  int64_t latticeCells = 0;     // trilinear cells crossed (LatticeWalker)
+  int64_t latticeCells = 0;     // trilinear cells walked through one by one (LatticeWalker)
   int64_t clearCells = 0;       // of those, stepped over: no extinction and no glow on their value range
+  int64_t clearBricks = 0;      // bricks of clear cells stepped over at once
   double seconds = 0.0;
 };
 

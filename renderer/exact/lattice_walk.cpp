@@ -6,17 +6,77 @@
 
 namespace vkvr {
 
-LatticeWalker::LatticeWalker(const Volume& volume)
+LatticeWalker::LatticeWalker(const Volume& volume, const std::vector<uint8_t>& clear)
     : grid_(*volume.lattice),
       coords_(volume.lattice->coords.data()),
       latticeFromWorldLinear_(glm::inverse(glm::dmat3(volume.worldFromLattice))),
-      worldOrigin_(volume.worldFromLattice[3]) {}
+      worldOrigin_(volume.worldFromLattice[3]),
+      cellStride_{1, int64_t(volume.lattice->dims[0] - 1),
+                  int64_t(volume.lattice->dims[0] - 1) * (volume.lattice->dims[1] - 1)} {
+  for (size_t a = 0; a < 3; ++a) {
+    const std::vector<double>& c = coords_[a];
+    for (size_t i = 0; i + 1 < c.size(); ++i) inverseSpacing_[a].push_back(1.0 / (c[i + 1] - c[i]));
+    cells_[a] = int(c.size()) - 1;
+    bricks_[a] = (cells_[a] + kBrick - 1) / kBrick;
+  }
+  if (clear.empty()) return;
+  clearBricks_.assign(size_t(bricks_[0] * bricks_[1] * bricks_[2]), 1);
+  size_t c = 0;
+  for (int k = 0; k < cells_[2]; ++k)
+    for (int j = 0; j < cells_[1]; ++j)
+      for (int i = 0; i < cells_[0]; ++i, ++c)
+        if (!clear[c]) clearBricks_[size_t(brickOf({i, j, k}))] = 0;
+}
 
-double LatticeWalker::cellCoordinate(const Walk& w, int a, double t) const {
-  const std::vector<double>& c = coords_[a];
-  const int i = w.cell[a];
-  const double u = (w.origin[a] + t * w.direction[a] - c[size_t(i)]) / (c[size_t(i) + 1] - c[size_t(i)]);
+void LatticeWalker::skipBrick(Walk& w) const {
+  ++w.bricksSkipped;
+  // The brick's walls ahead, and the nearest of them.
+  int exitWall[3];
+  double tExit = w.tEnd;
+  for (int a = 0; a < 3; ++a) {
+    if (w.step[a] == 0) continue;
+    const int first = w.cell[a] / kBrick * kBrick;
+    exitWall[a] = w.step[a] > 0 ? std::min(first + kBrick, cells_[size_t(a)]) : first;
+    tExit = std::min(tExit, wall(w, a, exitWall[a]));
+  }
+  if (tExit >= w.tEnd) {
+    w.t = w.tEnd;  // the rest of the ray lies in the brick
+    return;
+  }
+  w.onWall = 0;
+  for (int a = 0; a < 3; ++a) {
+    if (w.step[a] == 0) continue;
+    int& c = w.cell[a];
+    if (wall(w, a, exitWall[a]) == tExit) {
+      c = w.step[a] > 0 ? exitWall[a] : exitWall[a] - 1;  // beyond the exit wall
+    } else if (w.step[a] > 0) {  // the last wall at or before tExit
+      while (wall(w, a, c + 1) <= tExit) ++c;
+    } else {
+      while (wall(w, a, c) <= tExit) --c;
+    }
+    if (c < 0 || c >= cells_[size_t(a)]) {
+      w.t = w.tEnd = tExit;  // left the lattice
+      return;
+    }
+    w.next[a] = w.step[a] > 0 ? c + 1 : c;
+    w.tNext[a] = wall(w, a, w.next[a]);
+    if (wall(w, a, w.step[a] > 0 ? c : c + 1) == tExit) w.onWall |= 1 << a;
+  }
+  w.index = w.cell.x * cellStride_[0] + w.cell.y * cellStride_[1] + w.cell.z * cellStride_[2];
+  w.t = tExit;
+}
+
+double LatticeWalker::cellCoordinate(const Walk& w, int a, int i, double t) const {
+  const double u = (w.origin[a] + t * w.direction[a] - coords_[a][size_t(i)]) * inverseSpacing_[size_t(a)][size_t(i)];
   return std::clamp(u, 0.0, 1.0);
+}
+
+void LatticeWalker::locate(const Walk& w, LatticeSegment& s) const {
+  for (int a = 0; a < 3; ++a) {
+    const int i = s.cell[a];
+    s.entry[a] = (s.entryWalls >> a) & 1 ? (w.step[a] > 0 ? 0.0 : 1.0) : cellCoordinate(w, a, i, s.tFront);
+    s.exit[a] = (s.exitWalls >> a) & 1 ? (w.step[a] > 0 ? 1.0 : 0.0) : cellCoordinate(w, a, i, s.tBack);
+  }
 }
 
 bool LatticeWalker::start(const Ray& ray, Walk& w) const {
@@ -56,6 +116,7 @@ bool LatticeWalker::start(const Ray& ray, Walk& w) const {
       }
       w.cell[a] = lo;
       w.tNext[a] = kInf;
+      w.next[a] = 0;
       continue;
     }
     if (w.step[a] > 0) {  // the last cell whose lower wall is at or before t
@@ -65,6 +126,7 @@ bool LatticeWalker::start(const Ray& ray, Walk& w) const {
         else hi = mid - 1;
       }
       w.cell[a] = lo;
+      w.next[a] = lo + 1;
       w.tNext[a] = wall(w, a, lo + 1);
       if (wall(w, a, lo) == w.t) w.onWall |= 1 << a;
     } else {  // the first cell whose upper wall is at or before t
@@ -74,42 +136,13 @@ bool LatticeWalker::start(const Ray& ray, Walk& w) const {
         else lo = mid + 1;
       }
       w.cell[a] = lo;
+      w.next[a] = lo;
       w.tNext[a] = wall(w, a, lo);
       if (wall(w, a, lo + 1) == w.t) w.onWall |= 1 << a;
     }
   }
+  w.index = w.cell.x * cellStride_[0] + w.cell.y * cellStride_[1] + w.cell.z * cellStride_[2];
   return true;
-}
-
-bool LatticeWalker::next(Walk& w, LatticeSegment& out) const {
-  while (w.t < w.tEnd) {
-    const double t1 = std::min(std::min(std::min(w.tNext.x, w.tNext.y), w.tNext.z), w.tEnd);
-    out.tFront = w.t;
-    out.tBack = t1;
-    out.cell = w.cell;
-    int leaving = 0;  // axes whose wall is crossed at t1
-    for (int a = 0; a < 3; ++a) {
-      if (w.tNext[a] == t1) leaving |= 1 << a;
-      out.entry[a] = (w.onWall >> a) & 1 ? (w.step[a] > 0 ? 0.0 : 1.0) : cellCoordinate(w, a, w.t);
-      out.exit[a] = (leaving >> a) & 1 ? (w.step[a] > 0 ? 1.0 : 0.0) : cellCoordinate(w, a, t1);
-    }
-    for (int a = 0; a < 3; ++a) {
-      if (!((leaving >> a) & 1)) continue;
-      w.cell[a] += w.step[a];
-      const int cells = int(coords_[a].size()) - 1;
-      if (w.cell[a] < 0 || w.cell[a] >= cells) {
-        w.tEnd = t1;  // left the lattice
-        w.tNext[a] = std::numeric_limits<double>::infinity();
-        continue;
-      }
-      w.tNext[a] = wall(w, a, w.step[a] > 0 ? w.cell[a] + 1 : w.cell[a]);
-    }
-    w.onWall = leaving;
-    const bool positive = t1 > w.t;
-    w.t = t1;
-    if (positive) return true;
-  }
-  return false;
 }
 
 }  // namespace vkvr

@@ -38,7 +38,10 @@ std::vector<LatticeSegment> walkAll(const LatticeWalker& walker, const Ray& ray)
   LatticeWalker::Walk w;
   if (!walker.start(ray, w)) return out;
   LatticeSegment s;
-  while (walker.next(w, s)) out.push_back(s);
+  while (walker.next(w, s)) {
+    walker.locate(w, s);
+    out.push_back(s);
+  }
   return out;
 }
 
@@ -60,7 +63,7 @@ TEST(LatticeWalk, SegmentsTileTheRayInsideTheBoxAndLieInTheirCells) {
     m[1][0] += 0.3 * u(rng);  // shear: axes need not be orthogonal
     m[3] = glm::dvec4(u(rng), u(rng), u(rng), 1);
     const Volume v = latticeVolume(coords, m);
-    const LatticeWalker walker(v);
+    const LatticeWalker walker(v, {});
     const glm::dmat4 inv = glm::inverse(m);
     for (int r = 0; r < 50; ++r) {
       Ray ray;
@@ -143,7 +146,7 @@ Ray ray(glm::dvec3 o, glm::dvec3 d, double tMin = -100, double tMax = 100) {
 
 TEST(LatticeWalk, RayAlongAWallWalksTheCellsAboveItAndBelowTheLastWall) {
   const Volume v = unitCubes();
-  const LatticeWalker walker(v);
+  const LatticeWalker walker(v, {});
   // Along x, on the wall y = 2 and the edge z = 1: the cells above (j = 2, k = 1).
   std::vector<LatticeSegment> segs = walkAll(walker, ray({-1, 2, 1}, {1, 0, 0}));
   ASSERT_EQ(segs.size(), 4u);
@@ -165,7 +168,7 @@ TEST(LatticeWalk, RayAlongAWallWalksTheCellsAboveItAndBelowTheLastWall) {
 
 TEST(LatticeWalk, RayThroughLatticePointsCrossesTheirWallsTogether) {
   const Volume v = unitCubes();
-  const LatticeWalker walker(v);
+  const LatticeWalker walker(v, {});
   // The main diagonal meets every lattice point (i, i, i): one cell per step,
   // each entered at its (0,0,0) corner and left at its (1,1,1) corner.
   const std::vector<LatticeSegment> segs = walkAll(walker, ray({-1, -1, -1}, {1, 1, 1}));
@@ -186,7 +189,7 @@ TEST(LatticeWalk, RayThroughLatticePointsCrossesTheirWallsTogether) {
 
 TEST(LatticeWalk, StartsInsideAndStopsAtTheDepthRange) {
   const Volume v = unitCubes();
-  const LatticeWalker walker(v);
+  const LatticeWalker walker(v, {});
   // The eye at (1.5, 2.5, 0.25) inside cell (1, 2, 0), tMin = 0.
   std::vector<LatticeSegment> segs = walkAll(walker, ray({1.5, 2.5, 0.25}, {0, 0, 1}, 0.0, 100));
   ASSERT_EQ(segs.size(), 4u);
@@ -204,6 +207,71 @@ TEST(LatticeWalk, StartsInsideAndStopsAtTheDepthRange) {
   EXPECT_EQ(segs[1].exit.z, 0.5);
   // Outside [tMin, tMax] entirely: nothing.
   EXPECT_TRUE(walkAll(walker, ray({0.5, 0.5, -1}, {0, 0, 1}, 10, 20)).empty());
+}
+
+// Skipping bricks of clear cells changes nothing but the cells it skips:
+// on random lattices, placements, rays and clear masks (random cells, and
+// whole clear regions, so that bricks are skipped), the cells the skipping
+// walk yields are exactly the cells of the plain walk that are not in a
+// clear brick, with the same parameters and cell coordinates, bit for bit.
+TEST(LatticeWalk, SkippingClearBricksYieldsThePlainWalksOtherCells) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int64_t skipped = 0;
+  for (int trial = 0; trial < 30; ++trial) {
+    const std::array<std::vector<double>, 3> coords = {randomAxis(rng, 14), randomAxis(rng, 11), randomAxis(rng, 17)};
+    glm::dmat4 m = glm::rotate(glm::dmat4(1), 2 * u(rng), glm::normalize(glm::dvec3(u(rng), u(rng), u(rng)) + 0.01));
+    const Volume v = latticeVolume(coords, m);
+    const int nx = 13, ny = 10, nz = 16;
+    std::vector<uint8_t> clear(size_t(nx * ny * nz));
+    const glm::dvec3 centre(6 + 3 * u(rng), 5 + 2 * u(rng), 8 + 4 * u(rng));
+    for (int k = 0, c = 0; k < nz; ++k)
+      for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i, ++c)
+          clear[size_t(c)] = glm::length(glm::dvec3(i, j, k) - centre) > 4 || (trial % 2 && u(rng) > 0.9);
+    const LatticeWalker plain(v, {}), skipping(v, clear);
+    for (int r = 0; r < 60; ++r) {
+      Ray ray;
+      ray.origin = 30.0 * glm::dvec3(u(rng), u(rng), u(rng));
+      glm::dvec3 target;
+      for (int a = 0; a < 3; ++a)
+        target[a] = coords[size_t(a)].front() + (0.5 + 0.5 * u(rng)) * (coords[size_t(a)].back() - coords[size_t(a)].front());
+      if (r % 4 == 0) target[r % 3] = ray.origin[r % 3];  // some rays lie in a plane of constant coordinate
+      ray.direction = glm::normalize(glm::dvec3(m * glm::dvec4(target, 1)) - ray.origin);
+      ray.tMin = r % 3 == 0 ? 20 + 10 * u(rng) : -100;
+      ray.tMax = 200;
+      std::vector<LatticeSegment> want;
+      for (const LatticeSegment& s : walkAll(plain, ray)) {
+        const int bi = s.cell.x / LatticeWalker::kBrick, bj = s.cell.y / LatticeWalker::kBrick,
+                  bk = s.cell.z / LatticeWalker::kBrick;
+        bool brickClear = true;
+        for (int k = bk * 4; k < std::min(nz, bk * 4 + 4); ++k)
+          for (int j = bj * 4; j < std::min(ny, bj * 4 + 4); ++j)
+            for (int i = bi * 4; i < std::min(nx, bi * 4 + 4); ++i) brickClear = brickClear && clear[size_t(i + nx * (j + ny * k))];
+        if (!brickClear) want.push_back(s);
+      }
+      LatticeWalker::Walk w;
+      std::vector<LatticeSegment> got;
+      if (skipping.start(ray, w)) {
+        LatticeSegment s;
+        while (skipping.next(w, s)) {
+          skipping.locate(w, s);
+          got.push_back(s);
+        }
+        skipped += w.bricksSkipped;
+      }
+      ASSERT_EQ(got.size(), want.size()) << "trial " << trial << " ray " << r;
+      for (size_t i = 0; i < got.size(); ++i) {
+        EXPECT_EQ(got[i].cell, want[i].cell);
+        EXPECT_EQ(got[i].index, want[i].index);
+        EXPECT_EQ(got[i].tFront, want[i].tFront);
+        EXPECT_EQ(got[i].tBack, want[i].tBack);
+        EXPECT_EQ(got[i].entry, want[i].entry);
+        EXPECT_EQ(got[i].exit, want[i].exit);
+      }
+    }
+  }
+  EXPECT_GT(skipped, 1000);
 }
 
 }  // namespace
