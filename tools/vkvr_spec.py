@@ -141,7 +141,7 @@ def _resolve_dataset(spec, base):
         _choice(grid["format"], path + "/format", ["vtk", "vtu", "off", "ucd", "plot3d"])
         _choice(grid["location"], path + "/location", ["vertex", "cell"])
         _choice(grid["nonfinite"], path + "/nonfinite", ["error", "zero"])
-        _choice(grid["interpolation"], path + "/interpolation", ["linear"])
+        _choice(grid["interpolation"], path + "/interpolation", ["linear", "trilinear"])
         t = grid["transform"]
         if not isinstance(t, list) or len(t) != 16:
             raise Refusal(path + "/transform", "expected 16 numbers (row-major 4x4)")

@@ -1,8 +1,14 @@
 #!/usr/bin/python3
-"""Renders a vkvr generation spec with VTK's unstructured-grid volume mappers.
+"""Renders a vkvr generation spec with VTK's volume mappers.
 
-    tools/vtk_render.py SPEC -o OUT.exr --mapper projected|raycast|zsweep
+    tools/vtk_render.py SPEC -o OUT.exr --mapper projected|raycast|zsweep|gpu|fixed
                         [--integrator linear|partial|preintegration|homogeneous]
+
+projected, raycast, zsweep: VTK's unstructured-grid mappers, on vkvr's tet
+split (interpolation "linear"); gpu, fixed: vtkGPUVolumeRayCastMapper and
+vtkFixedPointVolumeRayCastMapper on image data (STRUCTURED_POINTS,
+interpolation "trilinear"), linear interpolation set explicitly, adaptive
+sample distances off, sample distance half the smallest spacing.
 
 Writes an RGBA float EXR carrying the resolved spec ("vkvr.spec") and VTK's
 settings ("vkvr.renderer"). Specs VTK cannot represent are refused with the
@@ -65,8 +71,8 @@ def resolved_spec_text(args, spec, prog):
 def prepare(args, prog):
     """The resolved spec, or exit 2 with the refused parameter named."""
     try:
-        if args.mapper == "projected" and args.integrator is not None:
-            raise vkvr_spec.Refusal("--integrator", "the projected mapper has no ray integrator")
+        if args.mapper in ("projected", "gpu", "fixed") and args.integrator is not None:
+            raise vkvr_spec.Refusal("--integrator", "the %s mapper has no choice of ray integrator" % args.mapper)
         spec = vkvr_spec.load(args.spec)
         vkvr_spec.check_vtk_representable(spec)
         return spec

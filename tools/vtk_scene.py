@@ -1,11 +1,12 @@
-"""A vkvr generation spec as a VTK scene: mesh, volume property, camera, window.
+"""A vkvr generation spec as a VTK scene: mesh or image, volume property, camera, window.
 
 Shared by vtk_render.py (one image to EXR) and vtk_time.py (frame times).
 docs/peers.md states the mapping and its assumptions; in short:
 - extinction tau (per world unit) -> VTK scalar opacity tau * U with
   ScalarOpacityUnitDistance U = 1 / max(tau), so every opacity lies in [0, 1]
   (VTK's projected-tetrahedra mapper stores it in 8 bits) and VTK's
-  attenuation opacity / U equals tau;
+  attenuation opacity / U equals tau; for the image-data mappers (gpu, fixed),
+  which read opacity as that of a slab of thickness U, opacity 1 - e^{-tau U};
 - colour kappa (williams_max) -> VTK colour: VTK emits colour x attenuation;
 - window -> parallel scale / view angle plus vtkCamera window centre;
 - near/far -> the clipping range, and refused where they cut the data.
@@ -21,7 +22,11 @@ import tet_split
 import xvfb
 from vkvr_spec import Refusal
 
-MAPPERS = ["projected", "raycast", "zsweep"]
+MAPPERS = ["projected", "raycast", "zsweep", "gpu", "fixed"]
+# VTK's image-data mappers, for lattices under trilinear interpolation: the
+# GPU ray caster (what ParaView and most VTK applications use for image
+# data) and the CPU fixed-point ray caster.
+IMAGE_MAPPERS = ("gpu", "fixed")
 INTEGRATORS = ["linear", "partial", "preintegration", "homogeneous"]
 
 # vkvr's PLOT3D field names (renderer/mesh/derived_fields.h) -> VTK reader
@@ -217,6 +222,75 @@ def load_mesh(spec):
     return mesh, location, dropped
 
 
+def load_image(spec):
+    """(vtkImageData with the field as its only, active point scalars; vtkMatrix4x4 placing it in world space).
+
+    For the image-data mappers: one grid, a legacy STRUCTURED_POINTS file,
+    vertex data, interpolation "trilinear" (what these mappers do), no
+    mirror copies; the spec's transform becomes the volume's user matrix.
+    """
+    grids = spec["dataset"]["grids"]
+    if len(grids) != 1:
+        raise Refusal("/dataset/grids", "VTK's image-data mappers render one grid; the spec has %d" % len(grids))
+    grid, path = grids[0], "/dataset/grids/0"
+    if grid["interpolation"] != "trilinear":
+        raise Refusal(path + "/interpolation", "VTK's image-data mappers interpolate trilinearly, the spec asks for "
+                      "\"%s\" (its tet split: use --mapper projected, raycast or zsweep)" % grid["interpolation"])
+    if grid["format"] != "vtk":
+        raise Refusal(path + "/format", "only legacy VTK STRUCTURED_POINTS files are mapped for image data")
+    if grid["location"] != "vertex":
+        raise Refusal(path + "/location", "cell data are not mapped for VTK's image-data mappers")
+    if grid["symmetry"]:
+        raise Refusal(path + "/symmetry", "mirror copies are not mapped for VTK's image-data mappers (one volume)")
+    reader = vtk.vtkStructuredPointsReader()
+    reader.SetFileName(grid["path"])
+    if not reader.IsFileStructuredPoints():
+        raise Refusal(path + "/path", "%s is not STRUCTURED_POINTS: VTK's image-data mappers need equally "
+                      "spaced samples" % grid["path"])
+    reader.ReadAllScalarsOn()
+    reader.Update()
+    data = reader.GetOutput()
+    spacing = data.GetSpacing()
+    if min(spacing) <= 0:
+        raise Refusal(path + "/path", "spacing %s: VTK's image-data mappers need positive spacing" % (spacing,))
+    array = data.GetPointData().GetArray(grid["field"])
+    if array is None:
+        raise Refusal(path + "/field", "no point field '%s' in %s" % (grid["field"], grid["path"]))
+    if array.GetNumberOfComponents() != 1:
+        raise Refusal(path + "/field", "field '%s' has %d components; a scalar is needed"
+                      % (grid["field"], array.GetNumberOfComponents()))
+    values = numpy_support.vtk_to_numpy(array)
+    if values.dtype.kind == "f" and not np.isfinite(values).all():
+        if grid["nonfinite"] == "error":
+            raise Refusal(path + "/nonfinite", "%d non-finite values in field '%s'"
+                          % (int((~np.isfinite(values)).sum()), grid["field"]))
+        values = np.where(np.isfinite(values), values, 0.0)
+    image = vtk.vtkImageData()
+    image.SetDimensions(data.GetDimensions())
+    image.SetSpacing(spacing)
+    image.SetOrigin(data.GetOrigin())
+    scalars = numpy_support.numpy_to_vtk(np.ascontiguousarray(values), deep=True)
+    scalars.SetName("vkvr_scalar")
+    image.GetPointData().SetScalars(scalars)
+    matrix = vtk.vtkMatrix4x4()
+    m = grid["transform"]  # row-major, world = M * grid
+    for r in range(4):
+        for c in range(4):
+            matrix.SetElement(r, c, m[4 * r + c])
+    return image, matrix
+
+
+def image_corners(image, matrix):
+    """The 8 corners of the image's box in world space (N x 3)."""
+    b = image.GetBounds()
+    out = []
+    for x in b[0:2]:
+        for y in b[2:4]:
+            for z in b[4:6]:
+                out.append(matrix.MultiplyPoint((x, y, z, 1.0))[:3])
+    return np.array(out)
+
+
 # ----------------------------------------------------- transfer function
 
 def opacity_unit_distance(spec):
@@ -225,7 +299,22 @@ def opacity_unit_distance(spec):
     return 1.0 / tau_max if tau_max > 0 else 1.0
 
 
-def volume_property(spec):
+# Points per table segment for the image mappers' opacity, 1 - e^{-tau U}, which
+# is not linear in s where tau is: VTK interpolates its points linearly.
+IMAGE_OPACITY_POINTS = 64
+
+
+def volume_property(spec, image_mapper=False):
+    """The table as VTK's colour and opacity functions.
+
+    Unstructured-grid mappers attenuate by opacity / U per unit length, so
+    opacity tau U. The image-data mappers take opacity a as that of a slab of
+    thickness U and correct it to their sample length d as 1 - (1 - a)^(d/U)
+    (vtkVolumeProperty, ScalarOpacityUnitDistance), so a = 1 - e^{-tau U}
+    gives every sample 1 - e^{-tau d}: the exact attenuation of a
+    homogeneous sample. That a is not linear in s, so between entries it is
+    written at IMAGE_OPACITY_POINTS points per segment.
+    """
     unit = opacity_unit_distance(spec)
     black = spec["optical_model"]["model"] == "absorption_only"  # g = 0: emit nothing
     color = vtk.vtkColorTransferFunction()
@@ -233,10 +322,20 @@ def volume_property(spec):
     color.ClampingOn()
     opacity = vtk.vtkPiecewiseFunction()
     opacity.ClampingOn()
-    for p in spec["transfer_function"]["points"]:
+    points = spec["transfer_function"]["points"]
+    for i, p in enumerate(points):
         c = [0.0, 0.0, 0.0] if black else p["color"]
         color.AddRGBPoint(p["s"], c[0], c[1], c[2])
-        opacity.AddPoint(p["s"], p["extinction"] * unit)
+        if not image_mapper:
+            opacity.AddPoint(p["s"], p["extinction"] * unit)
+            continue
+        opacity.AddPoint(p["s"], -math.expm1(-p["extinction"] * unit))
+        if i + 1 < len(points):
+            q = points[i + 1]
+            for k in range(1, IMAGE_OPACITY_POINTS):
+                f = k / IMAGE_OPACITY_POINTS
+                tau = p["extinction"] + f * (q["extinction"] - p["extinction"])
+                opacity.AddPoint(p["s"] + f * (q["s"] - p["s"]), -math.expm1(-tau * unit))
     prop = vtk.vtkVolumeProperty()
     prop.SetColor(color)
     prop.SetScalarOpacity(opacity)
@@ -252,6 +351,26 @@ def volume_property(spec):
 def default_integrator(location):
     """What VTK's ray-cast mappers pick by themselves (vtkUnstructuredGridVolumeRayCastMapper.cxx)."""
     return "homogeneous" if location == "cell" else "preintegration"
+
+
+def sample_distance(image, matrix):
+    """Half the smallest spacing, in world units (the spacing scaled by the transform's columns)."""
+    scale = [math.sqrt(sum(matrix.GetElement(r, c) ** 2 for r in range(3))) for c in range(3)]
+    return 0.5 * min(h * k for h, k in zip(image.GetSpacing(), scale))
+
+
+def make_image_mapper(name, image, matrix):
+    """VTK's image-data mappers, every adaptive setting off: full-resolution rays, a fixed sample distance."""
+    mapper = vtk.vtkGPUVolumeRayCastMapper() if name == "gpu" else vtk.vtkFixedPointVolumeRayCastMapper()
+    mapper.SetAutoAdjustSampleDistances(0)
+    mapper.SetLockSampleDistanceToInputSpacing(0)
+    mapper.SetSampleDistance(sample_distance(image, matrix))
+    mapper.SetImageSampleDistance(1.0)
+    if name == "fixed":
+        mapper.SetInteractiveSampleDistance(sample_distance(image, matrix))
+    mapper.SetBlendModeToComposite()
+    mapper.SetInputData(image)
+    return mapper
 
 
 def make_mapper(name, integrator, mesh):
@@ -276,19 +395,19 @@ def make_mapper(name, integrator, mesh):
 
 # ----------------------------------------------------------------- camera
 
-def check_depth_range(spec, mesh):
+def check_depth_range(spec, points):
     """Refuses near/far planes that cut the data.
 
     VTK's clipping range cannot stand for them: its ray casters ignore it,
     its projected-tetrahedra mapper drops every cell with a vertex in front
     of the near plane (per its source), and mapper clipping planes (tried)
     blank the image.
-    The depth dot(p - eye, -w) of the mesh points bounds every cell's.
+    The depth dot(p - eye, -w) of the mesh points (N x 3: a mesh's points,
+    an image's box corners) bounds every cell's.
     """
     view = spec["view"]
     eye, look = np.array(view["eye"]), np.array(view["look_at"])
     forward = (look - eye) / np.linalg.norm(look - eye)
-    points = numpy_support.vtk_to_numpy(mesh.GetPoints().GetData()).astype(np.float64)
     depth = (points - eye) @ forward
     if depth.min() < view["near"]:
         raise Refusal("/view/near", "%g cuts the data (depths %g to %g): VTK's mappers do not clip "
@@ -304,7 +423,8 @@ def check_depth_range(spec, mesh):
 # lower-left corner (tests/tools: CameraMappingTest measures the centroid of
 # a box's coverage; its silhouettes are also blurred over about a pixel,
 # which is VTK's and is not corrected).
-SAMPLE_OFFSET = {"projected": (0.0, 0.0), "zsweep": (0.0, 0.0), "raycast": (-0.5, -0.5)}
+SAMPLE_OFFSET = {"projected": (0.0, 0.0), "zsweep": (0.0, 0.0), "raycast": (-0.5, -0.5), "gpu": (0.0, 0.0),
+                 "fixed": (0.0, 0.0)}
 
 
 def camera_window(spec, mapper):
@@ -361,9 +481,20 @@ class Scene:
 
     def __init__(self, spec, mapper_name, integrator):
         self.spec = spec
-        self.mesh, self.location, self.degenerate_dropped = load_mesh(spec)
-        check_depth_range(spec, self.mesh)
-        if mapper_name != "projected" and integrator is None:
+        self.image_data = mapper_name in IMAGE_MAPPERS
+        if self.image_data:
+            self.image, self.matrix = load_image(spec)
+            self.mesh, self.location, self.degenerate_dropped = None, "vertex", 0
+            check_depth_range(spec, image_corners(self.image, self.matrix))
+        else:
+            for i, grid in enumerate(spec["dataset"]["grids"]):
+                if grid["interpolation"] != "linear":
+                    raise Refusal("/dataset/grids/%d/interpolation" % i, "VTK's unstructured-grid mappers render "
+                                  "the tet split (\"linear\"); for \"%s\" use --mapper gpu or fixed"
+                                  % grid["interpolation"])
+            self.mesh, self.location, self.degenerate_dropped = load_mesh(spec)
+            check_depth_range(spec, numpy_support.vtk_to_numpy(self.mesh.GetPoints().GetData()).astype(np.float64))
+        if mapper_name not in ("projected",) + IMAGE_MAPPERS and integrator is None:
             integrator = default_integrator(self.location)
         self.mapper_name, self.integrator = mapper_name, integrator
         self.samples = spec["image"]["samples_per_pixel"]
@@ -371,8 +502,12 @@ class Scene:
         self.height = spec["image"]["height"] * self.samples
 
         self.volume = vtk.vtkVolume()
-        self.volume.SetMapper(make_mapper(mapper_name, integrator, self.mesh))
-        self.volume.SetProperty(volume_property(spec))
+        if self.image_data:
+            self.volume.SetMapper(make_image_mapper(mapper_name, self.image, self.matrix))
+            self.volume.SetUserMatrix(self.matrix)
+        else:
+            self.volume.SetMapper(make_mapper(mapper_name, integrator, self.mesh))
+        self.volume.SetProperty(volume_property(spec, self.image_data))
         self.renderer = vtk.vtkRenderer()
         self.renderer.SetBackground(*spec["background"]["color"])
         self.renderer.SetBackgroundAlpha(0.0)
@@ -410,6 +545,13 @@ class Scene:
             rgba = rgba[::-1]
         return np.ascontiguousarray(rgba, dtype=np.float32)
 
+    def cells(self):
+        """Tets drawn, or the image's cells."""
+        if self.image_data:
+            d = self.image.GetDimensions()
+            return (d[0] - 1) * (d[1] - 1) * (d[2] - 1)
+        return self.mesh.GetNumberOfCells()
+
     def settings(self):
         """What vkvr.renderer records: enough to rerun and to know what VTK did."""
         cam = self.renderer.GetActiveCamera()
@@ -422,9 +564,6 @@ class Scene:
             "vtk_mapper_class": self.volume.GetMapper().GetClassName(),
             "integrator": self.integrator,
             "scalar_opacity_unit_distance": self.volume.GetProperty().GetScalarOpacityUnitDistance(),
-            "tetrahedralization": "vkvr's rule (tools/tet_split.py)",
-            "tets": self.mesh.GetNumberOfCells(),
-            "degenerate_tets_dropped": self.degenerate_dropped,
             "field_location": self.location,
             "framebuffer": "8-bit RGBA window (read back as float)",
             "window_size": [self.width, self.height],
@@ -437,8 +576,18 @@ class Scene:
             "sample_offset_corrected_px": list(SAMPLE_OFFSET[self.mapper_name]),
             "opengl_renderer": gl[0] if gl else "unknown",
         }
+        mapper = self.volume.GetMapper()
+        if self.image_data:
+            s.update({"interpolation": "trilinear (vtkVolumeProperty linear)",
+                      "dimensions": list(self.image.GetDimensions()), "spacing": list(self.image.GetSpacing()),
+                      "sample_distance": mapper.GetSampleDistance(),
+                      "auto_adjust_sample_distances": bool(mapper.GetAutoAdjustSampleDistances()),
+                      "image_sample_distance": mapper.GetImageSampleDistance(),
+                      "opacity": "1 - exp(-tau U), %d points per table segment" % IMAGE_OPACITY_POINTS})
+        else:
+            s.update({"tetrahedralization": "vkvr's rule (tools/tet_split.py)", "tets": self.mesh.GetNumberOfCells(),
+                      "degenerate_tets_dropped": self.degenerate_dropped})
         if self.mapper_name == "projected":
-            mapper = self.volume.GetMapper()
             if hasattr(mapper, "GetUseFloatingPointFrameBuffer"):
                 s["use_floating_point_frame_buffer"] = bool(mapper.GetUseFloatingPointFrameBuffer())
         return s

@@ -1,14 +1,16 @@
 #!/usr/bin/python3
-"""Frame times of VTK's unstructured-grid mappers on a vkvr generation spec.
+"""Frame times of VTK's volume mappers on a vkvr generation spec.
 
-    tools/vtk_time.py SPEC --mapper projected|raycast|zsweep [--integrator ...] --repeat N
+    tools/vtk_time.py SPEC --mapper projected|raycast|zsweep|gpu|fixed [--integrator ...] --repeat N
 
 Loads the mesh and builds the scene once (not timed), then renders N frames
 of the spec's view and prints one JSON line per frame:
     {"frame": i, "seconds": t, "mapper": ..., "integrator": ..., ...}
 Each time is vtkRenderWindow::Render() followed by WaitForCompletion()
 (glFinish), so it covers sorting, projection or ray casting and compositing,
-and excludes file reading and pixel read-back. Frame 0 after the warm-up is
+and excludes file reading and pixel read-back; cpu_seconds is the process's
+CPU time over the frame, all threads (Mesa llvmpipe rasterises in threads of
+this process). Frame 0 after the warm-up is
 reported like the others; the warm-up frame itself (VTK's first frame, which
 builds tables and uploads buffers) is not timed. Benchmarks alternate these
 runs with vkvr's and quote medians.
@@ -35,13 +37,13 @@ def main(argv):
     spec = vtk_render.prepare(args, "vtk_time")
     scene = vtk_render.build_scene(spec, args, "vtk_time")
     common = {"mapper": args.mapper, "integrator": scene.integrator, "spec": os.path.abspath(args.spec),
-              "tets": scene.mesh.GetNumberOfCells(), "width": scene.width, "height": scene.height,
-              "vtk_version": vtk.vtkVersion.GetVTKVersion()}
+              ("cells" if scene.image_data else "tets"): scene.cells(), "width": scene.width,
+              "height": scene.height, "vtk_version": vtk.vtkVersion.GetVTKVersion()}
     for frame in range(args.repeat):
-        start = time.perf_counter()
+        start, cpu = time.perf_counter(), time.process_time()
         scene.render()
-        seconds = time.perf_counter() - start
-        print(json.dumps(dict(common, frame=frame, seconds=seconds), sort_keys=True), flush=True)
+        seconds, cpu = time.perf_counter() - start, time.process_time() - cpu
+        print(json.dumps(dict(common, frame=frame, seconds=seconds, cpu_seconds=cpu), sort_keys=True), flush=True)
     return 0
 
 

@@ -65,3 +65,16 @@ def slab_spec(mesh_file, color, extinction, background, size=16, window=0.5, **o
 def write_spec(path, spec):
     with open(path, "w") as f:
         json.dump(spec, f, indent=1)
+
+
+def write_box_image_vtk(path, lo, hi, dims=(5, 5, 4), scalar=0.5):
+    """The box [lo, hi] as STRUCTURED_POINTS (dims samples per axis), one scalar everywhere."""
+    spacing = [(h - l) / (n - 1) for l, h, n in zip(lo, hi, dims)]
+    count = dims[0] * dims[1] * dims[2]
+    lines = ["# vtk DataFile Version 3.0", "homogeneous box, image data", "ASCII", "DATASET STRUCTURED_POINTS",
+             "DIMENSIONS %d %d %d" % tuple(dims), "ORIGIN %.17g %.17g %.17g" % tuple(lo),
+             "SPACING %.17g %.17g %.17g" % tuple(spacing), "POINT_DATA %d" % count, "SCALARS s double 1",
+             "LOOKUP_TABLE default"]
+    lines += ["%.17g" % scalar] * count
+    with open(path, "w") as f:
+        f.write("\n".join(lines) + "\n")

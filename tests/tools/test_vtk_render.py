@@ -388,6 +388,81 @@ class CameraMappingTest(unittest.TestCase):
                                          % (np.abs(diff).max() * 255))
 
 
+@unittest.skipIf(RENDER_SKIP, RENDER_SKIP)
+class ImageMapperTest(unittest.TestCase):
+    """VTK's image-data mappers (gpu, fixed) on a homogeneous STRUCTURED_POINTS box, face-on.
+
+    The opacity mapping (opacity 1 - e^{-tau U}, corrected by VTK to the
+    sample distance d) makes each sample attenuate by e^{-tau d}:
+    - fixed (vtkFixedPointVolumeRayCastMapper) gives the closed form
+      I = c (1 - e^{-tau L}) + bg e^{-tau L} (measured within 0.84/255);
+    - gpu (vtkGPUVolumeRayCastMapper) composites one sample fewer than the
+      path holds (measured: the slab's optical depth is tau (L - d), e.g.
+      0.65 alpha where 0.70 is right at tau L = 1.2 and d = L/8), so it is
+      held to the closed form of L - d: that is VTK's error, recorded here
+      and in docs/peers.md.
+    Both with colour and opacity as vkvr's table and the tolerance of the
+    unstructured mappers' slab test (1.5/255).
+    Placement: gpu covers exactly the spec's pixels; fixed places its image
+    on whole pixels (a window shifted by a quarter pixel moves it by one),
+    measured 0.58 px above the spec's in image y at every correction tried,
+    so no correction is applied and the test bounds it (x within 0.25 px,
+    y within 0.75 px).
+    """
+
+    CASES = SlabMappingTest.CASES
+    DIMS = (5, 5, 5)
+
+    def render_box(self, tmp, mapper, color, tau, tau_max, length, bg):
+        image = os.path.join(tmp, "box.vtk")
+        slab.write_box_image_vtk(image, (-1.013, -0.963, -0.5 * length), (1.013, 1.037, 0.5 * length), self.DIMS)
+        spec = slab.slab_spec(image, color, tau_max, bg)
+        spec["dataset"]["grids"][0]["interpolation"] = "trilinear"
+        spec["transfer_function"]["points"][0]["extinction"] = 2 * tau - tau_max
+        return render(spec, tmp, mapper)
+
+    def test_face_on_box_matches_the_closed_form(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            for color, tau, tau_max, length, bg in self.CASES:
+                for mapper in ("gpu", "fixed"):
+                    with self.subTest(mapper=mapper, tau=tau, length=length):
+                        got, scene = self.render_box(tmp, mapper, color, tau, tau_max, length, bg)
+                        d = scene.volume.GetMapper().GetSampleDistance()
+                        self.assertAlmostEqual(d, 0.5 * length / (self.DIMS[2] - 1))  # half the smallest spacing
+                        path = length - d if mapper == "gpu" else length
+                        T = math.exp(-tau * path)
+                        expected = np.array(color) * (1 - T) + np.array(bg) * T
+                        err = np.abs(got[:, :, :3] - expected).max()
+                        self.assertLessEqual(err, 1.5 * BYTE, "max error %.2f/255" % (err * 255))
+
+    def test_placement_of_a_box_between_sample_points(self):
+        for name, view, image in CameraMappingTest.FACE_ON:
+            with tempfile.TemporaryDirectory() as tmp:
+                box = os.path.join(tmp, "box.vtk")
+                spec = slab.slab_spec(box, CameraMappingTest.COLOR, CameraMappingTest.TAU, CameraMappingTest.BG)
+                spec["view"].update(view)
+                spec["image"].update(image)
+                spec["dataset"]["grids"][0]["interpolation"] = "trilinear"
+                lo, hi = CameraMappingTest.sample_aligned_box(spec)
+                slab.write_box_image_vtk(box, lo, hi, (6, 6, 4))
+                covered = box_chords(spec, lo, hi) > 0
+                if spec["image"].get("origin") == "bottom_left":
+                    covered = covered[::-1]
+                ys, xs = np.nonzero(covered)
+                for mapper in ("gpu", "fixed"):
+                    with self.subTest(case=name, mapper=mapper):
+                        got, _ = render(spec, tmp, mapper)
+                        weight = got[:, :, 3]
+                        if mapper == "gpu":
+                            np.testing.assert_array_equal(weight > 0.01, covered)
+                            continue
+                        gy, gx = np.nonzero(weight >= 0)
+                        cy = (weight.ravel() * gy).sum() / weight.sum()
+                        cx = (weight.ravel() * gx).sum() / weight.sum()
+                        self.assertLess(abs(cx - xs.mean()), 0.25, "x centroid %.2f, spec %.2f" % (cx, xs.mean()))
+                        self.assertLess(abs(cy - ys.mean()), 0.75, "y centroid %.2f, spec %.2f" % (cy, ys.mean()))
+
+
 class RefusalTest(unittest.TestCase):
     """Specs VTK cannot represent: exit 2 and a message naming the parameter (no display needed)."""
 
@@ -442,6 +517,32 @@ class RefusalTest(unittest.TestCase):
 
     def test_integrator_for_projected(self):
         self.refuse(lambda s: None, "--integrator", mapper="projected", extra_args=["--integrator", "linear"])
+
+    def test_image_mappers_need_trilinear_interpolation(self):
+        for mapper in ("gpu", "fixed"):
+            with self.subTest(mapper=mapper):
+                self.refuse(lambda s: None, "/dataset/grids/0/interpolation", mapper=mapper)
+
+    def test_unstructured_mappers_refuse_trilinear(self):
+        def trilinear(s):
+            s["dataset"]["grids"][0]["interpolation"] = "trilinear"
+        for mapper in ("projected", "raycast", "zsweep"):
+            with self.subTest(mapper=mapper):
+                self.refuse(trilinear, "/dataset/grids/0/interpolation", mapper=mapper)
+
+    def test_image_mappers_need_structured_points(self):
+        def trilinear(s):  # the slab file is an UNSTRUCTURED_GRID
+            s["dataset"]["grids"][0]["interpolation"] = "trilinear"
+        self.refuse(trilinear, "/dataset/grids/0/path", mapper="gpu")
+
+    def test_image_mappers_refuse_cell_data_mirrors_and_integrators(self):
+        def with_(**grid):
+            def change(s):
+                s["dataset"]["grids"][0].update(interpolation="trilinear", **grid)
+            return change
+        self.refuse(with_(location="cell"), "/dataset/grids/0/location", mapper="gpu")
+        self.refuse(with_(symmetry=[{"mirror": "x", "offset": 0.0}]), "/dataset/grids/0/symmetry", mapper="fixed")
+        self.refuse(with_(), "--integrator", mapper="gpu", extra_args=["--integrator", "linear"])
 
 
 class ExrWriterTest(unittest.TestCase):
