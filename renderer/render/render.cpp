@@ -36,8 +36,8 @@ RenderResult renderExactMethod(const Spec& spec, const std::vector<Volume>& volu
                 {"samples_per_pixel", spec.image.samples_per_pixel}};
   r.summary = std::to_string(stats.rays) + " rays, " + std::to_string(stats.steps) + " tet steps (" +
               std::to_string(stats.degenerateSteps) + " in a face plane), " + std::to_string(stats.latticeCells) +
-              " lattice cells (" + std::to_string(stats.clearCells) + " clear, stepped over), " +
-              std::to_string(stats.seconds) + " s";
+              " lattice cells (" + std::to_string(stats.clearCells) + " clear, stepped over) and " +
+              std::to_string(stats.clearBricks) + " clear bricks skipped, " + std::to_string(stats.seconds) + " s";
   return r;
 }
 
