@@ -1,9 +1,7 @@
 #include "alignment.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
-#include <numbers>
 
 #include <opencv2/imgproc.hpp>
 
@@ -12,149 +10,222 @@
 namespace vkvr::harness {
 namespace {
 
-struct Ratio {
-  double score = 0.0, coverage = 0.0, concentration = 0.0;
-};
+constexpr int kRimTilePx = 16;
 
-// weights spread evenly over the counted pixels of each window (a box mean):
-// the |SD| each pixel would see if the difference took no notice of features.
-cv::Mat spreadLocally(const cv::Mat& weights, const cv::Mat& counted, int windowPx) {
-  cv::Mat sum, count, countedF;
-  counted.convertTo(countedF, CV_32F, 1.0 / 255.0);
-  const cv::Size window(windowPx, windowPx);
-  cv::boxFilter(weights, sum, CV_32F, window, {-1, -1}, false, cv::BORDER_CONSTANT);
-  cv::boxFilter(countedF, count, CV_32F, window, {-1, -1}, false, cv::BORDER_CONSTANT);
-  cv::Mat spread = sum / cv::max(count, 1.0f);
-  return spread.mul(countedF);
-}
-
-// sum |SD| m over the weighted pixels / sum m spread(|SD|) over the counted
-// pixels; coverage = the |SD|-weighted mean of the local coverage c.
-Ratio maskRatio(const cv::Mat& weights, const cv::Mat& spread, const cv::Mat& mask, const cv::Mat& coverage) {
-  double sum = 0.0, on = 0.0, expected = 0.0, covered = 0.0;
-  for (int j = 0; j < mask.rows; ++j) {
-    const float* w = weights.ptr<float>(j);
-    const float* e = spread.ptr<float>(j);
-    const float* c = coverage.ptr<float>(j);
-    const uint8_t* m = mask.ptr<uint8_t>(j);
-    for (int i = 0; i < mask.cols; ++i) {
-      sum += w[i];
-      covered += double(w[i]) * c[i];
-      if (m[i]) on += w[i], expected += e[i];
-    }
+// The lines of one axis (axis 1: rows, 0: columns) along which segments
+// within half a degree of it run, over a quarter of the region's pixels on
+// the line, and the three lines either side of them (over which the kink and
+// step across a line spread).
+std::vector<bool> axisLines(const ImageSegments& segments, int axis, const cv::Mat& region) {
+  const int count = axis == 1 ? region.rows : region.cols;
+  std::vector<double> covered(size_t(count), 0.0);
+  const double tolerance = std::tan(0.5 * M_PI / 180.0);
+  for (const ImageSegment& s : segments) {
+    const glm::dvec2 d = s.b - s.a;
+    const double along = std::abs(d[1 - axis]), across = std::abs(d[axis]);
+    if (!(along > 0.0) || across > tolerance * along) continue;
+    const int line = int(std::lround(0.5 * (s.a[axis] + s.b[axis])));
+    if (line >= 0 && line < count) covered[size_t(line)] += along;
   }
-  Ratio ratio;
-  if (sum > 0.0) ratio.coverage = covered / sum;
-  if (expected > 0.0) ratio.score = on / expected;
-  // The share of the excess the mask leaves room for: 0 spread, 1 all on it.
-  if (sum > expected) ratio.concentration = (on - expected) / (sum - expected);
-  return ratio;
+  std::vector<bool> out(static_cast<size_t>(count));
+  for (int l = 0; l < count; ++l) {
+    const int inRegion = cv::countNonZero(axis == 1 ? region.row(l) : region.col(l));
+    if (inRegion == 0 || covered[size_t(l)] < 0.25 * inRegion) continue;
+    for (int k = std::max(0, l - 3); k <= std::min(count - 1, l + 3); ++k) out[size_t(k)] = true;
+  }
+  return out;
 }
 
-// The share of the non-background pixels of each pixel's window that lie on
-// the mask (of all the window's pixels where none is non-background).
-cv::Mat localCoverage(const cv::Mat& mask, const cv::Mat& region, int windowPx) {
-  cv::Mat regionCount, onCount, maskCount;
-  const cv::Size window(windowPx, windowPx);
-  cv::boxFilter(region & mask, onCount, CV_32F, window, {-1, -1}, false, cv::BORDER_CONSTANT);
-  cv::boxFilter(region, regionCount, CV_32F, window, {-1, -1}, false, cv::BORDER_CONSTANT);
-  cv::boxFilter(mask, maskCount, CV_32F, window, {-1, -1}, true, cv::BORDER_REPLICATE);
-  cv::Mat c(mask.size(), CV_32F);
-  for (int j = 0; j < c.rows; ++j)
-    for (int i = 0; i < c.cols; ++i) {
-      const float n = regionCount.at<float>(j, i);
-      c.at<float>(j, i) = n > 0.0f ? onCount.at<float>(j, i) / n : maskCount.at<float>(j, i) / 255.0f;
-    }
+// |SD| summed over a mask (CV_8U).
+double sumOver(const cv::Mat& absSD, const cv::Mat& mask) {
+  const int n = cv::countNonZero(mask);
+  return n ? cv::mean(absSD, mask)[0] * n : 0.0;
+}
+
+// The share of |SD| the lines explain.
+double lineShare(const LineEvidence& e, double total) {
+  return total > 0.0 ? std::clamp(e.explained / total, 0.0, 1.0) : 0.0;
+}
+
+// The strongest of a line family's tests: kink and step, diffuse, sparse and
+// against motions.
+double strongest(const LineEvidence& e) {
+  return std::max({e.kink.z, e.step.z, e.kink.sparseZ, e.step.sparseZ, e.kink.motionZ, e.step.motionZ});
+}
+
+// The line tests' verdict: the strongest, corrected for the six.
+ClassEvidence lineClass(AlignmentLabel label, const LineEvidence& e, double share) {
+  ClassEvidence c;
+  c.label = label;
+  const double p = std::min(1.0, 6.0 * pOfZ(strongest(e)));
+  c.z = zOfP(p);
+  c.confidence = 1.0 - p;
+  c.share = share;
   return c;
 }
 
-// Projection profiles at line angles 0 and 90 degrees (rows, columns) and at
-// six oblique angles; the effective number of lines a weight occupies at
-// angle phi is (sum P)^2 / sum P^2 over the profile P. A row or column line
-// occupies one line at its own angle and many at every oblique angle; a round
-// blob the same number at all angles; a line at 15 degrees or more from both
-// axes fewer at the nearest oblique angle than at either axis.
-constexpr std::array<double, 8> kAnglesDeg = {0, 90, 15, 45, 75, 105, 135, 165};
-constexpr int kAxisAngles = 2;
-
-struct Profiles {
-  int offset = 0;
-  std::array<std::vector<double>, kAnglesDeg.size()> bins;
-  std::array<double, kAnglesDeg.size()> sn{}, cs{};
-
-  // Bin coordinates -i sin + j cos lie in [-(width + height), height].
-  Profiles(int width, int height) : offset(width + height + 1) {
-    for (size_t a = 0; a < kAnglesDeg.size(); ++a) {
-      bins[a].assign(size_t(width + 2 * height + 3), 0.0);
-      sn[a] = std::sin(kAnglesDeg[a] * std::numbers::pi / 180.0);
-      cs[a] = std::cos(kAnglesDeg[a] * std::numbers::pi / 180.0);
+RimEvidence rimEvidence(const cv::Mat& absSD, const cv::Mat& counted, const cv::Mat& rimDistance) {
+  const int tilesX = (absSD.cols + kRimTilePx - 1) / kRimTilePx, tilesY = (absSD.rows + kRimTilePx - 1) / kRimTilePx;
+  std::vector<double> rimSum(size_t(tilesX * tilesY), 0.0), innerSum(rimSum.size(), 0.0);
+  std::vector<int> rimCount(rimSum.size(), 0), innerCount(rimSum.size(), 0);
+  for (int j = 0; j < absSD.rows; ++j)
+    for (int i = 0; i < absSD.cols; ++i) {
+      if (!counted.at<uint8_t>(j, i)) continue;
+      const float d = rimDistance.at<float>(j, i);
+      const size_t t = size_t((j / kRimTilePx) * tilesX + i / kRimTilePx);
+      if (d <= 2.0f) rimSum[t] += absSD.at<float>(j, i), ++rimCount[t];
+      else if (d >= 4.0f && d <= 7.0f) innerSum[t] += absSD.at<float>(j, i), ++innerCount[t];
     }
-    sn[0] = 0.0, cs[0] = 1.0, sn[1] = 1.0, cs[1] = 0.0;  // exact rows and columns
+  RimEvidence r;
+  double squares = 0.0, rimAll = 0.0, innerAll = 0.0;
+  int rimN = 0, innerN = 0;
+  for (size_t t = 0; t < rimSum.size(); ++t) {
+    if (rimCount[t] == 0 || innerCount[t] == 0) continue;
+    const double x = rimSum[t] - rimCount[t] * innerSum[t] / innerCount[t];
+    r.excess += x, squares += x * x;
+    rimAll += rimSum[t], rimN += rimCount[t], innerAll += innerSum[t], innerN += innerCount[t];
   }
-  void add(int i, int j, double w) {
-    for (size_t a = 0; a < kAnglesDeg.size(); ++a)
-      bins[a][size_t(std::floor(-i * sn[a] + j * cs[a] + 0.5) + offset)] += w;
-  }
-  // min over oblique angles of the effective line count / min over the axes.
-  double anisotropy() const {
-    std::array<double, kAnglesDeg.size()> effective{};
-    for (size_t a = 0; a < kAnglesDeg.size(); ++a) {
-      double s = 0.0, s2 = 0.0;
-      for (double p : bins[a]) s += p, s2 += p * p;
-      if (s2 == 0.0) return 0.0;
-      effective[a] = s * s / s2;
-    }
-    const double axis = std::min(effective[0], effective[1]);
-    const double oblique = *std::min_element(effective.begin() + kAxisAngles, effective.end());
-    return oblique / axis;
-  }
-};
-
-AlignmentLabel decide(const Alignment& a, const AlignmentOptions& o) {
-  // The feature masks name a specific cause, rows and columns a generic one
-  // (checkerboard edges and the edges of a grid seen face-on are rows and
-  // columns too). So: among the masks whose ratio clearly exceeds 1 where the
-  // coverage leaves it room, or whose concentration is high where the ratio
-  // has no room but the excess still has, the one exceeding its threshold by
-  // the largest factor; failing that, view; failing that, unaligned.
-  struct Candidate {
-    AlignmentLabel label;
-    double score, coverage, concentration;
-  };
-  const Candidate candidates[] = {
-      {AlignmentLabel::Grid, a.scores.grid, a.coverage.grid, a.concentration.grid},
-      {AlignmentLabel::Background, a.scores.background, a.coverage.background, a.concentration.background},
-      {AlignmentLabel::Tf, a.scores.tf, a.coverage.tf, a.concentration.tf},
-  };
-  const auto factorOf = [&o](const Candidate& c) {
-    double factor = 0.0;
-    if (c.coverage <= o.maxCoverage) factor = c.score / o.ratioThreshold;
-    if (c.coverage <= o.maxConcentrationCoverage)
-      factor = std::max(factor, c.concentration / o.concentrationThreshold);
-    return factor;
-  };
-  AlignmentLabel best = AlignmentLabel::Unaligned;
-  double bestFactor = 1.0;
-  for (const Candidate& c : candidates) {
-    const double factor = factorOf(c);
-    if (factor > bestFactor) best = c.label, bestFactor = factor;
-  }
-  // The silhouette is made of projected mesh edges: a difference that
-  // qualifies on the interior edges as well follows the mesh, of which the
-  // silhouette is part, rather than the background.
-  const Candidate interior{AlignmentLabel::Grid, a.scores.gridInterior, a.coverage.gridInterior,
-                           a.concentration.gridInterior};
-  if (best == AlignmentLabel::Background && factorOf(interior) > 1.0) best = AlignmentLabel::Grid;
-  if (best == AlignmentLabel::Unaligned && a.scores.view > o.viewThreshold) best = AlignmentLabel::View;
-  return best;
+  if (squares > 0.0) r.z = r.excess / std::sqrt(squares);
+  if (innerAll > 0.0) r.contrast = (rimAll / rimN) / (innerAll / innerN) - 1.0;
+  return r;
 }
 
-void checkInputs(const cv::Mat& absSD, const cv::Mat& nonBackground, const AlignmentMasks& masks) {
-  CV_Assert(absSD.type() == CV_32F && nonBackground.type() == CV_8U && absSD.size() == nonBackground.size());
-  for (const cv::Mat* m : {&masks.grid, &masks.background, &masks.tf, &masks.gridInterior})
-    CV_Assert(m->type() == CV_8U && m->size() == absSD.size());
-  for (const cv::Mat* m : {&masks.gridCoverage, &masks.backgroundCoverage, &masks.tfCoverage, &masks.gridInteriorCoverage})
-    CV_Assert(m->type() == CV_32F && m->size() == absSD.size());
+// |SD| on the rows and columns that stand out (one pixel either side), beyond
+// what their pixels would hold at the mean |SD| off them.
+double rowColumnShare(const RowColumnEvidence& e, const cv::Mat& absSD, const cv::Mat& counted, double total) {
+  if (!(total > 0.0) || (e.rows.empty() && e.columns.empty())) return 0.0;
+  cv::Mat band = cv::Mat::zeros(absSD.size(), CV_8U);
+  for (int r : e.rows) band(cv::Range(std::max(0, r - 1), std::min(absSD.rows, r + 2)), cv::Range::all()) = 255;
+  for (int c : e.columns) band(cv::Range::all(), cv::Range(std::max(0, c - 1), std::min(absSD.cols, c + 2))) = 255;
+  band &= counted;
+  // What the band's pixels would hold at the mean |SD| of the pixels off it.
+  const cv::Mat off = counted & ~band;
+  const double offPixels = cv::countNonZero(off), inBand = cv::countNonZero(band);
+  const double expected = offPixels > 0 ? inBand * sumOver(absSD, off) / offPixels : 0.0;
+  return std::clamp((sumOver(absSD, band) - expected) / total, 0.0, 1.0);
+}
+
+// The fitted depth modulation's |SD| over all |SD|.
+double depthShare(const DepthShellEvidence& e, const cv::Mat& absSD, const cv::Mat& counted,
+                  const BoundaryDepth& depth, double total) {
+  if (!(total > 0.0) || e.field.empty() || !(e.stepWorld > 0.0)) return 0.0;
+  const cv::Mat& d = e.field == "entry_depth"  ? depth.entryDepth
+                     : e.field == "exit_depth" ? depth.exitDepth
+                     : e.field == "entry_distance" ? depth.entryDistance
+                                                   : depth.exitDistance;
+  double explained = 0.0;
+  for (int j = 0; j < absSD.rows; ++j)
+    for (int i = 0; i < absSD.cols; ++i)
+      if (counted.at<uint8_t>(j, i) && std::isfinite(d.at<float>(j, i)))
+        explained += std::abs(e.amplitude * std::cos(2.0 * M_PI * d.at<float>(j, i) / e.stepWorld + e.phase));
+  return std::clamp(explained / total, 0.0, 1.0);
+}
+
+// Everything but the line tests (done for all channels together) for one
+// SD, restricted to `counted`.
+// The parts of the geometry that the image-level and blob tests read, the
+// latter cut to the blob's box.
+struct Frame {
+  cv::Mat region, rimDistance;
+  std::vector<cv::Mat> dataPatterns;  // the projected edges drawn, the checkerboard's squares
+  BoundaryDepth depth;
+  std::vector<bool> edgeRows, edgeColumns;
+};
+
+Frame frame(const AlignmentGeometry& g, const cv::Rect& box) {
+  std::vector<cv::Mat> patterns{g.edgeLines(box)};
+  if (!g.squares.empty()) patterns.push_back(g.squares(box));
+  return {g.region(box).clone(),
+          g.rimDistance(box),
+          patterns,
+          {g.depth.entryDepth(box), g.depth.exitDepth(box), g.depth.entryDistance(box), g.depth.exitDistance(box)},
+          std::vector<bool>(g.edgeRows.begin() + box.y, g.edgeRows.begin() + box.y + box.height),
+          std::vector<bool>(g.edgeColumns.begin() + box.x, g.edgeColumns.begin() + box.x + box.width)};
+}
+
+// a.rowsColumns is already set (the rows and columns are compared with those
+// around them, beyond a blob).
+void otherClasses(Alignment& a, const cv::Mat& sd, const cv::Mat& counted, const Frame& f, bool perspective, double total,
+                  const AlignmentOptions& options) {
+  const cv::Mat absSD = cv::abs(sd);
+  const BoundaryDepth& depth = f.depth;
+  a.depthShells = depthShellEvidence(sd, counted, depth, perspective, f.dataPatterns);
+  const double pView = std::min(1.0, 2.0 * pOfZ(std::max(a.rowsColumns.z, a.depthShells.z)));
+  a.view.label = AlignmentLabel::View;
+  a.view.z = zOfP(pView);
+  a.view.confidence = 1.0 - pView;
+  a.view.share = a.rowsColumns.z >= a.depthShells.z ? rowColumnShare(a.rowsColumns, absSD, counted, total)
+                                                    : depthShare(a.depthShells, absSD, counted, depth, total);
+  a.rim = rimEvidence(absSD, counted, f.rimDistance);
+  const LineEvidence& cb = a.checkerboardLines;
+  const double zChecker = strongest(cb);
+  const double pBackground = std::min(1.0, 7.0 * pOfZ(std::max(a.rim.z, zChecker)));
+  a.background.label = AlignmentLabel::Background;
+  a.background.z = zOfP(pBackground);
+  a.background.confidence = 1.0 - pBackground;
+  a.background.share = a.rim.z >= zChecker ? std::clamp(a.rim.excess / std::max(total, 1e-300), 0.0, 1.0)
+                                           : lineShare(cb, total);
+  // Present classes, largest share first; the label is the first.
+  a.classes.clear();
+  for (ClassEvidence* c : {&a.grid, &a.tf, &a.view, &a.background}) {
+    c->present = c->z >= options.zThreshold && c->share >= options.minShare;
+    if (c->present) a.classes.push_back(*c);
+  }
+  std::stable_sort(a.classes.begin(), a.classes.end(),
+                   [](const ClassEvidence& x, const ClassEvidence& y) { return x.share > y.share; });
+  a.label = a.classes.empty() ? AlignmentLabel::Unaligned : a.classes.front().label;
+}
+
+// The cells of a SegmentIndex that a box of pixel coordinates meets.
+cv::Rect cellRange(const SegmentIndex& index, double x0, double y0, double x1, double y1) {
+  const auto cell = [](double v, int count) { return std::clamp(int(std::floor(v / SegmentIndex::kCellPx)), 0, count - 1); };
+  const int cx0 = cell(x0, index.cols), cy0 = cell(y0, index.rows), cx1 = cell(x1, index.cols), cy1 = cell(y1, index.rows);
+  return {cx0, cy0, cx1 - cx0 + 1, cy1 - cy0 + 1};
+}
+
+SegmentIndex segmentIndex(const ImageSegments& lines, cv::Size size) {
+  SegmentIndex index;
+  index.cols = size.width / SegmentIndex::kCellPx + 1, index.rows = size.height / SegmentIndex::kCellPx + 1;
+  index.cells.resize(size_t(index.cols * index.rows));
+  for (size_t l = 0; l < lines.size(); ++l) {
+    const ImageSegment& s = lines[l];
+    const cv::Rect r = cellRange(index, std::min(s.a.x, s.b.x), std::min(s.a.y, s.b.y), std::max(s.a.x, s.b.x),
+                                 std::max(s.a.y, s.b.y));
+    for (int y = r.y; y < r.y + r.height; ++y)
+      for (int x = r.x; x < r.x + r.width; ++x) index.cells[size_t(y * index.cols + x)].push_back(uint32_t(l));
+  }
+  return index;
+}
+
+// The lines whose bounding boxes meet `box`, translated by -box.tl().
+ImageSegments linesNear(const ImageSegments& lines, const SegmentIndex& index, const cv::Rect& box) {
+  std::vector<uint32_t> ids;
+  const cv::Rect r = cellRange(index, box.x, box.y, box.x + box.width, box.y + box.height);
+  for (int y = r.y; y < r.y + r.height; ++y)
+    for (int x = r.x; x < r.x + r.width; ++x) {
+      const auto& cell = index.cells[size_t(y * index.cols + x)];
+      ids.insert(ids.end(), cell.begin(), cell.end());
+    }
+  std::sort(ids.begin(), ids.end());
+  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  ImageSegments out;
+  const glm::dvec2 origin(box.x, box.y);
+  for (uint32_t l : ids) out.push_back({lines[l].a - origin, lines[l].b - origin});
+  return out;
+}
+
+// A class's verdict and its tests' details in one object.
+nlohmann::json classJson(const ClassEvidence& c, const nlohmann::json& details) {
+  nlohmann::json j = details;
+  j["z"] = c.z, j["confidence"] = c.confidence, j["share"] = c.share, j["present"] = c.present;
+  return j;
+}
+
+nlohmann::json linesJson(const LineEvidence& e) {
+  return {{"lines", e.lines},
+          {"samples", e.samples},
+          {"kink", {{"contrast", e.kink.contrast}, {"z", e.kink.z}, {"z_sparse", e.kink.sparseZ}, {"z_motion", e.kink.motionZ}}},
+          {"step", {{"contrast", e.step.contrast}, {"z", e.step.z}, {"z_sparse", e.step.sparseZ}, {"z_motion", e.step.motionZ}}}};
 }
 
 }  // namespace
@@ -171,95 +242,73 @@ const char* toString(AlignmentLabel label) {
   return "none";
 }
 
-AlignmentMasks alignmentMasks(const Spec& spec, const std::vector<Volume>& volumes,
-                              const cv::Mat& nonBackground, const AlignmentOptions& options) {
+AlignmentGeometry alignmentGeometry(const Spec& spec, const std::vector<Volume>& volumes, const cv::Mat& nonBackground) {
   CV_Assert(nonBackground.type() == CV_8U && nonBackground.cols == spec.image.width &&
             nonBackground.rows == spec.image.height);
   const Camera camera(spec.view, spec.image);
-  AlignmentMasks masks;
-  masks.edgeLines = projectedEdgeLines(camera, volumes);
-  masks.isoLines = isoContourLines(camera, volumes, transferBreakpoints(spec.transfer_function));
-  masks.grid = dilateLines(masks.edgeLines, options.lineRadiusPx);
-  masks.tf = dilateLines(masks.isoLines, options.lineRadiusPx);
-  masks.background = dilateLines(
-      silhouetteLines(nonBackground) | checkerboardEdgeLines(spec.background, spec.image.width, spec.image.height),
-      options.lineRadiusPx);
-  masks.gridInterior = masks.grid & ~masks.background;
-  const cv::Mat region = nonBackground != 0;
-  masks.region = region;
-  masks.gridCoverage = localCoverage(masks.grid, region, options.windowPx);
-  masks.gridInteriorCoverage = localCoverage(masks.gridInterior, region, options.windowPx);
-  masks.backgroundCoverage = localCoverage(masks.background, region, options.windowPx);
-  masks.tfCoverage = localCoverage(masks.tf, region, options.windowPx);
-  return masks;
-}
-
-Alignment classifyAlignment(const cv::Mat& sd, const cv::Mat& nonBackground, const AlignmentMasks& masks,
-                            double benchmarkRms, const AlignmentOptions& options) {
-  const cv::Mat absSD = cv::abs(sd);
-  checkInputs(absSD, nonBackground, masks);
-  Alignment a;
-  a.label = AlignmentLabel::None;
-  const cv::Mat region = nonBackground != 0;
-  const int64_t n = cv::countNonZero(region);
-  if (n == 0) return a;
-
-  Profiles weighted(absSD.cols, absSD.rows), support(absSD.cols, absSD.rows);
-  double sumSquares = 0.0;
-  for (int j = 0; j < absSD.rows; ++j) {
-    const float* w = absSD.ptr<float>(j);
-    const uint8_t* r = region.ptr<uint8_t>(j);
-    for (int i = 0; i < absSD.cols; ++i)
-      if (r[i]) {
-        sumSquares += double(w[i]) * w[i];
-        support.add(i, j, 1.0);
-        if (w[i] != 0.0f) weighted.add(i, j, w[i]);
-      }
+  AlignmentGeometry g;
+  g.edges = projectedEdgeSegments(camera, volumes);
+  g.edgeLines = drawSegments(g.edges, spec.image.width, spec.image.height);
+  g.isoContours = isoContourSegments(camera, volumes, transferBreakpoints(spec.transfer_function));
+  g.checkerboard = checkerboardEdgeSegments(spec.background, spec.image.width, spec.image.height);
+  if (spec.background.type == BackgroundType::Checkerboard) {
+    g.squares = cv::Mat::zeros(spec.image.height, spec.image.width, CV_8U);
+    const glm::dvec3 first = backgroundColor(spec.background, 0, 0);
+    for (int j = 0; j < spec.image.height; ++j)
+      for (int i = 0; i < spec.image.width; ++i)
+        if (backgroundColor(spec.background, i, j) != first) g.squares.at<uint8_t>(j, i) = 255;
   }
-  cv::Mat weights = cv::Mat::zeros(absSD.size(), CV_32F);
-  absSD.copyTo(weights, region);
-  const cv::Mat spread = spreadLocally(weights, region, options.windowPx);
-  const Ratio grid = maskRatio(weights, spread, masks.grid, masks.gridCoverage);
-  const Ratio background = maskRatio(weights, spread, masks.background, masks.backgroundCoverage);
-  const Ratio tf = maskRatio(weights, spread, masks.tf, masks.tfCoverage);
-  // Where SD is not locally linear, on pixels whose 3 x 3 neighbourhood is all
-  // volume (SD's step to the background at the silhouette is not a kink).
-  cv::Mat laplacian, inside;
-  cv::Laplacian(sd, laplacian, CV_32F, 1, 1.0, 0.0, cv::BORDER_REPLICATE);
-  cv::erode(region, inside, cv::Mat::ones(3, 3, CV_8U), {-1, -1}, 1, cv::BORDER_CONSTANT, 0);
-  cv::Mat kinks = cv::Mat::zeros(absSD.size(), CV_32F);
-  cv::Mat(cv::abs(laplacian)).copyTo(kinks, inside);
-  const cv::Mat kinkSpread = spreadLocally(kinks, region, options.windowPx);
-  const Ratio gridKink = maskRatio(kinks, kinkSpread, masks.grid, masks.gridCoverage);
-  const Ratio tfKink = maskRatio(kinks, kinkSpread, masks.tf, masks.tfCoverage);
-  const Ratio interior = maskRatio(weights, spread, masks.gridInterior, masks.gridInteriorCoverage);
-  const Ratio interiorKink = maskRatio(kinks, kinkSpread, masks.gridInterior, masks.gridInteriorCoverage);
-  a.ratios = {grid.score, gridKink.score, tf.score, tfKink.score};
-  // The larger ratio speaks for the feature, with its own weight's coverage.
-  const Ratio& gridBest = gridKink.score > grid.score ? gridKink : grid;
-  const Ratio& tfBest = tfKink.score > tf.score ? tfKink : tf;
-  const Ratio& interiorBest = interiorKink.score > interior.score ? interiorKink : interior;
-  a.scores = {gridBest.score, 0.0, background.score, tfBest.score, interiorBest.score};
-  // Normalised by the non-background region's own anisotropy, so that |SD|
-  // spread evenly over a wide or tall volume scores 1.
-  const double supportAnisotropy = support.anisotropy();
-  if (supportAnisotropy > 0.0) a.scores.view = weighted.anisotropy() / supportAnisotropy;
-  a.coverage = {gridBest.coverage, background.coverage, tfBest.coverage, interiorBest.coverage};
-  a.concentration = {gridBest.concentration, background.concentration, tfBest.concentration,
-                     interiorBest.concentration};
-  const double rms = std::sqrt(sumSquares / double(n));
-  a.relativeRms = benchmarkRms > 0.0 ? rms / benchmarkRms : (rms > 0.0 ? HUGE_VAL : 0.0);
-  if (!(a.relativeRms >= options.noneRelativeRms)) return a;
-  a.label = decide(a, options);
-  return a;
+  g.depth = boundaryDepth(camera, volumes);
+  g.perspective = camera.perspective();
+  g.region = nonBackground != 0;
+  g.silhouette = silhouetteLines(g.region);
+  // Distance to the background; the image border is not background.
+  cv::Mat padded;
+  cv::copyMakeBorder(g.region, padded, 1, 1, 1, 1, cv::BORDER_CONSTANT, cv::Scalar(255));
+  cv::distanceTransform(padded, padded, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  g.rimDistance = padded(cv::Rect(1, 1, g.region.cols, g.region.rows)).clone();
+  g.edgeRows = axisLines(g.edges, 1, g.region);
+  g.edgeColumns = axisLines(g.edges, 0, g.region);
+  const cv::Size size(spec.image.width, spec.image.height);
+  g.edgeIndex = segmentIndex(g.edges, size);
+  g.isoIndex = segmentIndex(g.isoContours, size);
+  g.checkerboardIndex = segmentIndex(g.checkerboard, size);
+  return g;
 }
 
-std::vector<Alignment> classifyBlobs(const cv::Mat& absSD, const cv::Mat& labels, int blobCount,
-                                     const cv::Mat& nonBackground, const AlignmentMasks& masks,
+std::vector<Alignment> classifyAlignment(const std::vector<cv::Mat>& sd, const AlignmentGeometry& g,
+                                         const std::vector<double>& benchmarkRms, const AlignmentOptions& options) {
+  CV_Assert(sd.size() == benchmarkRms.size());
+  for (const cv::Mat& m : sd) CV_Assert(m.type() == CV_32F && m.size() == g.region.size());
+  std::vector<Alignment> out(sd.size());
+  const int64_t n = cv::countNonZero(g.region);
+  if (n == 0) return out;
+  const Frame whole = frame(g, cv::Rect(0, 0, g.region.cols, g.region.rows));
+  const std::vector<LineEvidence> grid = lineEvidence(sd, g.region, g.region, g.edges, options.lines);
+  const std::vector<LineEvidence> tf = lineEvidence(sd, g.region, g.region, g.isoContours, options.lines);
+  const std::vector<LineEvidence> checker =
+      g.checkerboard.empty() ? std::vector<LineEvidence>(sd.size())
+                             : lineEvidence(sd, g.region, g.region, g.checkerboard, options.lines);
+  for (size_t c = 0; c < sd.size(); ++c) {
+    Alignment& a = out[c];
+    const double rms = cv::norm(sd[c], cv::NORM_L2, g.region) / std::sqrt(double(n));
+    a.relativeRms = benchmarkRms[c] > 0.0 ? rms / benchmarkRms[c] : (rms > 0.0 ? HUGE_VAL : 0.0);
+    a.gridLines = grid[c], a.tfLines = tf[c], a.checkerboardLines = checker[c];
+    const cv::Mat absSD = cv::abs(sd[c]);
+    const double total = sumOver(absSD, g.region);
+    a.grid = lineClass(AlignmentLabel::Grid, a.gridLines, lineShare(a.gridLines, total));
+    a.tf = lineClass(AlignmentLabel::Tf, a.tfLines, lineShare(a.tfLines, total));
+    a.rowsColumns = rowColumnEvidence(sd[c], g.region, g.region, whole.edgeRows, whole.edgeColumns);
+    otherClasses(a, sd[c], g.region, whole, g.perspective, total, options);
+    if (!(a.relativeRms >= options.noneRelativeRms)) a.label = AlignmentLabel::None, a.classes.clear();
+  }
+  return out;
+}
+
+std::vector<Alignment> classifyBlobs(const cv::Mat& sd, const cv::Mat& labels, int blobCount, const AlignmentGeometry& g,
                                      const AlignmentOptions& options) {
-  checkInputs(absSD, nonBackground, masks);
-  CV_Assert(labels.type() == CV_32S && labels.size() == absSD.size() && blobCount >= 0);
-  // Bounding boxes first, so each blob's work stays inside its neighbourhood.
+  CV_Assert(sd.type() == CV_32F && labels.type() == CV_32S && labels.size() == sd.size() &&
+            sd.size() == g.region.size() && blobCount >= 0);
   std::vector<cv::Rect> boxes(static_cast<size_t>(blobCount));
   std::vector<bool> seen(size_t(blobCount), false);
   for (int j = 0; j < labels.rows; ++j) {
@@ -268,56 +317,68 @@ std::vector<Alignment> classifyBlobs(const cv::Mat& absSD, const cv::Mat& labels
       const int32_t k = l[i] - 1;
       if (k < 0 || k >= blobCount) continue;
       const cv::Rect pixel(i, j, 1, 1);
-      boxes[k] = seen[k] ? (boxes[k] | pixel) : pixel;
-      seen[k] = true;
+      boxes[size_t(k)] = seen[size_t(k)] ? (boxes[size_t(k)] | pixel) : pixel;
+      seen[size_t(k)] = true;
     }
   }
-  const cv::Rect all(0, 0, absSD.cols, absSD.rows);
+  const cv::Rect all(0, 0, sd.cols, sd.rows);
   std::vector<Alignment> result(static_cast<size_t>(blobCount));
   for (int k = 0; k < blobCount; ++k) {
-    if (!seen[k]) continue;  // an empty label (a dropped speck): label none
-    const cv::Rect& box = boxes[k];
-    // Far enough around the blob to hold all of its spread.
-    const int m = options.windowPx / 2 + 1;
-    const cv::Rect near = cv::Rect(box.x - m, box.y - m, box.width + 2 * m, box.height + 2 * m) & all;
-    const cv::Mat blob = labels(near) == (k + 1);
-    cv::Mat weights = cv::Mat::zeros(near.size(), CV_32F);
-    absSD(near).copyTo(weights, blob);
-    // The blob's own pixels count even where they are background.
-    const cv::Mat spread = spreadLocally(weights, masks.region(near) | blob, options.windowPx);
-    const Ratio grid = maskRatio(weights, spread, masks.grid(near), masks.gridCoverage(near));
-    const Ratio background = maskRatio(weights, spread, masks.background(near), masks.backgroundCoverage(near));
-    const Ratio tf = maskRatio(weights, spread, masks.tf(near), masks.tfCoverage(near));
-    const Ratio interior = maskRatio(weights, spread, masks.gridInterior(near), masks.gridInteriorCoverage(near));
-    // A blob's view score is its own shape: the blob is the support.
-    Profiles profile(absSD.cols, absSD.rows);
-    for (int j = box.y; j < box.y + box.height; ++j) {
-      const float* w = absSD.ptr<float>(j);
-      const int32_t* l = labels.ptr<int32_t>(j);
-      for (int i = box.x; i < box.x + box.width; ++i)
-        if (l[i] == k + 1) profile.add(i, j, std::max(double(w[i]), 1e-30));
-    }
+    if (!seen[size_t(k)]) continue;  // an empty label (a dropped speck): label none
+    // The blob and what its line reads reach around it.
+    constexpr int kMargin = 8;
+    const cv::Rect& b = boxes[size_t(k)];
+    const cv::Rect box = cv::Rect(b.x - kMargin, b.y - kMargin, b.width + 2 * kMargin, b.height + 2 * kMargin) & all;
+    const cv::Mat blob = labels(box) == (k + 1);
+    const cv::Mat blobSD = sd(box).clone(), region = g.region(box);
+    const std::vector<cv::Mat> one{blobSD};
     Alignment& a = result[size_t(k)];
-    a.scores = {grid.score, profile.anisotropy(), background.score, tf.score, interior.score};
-    a.coverage = {grid.coverage, background.coverage, tf.coverage, interior.coverage};
-    a.concentration = {grid.concentration, background.concentration, tf.concentration, interior.concentration};
-    a.label = decide(a, options);
+    a.gridLines = lineEvidence(one, region, blob, linesNear(g.edges, g.edgeIndex, box), options.lines)[0];
+    a.tfLines = lineEvidence(one, region, blob, linesNear(g.isoContours, g.isoIndex, box), options.lines)[0];
+    if (!g.checkerboard.empty())
+      a.checkerboardLines =
+          lineEvidence(one, region, blob, linesNear(g.checkerboard, g.checkerboardIndex, box), options.lines)[0];
+    const cv::Mat absSD = cv::abs(blobSD);
+    const double total = sumOver(absSD, blob);
+    a.grid = lineClass(AlignmentLabel::Grid, a.gridLines, lineShare(a.gridLines, total));
+    a.tf = lineClass(AlignmentLabel::Tf, a.tfLines, lineShare(a.tfLines, total));
+    // A blob's rows and columns against those around it: the blob's box and
+    // 24 px more each way (a row that is the blob stands out of them).
+    constexpr int kAround = 24;
+    const cv::Rect around = cv::Rect(b.x - kAround, b.y - kAround, b.width + 2 * kAround, b.height + 2 * kAround) & all;
+    const Frame aroundFrame = frame(g, around);
+    a.rowsColumns = rowColumnEvidence(sd(around), aroundFrame.region, aroundFrame.region, aroundFrame.edgeRows,
+                                      aroundFrame.edgeColumns);
+    // Shifted to the blob's box, whose rows and columns the share counts.
+    for (int& r : a.rowsColumns.rows) r += around.y - box.y;
+    for (int& c : a.rowsColumns.columns) c += around.x - box.x;
+    std::erase_if(a.rowsColumns.rows, [&](int r) { return r < 0 || r >= box.height; });
+    std::erase_if(a.rowsColumns.columns, [&](int c) { return c < 0 || c >= box.width; });
+    otherClasses(a, blobSD, blob, frame(g, box), g.perspective, total, options);
   }
   return result;
 }
 
 nlohmann::json toJson(const Alignment& a) {
+  nlohmann::json classes = nlohmann::json::array();
+  for (const ClassEvidence& c : a.classes)
+    classes.push_back({{"label", toString(c.label)}, {"confidence", c.confidence}, {"share", c.share}});
+  nlohmann::json rows = a.rowsColumns.rows, columns = a.rowsColumns.columns;
+  const nlohmann::json view = {
+      {"rows_columns", {{"z", a.rowsColumns.z}, {"rows", rows}, {"columns", columns}}},
+      {"depth_shells",
+       {{"z", a.depthShells.z}, {"field", a.depthShells.field}, {"step", a.depthShells.stepWorld}, {"period_px", a.depthShells.periodPx},
+        {"amplitude", a.depthShells.amplitude}}}};
+  const nlohmann::json background = {{"rim", {{"z", a.rim.z}, {"contrast", a.rim.contrast}}},
+                                     {"checkerboard", linesJson(a.checkerboardLines)}};
   return {{"label", toString(a.label)},
-          {"scores", {{"grid", a.scores.grid}, {"view", a.scores.view}, {"background", a.scores.background},
-                      {"tf", a.scores.tf}, {"grid_interior", a.scores.gridInterior}}},
-          {"coverage", {{"grid", a.coverage.grid}, {"background", a.coverage.background}, {"tf", a.coverage.tf},
-                        {"grid_interior", a.coverage.gridInterior}}},
-          {"concentration",
-           {{"grid", a.concentration.grid}, {"background", a.concentration.background}, {"tf", a.concentration.tf},
-            {"grid_interior", a.concentration.gridInterior}}},
-          {"ratios", {{"grid_value", a.ratios.gridValue}, {"grid_kink", a.ratios.gridKink},
-                      {"tf_value", a.ratios.tfValue}, {"tf_kink", a.ratios.tfKink}}},
-          {"relative_rms", a.relativeRms}};
+          {"classes", classes},
+          {"relative_rms", std::isfinite(a.relativeRms) ? nlohmann::json(a.relativeRms) : nlohmann::json()},
+          {"evidence",
+           {{"grid", classJson(a.grid, linesJson(a.gridLines))},
+            {"tf", classJson(a.tf, linesJson(a.tfLines))},
+            {"view", classJson(a.view, view)},
+            {"background", classJson(a.background, background)}}}};
 }
 
 }  // namespace vkvr::harness

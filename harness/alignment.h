@@ -1,21 +1,21 @@
 // Alignment of structured difference (Williams & Uselton 1996, Section 4C):
 // structured objects "can be classified as to alignment: as grid or cell
 // aligned, view aligned, background aligned, or unaligned"; vkvr adds
-// tf-aligned (iso-contours at transfer-function breakpoints) and none (no
-// structured difference to speak of). docs/alignment.md explains each score.
-//
-// Scores are ratios that are about 1 when |SD| is spread without regard to the
-// feature and clearly above 1 when it concentrates on it:
-//   grid, background, tf: (sum of |SD| on the feature mask) / (the same
-//         when |SD| is first spread evenly over the non-background pixels of
-//         a window around each pixel). Measured locally, so that a blob where
-//         the mesh is dense is not mistaken for one on its edges, and exactly
-//         1 for |SD| constant over the volume;
-//   view: anisotropy of |SD| towards image rows and columns (effective number
-//         of lines it occupies at oblique angles over that at 0 and 90 degrees).
-// grid and tf are also scored on |Laplacian SD| (where SD bends or steps), and
-// each mask's concentration (the share of the possible excess found on it)
-// decides where the mesh is too dense at this resolution for the ratio.
+// tf-aligned (on the iso-contours at transfer-function breakpoints) and none
+// (no structured difference to speak of). Several classes can be present in
+// one image; each is tested on its own, against what the same SD shows where
+// the class's geometry is not (docs/alignment.md):
+//   grid: SD kinks or steps across the projected tet edges, on them rather
+//         than beside them (line_evidence.h);
+//   tf: the same across the projected breakpoint iso-contours;
+//   view: single or periodic image rows or columns stand out, or SD
+//         oscillates with the depth of the volume's boundary (view_evidence.h);
+//   background: |SD| is larger in a rim along the silhouette than just inside
+//         it, or SD kinks or steps across the checkerboard's square edges.
+// Each test gives a z (a standard normal deviate of its p-value, corrected for
+// its sub-tests), a confidence 1 - p and the share of |SD| it explains; a
+// class is present when z >= 5 (p <= 2.9e-7) and it explains some of |SD|.
+// The summary label is the present class with the largest share.
 #pragma once
 
 #include <string>
@@ -24,114 +24,106 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
+#include "boundary_depth.h"
 #include "camera/camera.h"
+#include "line_evidence.h"
 #include "mesh/tet_mesh.h"
 #include "spec/spec.h"
+#include "view_evidence.h"
 
 namespace vkvr::harness {
 
 enum class AlignmentLabel { Grid, View, Background, Tf, Unaligned, None };
 const char* toString(AlignmentLabel label);
 
-// gridInterior: the grid score on the projected edges off the background
-// mask (the silhouette is made of mesh edges too), which tells a difference
-// that follows the mesh inside the volume from one on the silhouette alone.
-struct AlignmentScores {
-  double grid = 0.0, view = 0.0, background = 0.0, tf = 0.0, gridInterior = 0.0;
-};
-
-// The grid and tf ratios computed on |SD| itself (a difference lying on the
-// feature: lines, bands) and on |Laplacian SD| (a difference that is smooth
-// between the feature's lines and bends or steps on them: the pieces of a
-// projected-triangle interpolation, a missorted cell's patch). scores.grid and
-// scores.tf are the larger of the two.
-struct AlignmentRatios {
-  double gridValue = 0.0, gridKink = 0.0, tfValue = 0.0, tfKink = 0.0;
-};
-
-// The mask's local coverage c averaged with weight |SD|: the share of the
-// difference's surroundings that the mask covers. A ratio score cannot exceed
-// 1/coverage, so a mask covering most of it (a dense mesh) leaves the score
-// uninformative.
-struct AlignmentCoverage {
-  double grid = 0.0, background = 0.0, tf = 0.0, gridInterior = 0.0;
-};
-
-// How much of the excess over an even spread that the mask leaves room for is
-// found on it: (on - expected) / (total - expected), 0 for |SD| that ignores
-// the mask, 1 for |SD| wholly on it, at any coverage.
-using AlignmentConcentration = AlignmentCoverage;
-
-struct Alignment {
-  AlignmentLabel label = AlignmentLabel::None;
-  AlignmentScores scores;
-  AlignmentCoverage coverage;
-  AlignmentConcentration concentration;
-  AlignmentRatios ratios;  // image level only
-  // RMS(SD) / RMS(B) over non-background pixels (image level only).
-  double relativeRms = 0.0;
-};
-
 struct AlignmentOptions {
-  // "Clearly exceeds 1": see docs/alignment.md for the scores of the
-  // constructed cases (alignment_test) that this separates.
-  double ratioThreshold = 1.5;
-  // A thin line within about 7 degrees of a row or column, 8 pixels or longer,
-  // scores above 2; round blobs score about 1, ellipses of aspect 3 about 1.3.
-  double viewThreshold = 2.0;
-  // Coverage above this leaves a ratio at most 2: too little room to tell.
-  double maxCoverage = 0.5;
-  // Where the ratio has too little room (a mesh dense at this resolution),
-  // the concentration still tells: most of the possible excess on the mask.
-  // In the real renders of docs/alignment.md differences with no cause on a
-  // mask reach 0.59 on it, those with one 0.83 and more.
-  double concentrationThreshold = 0.7;
-  // Above this the excess is too small to measure (0 / 0): the real renders
-  // scatter from -2 to 1 at coverage 0.97 and more, and separate at 0.85.
-  double maxConcentrationCoverage = 0.9;
+  // A class is present at z >= this: p <= 2.9e-7 for a calibrated z. The
+  // calibration (alignment_test: lines moved over real renders' SD, noise,
+  // smooth blobs) puts the tests' z under "not aligned" at mean <= 0.7, spread
+  // <= 1.8, so 5 keeps chance out with a margin (docs/alignment.md).
+  double zThreshold = 5.0;
+  // ... and explains at least this share of |SD|.
+  double minShare = 0.005;
   // No structured difference to speak of: RMS(SD) / RMS(B) over
   // non-background pixels below this (docs/alignment.md: the real renders'
   // all-exact floating-point differences against the smallest real
   // approximation errors).
   double noneRelativeRms = 1e-5;
-  int lineRadiusPx = 1;  // "within about a pixel" of an edge
-  int windowPx = 31;     // the neighbourhood of the local coverage c
+  LineEvidenceOptions lines;
 };
 
-// The feature masks of one benchmark (dilated to lineRadiusPx, CV_8U) and
-// their local coverages (CV_32F), made once per spec and non-background mask
-// and used for every channel and blob.
-struct AlignmentMasks {
-  cv::Mat grid;          // projected tet edges
-  cv::Mat background;    // silhouette of the non-background mask, checkerboard edges
-  cv::Mat tf;            // breakpoint iso-contours
-  cv::Mat gridInterior;  // grid off background
-  cv::Mat gridCoverage, backgroundCoverage, tfCoverage, gridInteriorCoverage;  // local coverage c
-  cv::Mat region;  // non-background
-  cv::Mat edgeLines, isoLines;  // undilated, for the report's overlay
+// Segments by the 32 x 32 px cells their bounding boxes meet, so that a blob's
+// tests read only the lines near it.
+struct SegmentIndex {
+  static constexpr int kCellPx = 32;
+  int cols = 0, rows = 0;
+  std::vector<std::vector<uint32_t>> cells;
 };
 
-AlignmentMasks alignmentMasks(const Spec& spec, const std::vector<Volume>& volumes,
-                              const cv::Mat& nonBackground, const AlignmentOptions& options = {});
+// The benchmark's geometry in image space, made once per comparison and used
+// for every channel and blob.
+struct AlignmentGeometry {
+  ImageSegments edges;         // projected tet edges
+  cv::Mat edgeLines;           // the same drawn (drawSegments)
+  ImageSegments isoContours;   // projected breakpoint iso-contours
+  ImageSegments checkerboard;  // the checkerboard's square edges (none for a solid background)
+  cv::Mat squares;             // CV_8U, 255 on the checkerboard's odd squares (empty for a solid background)
+  BoundaryDepth depth;         // where the rays enter and leave the volumes
+  bool perspective = false;
+  cv::Mat region;       // non-background (CV_8U, 255)
+  cv::Mat silhouette;   // region pixels with a 4-neighbour outside it
+  cv::Mat rimDistance;  // CV_32F, distance to the nearest non-region pixel (1 on the silhouette)
+  // Rows and columns along which projected edges run (within half a degree
+  // and half a pixel, over a quarter of the line's non-background pixels),
+  // and three either side: structure on them is the grid's, which the view
+  // test leaves out.
+  std::vector<bool> edgeRows, edgeColumns;
+  SegmentIndex edgeIndex, isoIndex, checkerboardIndex;
+};
 
-// The whole structured-difference image of one channel: structured = SD
-// (signed, CV_32F), nonBackground CV_8U (non-zero = counts), benchmarkRms the
-// RMS of the benchmark channel B over non-background pixels (the signal the
-// none floor is relative to).
-Alignment classifyAlignment(const cv::Mat& structured, const cv::Mat& nonBackground, const AlignmentMasks& masks,
-                            double benchmarkRms, const AlignmentOptions& options = {});
+AlignmentGeometry alignmentGeometry(const Spec& spec, const std::vector<Volume>& volumes, const cv::Mat& nonBackground);
+
+// One class's verdict.
+struct ClassEvidence {
+  AlignmentLabel label = AlignmentLabel::None;
+  double z = 0.0, confidence = 0.0, share = 0.0;
+  bool present = false;
+};
+
+// |SD| in a rim along the silhouette (distance 1-2 px) against just inside
+// it (4-7 px): per 16 px tile x = rim sum - rim pixels * inner mean, z = sum x
+// / sqrt(sum x^2), contrast = rim mean / inner mean - 1.
+struct RimEvidence {
+  double z = 0.0, contrast = 0.0, excess = 0.0;  // excess: sum x (|SD| units)
+};
+
+struct Alignment {
+  AlignmentLabel label = AlignmentLabel::None;
+  std::vector<ClassEvidence> classes;         // the present ones, largest share first
+  ClassEvidence grid, tf, view, background;   // every class
+  LineEvidence gridLines, tfLines, checkerboardLines;
+  RowColumnEvidence rowsColumns;
+  DepthShellEvidence depthShells;
+  RimEvidence rim;
+  // RMS(SD) / RMS(B) over non-background pixels (image level only).
+  double relativeRms = 0.0;
+};
+
+// Every channel's SD (CV_32F, non-background pixels counted, 0 elsewhere) at
+// once; benchmarkRms[c] is the RMS of channel c of the benchmark over
+// non-background pixels (the signal the none floor is relative to).
+std::vector<Alignment> classifyAlignment(const std::vector<cv::Mat>& sd, const AlignmentGeometry& geometry,
+                                         const std::vector<double>& benchmarkRms, const AlignmentOptions& options = {});
 
 // One label per blob of a cv::connectedComponentsWithStats label image
-// (CV_32S, 0 = no blob): result[k] for blob label k + 1, scored on the blob's
-// pixels alone (its view score is the blob's own shape).
-std::vector<Alignment> classifyBlobs(const cv::Mat& absStructured, const cv::Mat& labels, int blobCount,
-                                     const cv::Mat& nonBackground, const AlignmentMasks& masks,
-                                     const AlignmentOptions& options = {});
+// (CV_32S, 0 = no blob): result[k] for blob label k + 1, every test
+// restricted to the blob's pixels (lines count where they cross the blob; the
+// depths are the blob's own), but rows and columns, which are compared with
+// those around them in the blob's box and 24 px beyond.
+std::vector<Alignment> classifyBlobs(const cv::Mat& sd, const cv::Mat& labels, int blobCount,
+                                     const AlignmentGeometry& geometry, const AlignmentOptions& options = {});
 
-// {"label": ..., "scores": {"grid", "view", "background", "tf", "grid_interior"},
-//  "coverage" and "concentration": {"grid", "background", "tf",
-//  "grid_interior"}, "ratios": {"grid_value",
-//  "grid_kink", "tf_value", "tf_kink"}, "relative_rms"}: the value of
-// structured.alignment.
+// The value of structured.alignment (docs/alignment.md, "JSON").
 nlohmann::json toJson(const Alignment& alignment);
+
 }  // namespace vkvr::harness

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include <opencv2/imgproc.hpp>
@@ -37,6 +38,38 @@ cv::Mat listedLabels(const cv::Mat& sd, const cv::Mat& mask, const BlobLevel& le
   return labels;
 }
 
+void drawPieces(cv::Mat& mask, const ImageSegments& pieces) { mask |= drawSegments(pieces, mask.cols, mask.rows); }
+
+// Where the fitted depth modulation's phase passes a whole turn: its crests.
+cv::Mat depthCrests(const DepthShellEvidence& e, const BoundaryDepth& depth, const cv::Mat& region) {
+  cv::Mat crests = cv::Mat::zeros(region.size(), CV_8U);
+  const cv::Mat& d = e.field == "entry_depth"  ? depth.entryDepth
+                     : e.field == "exit_depth" ? depth.exitDepth
+                     : e.field == "entry_distance" ? depth.entryDistance
+                                                   : depth.exitDistance;
+  const auto turn = [&](int j, int i) {
+    return std::floor((2.0 * M_PI * d.at<float>(j, i) / e.stepWorld + e.phase) / (2.0 * M_PI));
+  };
+  for (int j = 0; j + 1 < region.rows; ++j)
+    for (int i = 0; i + 1 < region.cols; ++i)
+      if (region.at<uint8_t>(j, i) && std::isfinite(d.at<float>(j, i)) && std::isfinite(d.at<float>(j, i + 1)) &&
+          std::isfinite(d.at<float>(j + 1, i)) && (turn(j, i) != turn(j, i + 1) || turn(j, i) != turn(j + 1, i)))
+        crests.at<uint8_t>(j, i) = 255;
+  return crests;
+}
+
+std::string percent(double share) {
+  char s[32];
+  std::snprintf(s, sizeof s, "%.0f%%", 100.0 * share);
+  return s;
+}
+
+std::string zText(const ClassEvidence& c) {
+  char s[64];
+  std::snprintf(s, sizeof s, "z %.1f", c.z);
+  return s;
+}
+
 }  // namespace
 
 ComparisonAlignment alignComparison(const Comparison& c, const Spec& benchmarkSpec, const std::vector<Volume>& volumes,
@@ -47,22 +80,31 @@ ComparisonAlignment alignComparison(const Comparison& c, const Spec& benchmarkSp
   spec.image.width = c.size.width;
   spec.image.height = c.size.height;
   ComparisonAlignment a;
-  a.masks = alignmentMasks(spec, volumes, c.mask, options);
+  a.geometry = alignmentGeometry(spec, volumes, c.mask);
   const Camera camera(spec.view, spec.image);
-  for (size_t k = 0; k < c.channels.size(); ++k) {
-    const ChannelAnalysis& ch = c.channels[k];
-    const cv::Mat absSD = cv::abs(ch.SD);
+  std::vector<cv::Mat> sd;
+  std::vector<double> benchmarkRms;
+  for (const ChannelAnalysis& ch : c.channels) {
+    sd.push_back(ch.SD);
     // The none floor is relative to the benchmark's signal over the volume.
-    const double benchmarkRms =
-        cv::norm(ch.b, cv::NORM_L2, c.mask) / std::sqrt(std::max(1.0, double(cv::countNonZero(c.mask))));
-    a.channels[k] = classifyAlignment(ch.SD, c.mask, a.masks, benchmarkRms, options);
-    for (const BlobLevel& level : ch.blobs) {
-      const cv::Mat labels = listedLabels(ch.SD, c.mask, level);
+    benchmarkRms.push_back(cv::norm(ch.b, cv::NORM_L2, c.mask) /
+                           std::sqrt(std::max(1.0, double(cv::countNonZero(c.mask)))));
+  }
+  const std::vector<Alignment> channels = classifyAlignment(sd, a.geometry, benchmarkRms, options);
+  std::vector<BlobLabels> labelImages;
+  for (size_t k = 0; k < c.channels.size(); ++k) {
+    a.channels[k] = channels[k];
+    for (const BlobLevel& level : c.channels[k].blobs) {
+      const cv::Mat labels = listedLabels(c.channels[k].SD, c.mask, level);
       const int listed = int(level.regions.size());
-      a.blobs[k].push_back(classifyBlobs(absSD, labels, listed, c.mask, a.masks, options));
-      a.cells[k].push_back(attributeCells(camera, volumes, labels, listed));
+      a.blobs[k].push_back(classifyBlobs(c.channels[k].SD, labels, listed, a.geometry, options));
+      labelImages.push_back({labels, listed});
     }
   }
+  const auto cells = attributeCells(camera, volumes, labelImages);
+  size_t next = 0;
+  for (size_t k = 0; k < c.channels.size(); ++k)
+    for (size_t l = 0; l < c.channels[k].blobs.size(); ++l) a.cells[k].push_back(cells[next++]);
   return a;
 }
 
@@ -91,10 +133,68 @@ std::vector<BlobCells> combinedBlobCells(const ComparisonAlignment& a, const Com
   return out;
 }
 
-std::array<cv::Mat, 4> alignmentOverlays(const ComparisonAlignment& a, const Comparison& c) {
-  std::array<cv::Mat, 4> out;
-  for (size_t k = 0; k < c.channels.size(); ++k)
-    out[k] = overlayPicture(cv::abs(c.channels[k].SD), a.masks.edgeLines, a.masks.isoLines);
+std::array<std::vector<ReportPicture>, 4> alignmentPictures(const ComparisonAlignment& a, const Comparison& c) {
+  const AlignmentGeometry& g = a.geometry;
+  const cv::Size size = c.size;
+  const cv::Mat& edges = g.edgeLines;
+  const cv::Mat iso = drawSegments(g.isoContours, size.width, size.height);
+  const cv::Mat checker = drawSegments(g.checkerboard, size.width, size.height);
+  const cv::Vec3b green(60, 200, 0), magenta(255, 0, 255), cyan(255, 200, 0), orange(0, 140, 255);
+  std::array<std::vector<ReportPicture>, 4> out;
+  for (size_t k = 0; k < c.channels.size(); ++k) {
+    const Alignment& al = a.channels[k];
+    const cv::Mat& sd = c.channels[k].SD;
+    for (const ClassEvidence& cls : al.classes) {
+      cv::Mat strong = cv::Mat::zeros(size, CV_8U), faint;
+      cv::Vec3b colour;
+      std::string what;
+      switch (cls.label) {
+        case AlignmentLabel::Grid:
+          faint = edges, colour = green, what = "projected tet edges (faint), where SD kinks or steps on them (green)";
+          drawPieces(strong, al.gridLines.plus);
+          break;
+        case AlignmentLabel::Tf:
+          faint = iso, colour = magenta,
+          what = "breakpoint iso-contours (faint), where SD kinks or steps on them (magenta)";
+          drawPieces(strong, al.tfLines.plus);
+          break;
+        case AlignmentLabel::View:
+          faint = cv::Mat::zeros(size, CV_8U), colour = cyan;
+          if (al.rowsColumns.z >= al.depthShells.z) {
+            what = "rows and columns that stand out (cyan)";
+            for (int r : al.rowsColumns.rows) strong.row(r) = 255;
+            for (int col : al.rowsColumns.columns) strong.col(col) = 255;
+            strong &= g.region;
+          } else {
+            char step[64];
+            std::snprintf(step, sizeof step, "%.4g", al.depthShells.stepWorld);
+            what = "crests of SD's oscillation with the " + al.depthShells.field + " (step " + step + ", cyan)";
+            strong = depthCrests(al.depthShells, g.depth, g.region);
+          }
+          break;
+        default:
+          colour = orange;
+          if (al.rim.z >= std::max({al.checkerboardLines.kink.z, al.checkerboardLines.step.z,
+                                    al.checkerboardLines.kink.sparseZ, al.checkerboardLines.step.sparseZ,
+                                    al.checkerboardLines.kink.motionZ, al.checkerboardLines.step.motionZ})) {
+            faint = cv::Mat::zeros(size, CV_8U), what = "the silhouette, where |SD| rims the volume (orange)";
+            strong = g.silhouette.clone();
+          } else {
+            faint = checker, what = "checkerboard square edges (faint), where SD kinks or steps on them (orange)";
+            drawPieces(strong, al.checkerboardLines.plus);
+          }
+      }
+      out[k].push_back({std::string("alignment_") + toString(cls.label),
+                        std::string(toString(cls.label)) + ": " + zText(cls) + ", " + percent(cls.share) +
+                            " of |SD|. SD (grey) with " + what,
+                        overlayPicture(sd, faint, strong, colour)});
+    }
+    if (al.classes.empty())
+      out[k].push_back({"alignment",
+                        std::string("alignment: ") + toString(al.label) +
+                            ". SD (grey) with the projected tet edges and breakpoint iso-contours (faint green)",
+                        overlayPicture(sd, edges | iso, cv::Mat::zeros(size, CV_8U), green)});
+  }
   return out;
 }
 

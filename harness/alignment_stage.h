@@ -13,6 +13,7 @@
 #include "alignment.h"
 #include "analysis.h"
 #include "cell_attribution.h"
+#include "report.h"
 #include "vtu_writer.h"
 
 namespace vkvr::harness {
@@ -21,7 +22,7 @@ namespace vkvr::harness {
 // every listed blob region (of every threshold level) labelled, and the cells
 // under each region. Indices follow the Comparison: [channel][level][region].
 struct ComparisonAlignment {
-  AlignmentMasks masks;
+  AlignmentGeometry geometry;
   std::array<Alignment, 4> channels;
   std::array<std::vector<std::vector<Alignment>>, 4> blobs;
   std::array<std::vector<std::vector<std::vector<CellRef>>>, 4> cells;
@@ -39,7 +40,11 @@ void addAlignmentJson(nlohmann::json& json, const ComparisonAlignment& alignment
 // The combined channel's listed blobs of every level, for --cells-out.
 std::vector<BlobCells> combinedBlobCells(const ComparisonAlignment& alignment, const Comparison& comparison);
 
-// Per channel: |SD| with the projected mesh edges and breakpoint contours.
-std::array<cv::Mat, 4> alignmentOverlays(const ComparisonAlignment& alignment, const Comparison& comparison);
+// Per channel, for the report: SD with each present class's overlay (its
+// geometry faint, where it explains SD in full colour), named by the class;
+// with no class present, one picture of SD with the projected edges and the
+// breakpoint iso-contours.
+std::array<std::vector<ReportPicture>, 4> alignmentPictures(const ComparisonAlignment& alignment,
+                                                            const Comparison& comparison);
 
 }  // namespace vkvr::harness

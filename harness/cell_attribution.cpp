@@ -4,6 +4,8 @@
 #include <array>
 #include <cmath>
 
+#include <opencv2/imgproc.hpp>
+
 #include "mesh_overlay.h"
 
 namespace vkvr::harness {
@@ -44,12 +46,26 @@ bool inside(const std::vector<glm::dvec2>& h, const glm::dvec2& q) {
 
 std::vector<std::vector<CellRef>> attributeCells(const Camera& camera, const std::vector<Volume>& volumes,
                                                  const cv::Mat& labels, int blobCount) {
-  CV_Assert(labels.type() == CV_32S && labels.cols == camera.width() && labels.rows == camera.height());
-  std::vector<std::vector<CellRef>> result(static_cast<size_t>(std::max(blobCount, 0)));
-  // The last tet added to each blob, so a tet covering many pixels of one
-  // blob is listed once without a set per blob.
-  std::vector<CellRef> last(result.size(), CellRef{-1, -1});
+  return attributeCells(camera, volumes, {{labels, blobCount}})[0];
+}
+
+std::vector<std::vector<std::vector<CellRef>>> attributeCells(const Camera& camera, const std::vector<Volume>& volumes,
+                                                              const std::vector<BlobLabels>& images) {
+  std::vector<std::vector<std::vector<CellRef>>> result(images.size());
+  // Per image: labelled pixels summed over rectangles (to pass over tets that
+  // cover none), and the last tet added to each blob (so a tet covering many
+  // pixels of one blob is listed once without a set per blob).
+  std::vector<cv::Mat> labelled(images.size());
+  std::vector<std::vector<CellRef>> last(images.size());
+  for (size_t m = 0; m < images.size(); ++m) {
+    const cv::Mat& labels = images[m].labels;
+    CV_Assert(labels.type() == CV_32S && labels.cols == camera.width() && labels.rows == camera.height());
+    result[m].resize(static_cast<size_t>(std::max(images[m].blobCount, 0)));
+    last[m].assign(result[m].size(), CellRef{-1, -1});
+    cv::integral(labels > 0, labelled[m], CV_32S);
+  }
   const double near = camera.view().near, far = camera.view().far;
+  const int width = camera.width(), height = camera.height();
   for (size_t v = 0; v < volumes.size(); ++v) {
     const TetMesh& mesh = volumes[v].mesh;
     for (size_t t = 0; t < mesh.tets.size(); ++t) {
@@ -64,21 +80,30 @@ std::vector<std::vector<CellRef>> attributeCells(const Camera& camera, const std
       const std::vector<glm::dvec2> h = hull(p);
       double x0 = h[0].x, x1 = h[0].x, y0 = h[0].y, y1 = h[0].y;
       for (const auto& q : h) x0 = std::min(x0, q.x), x1 = std::max(x1, q.x), y0 = std::min(y0, q.y), y1 = std::max(y1, q.y);
-      const int i0 = std::max(0, int(std::ceil(x0))), i1 = std::min(labels.cols - 1, int(std::floor(x1)));
-      const int j0 = std::max(0, int(std::ceil(y0))), j1 = std::min(labels.rows - 1, int(std::floor(y1)));
+      const int i0 = std::max(0, int(std::ceil(x0))), i1 = std::min(width - 1, int(std::floor(x1)));
+      const int j0 = std::max(0, int(std::ceil(y0))), j1 = std::min(height - 1, int(std::floor(y1)));
+      if (i0 > i1 || j0 > j1) continue;
       const CellRef cell{int32_t(v), int32_t(t)};
-      for (int j = j0; j <= j1; ++j) {
-        const int32_t* l = labels.ptr<int32_t>(j);
-        for (int i = i0; i <= i1; ++i) {
-          const int32_t k = l[i] - 1;
-          if (k < 0 || k >= blobCount || last[k] == cell || !inside(h, {i, j})) continue;
-          result[k].push_back(cell);
-          last[k] = cell;
+      for (size_t m = 0; m < images.size(); ++m) {
+        const cv::Mat& sums = labelled[m];
+        if (sums.at<int32_t>(j1 + 1, i1 + 1) - sums.at<int32_t>(j0, i1 + 1) - sums.at<int32_t>(j1 + 1, i0) +
+                sums.at<int32_t>(j0, i0) == 0)
+          continue;
+        const int blobCount = images[m].blobCount;
+        for (int j = j0; j <= j1; ++j) {
+          const int32_t* l = images[m].labels.ptr<int32_t>(j);
+          for (int i = i0; i <= i1; ++i) {
+            const int32_t k = l[i] - 1;
+            if (k < 0 || k >= blobCount || last[m][size_t(k)] == cell || !inside(h, {i, j})) continue;
+            result[m][size_t(k)].push_back(cell);
+            last[m][size_t(k)] = cell;
+          }
         }
       }
     }
   }
-  for (auto& cells : result) std::sort(cells.begin(), cells.end());
+  for (auto& image : result)
+    for (auto& cells : image) std::sort(cells.begin(), cells.end());
   return result;
 }
 

@@ -30,6 +30,15 @@ struct CellRef {
 std::vector<std::vector<CellRef>> attributeCells(const Camera& camera, const std::vector<Volume>& volumes,
                                                  const cv::Mat& labels, int blobCount);
 
+// The same for several label images at once (each tet projected once):
+// result[i] for images[i].
+struct BlobLabels {
+  cv::Mat labels;
+  int blobCount = 0;
+};
+std::vector<std::vector<std::vector<CellRef>>> attributeCells(const Camera& camera, const std::vector<Volume>& volumes,
+                                                              const std::vector<BlobLabels>& images);
+
 // {"count": n, "ids": [...]}: ids number the tets of all grids in order (grid
 // 0's tets first, then grid 1's, ...), so one integer names one cell. At most
 // maxIds are listed (the smallest), with "ids_truncated": true when more

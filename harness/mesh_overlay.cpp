@@ -37,9 +37,12 @@ bool clip2d(glm::dvec2& a, glm::dvec2& b, const glm::dvec2& lo, const glm::dvec2
   return true;
 }
 
-// Draws the world-space segment p-q, clipped to depth [near, far] first so
-// that perspective never projects points behind the eye.
-void drawWorldSegment(cv::Mat& mask, const Camera& camera, glm::dvec3 p, glm::dvec3 q) {
+// The world-space segment p-q projected to stored-pixel coordinates, clipped
+// to depth [near, far] first (so that perspective never projects points
+// behind the eye) and then to a margin around the image; false when nothing
+// is left. Oriented canonically, so that a segment given from either end (an
+// edge of two faces, say) comes out the same.
+bool projectWorldSegment(const Camera& camera, glm::dvec3 p, glm::dvec3 q, ImageSegment& out) {
   const double near = camera.view().near, far = camera.view().far;
   double dp = camera.depth(p), dq = camera.depth(q);
   auto clipDepth = [&](double limit, bool keepAbove) {
@@ -54,19 +57,19 @@ void drawWorldSegment(cv::Mat& mask, const Camera& camera, glm::dvec3 p, glm::dv
     }
     return true;
   };
-  if (!clipDepth(near, true) || !clipDepth(far, false)) return;
+  if (!clipDepth(near, true) || !clipDepth(far, false)) return false;
   glm::dvec2 a = storedPixel(camera, camera.project(p));
   glm::dvec2 b = storedPixel(camera, camera.project(q));
-  if (!clip2d(a, b, {-2.0, -2.0}, {mask.cols + 1.0, mask.rows + 1.0})) return;
-  // One direction per segment, so a segment drawn from either end (an edge of
-  // two faces, say) covers the same pixels.
+  if (!clip2d(a, b, {-2.0, -2.0}, {camera.width() + 1.0, camera.height() + 1.0})) return false;
   if (b.x < a.x || (b.x == a.x && b.y < a.y)) std::swap(a, b);
-  cv::line(mask, cv::Point(int(std::lround(a.x * kScale)), int(std::lround(a.y * kScale))),
-           cv::Point(int(std::lround(b.x * kScale)), int(std::lround(b.y * kScale))), cv::Scalar(255), 1,
-           cv::LINE_8, kShift);
+  out = {a, b};
+  return true;
 }
 
-cv::Mat blankMask(const Camera& camera) { return cv::Mat::zeros(camera.height(), camera.width(), CV_8U); }
+void addWorldSegment(ImageSegments& segments, const Camera& camera, const glm::dvec3& p, const glm::dvec3& q) {
+  ImageSegment s;
+  if (projectWorldSegment(camera, p, q, s)) segments.push_back(s);
+}
 
 }  // namespace
 
@@ -76,20 +79,25 @@ glm::dvec2 storedPixel(const Camera& camera, const glm::dvec3& projected) {
   return {projected.x - o, row - o};
 }
 
-cv::Mat projectedEdgeLines(const Camera& camera, const std::vector<Volume>& volumes) {
+ImageSegments projectedEdgeSegments(const Camera& camera, const std::vector<Volume>& volumes) {
   static constexpr int kEdges[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
-  cv::Mat mask = blankMask(camera);
+  ImageSegments segments;
   for (const Volume& volume : volumes) {
-    // Each edge once: shared edges are listed by every tet around them.
-    std::vector<std::pair<int32_t, int32_t>> edges;
+    // Each edge once: shared edges are listed by every tet around them. One
+    // 64-bit key per edge (smaller vertex first) sorts much faster than pairs.
+    std::vector<uint64_t> edges;
     edges.reserve(volume.mesh.tets.size() * 6);
     for (const auto& tet : volume.mesh.tets)
-      for (const auto& e : kEdges) edges.emplace_back(std::minmax(tet[e[0]], tet[e[1]]));
+      for (const auto& e : kEdges) {
+        const auto [a, b] = std::minmax(tet[e[0]], tet[e[1]]);
+        edges.push_back(uint64_t(uint32_t(a)) << 32 | uint32_t(b));
+      }
     std::sort(edges.begin(), edges.end());
     edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-    for (const auto& [a, b] : edges) drawWorldSegment(mask, camera, volume.mesh.points[a], volume.mesh.points[b]);
+    for (const uint64_t e : edges)
+      addWorldSegment(segments, camera, volume.mesh.points[size_t(e >> 32)], volume.mesh.points[size_t(e & 0xffffffffu)]);
   }
-  return mask;
+  return segments;
 }
 
 std::vector<double> transferBreakpoints(const TransferFunctionSpec& tf) {
@@ -100,38 +108,66 @@ std::vector<double> transferBreakpoints(const TransferFunctionSpec& tf) {
   return s;
 }
 
-cv::Mat isoContourLines(const Camera& camera, const std::vector<Volume>& volumes,
-                        const std::vector<double>& breakpoints) {
-  cv::Mat mask = blankMask(camera);
+namespace {
+
+// The iso-polygon of s = c in one tet of vertex data: its corners on the tet's
+// edges, listed per face (face k: the vertices other than k), and whether the
+// tet crosses c at all. Symbolic perturbation: s >= c counts as above, so a
+// vertex exactly at c never yields a degenerate crossing.
+struct IsoPolygon {
+  bool crosses = false;
+  std::array<std::array<glm::dvec3, 2>, 4> faceEdge;  // the polygon's edge on face k
+  std::array<bool, 4> onFace{};                         // face k is crossed
+};
+
+IsoPolygon isoPolygon(const Volume& volume, const std::array<int32_t, 4>& tet, double c) {
+  IsoPolygon poly;
+  std::array<bool, 4> above;
+  int nAbove = 0;
+  for (int k = 0; k < 4; ++k) nAbove += (above[k] = volume.scalar[tet[k]] >= c);
+  if (nAbove == 0 || nAbove == 4) return poly;
+  poly.crosses = true;
+  const auto& points = volume.mesh.points;
+  for (int k = 0; k < 4; ++k) {
+    int n = 0;
+    for (int a = 0; a < 4; ++a)
+      for (int b = a + 1; b < 4; ++b) {
+        if (a == k || b == k || above[a] == above[b]) continue;
+        const double sa = volume.scalar[tet[a]], sb = volume.scalar[tet[b]];
+        const double t = (c - sa) / (sb - sa);
+        poly.faceEdge[k][n++] = points[tet[a]] + t * (points[tet[b]] - points[tet[a]]);
+      }
+    poly.onFace[k] = n == 2;
+  }
+  return poly;
+}
+
+const TetTopology& topologyOf(const Volume& volume, TetTopology& built) {
+  if (volume.topology.neighbor.size() == volume.mesh.tets.size()) return volume.topology;
+  built = buildTopology(volume.mesh);
+  return built;
+}
+
+}  // namespace
+
+ImageSegments isoContourSegments(const Camera& camera, const std::vector<Volume>& volumes,
+                                 const std::vector<double>& breakpoints) {
+  ImageSegments segments;
   for (const Volume& volume : volumes) {
     const auto& points = volume.mesh.points;
     const auto& tets = volume.mesh.tets;
+    TetTopology built;
+    const TetTopology& topology = topologyOf(volume, built);
     if (volume.location == FieldLocation::Vertex) {
-      for (const auto& tet : tets) {
+      for (size_t t = 0; t < tets.size(); ++t)
         for (double c : breakpoints) {
-          // Symbolic perturbation: s >= c counts as above, so a vertex exactly
-          // at c never yields a degenerate crossing.
-          std::array<bool, 4> above;
-          int nAbove = 0;
-          for (int k = 0; k < 4; ++k) nAbove += (above[k] = volume.scalar[tet[k]] >= c);
-          if (nAbove == 0 || nAbove == 4) continue;
-          for (int k = 0; k < 4; ++k) {  // face k: the vertices other than k
-            std::array<glm::dvec3, 2> ends;
-            int n = 0;
-            for (int a = 0; a < 4; ++a)
-              for (int b = a + 1; b < 4; ++b) {
-                if (a == k || b == k || above[a] == above[b]) continue;
-                const double sa = volume.scalar[tet[a]], sb = volume.scalar[tet[b]];
-                const double t = (c - sa) / (sb - sa);
-                ends[n++] = points[tet[a]] + t * (points[tet[b]] - points[tet[a]]);
-              }
-            if (n == 2) drawWorldSegment(mask, camera, ends[0], ends[1]);
-          }
+          const IsoPolygon poly = isoPolygon(volume, tets[t], c);
+          // Each face's piece once: the neighbour across it has the same one.
+          for (int k = 0; poly.crosses && k < 4; ++k)
+            if (poly.onFace[k] && topology.neighbor[t][k] < int32_t(t))
+              addWorldSegment(segments, camera, poly.faceEdge[k][0], poly.faceEdge[k][1]);
         }
-      }
     } else {
-      const TetTopology topology =
-          volume.topology.neighbor.size() == tets.size() ? volume.topology : buildTopology(volume.mesh);
       for (size_t t = 0; t < tets.size(); ++t)
         for (int k = 0; k < 4; ++k) {
           const int32_t n = topology.neighbor[t][k];
@@ -141,10 +177,19 @@ cv::Mat isoContourLines(const Camera& camera, const std::vector<Volume>& volumes
                                              [&](double c) { return (s0 >= c) != (s1 >= c); });
           if (!straddles) continue;
           const auto face = tetFace(tets[t], k);
-          for (int e = 0; e < 3; ++e) drawWorldSegment(mask, camera, points[face[e]], points[face[(e + 1) % 3]]);
+          for (int e = 0; e < 3; ++e) addWorldSegment(segments, camera, points[face[e]], points[face[(e + 1) % 3]]);
         }
     }
   }
+  return segments;
+}
+
+cv::Mat drawSegments(const ImageSegments& segments, int width, int height) {
+  cv::Mat mask = cv::Mat::zeros(height, width, CV_8U);
+  for (const ImageSegment& s : segments)
+    cv::line(mask, cv::Point(int(std::lround(s.a.x * kScale)), int(std::lround(s.a.y * kScale))),
+             cv::Point(int(std::lround(s.b.x * kScale)), int(std::lround(s.b.y * kScale))), cv::Scalar(255), 1,
+             cv::LINE_8, kShift);
   return mask;
 }
 
@@ -158,48 +203,43 @@ cv::Mat silhouetteLines(const cv::Mat& nonBackground) {
   return inside & ~eroded;
 }
 
-cv::Mat checkerboardEdgeLines(const BackgroundSpec& background, int width, int height) {
-  cv::Mat mask = cv::Mat::zeros(height, width, CV_8U);
-  if (background.type != BackgroundType::Checkerboard) return mask;
+ImageSegments checkerboardEdgeSegments(const BackgroundSpec& background, int width, int height) {
+  ImageSegments out;
+  if (background.type != BackgroundType::Checkerboard) return out;
   const double s = background.square_size;
   // Pixel i is the first of its square when floor(i / s) > floor((i - 1) / s).
-  auto firstOfSquare = [s](int i) { return i > 0 && std::floor(i / s) > std::floor((i - 1) / s); };
-  for (int j = 0; j < height; ++j) {
-    uint8_t* row = mask.ptr<uint8_t>(j);
-    const bool rowEdge = firstOfSquare(j);
-    for (int i = 0; i < width; ++i)
-      if (rowEdge || firstOfSquare(i)) row[i] = 255;
-  }
-  return mask;
-}
-
-cv::Mat dilateLines(const cv::Mat& lines, int radiusPx) {
-  cv::Mat out;
-  cv::dilate(lines, out, cv::getStructuringElement(cv::MORPH_RECT, {2 * radiusPx + 1, 2 * radiusPx + 1}));
+  const auto firstOfSquare = [s](int i) { return i > 0 && std::floor(i / s) > std::floor((i - 1) / s); };
+  for (int i = 1; i < width; ++i)
+    if (firstOfSquare(i)) out.push_back({{i - 0.5, -0.5}, {i - 0.5, height - 0.5}});
+  for (int j = 1; j < height; ++j)
+    if (firstOfSquare(j)) out.push_back({{-0.5, j - 0.5}, {width - 0.5, j - 0.5}});
   return out;
 }
 
-cv::Mat overlayPicture(const cv::Mat& absStructured, const cv::Mat& edgeLines, const cv::Mat& isoLines) {
-  CV_Assert(absStructured.type() == CV_32F);
-  double maxValue = 0.0;
-  cv::minMaxLoc(absStructured, nullptr, &maxValue);
+cv::Mat overlayPicture(const cv::Mat& sd, const cv::Mat& faint, const cv::Mat& strong, const cv::Vec3b& colour) {
+  CV_Assert(sd.type() == CV_32F && faint.type() == CV_8U && strong.type() == CV_8U && faint.size() == sd.size() &&
+            strong.size() == sd.size());
+  std::vector<float> magnitudes;
+  for (int j = 0; j < sd.rows; ++j)
+    for (int i = 0; i < sd.cols; ++i)
+      if (sd.at<float>(j, i) != 0.0f) magnitudes.push_back(std::abs(sd.at<float>(j, i)));
+  double scale = 0.0;
+  if (!magnitudes.empty()) {
+    const auto q = magnitudes.begin() + ptrdiff_t(magnitudes.size() * 99 / 100);
+    std::nth_element(magnitudes.begin(), q, magnitudes.end());
+    scale = *q;
+  }
   cv::Mat grey;
-  absStructured.convertTo(grey, CV_8U, maxValue > 0.0 ? 255.0 / maxValue : 0.0);
+  sd.convertTo(grey, CV_8U, scale > 0.0 ? 127.5 / scale : 0.0, 127.5);
   cv::Mat picture;
   cv::cvtColor(grey, picture, cv::COLOR_GRAY2BGR);
-  // Lines are blended at half strength so the difference under them stays visible.
-  auto blend = [&](const cv::Mat& lines, const cv::Vec3b& colour) {
-    if (lines.empty()) return;
-    for (int j = 0; j < picture.rows; ++j) {
-      const uint8_t* l = lines.ptr<uint8_t>(j);
-      auto* p = picture.ptr<cv::Vec3b>(j);
-      for (int i = 0; i < picture.cols; ++i)
-        if (l[i])
-          for (int c = 0; c < 3; ++c) p[i][c] = uint8_t((p[i][c] + colour[c]) / 2);
-    }
-  };
-  blend(edgeLines, {0, 200, 0});
-  blend(isoLines, {255, 0, 255});
+  for (int j = 0; j < picture.rows; ++j) {
+    auto* p = picture.ptr<cv::Vec3b>(j);
+    for (int i = 0; i < picture.cols; ++i)
+      if (strong.at<uint8_t>(j, i)) p[i] = colour;
+      else if (faint.at<uint8_t>(j, i))
+        for (int c = 0; c < 3; ++c) p[i][c] = uint8_t((3 * p[i][c] + colour[c]) / 4);
+  }
   return picture;
 }
 

@@ -22,39 +22,48 @@ namespace vkvr::harness {
 // (i, j)'s sample point maps to exactly (i, j).
 glm::dvec2 storedPixel(const Camera& camera, const glm::dvec3& projected);
 
-// Every tet edge of every volume, projected (clipped to depth [near, far]) and
-// drawn one pixel wide. The projected-tetrahedra decomposition draws triangles
-// whose edges all lie on projected tet edges (class 1 and class 2 alike), and
-// the silhouette is made of them too, so all edges are the right set.
-cv::Mat projectedEdgeLines(const Camera& camera, const std::vector<Volume>& volumes);
+// A projected line piece in stored-pixel coordinates (pixel (i, j)'s sample
+// point at (i, j)), oriented canonically (a.x < b.x, or a.x == b.x and a.y <=
+// b.y), clipped to depth [near, far] and to a margin around the image.
+struct ImageSegment {
+  glm::dvec2 a, b;
+};
+using ImageSegments = std::vector<ImageSegment>;
+
+// Every tet edge of every volume, once, projected. The projected-tetrahedra
+// decomposition draws triangles whose edges all lie on projected tet edges
+// (class 1 and class 2 alike), and the silhouette is made of them too, so all
+// edges are the right set.
+ImageSegments projectedEdgeSegments(const Camera& camera, const std::vector<Volume>& volumes);
 
 // The transfer function's breakpoints: the distinct s of its points (the
 // first and last too: the table is constant outside them, so they are kinks).
 std::vector<double> transferBreakpoints(const TransferFunctionSpec& tf);
 
 // Where a tet face's scalar equals a breakpoint, projected: for vertex data
-// the marching-tetrahedra iso-polygon edges (each lies on a tet face), for
-// cell data the edges of faces between cells on opposite sides. These are the
-// rays along which a pre-integration table is looked up at s_front or s_back
-// equal to a breakpoint, where a coarse table misrepresents the TF's kink.
-cv::Mat isoContourLines(const Camera& camera, const std::vector<Volume>& volumes,
-                        const std::vector<double>& breakpoints);
+// the marching-tetrahedra iso-polygon edges (each lies on a tet face; s is
+// linear in a tet, so these polygons are the exact iso-surface), for cell data
+// the edges of faces between cells on opposite sides.
+ImageSegments isoContourSegments(const Camera& camera, const std::vector<Volume>& volumes,
+                                 const std::vector<double>& breakpoints);
+
+// The segments drawn one pixel wide (cv::line, 1/16-pixel endpoints), CV_8U.
+cv::Mat drawSegments(const ImageSegments& segments, int width, int height);
 
 // The silhouette between volume and background: pixels of the non-background
 // mask with a 4-neighbour outside it (the image border is not silhouette).
 cv::Mat silhouetteLines(const cv::Mat& nonBackground);
 
-// The checkerboard's square edges: the first pixel column and row of every
-// square but the leftmost/topmost (squares counted from the stored top-left,
-// as camera.h's backgroundColor does); all zero for a solid background.
-cv::Mat checkerboardEdgeLines(const BackgroundSpec& background, int width, int height);
+// The checkerboard's square edges: the lines between stored pixels i - 1 and i
+// (x = i - 1/2; likewise rows) wherever backgroundColor changes between them
+// (squares counted from the stored top-left, as camera.h does), across the
+// whole image; none for a solid background.
+ImageSegments checkerboardEdgeSegments(const BackgroundSpec& background, int width, int height);
 
-// "Within about a pixel": a 3 x 3 dilation of a line mask.
-cv::Mat dilateLines(const cv::Mat& lines, int radiusPx = 1);
-
-// The report's picture: |SD| in grey (scaled to its maximum), projected mesh
-// edges in green and breakpoint iso-contours in magenta, blended. CV_8UC3 BGR.
-cv::Mat overlayPicture(const cv::Mat& absStructured, const cv::Mat& edgeLines,
-                       const cv::Mat& isoLines);
+// The report's picture of one alignment class: SD in grey (0 mid-grey, black
+// and white at -/+ the 99th percentile of |SD| over the non-zero pixels),
+// the class's geometry (`faint`, CV_8U) blended in at a quarter and where it
+// explains SD (`strong`) in full `colour`. CV_8UC3 BGR.
+cv::Mat overlayPicture(const cv::Mat& sd, const cv::Mat& faint, const cv::Mat& strong, const cv::Vec3b& colour);
 
 }  // namespace vkvr::harness

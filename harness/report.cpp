@@ -155,7 +155,7 @@ cv::Mat plotHistogram(const Histogram& h, const std::string& title, double norma
 }
 
 void writeReport(const fs::path& dir, const Comparison& c, const nlohmann::json& json,
-                 const std::array<cv::Mat, 4>& alignmentOverlays) {
+                 const std::array<std::vector<ReportPicture>, 4>& pictures) {
   fs::path parent = dir.parent_path();
   if (parent.empty()) parent = ".";
   std::error_code ec;
@@ -217,8 +217,11 @@ void writeReport(const fs::path& dir, const Comparison& c, const nlohmann::json&
 
     for (const auto& ch : ca) {
       const std::string p = ch.name + "_";
-      const cv::Mat& overlay = alignmentOverlays[size_t(&ch - ca.data())];
-      if (!overlay.empty()) save(tmp, p + "alignment.png", overlay);
+      std::string extra;
+      for (const ReportPicture& picture : pictures[size_t(&ch - ca.data())]) {
+        save(tmp, p + picture.name + ".png", picture.image);
+        extra += img(p + picture.name + ".png", picture.caption);
+      }
       save(tmp, p + "diff_abs.png", displayAbsolute(ch.D));
       save(tmp, p + "diff_clamped.png", displayClamped(ch.D));
       save(tmp, p + "diff_scaled.png", displayScaled(ch.D));
@@ -256,10 +259,7 @@ void writeReport(const fs::path& dir, const Comparison& c, const nlohmann::json&
            << metricRow("M_bias_overall", ch.bias.M_bias_overall) << metricRow("M_bias2", ch.bias.M_bias2)
            << "</table>\n<h3>Structured difference</h3>\n<div class=row>"
            << img(p + "structured.png", "SD = NF − M_bias") << img(p + "blobs.png", "blobs (boxes, colour per threshold)")
-           << (overlay.empty() ? std::string()
-                               : img(p + "alignment.png",
-                                     "|SD| with projected mesh edges (green) and TF-breakpoint contours (magenta); "
-                                     "alignment: " + json["channels"][ch.name]["structured"]["alignment"].value("label", "")))
+           << extra
            << "</div>\n<table><tr><th>metric</th><th>value</th><th>meaning</th></tr>\n"
            << metricRow("M_struc", ch.structured.M_struc)
            << "<tr><td>rms / mean |SD|</td><td>" << num(ch.structured.rms) << " / " << num(ch.structured.mean)

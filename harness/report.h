@@ -7,6 +7,8 @@
 
 #include <array>
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -14,12 +16,19 @@
 
 namespace vkvr::harness {
 
+// A picture for a channel's structured-difference section, saved as
+// <channel>_<name>.png under its caption (alignment_stage.h makes one per
+// alignment class present).
+struct ReportPicture {
+  std::string name, caption;
+  cv::Mat image;
+};
+
 // Writes the folder atomically: everything goes to a temporary folder beside
 // `dir`, which then replaces `dir`. Throws InputError if it cannot be written.
-// alignmentOverlays (per channel, optional): |SD| with the projected mesh
-// edges and breakpoint contours (alignment_stage.h).
+// pictures: per channel (R, G, B, combined), optional.
 void writeReport(const std::filesystem::path& dir, const Comparison& comparison, const nlohmann::json& json,
-                 const std::array<cv::Mat, 4>& alignmentOverlays = {});
+                 const std::array<std::vector<ReportPicture>, 4>& pictures = {});
 
 // A histogram drawn as a bar plot (BGR, 8-bit), with an optional normal
 // density of the given mean and std overlaid.

@@ -155,7 +155,7 @@ std::vector<StudyRow> runStudy(const fs::path& specFile, const StudyOptions& opt
       json j = toJson(c);
       const ComparisonAlignment alignment = alignComparison(c, spec, volumes);
       addAlignmentJson(j, alignment, volumes);
-      writeReport(dir / "report", c, j, alignmentOverlays(alignment, c));
+      writeReport(dir / "report", c, j, alignmentPictures(alignment, c));
       writeText(dir / "compare.json", j.dump(2) + "\n");
       row.combined = j["channels"]["combined"];
       row.dominant = row.combined.value("dominant", "");

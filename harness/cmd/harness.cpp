@@ -90,12 +90,12 @@ int main(int argc, char** argv) {
     nlohmann::json json = toJson(result);
     std::vector<vkvr::Volume> volumes;
     std::optional<ComparisonAlignment> alignment;
-    std::array<cv::Mat, 4> overlays;
+    std::array<std::vector<ReportPicture>, 4> pictures;
     if (spec) {
       volumes = vkvr::loadVolumes(*spec);
       alignment = alignComparison(result, *spec, volumes);
       addAlignmentJson(json, *alignment, volumes);
-      overlays = alignmentOverlays(*alignment, result);
+      pictures = alignmentPictures(*alignment, result);
     }
     // Gates are resolved before anything is written, so a bad key writes nothing.
     const std::vector<GateResult> outcomes = evaluateGates(json, gates);
@@ -105,7 +105,7 @@ int main(int argc, char** argv) {
         out << json.dump(2) << '\n';
         if (!out) throw vkvr::InputError(jsonFile, "", "cannot write JSON");
       });
-    if (!reportDir.empty()) writeReport(reportDir, result, json, overlays);
+    if (!reportDir.empty()) writeReport(reportDir, result, json, pictures);
     if (!cellsOut.empty()) writeCellsVtu(cellsOut, volumes, combinedBlobCells(*alignment, result));
     printSummary(result);
     if (alignment) std::printf("alignment (combined): %s\n", toString(alignment->channels[3].label));

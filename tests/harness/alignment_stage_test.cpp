@@ -1,4 +1,8 @@
-// The alignment stage end to end on real renders.
+// The alignment stage end to end on real renders at 512 x 512 (issue 19): the
+// projected-tetrahedra renderer's approximations and VTK's mappers against
+// the exact integrator, rendered at test time (vkvr CLI, tools/vtk_render.py)
+// and compared with the harness pipeline. The measured figures are in
+// docs/alignment.md ("Real renders").
 #include "alignment_stage.h"
 
 #include <unistd.h>
@@ -8,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -16,160 +21,333 @@
 namespace vkvr::harness {
 namespace {
 
-// Real renders (issue 6): the projected-tetrahedra renderer against the
-// exact integrator, rendered at test time with the vkvr CLI and compared with
-// the harness pipeline. On SPX, the seed paper's data set, at the spec's
-// 256 x 256 the edge mask covers every pixel (coverage 1.00), so only the
-// all-exact case is asserted there; on the 160-tet tetraMesh at 256 x 256
-// edges are sparse enough (coverage 0.85) for the concentration to tell
-// (docs/alignment.md, Real renders).
+namespace fs = std::filesystem;
+
+constexpr int kSize = 512;
+
+bool present(const Alignment& a, AlignmentLabel label) {
+  return std::any_of(a.classes.begin(), a.classes.end(), [&](const ClassEvidence& c) { return c.label == label; });
+}
+
 class RealRenders : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir = std::filesystem::temp_directory_path() / ("vkvr_alignment_" + std::to_string(::getpid()));
-    std::filesystem::create_directories(dir);
+    dir = fs::temp_directory_path() / ("vkvr_alignment_" + std::to_string(::getpid()));
+    fs::create_directories(dir);
   }
-  static void TearDownTestSuite() { std::filesystem::remove_all(dir); }
+  static void TearDownTestSuite() { fs::remove_all(dir); }
 
-  static std::filesystem::path spx() { return std::filesystem::path(VKVR_SOURCE_DIR) / "specs" / "spx.json"; }
-  static std::filesystem::path tetraMesh() {
-    return std::filesystem::path(VKVR_TEST_DATA) / "alignment" / "tetramesh.json";
-  }
+  static fs::path spx() { return fs::path(VKVR_SOURCE_DIR) / "specs" / "spx.json"; }
+  static fs::path bluntFin() { return fs::path(VKVR_SOURCE_DIR) / "specs" / "bluntfin.json"; }
+  // Two Gaussian blobs in a 13^3 lattice (13,182 tets), an 8-point transfer
+  // function, perspective, 512 x 512 (make_gaussian_cube.py).
+  static fs::path gaussianCube() { return fs::path(VKVR_TEST_DATA) / "alignment" / "gaussian_cube.json"; }
   // tetraMesh (convex) with a notch cut out: non-convex.
-  static std::filesystem::path notchedTetraMesh() {
-    return std::filesystem::path(VKVR_TEST_DATA) / "alignment" / "tetramesh_notched.json";
-  }
+  static fs::path notchedTetraMesh() { return fs::path(VKVR_TEST_DATA) / "alignment" / "tetramesh_notched.json"; }
 
-  // Renders specFile with `args` into dir/name.exr; false (with the command's output) on failure.
-  static bool render(const std::filesystem::path& specFile, const std::string& name, const std::string& args,
-                     std::string& log) {
-    const std::string cmd = std::string(VKVR_CLI) + " render " + specFile.string() + " -o " +
-                            (dir / (name + ".exr")).string() + " " + args + " > " + (dir / (name + ".log")).string() +
-                            " 2>&1";
-    const bool ok = std::system(cmd.c_str()) == 0;
-    std::ifstream in(dir / (name + ".log"));
+  static bool run(const std::string& cmd, const std::string& name, std::string& log) {
+    const fs::path logFile = dir / (name + ".log");
+    const bool ok = std::system((cmd + " > " + logFile.string() + " 2>&1").c_str()) == 0;
+    std::ifstream in(logFile);
     log.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
     return ok;
   }
-
-  // The combined channel's alignment of PT with `approx` against exact, at
-  // the spec's size or size x size; images are dir/<spec stem>[_<size>]_<approx>.exr
-  // and dir/<spec stem>[_<size>]_exact.exr.
-  static Alignment alignmentOf(const std::filesystem::path& specFile, const std::string& approx, int size = 0) {
+  static std::string stemOf(const fs::path& spec, const std::string& what) {
+    std::string s = spec.stem().string() + "_" + what;
+    for (char& c : s)
+      if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+    return s;
+  }
+  // Renders with vkvr at 512 x 512 (once per name); empty on failure, with
+  // skipReason set.
+  static fs::path vkvrRender(const fs::path& spec, const std::string& method, const std::string& approx) {
+    const fs::path out = dir / (stemOf(spec, method + "_" + approx) + ".exr");
+    if (fs::exists(out)) return out;
     std::string log;
-    const std::string stem = specFile.stem().string() + (size ? "_" + std::to_string(size) : std::string());
-    const std::string sizeArgs = size ? " --width " + std::to_string(size) + " --height " + std::to_string(size) : "";
-    if (!std::filesystem::exists(dir / (stem + "_exact.exr")) &&
-        !render(specFile, stem + "_exact", "--method exact" + sizeArgs, log))
-      ADD_FAILURE() << "exact render failed: " << log;
-    std::string safe = stem + "_" + (approx.empty() ? "pt_all_exact" : approx);
-    for (char& ch : safe)
-      if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-    if (!render(specFile, safe, "--method pt" + (approx.empty() ? std::string() : " --approx " + approx) + sizeArgs,
-                log)) {
-      skipReason = "the PT renderer cannot run here: " + log;
+    const std::string cmd = std::string(VKVR_CLI) + " render " + spec.string() + " -o " + out.string() + " --method " +
+                            method + (approx.empty() ? "" : " --approx " + approx) + " --width " +
+                            std::to_string(kSize) + " --height " + std::to_string(kSize);
+    if (!run(cmd, stemOf(spec, method + "_" + approx), log)) {
+      skipReason = "vkvr render cannot run here: " + log;
       return {};
     }
-    const Spec spec = loadSpec(specFile);
-    CompareOptions options;
-    options.background = spec.background;
-    const Comparison c =
-        compareImages(loadImage(dir / (safe + ".exr")), loadImage(dir / (stem + "_exact.exr")), options);
-    const ComparisonAlignment a = alignComparison(c, spec, loadVolumes(spec));
-    const Alignment& combined = a.channels[3];
-    std::cout << "  " << safe << ": label " << toString(combined.label) << "  grid " << combined.scores.grid
-              << " view " << combined.scores.view << " background " << combined.scores.background << " tf "
-              << combined.scores.tf << "  coverage grid " << combined.coverage.grid << " tf " << combined.coverage.tf
-              << "  concentration grid " << combined.concentration.grid << " tf " << combined.concentration.tf
-              << "  grid interior " << combined.scores.gridInterior << " (coverage " << combined.coverage.gridInterior
-              << ")"
-              << "  RMS(SD)/RMS(B) " << combined.relativeRms << "\n";
-    return combined;
+    return out;
+  }
+  // Renders a 512 x 512 spec with VTK (tools/vtk_render.py); empty with
+  // skipReason set when VTK or a display cannot be had.
+  static fs::path vtkRender(const fs::path& spec, const std::string& mapper, const std::string& integrator) {
+    const fs::path out = dir / (stemOf(spec, "vtk_" + mapper + "_" + integrator) + ".exr");
+    if (fs::exists(out)) return out;
+    std::string log;
+    const std::string cmd = "VKVR_CLI=" + std::string(VKVR_CLI) + " /usr/bin/python3 " + VKVR_SOURCE_DIR +
+                            "/tools/vtk_render.py " + spec.string() + " -o " + out.string() + " --mapper " + mapper +
+                            (integrator.empty() ? "" : " --integrator " + integrator);
+    if (!run(cmd, stemOf(spec, "vtk_" + mapper), log)) {
+      skipReason = "VTK cannot render here (python3-vtk9 and Xvfb): " + log;
+      return {};
+    }
+    return out;
   }
 
-  static inline std::filesystem::path dir;
+  struct Result {
+    Comparison comparison;
+    Alignment combined;
+  };
+  static Result compare(const fs::path& a, const fs::path& b, const fs::path& specFile) {
+    Spec spec = loadSpec(specFile);
+    CompareOptions options;
+    options.background = spec.background;
+    Result r{compareImages(loadImage(a), loadImage(b), options), {}};
+    r.combined = alignComparison(r.comparison, spec, loadVolumes(spec)).channels[3];
+    const Alignment& al = r.combined;
+    std::cout << "  " << a.filename().string() << ": label " << toString(al.label) << ", dominant "
+              << r.comparison.channels[3].verdict.dominant;
+    for (const ClassEvidence* c : {&al.grid, &al.tf, &al.view, &al.background})
+      std::cout << " | " << toString(c->label) << " z " << c->z << " share " << c->share;
+    std::cout << " | RMS(SD)/RMS(B) " << al.relativeRms << "\n";
+    return r;
+  }
+  // vkvr's PT with `approx` against the exact integrator, both at 512 x 512.
+  static Result pt(const fs::path& spec, const std::string& approx) {
+    const fs::path exact = vkvrRender(spec, "exact", ""), image = vkvrRender(spec, "pt", approx);
+    if (exact.empty() || image.empty()) return {};
+    return compare(image, exact, spec);
+  }
+
+  static inline fs::path dir;
   static inline std::string skipReason;
 };
 
 TEST_F(RealRenders, AllExactIsNone) {
   // The PT renderer's float32 arithmetic against the exact integrator's
-  // doubles: RMS(SD)/RMS(B) about 1.5e-6, below the 1e-5 floor.
-  for (const std::filesystem::path& specFile : {spx(), tetraMesh(), notchedTetraMesh()}) {
-    const Alignment a = alignmentOf(specFile, "");
+  // doubles: RMS(SD)/RMS(B) about 1e-6, below the 1e-5 floor. (Its float
+  // differences do follow the projected edges, grid z up to 7: the floor,
+  // not the tests, says none.)
+  for (const fs::path& spec : {spx(), gaussianCube(), notchedTetraMesh()}) {
+    const Result r = pt(spec, "");
     if (!skipReason.empty()) GTEST_SKIP() << skipReason;
-    EXPECT_EQ(a.label, AlignmentLabel::None) << specFile;
-    EXPECT_LT(a.relativeRms, AlignmentOptions().noneRelativeRms) << specFile;
+    EXPECT_EQ(r.combined.label, AlignmentLabel::None) << spec;
+    EXPECT_TRUE(r.combined.classes.empty()) << spec;
+    EXPECT_LT(r.combined.relativeRms, AlignmentOptions().noneRelativeRms) << spec;
   }
 }
 
-TEST_F(RealRenders, CentroidSortIsGridAligned) {
-  // Centroid depth is not a visibility order, on a convex mesh (tetraMesh) as
-  // on a non-convex one (the notched tetraMesh): where two cells are drawn in
-  // the wrong order the difference covers the patch where their projections
-  // overlap, bounded by projected edges. Measured: concentration grid 0.96 on
-  // both (coverage 0.85) against tf 0.36 and 0.43, RMS(SD)/RMS(B) 4.5e-4 and
-  // 5.2e-4.
-  for (const std::filesystem::path& specFile : {tetraMesh(), notchedTetraMesh()}) {
-    const Alignment a = alignmentOf(specFile, "sort=centroid");
-    if (!skipReason.empty()) GTEST_SKIP() << skipReason;
-    EXPECT_GT(a.relativeRms, 10 * AlignmentOptions().noneRelativeRms) << specFile;
-    EXPECT_GT(a.concentration.grid, AlignmentOptions().concentrationThreshold) << specFile;
-    EXPECT_EQ(a.label, AlignmentLabel::Grid) << specFile;
-  }
-}
-
-TEST_F(RealRenders, GouraudIsGridAlignedWhereTheEdgesLeaveRoom) {
-  // Gouraud shading interpolates each projected triangle's colour and opacity
-  // linearly from the thick vertex: its error is smooth inside the triangles
-  // and bends on their edges. At 1024 x 1024 tetraMesh's edges cover 0.37 of
-  // the surroundings and the bends show on the interior edges (kink ratio
-  // 1.61 there); the error is larger still next to the silhouette (background
-  // ratio 1.71), which is made of mesh edges too, so the mesh explains both.
-  // At 256 and 512 the edges leave too little room (docs/alignment.md).
-  const Alignment a = alignmentOf(tetraMesh(), "integration=gouraud", 1024);
+TEST_F(RealRenders, GouraudOnSpxIsGridAligned) {
+  // Shirley-Tuchman colour and opacity interpolated across each projected
+  // triangle: its error bends on the projected edges (12,936 tets at 512 x
+  // 512, edges within a few pixels of each other). Measured: grid z 19, the
+  // sparse kink test.
+  const Result r = pt(spx(), "integration=gouraud");
   if (!skipReason.empty()) GTEST_SKIP() << skipReason;
-  EXPECT_LT(a.coverage.gridInterior, AlignmentOptions().maxCoverage);
-  EXPECT_GT(a.scores.gridInterior, AlignmentOptions().ratioThreshold);
-  EXPECT_EQ(a.label, AlignmentLabel::Grid);
+  EXPECT_TRUE(present(r.combined, AlignmentLabel::Grid));
+  EXPECT_EQ(r.combined.label, AlignmentLabel::Grid);
 }
 
-TEST_F(RealRenders, PreClassificationIsTfAlignedOnSpx) {
+TEST_F(RealRenders, GouraudOnTheBluntFinIsGridAligned) {
+  // 224,759 tets at 512 x 512: projected edges several to a pixel, so one
+  // line in three is measured (LineEvidenceOptions::maxSamples). Measured:
+  // grid z 8.0.
+  if (!fs::exists(fs::path(VKVR_SHARED_DATA) / "bluntfin_plot3d" / "bluntfinxyz.bin"))
+    GTEST_SKIP() << "the blunt fin is not in " << VKVR_SHARED_DATA;
+  const Result r = pt(bluntFin(), "integration=gouraud");
+  if (!skipReason.empty()) GTEST_SKIP() << skipReason;
+  EXPECT_TRUE(present(r.combined, AlignmentLabel::Grid));
+}
+
+TEST_F(RealRenders, CentroidSortOnSpxIsGridAligned) {
+  // SPX is non-convex (its tets fill 0.69 of their convex hull): centroid
+  // depth is no visibility order, and a pair drawn in the wrong order changes
+  // the patch where their projections overlap, bounded by projected edges:
+  // steps on them. Measured: grid z 10.
+  const Result r = pt(spx(), "sort=centroid");
+  if (!skipReason.empty()) GTEST_SKIP() << skipReason;
+  EXPECT_GT(r.combined.relativeRms, AlignmentOptions().noneRelativeRms);
+  EXPECT_TRUE(present(r.combined, AlignmentLabel::Grid));
+}
+
+TEST_F(RealRenders, PreClassificationIsTfAligned) {
   // tf=pre interpolates the corners' colours and extinctions without
-  // splitting at breakpoints: the error sits in the cells a breakpoint
-  // crosses, around its iso-contours. Measured on SPX at 256 x 256:
-  // concentration tf 0.83 (coverage 0.78), RMS(SD)/RMS(B) 2.3e-2; grid
-  // coverage 1.00 leaves the grid no say. (Scene-dependent: 0.65 at 512 x 512,
-  // 0.18 to 0.50 on tetraMesh, post and torus; docs/alignment.md.)
-  const Alignment a = alignmentOf(spx(), "tf=pre");
+  // splitting at breakpoints: in the Gaussian cube the error rings follow the
+  // breakpoints' iso-contours. Measured: tf z 13 (kinks on the contours), grid
+  // absent (z 1.4).
+  const Result r = pt(gaussianCube(), "tf=pre");
   if (!skipReason.empty()) GTEST_SKIP() << skipReason;
-  EXPECT_GT(a.coverage.grid, AlignmentOptions().maxConcentrationCoverage);
-  EXPECT_GT(a.concentration.tf, AlignmentOptions().concentrationThreshold);
-  EXPECT_EQ(a.label, AlignmentLabel::Tf);
+  EXPECT_TRUE(present(r.combined, AlignmentLabel::Tf));
+  EXPECT_EQ(r.combined.label, AlignmentLabel::Tf);
+}
+
+TEST_F(RealRenders, VtkProjectedTetrahedraAreGridAndTfAligned) {
+  // VTK 9.1's vtkProjectedTetrahedraMapper (Shirley-Tuchman averaging at the
+  // thick vertex, colours at the vertices, 8-bit vertex colours and output) on
+  // the Gaussian cube: streaks where lattice planes are seen edge-on (steps on
+  // stacks of collinear edges) and rings on the breakpoint contours.
+  // Measured: grid z 6.4, tf z 11.
+  const fs::path exact = vkvrRender(gaussianCube(), "exact", ""), vtk = vtkRender(gaussianCube(), "projected", "");
+  if (!skipReason.empty()) GTEST_SKIP() << skipReason;
+  const Result r = compare(vtk, exact, gaussianCube());
+  EXPECT_TRUE(present(r.combined, AlignmentLabel::Grid));
+  EXPECT_TRUE(present(r.combined, AlignmentLabel::Tf));
+}
+
+TEST_F(RealRenders, VtkRayCasterIsBiasAndNotGridAligned) {
+  // vtkUnstructuredGridVolumeRayCastMapper with its exact (linear) integrator
+  // leaves mostly the 8-bit truncation of its output: a bias of -1/2 level.
+  // Measured: bias share 0.56, grid z 1.2.
+  const fs::path exact = vkvrRender(gaussianCube(), "exact", ""), vtk = vtkRender(gaussianCube(), "raycast", "linear");
+  if (!skipReason.empty()) GTEST_SKIP() << skipReason;
+  const Result r = compare(vtk, exact, gaussianCube());
+  EXPECT_EQ(r.comparison.channels[3].verdict.dominant, "bias");
+  EXPECT_FALSE(present(r.combined, AlignmentLabel::Grid));
+  EXPECT_LT(r.combined.grid.z, AlignmentOptions().zThreshold);
+}
+
+TEST_F(RealRenders, LinesMovedOffTheMeshFindNothing) {
+  // The calibration of the line tests on real structure: the projected edges
+  // and iso-contours turned by 10-30 degrees and shifted by 5-15 px are lines
+  // that SD (gouraud on SPX, grid z 19 on the true edges) ignores. Their z
+  // stays below the threshold in all 24 motions, with spread about 1.
+  const Result r = pt(spx(), "integration=gouraud");
+  if (!skipReason.empty()) GTEST_SKIP() << skipReason;
+  Spec spec = loadSpec(spx());
+  spec.image.width = spec.image.height = kSize;
+  const AlignmentGeometry g = alignmentGeometry(spec, loadVolumes(spec), r.comparison.mask);
+  const cv::Mat& sd = r.comparison.channels[3].SD;
+  std::vector<double> zs;
+  for (int k = 0; k < 24; ++k) {
+    const double angle = (10.0 + 20.0 * ((k * 7) % 24) / 24.0) * (k % 2 ? 1 : -1) * M_PI / 180.0;
+    const double shift = 5.0 + 10.0 * ((k * 5) % 24) / 24.0, direction = 2 * M_PI * k / 24.0;
+    const glm::dvec2 centre(0.5 * kSize), offset = shift * glm::dvec2(std::cos(direction), std::sin(direction));
+    for (const ImageSegments* lines : {&g.edges, &g.isoContours}) {
+      ImageSegments moved;
+      for (ImageSegment s : *lines) {
+        for (glm::dvec2* p : {&s.a, &s.b}) {
+          const glm::dvec2 d = *p - centre;
+          *p = centre + glm::dvec2(std::cos(angle) * d.x - std::sin(angle) * d.y,
+                                   std::sin(angle) * d.x + std::cos(angle) * d.y) + offset;
+        }
+        moved.push_back(s);
+      }
+      const LineEvidence e = lineEvidence({sd}, g.region, g.region, moved)[0];
+      for (double z : {e.kink.z, e.step.z, e.kink.sparseZ, e.step.sparseZ, e.kink.motionZ, e.step.motionZ}) zs.push_back(z);
+    }
+  }
+  double mean = 0.0, squares = 0.0, largest = -HUGE_VAL;
+  for (double z : zs) mean += z, largest = std::max(largest, z);
+  mean /= double(zs.size());
+  for (double z : zs) squares += (z - mean) * (z - mean);
+  const double spread = std::sqrt(squares / double(zs.size() - 1));
+  std::cout << "  moved lines: z mean " << mean << ", spread " << spread << ", largest " << largest << " over "
+            << zs.size() << "\n";
+  EXPECT_LT(largest, AlignmentOptions().zThreshold);
+  EXPECT_LT(std::abs(mean), 1.0);
+  EXPECT_LT(spread, 2.0);
+}
+
+TEST_F(RealRenders, NoiseOrSmoothBlobsAddedToABenchmarkHaveNoClass) {
+  // The null check: SPX's exact image with i.i.d. Gaussian noise (sigma 0.01)
+  // or with 3 to 6 smooth Gaussian blobs (sigma 8 to 30 px, amplitude -0.05
+  // to 0.05) added on its non-background pixels, 100 seeded trials each, at
+  // the spec's 256 x 256 (the CI's budget; docs/alignment.md has 512 x 512):
+  // no class present, in any channel, in at least 99 of 100.
+  Spec spec = loadSpec(spx());
+  std::string log;
+  const fs::path exact = dir / "spx_null_exact.exr";
+  if (!run(std::string(VKVR_CLI) + " render " + spx().string() + " -o " + exact.string() + " --method exact",
+           "spx_null_exact", log))
+    GTEST_SKIP() << "vkvr render cannot run here: " << log;
+  const LoadedImage b = loadImage(exact);
+  CompareOptions options;
+  options.background = spec.background;
+  const cv::Mat inVolume = compareImages(b, b, options).mask;
+  ASSERT_GT(cv::countNonZero(inVolume), 1000);
+  const std::vector<Volume> volumes = loadVolumes(spec);
+  const AlignmentGeometry g = alignmentGeometry(spec, volumes, inVolume);
+  for (bool blobs : {false, true}) {
+    int clean = 0;
+    ClassEvidence largest;  // the largest z of any class, present or not
+    for (unsigned seed = 1; seed <= 100; ++seed) {
+      std::mt19937 rng(seed);
+      LoadedImage a = b;
+      for (cv::Mat& plane : a.planes) plane = plane.clone();
+      cv::Mat added = cv::Mat::zeros(inVolume.size(), CV_32F);
+      if (blobs) {
+        std::uniform_real_distribution<double> u(0.0, 1.0);
+        const int count = 3 + int(rng() % 4);
+        std::vector<cv::Point> inside;
+        cv::findNonZero(inVolume, inside);
+        for (int k = 0; k < count; ++k) {
+          const cv::Point c = inside[rng() % inside.size()];
+          const double sigma = 8.0 + 22.0 * u(rng), amplitude = 0.1 * u(rng) - 0.05;
+          for (int j = 0; j < added.rows; ++j)
+            for (int i = 0; i < added.cols; ++i)
+              added.at<float>(j, i) += float(amplitude * std::exp(-((i - c.x) * (i - c.x) + (j - c.y) * (j - c.y)) /
+                                                                 (2 * sigma * sigma)));
+        }
+      }
+      for (int p = 0; p < 3; ++p) {
+        cv::Mat noise = added.clone();
+        if (!blobs) {
+          std::normal_distribution<float> n(0.0f, 0.01f);
+          for (int j = 0; j < noise.rows; ++j)
+            for (int i = 0; i < noise.cols; ++i) noise.at<float>(j, i) = n(rng);
+        }
+        cv::Mat masked = cv::Mat::zeros(noise.size(), CV_32F);
+        noise.copyTo(masked, inVolume);
+        a.planes[size_t(p)] += masked;
+      }
+      const Comparison c = compareImages(a, b, options);
+      std::vector<cv::Mat> sd;
+      std::vector<double> rmsB;
+      for (const ChannelAnalysis& ch : c.channels) {
+        sd.push_back(ch.SD);
+        rmsB.push_back(cv::norm(ch.b, cv::NORM_L2, c.mask) / std::sqrt(double(cv::countNonZero(c.mask))));
+      }
+      bool anyClass = false;
+      for (const Alignment& al : classifyAlignment(sd, g, rmsB)) {
+        anyClass |= !al.classes.empty();
+        for (const ClassEvidence& c : al.classes)
+          std::cout << "    seed " << seed << ": " << toString(c.label) << " present, z " << c.z << ", share " << c.share << "\n";
+        for (const ClassEvidence* e : {&al.grid, &al.tf, &al.view, &al.background})
+          if (e->z > largest.z) largest = *e;
+      }
+      clean += !anyClass;
+    }
+    std::cout << "  " << (blobs ? "smooth blobs" : "i.i.d. noise") << ": " << clean
+              << " of 100 trials with no class; largest z " << largest.z << " (" << toString(largest.label) << ", share "
+              << largest.share << ")\n";
+    EXPECT_GE(clean, 99) << (blobs ? "blobs" : "noise");
+  }
 }
 
 #ifdef VKVR_HARNESS_CLI
-TEST_F(RealRenders, CliWritesAlignmentJsonAndCells) {
-  const Alignment a = alignmentOf(spx(), "integration=gouraud");
+TEST_F(RealRenders, CliWritesAlignmentJsonReportAndCells) {
+  const Result r = pt(spx(), "integration=gouraud");
   if (!skipReason.empty()) GTEST_SKIP() << skipReason;
-  const std::filesystem::path json = dir / "gouraud.json", cells = dir / "gouraud.vtu";
-  const std::string cmd = std::string(VKVR_HARNESS_CLI) + " compare " + (dir / "spx_integration_gouraud.exr").string() +
-                          " " + (dir / "spx_exact.exr").string() + " --spec " + spx().string() + " --json " +
-                          json.string() + " --cells-out " + cells.string() + " > /dev/null";
+  const fs::path json = dir / "gouraud.json", cells = dir / "gouraud.vtu", report = dir / "report";
+  const std::string cmd = std::string(VKVR_HARNESS_CLI) + " compare " +
+                          vkvrRender(spx(), "pt", "integration=gouraud").string() + " " +
+                          vkvrRender(spx(), "exact", "").string() + " --spec " + spx().string() + " --json " +
+                          json.string() + " --cells-out " + cells.string() + " --report " + report.string() +
+                          " > /dev/null";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   std::ifstream in(json);
   const nlohmann::json j = nlohmann::json::parse(in);
-  const nlohmann::json& structured = j.at("channels").at("combined").at("structured");
+  const nlohmann::json& alignment = j.at("channels").at("combined").at("structured").at("alignment");
   // The CLI's JSON carries what the library computed.
-  EXPECT_EQ(structured.at("alignment").at("label"), toString(a.label));
-  EXPECT_DOUBLE_EQ(structured.at("alignment").at("scores").at("grid").get<double>(), a.scores.grid);
+  EXPECT_EQ(alignment.at("label"), toString(r.combined.label));
+  ASSERT_EQ(alignment.at("classes").size(), r.combined.classes.size());
+  EXPECT_EQ(alignment.at("classes")[0].at("label"), "grid");
+  EXPECT_DOUBLE_EQ(alignment.at("evidence").at("grid").at("z").get<double>(), r.combined.grid.z);
   int regions = 0;
-  for (const auto& level : structured.at("blobs"))
+  for (const auto& level : j.at("channels").at("combined").at("structured").at("blobs"))
     for (const auto& region : level.at("regions")) {
       ++regions;
       EXPECT_TRUE(region.contains("alignment"));
       EXPECT_GT(region.at("cells").at("count").get<int>(), 0);
     }
   EXPECT_GT(regions, 0);
+  // The report: one picture per class present.
+  EXPECT_TRUE(fs::exists(report / "combined_alignment_grid.png"));
   std::ifstream vtu(cells);
   std::string first;
   std::getline(vtu, first);

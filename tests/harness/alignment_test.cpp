@@ -1,13 +1,17 @@
 // Alignment classification on constructed structured-difference images whose
-// alignment is known by construction (issue 6): lines drawn along projected
-// mesh edges (grid), rows and columns (view), round blobs (unaligned), bands
-// on a breakpoint iso-contour (tf), a silhouette ring and checkerboard edges
-// (background), nothing (none). The pictures are drawn here from the camera
-// and closed-form geometry, independently of the masks under test.
+// alignment is known by construction: kinks and steps along projected mesh
+// edges (grid), at any density of edges; rows and columns, and oscillations
+// with the depth of the volume's boundary (view); a band on a breakpoint
+// iso-contour (tf); a rim along the silhouette and checkerboard square edges
+// (background); round blobs, smooth fields and noise (no class); several at
+// once. The pictures are drawn here from the camera and closed-form geometry,
+// independently of the geometry under test; every image carries a weak noise
+// floor, as a real difference does.
 #include "alignment.h"
 
 #include <cmath>
 #include <iostream>
+#include <random>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
@@ -43,331 +47,399 @@ cv::Mat footprint(const Camera& camera, double side) {
   return m;
 }
 
-// The box [0,c]^3 of c^3 unit cubes, s = x, seen obliquely in n x n pixels,
-// with its footprint and alignment masks.
-struct CubeGrid {
+void print(const char* what, const Alignment& a) {
+  std::cout << "  " << what << ": label " << toString(a.label) << "  grid z " << a.grid.z << " share " << a.grid.share
+            << " | tf z " << a.tf.z << " share " << a.tf.share << " | view z " << a.view.z << " share " << a.view.share
+            << " (rows/columns " << a.rowsColumns.z << ", depth " << a.depthShells.z << " " << a.depthShells.field
+            << ") | background z " << a.background.z << " share " << a.background.share << " (rim " << a.rim.z << ")\n";
+}
+
+bool present(const Alignment& a, AlignmentLabel label) {
+  return std::any_of(a.classes.begin(), a.classes.end(), [&](const ClassEvidence& c) { return c.label == label; });
+}
+
+// A box of c^3 unit cubes (6 Kuhn tets each), seen obliquely in n x n pixels,
+// with its footprint and geometry; s = x + 2y unless given.
+struct Scene {
   Spec spec;
   std::vector<Volume> volumes;
   cv::Mat nonBackground;
-  AlignmentMasks masks;
-};
-CubeGrid cubeGrid(int c, int n) {
-  CubeGrid g;
-  const double half = 0.5 * c;
-  g.spec = orthographicSpec({half, half, half}, {0.9, 0.55, 1.7}, double(c), n, n, {0.2, 1, 0});
-  g.volumes = {kuhnBox(c, [](const glm::dvec3& p) { return p.x; })};
-  g.nonBackground = footprint(Camera(g.spec.view, g.spec.image), double(c));
-  g.masks = alignmentMasks(g.spec, g.volumes, g.nonBackground);
-  return g;
-}
+  AlignmentGeometry geometry;
+  Camera camera() const { return Camera(spec.view, spec.image); }
 
-// The box [0,2]^3 of 2^3 cubes (48 tets), seen obliquely so that no family of
-// projected edges runs along rows or columns; s = x + 2y.
-struct ObliqueBox : ::testing::Test {
-  Spec spec = orthographicSpec({1, 1, 1}, {0.9, 0.55, 1.7}, 2.0, kSize, kSize, {0.2, 1, 0});
-  Camera camera{spec.view, spec.image};
-  std::vector<Volume> volumes{kuhnBox(2, [](const glm::dvec3& p) { return p.x + 2 * p.y; })};
-  cv::Mat nonBackground;
-  AlignmentMasks masks;
-
-  ObliqueBox() {
-    spec.transfer_function.points = {{-10.0, {0, 0, 0}, 0.0}, {10.0, {1, 1, 1}, 1.0}};  // no contour inside
-    nonBackground = footprint(camera, 2.0);
-    masks = alignmentMasks(spec, volumes, nonBackground);
+  Scene(int cubes, int n, const std::function<double(const glm::dvec3&)>& s = [](const glm::dvec3& p) { return p.x + 2 * p.y; }) {
+    spec = orthographicSpec(glm::dvec3(0.5 * cubes), {0.9, 0.55, 1.7}, double(cubes), n, n, {0.2, 1, 0});
+    spec.transfer_function.points = {{-1e3, {0, 0, 0}, 0.0}, {1e3, {1, 1, 1}, 1.0}};  // no contour inside
+    volumes = {kuhnBox(cubes, s)};
+    nonBackground = footprint(camera(), double(cubes));
+    geometry = alignmentGeometry(spec, volumes, nonBackground);
   }
+  void remake() { geometry = alignmentGeometry(spec, volumes, nonBackground); }
   // Stored pixel of a world point (pixel centres, top-left origin).
   cv::Point2d pixel(const glm::dvec3& p) const {
-    const glm::dvec3 q = camera.project(p);
+    const glm::dvec3 q = camera().project(p);
     return {q.x - 0.5, q.y - 0.5};
   }
-  // A weak even floor of |SD| over the footprint, as a real difference has.
-  // Every fifth interior edge of the tets' edge lists (edges on the box's
-  // surface would be silhouette too), drawn with its true endpoints; returns
-  // how many.
-  int drawInteriorEdges(cv::Mat& sd) const {
-    const auto& p = volumes[0].mesh.points;
-    auto onSurface = [](const glm::dvec3& u, const glm::dvec3& v) {
-      for (int axis = 0; axis < 3; ++axis)
-        for (double side : {0.0, 2.0})
-          if (u[axis] == side && v[axis] == side) return true;
-      return false;
-    };
-    int drawn = 0, e = 0;
-    for (const auto& tet : volumes[0].mesh.tets)
-      for (int a = 0; a < 4; ++a)
-        for (int b = a + 1; b < 4; ++b)
-          if (!onSurface(p[tet[a]], p[tet[b]]) && ++e % 5 == 0) {
-            const cv::Point2d u = pixel(p[tet[a]]), v = pixel(p[tet[b]]);
-            cv::line(sd, {int(std::lround(u.x)), int(std::lround(u.y))},
-                     {int(std::lround(v.x)), int(std::lround(v.y))}, 0.5, 1);
-            ++drawn;
-          }
-    return drawn;
-  }
-  cv::Mat floorImage(float level = 0.004f) const {
-    cv::Mat sd = cv::Mat::zeros(kSize, kSize, CV_32F);
-    sd.setTo(level, nonBackground);
+  // The weak floor a real difference has: i.i.d. noise of sigma 2e-3 on the
+  // footprint (deterministic).
+  cv::Mat floorImage(unsigned seed = 1) const {
+    cv::Mat sd = cv::Mat::zeros(spec.image.height, spec.image.width, CV_32F);
+    std::mt19937 rng(seed);
+    std::normal_distribution<float> noise(0.0f, 2e-3f);
+    for (int j = 0; j < sd.rows; ++j)
+      for (int i = 0; i < sd.cols; ++i)
+        if (nonBackground.at<uint8_t>(j, i)) sd.at<float>(j, i) = noise(rng);
     return sd;
   }
-  Alignment classify(const cv::Mat& sd) const {
+  Alignment classify(const cv::Mat& sd, const char* what) const {
     cv::Mat masked = cv::Mat::zeros(sd.size(), CV_32F);
     sd.copyTo(masked, nonBackground);
-    const Alignment a = classifyAlignment(masked, nonBackground, masks, kBenchmarkRms);
-    std::cout << "  label " << toString(a.label) << "  grid " << a.scores.grid << " view " << a.scores.view
-              << " background " << a.scores.background << " tf " << a.scores.tf << "  coverage grid "
-              << a.coverage.grid << " background " << a.coverage.background << "  concentration grid "
-              << a.concentration.grid << " background " << a.concentration.background << " tf " << a.concentration.tf
-              << "  grid interior " << a.scores.gridInterior << "\n";
+    const Alignment a = classifyAlignment({masked}, geometry, {kBenchmarkRms})[0];
+    print(what, a);
     return a;
   }
   std::vector<Alignment> blobs(const cv::Mat& sd, float threshold, int& count) const {
     cv::Mat labels, stats, centroids;
-    count = cv::connectedComponentsWithStats(sd >= threshold, labels, stats, centroids, 8, CV_32S) - 1;
-    return classifyBlobs(sd, labels, count, nonBackground, masks);
+    count = cv::connectedComponentsWithStats((cv::abs(sd) >= threshold) & nonBackground, labels, stats, centroids, 8,
+                                             CV_32S) - 1;
+    return classifyBlobs(sd, labels, count, geometry);
   }
 };
 
-TEST_F(ObliqueBox, LinesAlongProjectedEdgesAreGridAligned) {
-  cv::Mat sd = floorImage();
-  const int drawn = drawInteriorEdges(sd);
-  ASSERT_GT(drawn, 20);
-  const Alignment a = classify(sd);
-  EXPECT_LT(a.coverage.grid, 0.5);
-  EXPECT_GT(a.scores.grid, AlignmentOptions{}.ratioThreshold);
-  EXPECT_LT(a.scores.view, 2.0);
-  EXPECT_EQ(a.label, AlignmentLabel::Grid);
-  int count = 0;
-  const auto labels = blobs(sd, 0.25f, count);
-  ASSERT_GT(count, 0);
-  int grid = 0;
-  for (const Alignment& b : labels) grid += b.label == AlignmentLabel::Grid;
-  EXPECT_EQ(grid, count);
+// The interior edges of a Kuhn box (those not on its surface, which is
+// silhouette too), every k-th of the tets' edge lists: world end points.
+std::vector<std::pair<glm::dvec3, glm::dvec3>> interiorEdges(const Volume& v, double side, int every) {
+  std::vector<std::pair<glm::dvec3, glm::dvec3>> out;
+  auto onSurface = [side](const glm::dvec3& u, const glm::dvec3& w) {
+    for (int axis = 0; axis < 3; ++axis)
+      for (double s : {0.0, side})
+        if (u[axis] == s && w[axis] == s) return true;
+    return false;
+  };
+  int e = 0;
+  for (const auto& tet : v.mesh.tets)
+    for (int a = 0; a < 4; ++a)
+      for (int b = a + 1; b < 4; ++b) {
+        const glm::dvec3 &p = v.mesh.points[tet[a]], &q = v.mesh.points[tet[b]];
+        if (!onSurface(p, q) && ++e % every == 0) out.emplace_back(p, q);
+      }
+  return out;
 }
 
-TEST_F(ObliqueBox, RowsAndColumnsAreViewAligned) {
-  cv::Mat sd = floorImage();
-  for (int row : {120, 190, 250}) sd.row(row).setTo(0.5);
-  for (int col : {150, 230}) sd.col(col).setTo(0.5);
-  const Alignment a = classify(sd);
-  EXPECT_GT(a.scores.view, 4.0);
-  EXPECT_LT(a.scores.grid, 1.5);
-  EXPECT_EQ(a.label, AlignmentLabel::View);
-  // One row alone, as a blob.
-  cv::Mat one = floorImage();
-  one.row(200).setTo(0.5);
-  cv::Mat masked = cv::Mat::zeros(one.size(), CV_32F);
-  one.copyTo(masked, nonBackground);
+TEST(Alignment, ThinLinesOnInteriorEdgesAreGridAligned) {
+  const Scene s(2, kSize);
+  cv::Mat sd = s.floorImage();
+  int drawn = 0;
+  for (const auto& [p, q] : interiorEdges(s.volumes[0], 2.0, 5)) {
+    const cv::Point2d u = s.pixel(p), v = s.pixel(q);
+    cv::line(sd, cv::Point(int(std::lround(u.x * 16)), int(std::lround(u.y * 16))),
+             cv::Point(int(std::lround(v.x * 16)), int(std::lround(v.y * 16))), 0.05, 1, cv::LINE_AA, 4);
+    ++drawn;
+  }
+  ASSERT_GT(drawn, 20);
+  const Alignment a = s.classify(sd, "lines on interior edges");
+  EXPECT_GE(a.grid.z, AlignmentOptions().zThreshold);
+  EXPECT_TRUE(present(a, AlignmentLabel::Grid));
+  EXPECT_FALSE(present(a, AlignmentLabel::View));
+  EXPECT_FALSE(present(a, AlignmentLabel::Tf));
+  EXPECT_EQ(a.label, AlignmentLabel::Grid);
+  // As blobs, each line piece is grid-aligned on its own.
+  // As a blob (the lines meet at vertices: one), grid-aligned on its own.
   int count = 0;
-  const auto labels = blobs(masked, 0.25f, count);
+  const auto labels = s.blobs(sd, 0.02f, count);
+  ASSERT_GE(count, 1);
+  EXPECT_EQ(labels[0].label, AlignmentLabel::Grid);
+}
+
+TEST(Alignment, StepsAndKinksAcrossTheFrontFacesEdgesAreGridAlignedAtAnyDensity) {
+  // 8^3 cubes (3072 tets) in 320 x 320 pixels: projected edges within a few
+  // pixels of each other everywhere. SD piecewise linear over the front
+  // boundary triangles (random values at their vertices: kinks on their
+  // edges), or piecewise constant (steps), against the same density with SD
+  // smooth: only the first two follow the mesh.
+  const Scene s(8, 320);
+  const Camera camera = s.camera();
+  const TetTopology topology = buildTopology(s.volumes[0].mesh);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> value(-0.05f, 0.05f);
+  std::vector<float> at(s.volumes[0].mesh.points.size());
+  for (float& v : at) v = value(rng);
+  cv::Mat linear = s.floorImage(), constant = s.floorImage();
+  cv::Mat depth(linear.size(), CV_32F, cv::Scalar(HUGE_VALF));
+  for (const auto& f : topology.boundary) {
+    const auto v = tetFace(s.volumes[0].mesh.tets[size_t(f.tet)], f.face);
+    const glm::dvec3 a = s.volumes[0].mesh.points[v[0]], b = s.volumes[0].mesh.points[v[1]], c = s.volumes[0].mesh.points[v[2]];
+    const cv::Point2d pa = s.pixel(a), pb = s.pixel(b), pc = s.pixel(c);
+    const double area = (pb.x - pa.x) * (pc.y - pa.y) - (pb.y - pa.y) * (pc.x - pa.x);
+    if (std::abs(area) < 1e-9) continue;
+    const float faceValue = value(rng);
+    for (int j = 0; j < linear.rows; ++j)
+      for (int i = 0; i < linear.cols; ++i) {
+        const double l1 = ((pb.x - i) * (pc.y - j) - (pb.y - j) * (pc.x - i)) / area;
+        const double l2 = ((pc.x - i) * (pa.y - j) - (pc.y - j) * (pa.x - i)) / area;
+        const double l3 = 1.0 - l1 - l2;
+        if (l1 < 0 || l2 < 0 || l3 < 0) continue;
+        const float d = float(l1 * camera.depth(a) + l2 * camera.depth(b) + l3 * camera.depth(c));
+        if (d >= depth.at<float>(j, i)) continue;  // the front face
+        depth.at<float>(j, i) = d;
+        linear.at<float>(j, i) += float(l1 * at[v[0]] + l2 * at[v[1]] + l3 * at[v[2]]);
+        constant.at<float>(j, i) += faceValue;
+      }
+  }
+  cv::Mat smooth = s.floorImage();
+  for (int j = 0; j < smooth.rows; ++j)
+    for (int i = 0; i < smooth.cols; ++i)
+      smooth.at<float>(j, i) += float(0.05 * std::sin(i / 23.0) * std::cos(j / 31.0 + 1.0));
+  const Alignment kinks = s.classify(linear, "piecewise linear over the front faces");
+  const Alignment steps = s.classify(constant, "piecewise constant over the front faces");
+  const Alignment none = s.classify(smooth, "smooth over the same mesh");
+  EXPECT_TRUE(present(kinks, AlignmentLabel::Grid));
+  EXPECT_GE(kinks.gridLines.kink.z, AlignmentOptions().zThreshold);
+  EXPECT_TRUE(present(steps, AlignmentLabel::Grid));
+  EXPECT_GE(std::max(steps.gridLines.step.z, steps.gridLines.step.sparseZ), AlignmentOptions().zThreshold);
+  EXPECT_LT(none.grid.z, 3.0);
+  EXPECT_TRUE(none.classes.empty());
+}
+
+TEST(Alignment, RowsAndColumnsAreViewAligned) {
+  const Scene s(2, kSize);
+  cv::Mat sd = s.floorImage();
+  for (int row : {120, 190, 250}) sd.row(row) += 0.02;
+  for (int col : {150, 230}) sd.col(col) += 0.02;
+  const Alignment a = s.classify(sd, "3 rows + 2 columns");
+  EXPECT_GE(a.rowsColumns.z, AlignmentOptions().zThreshold);
+  EXPECT_TRUE(present(a, AlignmentLabel::View));
+  EXPECT_FALSE(present(a, AlignmentLabel::Grid));
+  EXPECT_EQ(a.label, AlignmentLabel::View);
+  for (int row : {120, 190, 250}) EXPECT_TRUE(std::count(a.rowsColumns.rows.begin(), a.rowsColumns.rows.end(), row)) << row;
+  for (int col : {150, 230})
+    EXPECT_TRUE(std::count(a.rowsColumns.columns.begin(), a.rowsColumns.columns.end(), col)) << col;
+  // Lines 2 degrees off the axes are no rows: they stand out as much turned.
+  cv::Mat tilted = s.floorImage();
+  for (int row : {120, 190, 250})
+    cv::line(tilted, {0, row}, {kSize - 1, row + int(std::lround((kSize - 1) * std::tan(2.0 * M_PI / 180)))}, 0.02, 1);
+  EXPECT_LT(s.classify(tilted, "3 lines at 2 degrees").rowsColumns.z, AlignmentOptions().zThreshold);
+  // Every 16th row a little brighter: tile boundaries.
+  cv::Mat tiles = s.floorImage();
+  for (int row = 8; row < kSize; row += 16) tiles.row(row) += 0.004;
+  const Alignment t = s.classify(tiles, "every 16th row");
+  EXPECT_TRUE(present(t, AlignmentLabel::View));
+  // One row alone, as a blob.
+  cv::Mat one = s.floorImage();
+  one.row(200) += 0.05;
+  one.setTo(0, ~s.nonBackground);
+  int count = 0;
+  const auto labels = s.blobs(one, 0.03f, count);
   ASSERT_EQ(count, 1);
   EXPECT_EQ(labels[0].label, AlignmentLabel::View);
 }
 
-TEST_F(ObliqueBox, RoundBlobsAreUnaligned) {
-  cv::Mat sd = floorImage();
-  const cv::Point2d centre = pixel({1, 1, 1});
-  const cv::Point2d offsets[] = {{0, 0}, {-55, -25}, {50, -40}, {-30, 60}, {45, 45}};
-  for (const auto& o : offsets) {
-    const cv::Point2d c = centre + o;
+TEST(Alignment, OscillationWithTheBoundarysDepthIsViewAligned) {
+  // Wood grain: SD = a sin(2 pi depth / step) with the depth of the point
+  // where each pixel's ray enters the box, as a ray marcher's fixed steps from
+  // the eye plane leave it; in perspective, with the distance from the eye
+  // (shells around it). Found with its step; a pattern in a depth the rays
+  // do not have (the exit) at a step whose period is under 6 px is not.
+  for (bool perspective : {false, true}) {
+    Scene s(2, kSize);
+    if (perspective) {
+      s.spec.view.projection = Projection::Perspective;
+      s.spec.view.eye = glm::dvec3(1.0) + 7.0 * glm::normalize(glm::dvec3(0.9, 0.55, 1.7));
+      s.spec.view.view_plane_distance = 1.0;
+      s.spec.view.left = s.spec.view.bottom = -0.33, s.spec.view.right = s.spec.view.top = 0.33;
+      s.nonBackground = cv::Mat::zeros(kSize, kSize, CV_8U);
+      const Camera camera = s.camera();
+      for (int j = 0; j < kSize; ++j)
+        for (int i = 0; i < kSize; ++i) {
+          const glm::dvec2 p = camera.samplePosition(i, j);
+          const Ray r = camera.rayThrough(p.x, p.y);
+          // Slab test against [0, 2]^3.
+          double t0 = 0, t1 = 1e9;
+          for (int axis = 0; axis < 3; ++axis) {
+            const double a = (0 - r.origin[axis]) / r.direction[axis], b = (2 - r.origin[axis]) / r.direction[axis];
+            t0 = std::max(t0, std::min(a, b)), t1 = std::min(t1, std::max(a, b));
+          }
+          if (t0 < t1) s.nonBackground.at<uint8_t>(j, i) = 255;
+        }
+      s.remake();
+    }
+    const Camera camera = s.camera();
+    const double step = perspective ? 0.07 : 0.05;
+    cv::Mat sd = s.floorImage();
     for (int j = 0; j < kSize; ++j)
       for (int i = 0; i < kSize; ++i) {
-        const double r2 = (i - c.x) * (i - c.x) + (j - c.y) * (j - c.y);
-        sd.at<float>(j, i) += float(0.5 * std::exp(-r2 / (2 * 12.0 * 12.0)));
+        if (!s.nonBackground.at<uint8_t>(j, i)) continue;
+        const glm::dvec2 p = camera.samplePosition(i, j);
+        const Ray r = camera.rayThrough(p.x, p.y);
+        double t0 = 0, t1 = 1e9;
+        for (int axis = 0; axis < 3; ++axis) {
+          const double a = (0 - r.origin[axis]) / r.direction[axis], b = (2 - r.origin[axis]) / r.direction[axis];
+          t0 = std::max(t0, std::min(a, b)), t1 = std::min(t1, std::max(a, b));
+        }
+        if (!(t0 < t1)) continue;
+        const double d = perspective ? t0 : camera.depth(r.origin + t0 * r.direction);
+        sd.at<float>(j, i) += float(0.01 * std::sin(2 * M_PI * d / step));
       }
+    const Alignment a = s.classify(sd, perspective ? "shells around the eye" : "slices of constant depth");
+    EXPECT_GE(a.depthShells.z, AlignmentOptions().zThreshold);
+    EXPECT_EQ(a.depthShells.field, perspective ? "entry_distance" : "entry_depth");
+    EXPECT_NEAR(a.depthShells.stepWorld, step, 0.02 * step);
+    EXPECT_NEAR(a.depthShells.amplitude, 0.01, 0.003);
+    EXPECT_TRUE(present(a, AlignmentLabel::View));
+    EXPECT_EQ(a.label, AlignmentLabel::View);
+    EXPECT_GT(a.view.share, 0.5);
+    EXPECT_FALSE(present(a, AlignmentLabel::Grid));
   }
-  const Alignment a = classify(sd);
-  EXPECT_LT(a.scores.grid, 1.5);
-  EXPECT_LT(a.scores.view, 2.0);
-  EXPECT_LT(a.scores.background, 1.5);
+}
+
+TEST(Alignment, RoundBlobsSmoothFieldsAndNoiseHaveNoClass) {
+  const Scene s(2, kSize);
+  cv::Mat blobs = s.floorImage();
+  const cv::Point2d centre = s.pixel({1, 1, 1});
+  for (const cv::Point2d o : {cv::Point2d{0, 0}, {-55, -25}, {50, -40}, {-30, 60}, {45, 45}})
+    for (int j = 0; j < kSize; ++j)
+      for (int i = 0; i < kSize; ++i) {
+        const double r2 = (i - centre.x - o.x) * (i - centre.x - o.x) + (j - centre.y - o.y) * (j - centre.y - o.y);
+        blobs.at<float>(j, i) += float(0.05 * std::exp(-r2 / (2 * 12.0 * 12.0)));
+      }
+  const Alignment a = s.classify(blobs, "5 round Gaussian blobs");
+  EXPECT_TRUE(a.classes.empty());
   EXPECT_EQ(a.label, AlignmentLabel::Unaligned);
   int count = 0;
-  const auto labels = blobs(sd, 0.2f, count);
-  ASSERT_EQ(count, 5);
-  for (const Alignment& b : labels) {
-    std::cout << "  blob grid " << b.scores.grid << " view " << b.scores.view << " background "
-              << b.scores.background << "\n";
-    EXPECT_EQ(b.label, AlignmentLabel::Unaligned);
-  }
+  const auto labels = s.blobs(blobs, 0.03f, count);
+  ASSERT_GE(count, 5);  // the five, and specks where the noise crosses the threshold
+  for (const Alignment& b : labels) EXPECT_EQ(b.label, AlignmentLabel::Unaligned);
+  const Alignment noise = s.classify(s.floorImage(3), "noise alone");
+  EXPECT_TRUE(noise.classes.empty());
+  for (const ClassEvidence* c : {&noise.grid, &noise.tf, &noise.view, &noise.background}) EXPECT_LT(c->z, 4.0);
 }
 
-TEST_F(ObliqueBox, SilhouetteRingIsBackgroundAligned) {
-  // The footprint's outline, drawn from the projected corners' hull.
-  cv::Mat sd = floorImage();
-  cv::polylines(sd, footprintHull(camera, 2.0), true, 0.5, 2);
-  const Alignment a = classify(sd);
-  EXPECT_GT(a.scores.background, 4.0);
-  EXPECT_LT(a.scores.gridInterior, AlignmentOptions().ratioThreshold);  // off the silhouette, nothing
+TEST(Alignment, SilhouetteRimIsBackgroundAligned) {
+  const Scene s(2, kSize);
+  cv::Mat sd = s.floorImage();
+  cv::polylines(sd, footprintHull(s.camera(), 2.0), true, 0.05, 3);
+  const Alignment a = s.classify(sd, "silhouette rim");
+  EXPECT_GE(a.rim.z, AlignmentOptions().zThreshold);
+  EXPECT_TRUE(present(a, AlignmentLabel::Background));
   EXPECT_EQ(a.label, AlignmentLabel::Background);
 }
 
-TEST_F(ObliqueBox, SilhouetteAndInteriorEdgesAreGridAligned) {
-  // The silhouette is made of projected edges: a difference on it and on the
-  // interior edges follows the mesh, although the ring alone scores higher
-  // on the background mask.
-  cv::Mat sd = floorImage();
-  cv::polylines(sd, footprintHull(camera, 2.0), true, 0.5, 2);
-  ASSERT_GT(drawInteriorEdges(sd), 20);
-  const Alignment a = classify(sd);
-  EXPECT_GT(a.scores.background, a.scores.gridInterior);
-  EXPECT_GT(a.scores.gridInterior, AlignmentOptions().ratioThreshold);
-  EXPECT_EQ(a.label, AlignmentLabel::Grid);
-}
-
-TEST_F(ObliqueBox, CheckerboardSquareEdgesAreBackgroundAligned) {
-  spec.background.type = BackgroundType::Checkerboard;
-  spec.background.square_size = 48;
-  masks = alignmentMasks(spec, volumes, nonBackground);
-  cv::Mat sd = floorImage();
-  for (int k = 48; k < kSize; k += 48) {
-    sd.row(k).setTo(0.5);
-    sd.col(k).setTo(0.5);
-  }
-  const Alignment a = classify(sd);
-  EXPECT_GT(a.scores.background, 2.0);
+TEST(Alignment, CheckerboardSquareEdgesAreBackgroundAligned) {
+  Scene s(2, kSize);
+  s.spec.background.type = BackgroundType::Checkerboard;
+  s.spec.background.square_size = 48;
+  s.remake();
+  cv::Mat sd = s.floorImage();
+  // A step of 0.01 at every square edge (a pattern shifted by a pixel).
+  for (int j = 0; j < kSize; ++j)
+    for (int i = 0; i < kSize; ++i)
+      if (((i / 48) + (j / 48)) % 2) sd.at<float>(j, i) += 0.01f;
+  const Alignment a = s.classify(sd, "checkerboard edges");
+  EXPECT_GE(a.background.z, AlignmentOptions().zThreshold);
+  EXPECT_TRUE(present(a, AlignmentLabel::Background));
   EXPECT_EQ(a.label, AlignmentLabel::Background);
-}
-
-TEST_F(ObliqueBox, NothingToSpeakOfIsNone) {
-  EXPECT_EQ(classify(cv::Mat::zeros(kSize, kSize, CV_32F)).label, AlignmentLabel::None);
-  // Lines on edges, but at an RMS far below the floor (1e-5 of RMS(B)).
-  cv::Mat sd = floorImage(1e-7f);
-  cv::line(sd, pixel({0, 0, 0}), pixel({2, 0, 0}), 1e-6, 1);
-  EXPECT_EQ(classify(sd).label, AlignmentLabel::None);
-  // No non-background pixel at all.
-  const Alignment empty = classifyAlignment(cv::Mat::zeros(kSize, kSize, CV_32F), cv::Mat::zeros(kSize, kSize, CV_8U),
-                                            masks, kBenchmarkRms);
-  EXPECT_EQ(empty.label, AlignmentLabel::None);
 }
 
 TEST(Alignment, BandOnABreakpointContourIsTfAligned) {
-  // Seen down z, s = x + 2y has the iso-line x + 2y = c in the image; the
-  // band follows it (Gaussian across, 2 px sigma), away from any mesh edge
-  // direction (edges project to x, y and x - y = const).
+  // Seen down z, s = x + 2y has the iso-line x + 2y = c in the image; SD
+  // steps across it (a band on one side), away from any mesh edge direction
+  // (edges project to x, y and x - y = const).
   constexpr int n = 256;
   Spec spec = orthographicSpec({1, 1, 1}, {0, 0, 1}, 1.25, n, n);  // 102.4 px per unit
   const double c = 2.7;
-  spec.transfer_function.points = {{0.0, {0, 0, 0}, 0.0}, {c, {1, 1, 1}, 1.0}, {c, {0, 0, 0}, 0.0}, {9, {0, 0, 0}, 0.0}};
+  spec.transfer_function.points = {{0.0, {0, 0, 0}, 0.0}, {c, {1, 1, 1}, 1.0}, {9, {0, 0, 0}, 0.0}};
   const std::vector<Volume> volumes{kuhnBox(2, [](const glm::dvec3& p) { return p.x + 2 * p.y; })};
   const double ppu = n / 2.5;
-  auto world = [&](int i, int j) { return glm::dvec2((i + 0.5) / ppu - 0.25, 2.25 - (j + 0.5) / ppu); };
-  cv::Mat nonBackground = cv::Mat::zeros(n, n, CV_8U);
-  cv::Mat sd = cv::Mat::zeros(n, n, CV_32F);
+  cv::Mat nonBackground = cv::Mat::zeros(n, n, CV_8U), sd = cv::Mat::zeros(n, n, CV_32F);
+  std::mt19937 rng(5);
+  std::normal_distribution<float> noise(0.0f, 2e-3f);
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) {
-      const glm::dvec2 w = world(i, j);
+      const glm::dvec2 w((i + 0.5) / ppu - 0.25, 2.25 - (j + 0.5) / ppu);
       if (w.x < 0 || w.x > 2 || w.y < 0 || w.y > 2) continue;
       nonBackground.at<uint8_t>(j, i) = 255;
-      const double d = std::abs(w.x + 2 * w.y - c) / std::sqrt(5.0) * ppu;  // pixels from the line
-      sd.at<float>(j, i) = float(0.01 + 0.5 * std::exp(-d * d / (2 * 2.0 * 2.0)));
+      const double d = (w.x + 2 * w.y - c) / std::sqrt(5.0) * ppu;  // pixels from the line
+      sd.at<float>(j, i) = noise(rng) + float(d > 0 && d < 12 ? 0.02 : 0.0);
     }
-  const AlignmentMasks masks = alignmentMasks(spec, volumes, nonBackground);
-  const Alignment a = classifyAlignment(sd, nonBackground, masks, kBenchmarkRms);
-  std::cout << "  tf " << a.scores.tf << " grid " << a.scores.grid << " view " << a.scores.view << " coverage tf "
-            << a.coverage.tf << " concentration tf " << a.concentration.tf << " grid " << a.concentration.grid << "\n";
-  EXPECT_GT(a.scores.tf, 4.0);
+  const Alignment a = classifyAlignment({sd}, alignmentGeometry(spec, volumes, nonBackground), {kBenchmarkRms})[0];
+  print("band on the s = 2.7 contour", a);
+  EXPECT_GE(a.tf.z, AlignmentOptions().zThreshold);
+  EXPECT_TRUE(present(a, AlignmentLabel::Tf));
   EXPECT_EQ(a.label, AlignmentLabel::Tf);
   // Without the breakpoint the same band has nothing to align with.
   spec.transfer_function.points = {{0.0, {0, 0, 0}, 0.0}, {9, {0, 0, 0}, 1.0}};
-  const Alignment b =
-      classifyAlignment(sd, nonBackground, alignmentMasks(spec, volumes, nonBackground), kBenchmarkRms);
-  EXPECT_EQ(b.label, AlignmentLabel::Unaligned);
+  const Alignment b = classifyAlignment({sd}, alignmentGeometry(spec, volumes, nonBackground), {kBenchmarkRms})[0];
+  print("the same band, no breakpoint", b);
+  EXPECT_FALSE(present(b, AlignmentLabel::Tf));
 }
 
-TEST(Alignment, DenseMeshMakesTheGridScoreUninformative) {
-  // 8^3 cubes in 96 x 96 pixels: the edge mask covers nearly everything, so
-  // even |SD| exactly on the edges cannot be told from |SD| everywhere.
-  constexpr int n = 96;
-  const auto [spec, volumes, nonBackground, masks] = cubeGrid(8, n);
-  cv::Mat sd = cv::Mat::zeros(n, n, CV_32F);
-  sd.setTo(0.5, masks.grid);
-  const Alignment a = classifyAlignment(sd, nonBackground, masks, kBenchmarkRms);
-  std::cout << "  coverage grid " << a.coverage.grid << " concentration " << a.concentration.grid << "\n";
-  EXPECT_GT(a.coverage.grid, 0.5);
-  EXPECT_LE(a.scores.grid, 1.0 / a.coverage.grid + 1e-9);
-  EXPECT_NE(a.label, AlignmentLabel::Grid);
+TEST(Alignment, SeveralClassesInOneImageEachWithItsShare) {
+  // Lines on interior edges and rows, the rows twice as strong: both present,
+  // view first.
+  const Scene s(2, kSize);
+  cv::Mat sd = s.floorImage();
+  for (const auto& [p, q] : interiorEdges(s.volumes[0], 2.0, 5)) {
+    const cv::Point2d u = s.pixel(p), v = s.pixel(q);
+    cv::line(sd, cv::Point(int(std::lround(u.x * 16)), int(std::lround(u.y * 16))),
+             cv::Point(int(std::lround(v.x * 16)), int(std::lround(v.y * 16))), 0.03, 1, cv::LINE_AA, 4);
+  }
+  for (int row = 100; row < 500; row += 37) sd.row(row) += 0.06;
+  const Alignment a = s.classify(sd, "edges and rows");
+  ASSERT_TRUE(present(a, AlignmentLabel::Grid));
+  ASSERT_TRUE(present(a, AlignmentLabel::View));
+  for (const ClassEvidence& c : a.classes) {
+    EXPECT_GE(c.confidence, 1.0 - 1e-6);
+    EXPECT_GT(c.share, 0.0);
+    EXPECT_LE(c.share, 1.0);
+  }
+  EXPECT_EQ(a.label, AlignmentLabel::View);
+  EXPECT_EQ(a.classes.front().label, AlignmentLabel::View);
 }
 
-TEST_F(ObliqueBox, RampBendingOnAnInteriorEdgeIsGridAlignedByItsKink) {
-  // SD = floor + k max(0, d), d the signed distance (px) from the projected
-  // interior edge x = y = 1 of the box: linear on both sides, bending only on
-  // the edge's line. Its value is not on the edge (a ramp away from it); its
-  // Laplacian is nowhere else. The line runs on past the edge's ends, off the
-  // mask, so the kink ratio is 1.58 (concentration 0.21), not more.
-  cv::Mat sd = floorImage();
-  const cv::Point2d u = pixel({1, 1, 0}), v = pixel({1, 1, 2});
-  const cv::Point2d n = cv::Point2d(v.y - u.y, u.x - v.x) / cv::norm(v - u);
-  for (int j = 0; j < kSize; ++j)
-    for (int i = 0; i < kSize; ++i) sd.at<float>(j, i) += float(1e-3 * std::max(0.0, (cv::Point2d(i, j) - u).dot(n)));
-  const Alignment a = classify(sd);
-  std::cout << "  value " << a.ratios.gridValue << " kink " << a.ratios.gridKink << " concentration "
-            << a.concentration.grid << "\n";
-  EXPECT_LT(a.ratios.gridValue, 1.2);
-  EXPECT_GT(a.ratios.gridKink, AlignmentOptions{}.ratioThreshold);
-  EXPECT_EQ(a.scores.grid, a.ratios.gridKink);
-  EXPECT_EQ(a.label, AlignmentLabel::Grid);
-}
-
-TEST_F(ObliqueBox, NoneFloorIsRelativeToTheBenchmark) {
+TEST(Alignment, NoneFloorIsRelativeToTheBenchmark) {
   // The same lines on edges: structure against a faint benchmark, none
   // against one 1000 times brighter (RMS(SD)/RMS(B) from 3e-4 to 3e-7).
+  const Scene s(2, kSize);
   cv::Mat sd = cv::Mat::zeros(kSize, kSize, CV_32F);
-  cv::line(sd, pixel({0, 0, 1}), pixel({2, 2, 1}), 1e-3, 1);
-  const Alignment faint = classifyAlignment(sd, nonBackground, masks, kBenchmarkRms);
-  const Alignment bright = classifyAlignment(sd, nonBackground, masks, 1000 * kBenchmarkRms);
+  cv::line(sd, s.pixel({0, 0, 1}), s.pixel({2, 2, 1}), 1e-3, 1);
+  const Alignment faint = classifyAlignment({sd}, s.geometry, {kBenchmarkRms})[0];
+  const Alignment bright = classifyAlignment({sd}, s.geometry, {1000 * kBenchmarkRms})[0];
   EXPECT_NEAR(faint.relativeRms, 1000 * bright.relativeRms, 1e-9 * faint.relativeRms);
-  EXPECT_GT(faint.relativeRms, 10 * AlignmentOptions{}.noneRelativeRms);
+  EXPECT_GT(faint.relativeRms, 10 * AlignmentOptions().noneRelativeRms);
   EXPECT_NE(faint.label, AlignmentLabel::None);
   EXPECT_EQ(bright.label, AlignmentLabel::None);
+  EXPECT_TRUE(bright.classes.empty());
+  EXPECT_EQ(classifyAlignment({cv::Mat::zeros(kSize, kSize, CV_32F)}, s.geometry, {kBenchmarkRms})[0].label,
+            AlignmentLabel::None);
   // A signed SD counts by its magnitude.
-  EXPECT_EQ(classifyAlignment(-sd, nonBackground, masks, kBenchmarkRms).label, faint.label);
-}
-
-TEST(Alignment, ConcentrationTellsWhereTheRatioHasNoRoom) {
-  // 4^3 cubes in 320 x 320 pixels: the edge mask covers between half and 90 %
-  // of each window, so |SD| wholly on the edges scores a ratio below 1.5 but a
-  // concentration near 1; |SD| spread evenly has concentration 0.
-  constexpr int n = 320;
-  const auto [spec, volumes, nonBackground, masks] = cubeGrid(4, n);
-  cv::Mat sd = cv::Mat::zeros(n, n, CV_32F);
-  sd.setTo(0.5, masks.grid & nonBackground);
-  const Alignment on = classifyAlignment(sd, nonBackground, masks, kBenchmarkRms);
-  std::cout << "  coverage " << on.coverage.grid << " ratio " << on.scores.grid << " concentration "
-            << on.concentration.grid << "\n";
-  ASSERT_GT(on.coverage.grid, AlignmentOptions{}.maxCoverage);
-  ASSERT_LT(on.coverage.grid, AlignmentOptions{}.maxConcentrationCoverage);
-  EXPECT_LT(on.scores.grid, AlignmentOptions{}.ratioThreshold * 1.5);
-  EXPECT_GT(on.concentration.grid, 0.95);
-  EXPECT_EQ(on.label, AlignmentLabel::Grid);
-  cv::Mat even = cv::Mat::zeros(n, n, CV_32F);
-  even.setTo(0.5, nonBackground);
-  const Alignment spread = classifyAlignment(even, nonBackground, masks, kBenchmarkRms);
-  std::cout << "  even: concentration " << spread.concentration.grid << "\n";
-  EXPECT_NEAR(spread.concentration.grid, 0.0, 0.05);
-  EXPECT_NE(spread.label, AlignmentLabel::Grid);
+  EXPECT_EQ(classifyAlignment({-sd}, s.geometry, {kBenchmarkRms})[0].label, faint.label);
 }
 
 TEST(Alignment, JsonHasTheDocumentedKeys) {
-  Alignment a;
-  a.label = AlignmentLabel::Tf;
-  a.scores = {1.0, 2.0, 3.0, 4.0, 5.0};
-  a.coverage = {0.1, 0.2, 0.3, 0.4};
+  const Scene s(2, 128);
+  cv::Mat sd = s.floorImage();
+  sd.row(60) += 0.05;
+  const Alignment a = classifyAlignment({sd}, s.geometry, {kBenchmarkRms})[0];
   const nlohmann::json j = toJson(a);
-  EXPECT_EQ(j.at("label"), "tf");
-  EXPECT_EQ(j.at("scores").at("grid"), 1.0);
-  EXPECT_EQ(j.at("scores").at("view"), 2.0);
-  EXPECT_EQ(j.at("scores").at("background"), 3.0);
-  EXPECT_EQ(j.at("scores").at("tf"), 4.0);
-  EXPECT_EQ(j.at("scores").at("grid_interior"), 5.0);
-  EXPECT_EQ(j.at("coverage").at("tf"), 0.3);
-  EXPECT_EQ(j.at("coverage").at("grid_interior"), 0.4);
-  for (const char* key : {"grid_value", "grid_kink", "tf_value", "tf_kink"}) EXPECT_TRUE(j.at("ratios").contains(key));
-  for (const char* key : {"grid", "background", "tf", "grid_interior"}) EXPECT_TRUE(j.at("concentration").contains(key));
+  EXPECT_EQ(j.at("label"), toString(a.label));
+  ASSERT_EQ(j.at("classes").size(), a.classes.size());
+  for (size_t k = 0; k < a.classes.size(); ++k) {
+    EXPECT_EQ(j.at("classes")[k].at("label"), toString(a.classes[k].label));
+    EXPECT_DOUBLE_EQ(j.at("classes")[k].at("confidence").get<double>(), a.classes[k].confidence);
+    EXPECT_DOUBLE_EQ(j.at("classes")[k].at("share").get<double>(), a.classes[k].share);
+  }
+  for (const char* c : {"grid", "tf", "view", "background"})
+    for (const char* key : {"z", "confidence", "share", "present"}) EXPECT_TRUE(j.at("evidence").at(c).contains(key)) << c << key;
+  for (const char* c : {"grid", "tf"})
+    for (const char* key : {"lines", "samples", "kink", "step"}) EXPECT_TRUE(j.at("evidence").at(c).contains(key));
+  EXPECT_TRUE(j.at("evidence").at("view").at("rows_columns").contains("rows"));
+  EXPECT_TRUE(j.at("evidence").at("view").at("depth_shells").contains("step"));
+  EXPECT_TRUE(j.at("evidence").at("background").at("rim").contains("z"));
   EXPECT_TRUE(j.contains("relative_rms"));
-  for (auto l : {AlignmentLabel::Grid, AlignmentLabel::View, AlignmentLabel::Background, AlignmentLabel::Unaligned,
-                 AlignmentLabel::None})
+  for (auto l : {AlignmentLabel::Grid, AlignmentLabel::View, AlignmentLabel::Background, AlignmentLabel::Tf,
+                 AlignmentLabel::Unaligned, AlignmentLabel::None})
     EXPECT_STRNE(toString(l), "");
 }
-
 
 }  // namespace
 }  // namespace vkvr::harness

@@ -14,6 +14,19 @@ namespace {
 using vkvr::testing::kuhnBox;
 using vkvr::testing::orthographicSpec;
 
+cv::Mat projectedEdgeLines(const Camera& camera, const std::vector<Volume>& volumes) {
+  return drawSegments(projectedEdgeSegments(camera, volumes), camera.width(), camera.height());
+}
+cv::Mat isoContourLines(const Camera& camera, const std::vector<Volume>& volumes, const std::vector<double>& c) {
+  return drawSegments(isoContourSegments(camera, volumes, c), camera.width(), camera.height());
+}
+// Within radius px of a drawn line.
+cv::Mat dilateLines(const cv::Mat& lines, int radius) {
+  cv::Mat out;
+  cv::dilate(lines, out, cv::getStructuringElement(cv::MORPH_RECT, {2 * radius + 1, 2 * radius + 1}));
+  return out;
+}
+
 TEST(StoredPixel, SamplePointsMapToTheirIndicesForBothOriginsAndSamplePoints) {
   for (ImageOrigin origin : {ImageOrigin::TopLeft, ImageOrigin::BottomLeft})
     for (SamplePoint sample : {SamplePoint::Center, SamplePoint::Corner}) {
@@ -166,34 +179,37 @@ TEST(Silhouette, BoundaryOfADiscNotTheImageBorder) {
   EXPECT_EQ(cv::countNonZero(silhouetteLines(cv::Mat(16, 16, CV_8U, cv::Scalar(255)))), 0);
 }
 
-TEST(Checkerboard, FirstRowAndColumnOfEverySquareButTheFirst) {
+TEST(Checkerboard, LinesExactlyWhereTheBackgroundColourChanges) {
   BackgroundSpec bg;
   bg.type = BackgroundType::Checkerboard;
   bg.square_size = 4;
-  const cv::Mat m = checkerboardEdgeLines(bg, 12, 10);
-  for (int j = 0; j < 10; ++j)
-    for (int i = 0; i < 12; ++i) {
-      // backgroundColor changes between pixel i - 1 and i exactly where these are marked.
-      const bool edge = (i > 0 && backgroundColor(bg, i, j) != backgroundColor(bg, i - 1, j)) ||
-                        (j > 0 && backgroundColor(bg, i, j) != backgroundColor(bg, i, j - 1));
-      EXPECT_EQ(m.at<uint8_t>(j, i) != 0, edge) << i << "," << j;
-    }
+  const ImageSegments lines = checkerboardEdgeSegments(bg, 12, 10);
+  const auto has = [&](int axis, double at) {
+    return std::any_of(lines.begin(), lines.end(), [&](const ImageSegment& s) { return s.a[axis] == at && s.b[axis] == at; });
+  };
+  // backgroundColor changes between pixel i - 1 and i exactly where a line runs at i - 1/2.
+  for (int i = 1; i < 12; ++i) EXPECT_EQ(has(0, i - 0.5), backgroundColor(bg, i, 0) != backgroundColor(bg, i - 1, 0)) << i;
+  for (int j = 1; j < 10; ++j) EXPECT_EQ(has(1, j - 0.5), backgroundColor(bg, 0, j) != backgroundColor(bg, 0, j - 1)) << j;
+  EXPECT_EQ(lines.size(), 2u + 2u);  // columns 4, 8; rows 4, 8
+  for (const ImageSegment& s : lines) EXPECT_EQ(glm::length(s.b - s.a), s.a.x == s.b.x ? 10.0 : 12.0);
   bg.type = BackgroundType::Solid;
-  EXPECT_EQ(cv::countNonZero(checkerboardEdgeLines(bg, 12, 10)), 0);
+  EXPECT_TRUE(checkerboardEdgeSegments(bg, 12, 10).empty());
 }
 
-TEST(Overlay, GreyDifferenceWithColouredLines) {
+TEST(Overlay, SignedDifferenceInGreyWithTheClassGeometryInColour) {
   cv::Mat sd = cv::Mat::zeros(8, 8, CV_32F);
-  sd.at<float>(2, 2) = 2.0f;
-  cv::Mat edges = cv::Mat::zeros(8, 8, CV_8U), iso = edges.clone();
-  edges.at<uint8_t>(5, 5) = 255;
-  iso.at<uint8_t>(6, 6) = 255;
-  const cv::Mat p = overlayPicture(sd, edges, iso);
+  for (int i = 0; i < 8; ++i) sd.at<float>(0, i) = 1.0f, sd.at<float>(1, i) = -1.0f;  // the 99th percentile of |SD| is 1
+  cv::Mat faint = cv::Mat::zeros(8, 8, CV_8U), strong = faint.clone();
+  faint.at<uint8_t>(5, 5) = 255;
+  strong.at<uint8_t>(6, 6) = 255;
+  const cv::Vec3b colour(0, 200, 100);
+  const cv::Mat p = overlayPicture(sd, faint, strong, colour);
   ASSERT_EQ(p.type(), CV_8UC3);
-  EXPECT_EQ(p.at<cv::Vec3b>(2, 2), cv::Vec3b(255, 255, 255));
-  EXPECT_EQ(p.at<cv::Vec3b>(5, 5), cv::Vec3b(0, 100, 0));
-  EXPECT_EQ(p.at<cv::Vec3b>(6, 6), cv::Vec3b(127, 0, 127));
-  EXPECT_EQ(p.at<cv::Vec3b>(0, 0), cv::Vec3b(0, 0, 0));
+  EXPECT_EQ(p.at<cv::Vec3b>(0, 0), cv::Vec3b(255, 255, 255));  // SD at +scale: white
+  EXPECT_EQ(p.at<cv::Vec3b>(1, 0), cv::Vec3b(0, 0, 0));        // at -scale: black
+  EXPECT_EQ(p.at<cv::Vec3b>(4, 4), cv::Vec3b(128, 128, 128));  // 0: mid-grey
+  EXPECT_EQ(p.at<cv::Vec3b>(6, 6), colour);
+  EXPECT_EQ(p.at<cv::Vec3b>(5, 5), cv::Vec3b(96, 146, 121));    // a quarter of the colour over the grey
 }
 
 }  // namespace

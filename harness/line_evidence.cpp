@@ -1,0 +1,380 @@
+#include "line_evidence.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <unordered_map>
+
+#include <opencv2/imgproc.hpp>
+
+namespace vkvr::harness {
+namespace {
+
+constexpr int kReach = 7;  // reads at t = -7..7: kink and step at offsets -4..4
+constexpr int kReads = 2 * kReach + 1;
+constexpr std::array<int, 5> kOffsets = {0, kBesideOffsetsPx[0], kBesideOffsetsPx[1], kBesideOffsetsPx[2],
+                                         kBesideOffsetsPx[3]};
+constexpr int kMaxChannels = 4;
+constexpr int kPieceSamples = 16;
+constexpr double kTailFactor = 4.0;
+
+// A piece of a line: its sample points' span and, per channel and measure
+// (kink, step), the coherent energy at each offset of kOffsets.
+struct Piece {
+  size_t line = 0;
+  glm::dvec2 first{0.0}, last{0.0};
+  int samples = 0;
+  std::array<std::array<std::array<float, kOffsets.size()>, 2>, kMaxChannels> energy{};
+  // Per channel and offset: SD's departure from a straight line over the
+  // seven reads around the offset, |f - (mean + slope t)| summed over them and
+  // over the piece's sample points: the non-linear |SD| in a 7 px band.
+  std::array<std::array<float, kOffsets.size()>, kMaxChannels> bent{};
+};
+
+// |f(t) - (mean + slope t)| summed over t = -3..3 (f[-3..3]).
+double bentness(const float* f) {
+  double mean = 0.0, slope = 0.0;
+  for (int t = -3; t <= 3; ++t) mean += f[t], slope += t * double(f[t]);
+  mean /= 7.0, slope /= 28.0;
+  double out = 0.0;
+  for (int t = -3; t <= 3; ++t) out += std::abs(f[t] - mean - slope * t);
+  return out;
+}
+
+// The pieces of one line, sampled once per pixel of its length.
+class LineSampler {
+ public:
+  LineSampler(const std::vector<cv::Mat>& sd, const cv::Mat& readable, const cv::Mat& counted)
+      : channels_(int(sd.size())), size_(readable.size()), counted_(counted) {
+    // The channels interleaved, so that a bilinear read of all of them touches
+    // four neighbouring runs of memory.
+    data_.resize(size_t(size_.area()) * size_t(channels_));
+    for (int j = 0; j < size_.height; ++j)
+      for (int c = 0; c < channels_; ++c) {
+        const float* row = sd[size_t(c)].ptr<float>(j);
+        float* out = data_.data() + (size_t(j) * size_t(size_.width)) * size_t(channels_) + size_t(c);
+        for (int i = 0; i < size_.width; ++i) out[size_t(i) * size_t(channels_)] = row[i];
+      }
+    // quad(j, i): the four pixels of a bilinear read in [i, i+1] x [j, j+1] readable.
+    quad_ = cv::Mat::zeros(size_, CV_8U);
+    for (int j = 0; j + 1 < size_.height; ++j) {
+      const uint8_t* r0 = readable.ptr<uint8_t>(j);
+      const uint8_t* r1 = readable.ptr<uint8_t>(j + 1);
+      uint8_t* q = quad_.ptr<uint8_t>(j);
+      for (int i = 0; i + 1 < size_.width; ++i) q[i] = r0[i] && r0[i + 1] && r1[i] && r1[i + 1];
+    }
+    // deep(j, i): every read within kReach + 2 px of (i, j) is a valid quad,
+    // so sample points there skip the checks (most of them, in a large volume).
+    cv::Mat distance, padded;
+    cv::copyMakeBorder(quad_, padded, 1, 1, 1, 1, cv::BORDER_CONSTANT, cv::Scalar(0));
+    cv::distanceTransform(padded, distance, cv::DIST_C, 3);
+    deep_ = distance(cv::Rect(1, 1, size_.width, size_.height)) > float(kReach + 2);
+  }
+
+  void pieces(size_t line, const ImageSegment& segment, int minSamples, std::vector<Piece>& out) const {
+    const glm::dvec2 d = segment.b - segment.a;
+    const double length = glm::length(d);
+    const int n = int(std::floor(length));
+    if (n < minSamples) return;
+    const glm::dvec2 along = d / length, normal(-along.y, along.x);
+    std::array<std::array<std::array<double, kOffsets.size()>, 2>, kMaxChannels> sums{};
+    std::array<std::array<double, kOffsets.size()>, kMaxChannels> bent{};
+    Piece piece;
+    piece.line = line;
+    const auto close = [&] {
+      if (piece.samples >= minSamples) {
+        for (int c = 0; c < channels_; ++c)
+          for (int m = 0; m < 2; ++m)
+            for (size_t o = 0; o < kOffsets.size(); ++o) {
+              const double s = sums[size_t(c)][size_t(m)][o];
+              piece.energy[size_t(c)][size_t(m)][o] = float(s * s / piece.samples);
+            }
+        for (int c = 0; c < channels_; ++c)
+          for (size_t o = 0; o < kOffsets.size(); ++o) piece.bent[size_t(c)][o] = float(bent[size_t(c)][o]);
+        out.push_back(piece);
+      }
+      sums = {};
+      bent = {};
+      piece.samples = 0;
+    };
+    float f[kMaxChannels * kReads];
+    for (int k = 0; k < n; ++k) {
+      if (k % kPieceSamples == 0) close();
+      const glm::dvec2 p = segment.a + ((k + 0.5) * length / n) * along;
+      const int ci = int(std::lround(p.x)), cj = int(std::lround(p.y));
+      if (ci < 0 || cj < 0 || ci >= size_.width || cj >= size_.height || !counted_.at<uint8_t>(cj, ci)) continue;
+      bool ok = true;
+      if (deep_.at<uint8_t>(cj, ci))
+        for (int t = -kReach; t <= kReach; ++t) readInside(p + double(t) * normal, f + (t + kReach));
+      else
+        for (int t = -kReach; t <= kReach && ok; ++t) ok = read(p + double(t) * normal, f + (t + kReach));
+      if (!ok) continue;
+      if (piece.samples == 0) piece.first = p;
+      piece.last = p;
+      ++piece.samples;
+      for (int c = 0; c < channels_; ++c)
+        for (size_t o = 0; o < kOffsets.size(); ++o) {
+          const float* centre = f + c * kReads + kReach + kOffsets[o];
+          sums[size_t(c)][0][o] += kinkAcross(centre);
+          sums[size_t(c)][1][o] += stepAcross(centre);
+          bent[size_t(c)][o] += bentness(centre);
+        }
+    }
+    close();
+  }
+
+ private:
+  // Every channel at p into f[c * kReads]; false off the readable pixels.
+  bool read(const glm::dvec2& p, float* f) const {
+    const double fx = std::floor(p.x), fy = std::floor(p.y);
+    if (!(fx >= 0.0 && fy >= 0.0 && fx < size_.width - 1 && fy < size_.height - 1)) return false;
+    if (!quad_.at<uint8_t>(int(fy), int(fx))) return false;
+    readInside(p, f);
+    return true;
+  }
+
+  // The same where the read is known to be valid.
+  void readInside(const glm::dvec2& p, float* f) const {
+    const double fx = std::floor(p.x), fy = std::floor(p.y);
+    const int i = int(fx), j = int(fy);
+    const float u = float(p.x - fx), v = float(p.y - fy);
+    const float w00 = (1 - u) * (1 - v), w10 = u * (1 - v), w01 = (1 - u) * v, w11 = u * v;
+    const size_t stride = size_t(size_.width) * size_t(channels_);
+    const float* a = data_.data() + size_t(j) * stride + size_t(i) * size_t(channels_);
+    const float* b = a + stride;
+    for (int c = 0; c < channels_; ++c)
+      f[c * kReads] = w00 * a[c] + w10 * a[c + channels_] + w01 * b[c] + w11 * b[c + channels_];
+  }
+
+  int channels_;
+  cv::Size size_;
+  cv::Mat counted_, quad_, deep_;
+  std::vector<float> data_;
+};
+
+// Pieces reading the same pixels in the same direction: one unit.
+std::vector<size_t> unitsOf(const std::vector<Piece>& pieces, const ImageSegments& lines, size_t& count) {
+  std::unordered_map<uint64_t, size_t> unitOf;
+  std::vector<size_t> unit(pieces.size());
+  for (size_t k = 0; k < pieces.size(); ++k) {
+    const Piece& p = pieces[k];
+    const glm::dvec2 d = lines[p.line].b - lines[p.line].a, mid = 0.5 * (p.first + p.last);
+    double angle = std::atan2(d.y, d.x);
+    if (angle < 0.0) angle += std::numbers::pi;
+    const uint64_t key = (uint64_t(std::clamp(int(mid.x) / 4, 0, 0xffff)) << 32) |
+                         (uint64_t(std::clamp(int(mid.y) / 4, 0, 0xffff)) << 16) |
+                         uint64_t(std::min(11, int(angle / (std::numbers::pi / 12))));
+    unit[k] = unitOf.emplace(key, unitOf.size()).first->second;
+  }
+  count = unitOf.size();
+  return unit;
+}
+
+std::vector<Piece> sampleLines(const LineSampler& sampler, const ImageSegments& lines, const std::vector<size_t>& which,
+                               int minSamples) {
+  // In chunks, each filling its own list, concatenated in order (reproducible).
+  constexpr int kChunks = 32;
+  std::vector<std::vector<Piece>> chunkPieces(kChunks);
+  cv::parallel_for_(cv::Range(0, kChunks), [&](const cv::Range& range) {
+    for (int chunk = range.start; chunk < range.end; ++chunk)
+      for (size_t r = which.size() * size_t(chunk) / kChunks; r < which.size() * size_t(chunk + 1) / kChunks; ++r)
+        sampler.pieces(which[r], lines[which[r]], minSamples, chunkPieces[size_t(chunk)]);
+  });
+  std::vector<Piece> pieces;
+  for (auto& c : chunkPieces) pieces.insert(pieces.end(), c.begin(), c.end());
+  return pieces;
+}
+
+// Per channel and measure: the units' on-line energy beyond the beside mean,
+// summed over the units above the floor, per sample point.
+std::vector<std::array<double, 2>> excessPerSample(const std::vector<Piece>& pieces, const ImageSegments& lines,
+                                                   const std::vector<double>& floorPerSample) {
+  size_t units = 0;
+  const std::vector<size_t> unit = unitsOf(pieces, lines, units);
+  std::vector<std::array<double, 2>> out(floorPerSample.size(), {0.0, 0.0});
+  std::vector<double> samples(units, 0.0), on(units), beside(units);
+  for (size_t k = 0; k < pieces.size(); ++k) samples[unit[k]] += pieces[k].samples;
+  for (size_t c = 0; c < floorPerSample.size(); ++c)
+    for (int m = 0; m < 2; ++m) {
+      std::fill(on.begin(), on.end(), 0.0), std::fill(beside.begin(), beside.end(), 0.0);
+      for (size_t k = 0; k < pieces.size(); ++k) {
+        const auto& en = pieces[k].energy[c][size_t(m)];
+        on[unit[k]] += en[0], beside[unit[k]] += 0.25 * (double(en[1]) + en[2] + en[3] + en[4]);
+      }
+      double excess = 0.0, n = 0.0;
+      for (size_t u = 0; u < units; ++u) {
+        n += samples[u];
+        if (std::max(on[u], beside[u]) > samples[u] * floorPerSample[c]) excess += on[u] - beside[u];
+      }
+      out[c][size_t(m)] = n > 0.0 ? excess / n : 0.0;
+    }
+  return out;
+}
+
+// The null's rigid motions: turns of 5 to 20 degrees either way about the
+// image centre and shifts of 3 to 15 px in evenly spread directions, from
+// additive recurrences (a fixed low-discrepancy sequence: reproducible).
+ImageSegments moved(const ImageSegments& lines, const std::vector<size_t>& which, int k, int count, cv::Size size) {
+  constexpr double g = 1.32471795724474602596;  // the plastic number
+  const double u = std::fmod(0.5 + (k + 1) / g, 1.0), v = std::fmod(0.5 + (k + 1) / (g * g), 1.0);
+  const double angle = (k % 2 ? 1.0 : -1.0) * (5.0 + 15.0 * u) * std::numbers::pi / 180.0;
+  const double direction = 2.0 * std::numbers::pi * (k + 0.5) / count, shift = 3.0 + 12.0 * v;
+  const glm::dvec2 centre(0.5 * size.width, 0.5 * size.height), offset = shift * glm::dvec2(std::cos(direction), std::sin(direction));
+  const double c = std::cos(angle), s = std::sin(angle);
+  const auto move = [&](const glm::dvec2& p) {
+    const glm::dvec2 d = p - centre;
+    return centre + glm::dvec2(c * d.x - s * d.y, s * d.x + c * d.y) + offset;
+  };
+  ImageSegments out(lines.size());
+  for (size_t l : which) out[l] = {move(lines[l].a), move(lines[l].b)};
+  return out;
+}
+
+}  // namespace
+
+double kinkAcross(const float* f) {
+  return 0.5 * (double(f[1]) + f[-1]) - 2.0 * f[0] + f[2] + f[-2] - 0.5 * (double(f[3]) + f[-3]);
+}
+
+double stepAcross(const float* f) { return 1.5 * (double(f[1]) - f[-1]) - 0.5 * (double(f[3]) - f[-3]); }
+
+std::vector<LineEvidence> lineEvidence(const std::vector<cv::Mat>& sd, const cv::Mat& readable,
+                                       const cv::Mat& counted, const ImageSegments& lines,
+                                       const LineEvidenceOptions& options) {
+  const int channels = int(sd.size());
+  CV_Assert(channels >= 1 && channels <= kMaxChannels && readable.type() == CV_8U && counted.type() == CV_8U &&
+            counted.size() == readable.size());
+  for (const cv::Mat& m : sd) CV_Assert(m.type() == CV_32F && m.size() == readable.size());
+  const LineSampler sampler(sd, readable, counted);
+
+  // A pseudo-random subset of the lines where all of them would need more
+  // sample points than allowed: one in k, k the smallest that keeps within
+  // the limit, chosen by a hash of the line's index (every k-th line would
+  // pick the same edge of every vertex of a structured grid, whose edges are
+  // listed vertex by vertex).
+  int64_t total = 0;
+  for (const ImageSegment& s : lines) total += int64_t(glm::length(s.b - s.a));
+  const int64_t limit = std::max<int64_t>(1, options.maxSamples);
+  const uint64_t keepOneIn = uint64_t(std::max<int64_t>(1, (total + limit - 1) / limit));
+  std::vector<size_t> measured;
+  for (size_t l = 0; l < lines.size(); ++l) {
+    // splitmix64's finaliser
+    uint64_t h = uint64_t(l) + 0x9e3779b97f4a7c15ull;
+    h = (h ^ (h >> 30)) * 0xbf58476d1ce4e5b9ull;
+    h = (h ^ (h >> 27)) * 0x94d049bb133111ebull;
+    h ^= h >> 31;
+    if (h % keepOneIn == 0) measured.push_back(l);
+  }
+  const std::vector<Piece> pieces = sampleLines(sampler, lines, measured, options.minSamples);
+  size_t units = 0;
+  const std::vector<size_t> unit = unitsOf(pieces, lines, units);
+
+  // The floor's RMS(SD) per channel, over the counted pixels.
+  std::vector<double> floorPerSample(size_t(channels), 0.0);
+  for (int c = 0; c < channels; ++c) {
+    const double n = double(cv::countNonZero(counted));
+    const double rms = n > 0 ? cv::norm(sd[size_t(c)], cv::NORM_L2, counted) / std::sqrt(n) : 0.0;
+    floorPerSample[size_t(c)] = (options.floor * rms) * (options.floor * rms);
+  }
+  std::vector<double> unitSamples(units, 0.0), unitPieces(units, 0.0);
+  for (size_t k = 0; k < pieces.size(); ++k) unitSamples[unit[k]] += pieces[k].samples, unitPieces[unit[k]] += 1.0;
+  std::vector<LineEvidence> result{size_t(channels)};
+  std::vector<size_t> lastLine(size_t(channels), SIZE_MAX);
+  for (const Piece& p : pieces)
+    for (int c = 0; c < channels; ++c) {
+      result[size_t(c)].samples += p.samples;
+      result[size_t(c)].lines += p.line != lastLine[size_t(c)];
+      lastLine[size_t(c)] = p.line;
+    }
+  for (int c = 0; c < channels; ++c) {
+    LineEvidence& e = result[size_t(c)];
+    std::vector<bool> inPlus(units, false), inMinus(units, false);
+    for (int m = 0; m < 2; ++m) {
+      // Unit sums: on-line, the beside offsets' mean, and the unit's own one.
+      std::vector<double> on(units, 0.0), beside(units, 0.0), one(units, 0.0);
+      for (size_t k = 0; k < pieces.size(); ++k) {
+        const auto& en = pieces[k].energy[size_t(c)][size_t(m)];
+        on[unit[k]] += en[0];
+        beside[unit[k]] += 0.25 * (double(en[1]) + en[2] + en[3] + en[4]);
+        one[unit[k]] += en[1 + unit[k] % 4];
+      }
+      ProfileContrast& pc = m == 0 ? e.kink : e.step;
+      // Above the floor: for the score test by E(0) or the beside mean, for the
+      // sign test by E(0) or E(b) (symmetric in the two, as the test needs).
+      const auto above = [&](size_t u, double other) {
+        return std::max(on[u], other) > unitSamples[u] * floorPerSample[size_t(c)];
+      };
+      double sumOn = 0.0, sumBeside = 0.0, squares = 0.0;
+      for (size_t u = 0; u < units; ++u) {
+        if (!above(u, beside[u])) continue;
+        sumOn += on[u], sumBeside += beside[u];
+        squares += (on[u] - beside[u]) * (on[u] - beside[u]);
+      }
+      if (sumBeside > 0.0) pc.contrast = sumOn / sumBeside - 1.0;
+      if (squares > 0.0) pc.z = (sumOn - sumBeside) / std::sqrt(squares);
+      std::vector<double> larger;
+      for (size_t u = 0; u < units; ++u)
+        if (above(u, one[u])) larger.push_back(std::max(on[u], one[u]));
+      if (larger.empty()) continue;
+      std::nth_element(larger.begin(), larger.begin() + ptrdiff_t(larger.size() / 2), larger.end());
+      const double median = larger[larger.size() / 2];
+      double plus = 0.0, minus = 0.0;
+      for (size_t u = 0; u < units; ++u) {
+        if (!above(u, one[u]) || std::max(on[u], one[u]) <= median) continue;
+        if (on[u] > kTailFactor * one[u]) ++plus, inPlus[u] = true;
+        if (one[u] > kTailFactor * on[u]) ++minus, inMinus[u] = true;
+      }
+      if (plus + minus > 0.0) pc.sparseZ = (plus - minus) / std::sqrt(plus + minus);
+    }
+    // |SD| explained: the non-linear |SD| in the 7 px band along each unit
+    // where SD kinks or steps on its lines (either measure's upper tail) less
+    // the same at its beside offset, per copy of the line in the unit; less
+    // the same the other way round over the lower tail, which is what
+    // choosing the units by their tail puts there by chance.
+    std::vector<double> bentOn(units, 0.0), bentBeside(units, 0.0);
+    for (size_t k = 0; k < pieces.size(); ++k) {
+      bentOn[unit[k]] += pieces[k].bent[size_t(c)][0];
+      bentBeside[unit[k]] += pieces[k].bent[size_t(c)][1 + unit[k] % 4];
+    }
+    for (size_t u = 0; u < units; ++u) {
+      if (inPlus[u]) e.explained += (bentOn[u] - bentBeside[u]) / unitPieces[u];
+      if (inMinus[u]) e.explained -= (bentBeside[u] - bentOn[u]) / unitPieces[u];
+    }
+    for (size_t k = 0; k < pieces.size(); ++k)
+      if (inPlus[unit[k]]) e.plus.push_back({pieces[k].first, pieces[k].last});
+  }
+  // Few lines (a coarse mesh, one iso-contour): the units cap the two tests
+  // above at about sqrt(units), however clear the structure on each line. So
+  // also the magnitude: the excess per sample point on the lines against the
+  // same for the lines moved by kMotions rigid motions (the null of lines
+  // that SD ignores), as a z of that null's mean and spread.
+  int64_t measuredSamples = 0;
+  for (const Piece& p : pieces) measuredSamples += p.samples;
+  if (measuredSamples > 0 && measuredSamples <= options.motionSamples) {
+    constexpr int kMotions = 32;
+    const std::vector<std::array<double, 2>> actual = excessPerSample(pieces, lines, floorPerSample);
+    std::vector<std::vector<std::array<double, 2>>> null;
+    for (int k = 0; k < kMotions; ++k) {
+      const ImageSegments movedLines = moved(lines, measured, k, kMotions, readable.size());
+      null.push_back(excessPerSample(sampleLines(sampler, movedLines, measured, options.minSamples), movedLines,
+                                     floorPerSample));
+    }
+    for (int c = 0; c < channels; ++c)
+      for (int m = 0; m < 2; ++m) {
+        double mean = 0.0, squares = 0.0;
+        for (const auto& x : null) mean += x[size_t(c)][size_t(m)];
+        mean /= kMotions;
+        for (const auto& x : null) squares += (x[size_t(c)][size_t(m)] - mean) * (x[size_t(c)][size_t(m)] - mean);
+        const double spread = std::sqrt(squares / (kMotions - 1));
+        ProfileContrast& pc = m == 0 ? result[size_t(c)].kink : result[size_t(c)].step;
+        if (!(spread > 0.0)) continue;
+        // A Student t with kMotions - 1 degrees of freedom (the spread is
+        // estimated from the motions), as a normal deviate (Wallace 1959).
+        const double t = (actual[size_t(c)][size_t(m)] - mean) / spread, dof = kMotions - 1;
+        pc.motionZ = t * (1.0 - 1.0 / (4.0 * dof)) / std::sqrt(1.0 + t * t / (2.0 * dof));
+      }
+  }
+  return result;
+}
+
+}  // namespace vkvr::harness

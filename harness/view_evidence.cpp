@@ -1,0 +1,353 @@
+#include "view_evidence.h"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <numbers>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "line_evidence.h"
+
+namespace vkvr::harness {
+namespace {
+
+// The finest depth pattern looked for, in pixels. Finer ones are where a
+// mesh's own edges lie a few pixels apart (the blunt fin at 512^2: its
+// gouraud error, on the edges, peaks at a depth period of 3.2 px on its flat
+// far boundary), and the grid test's business.
+constexpr double kMinPeriodPx = 6.0;
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::nth_element(v.begin(), v.begin() + ptrdiff_t(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+double rms(const cv::Mat& sd, const cv::Mat& counted) {
+  double s = 0.0;
+  int64_t n = 0;
+  for (int j = 0; j < sd.rows; ++j)
+    for (int i = 0; i < sd.cols; ++i)
+      if (counted.at<uint8_t>(j, i)) s += double(sd.at<float>(j, i)) * sd.at<float>(j, i), ++n;
+  return n ? std::sqrt(s / double(n)) : 0.0;
+}
+
+// One family of parallel lines: rows, or rows sheared by `slope` (line r
+// reads pixel (i, r + round(slope (i - W/2)))), with SD read at whole pixels.
+// Per line, the kink and step across it (reads in the lines r-3..r+3)
+// averaged along it, as t statistics (the mean over its standard error from
+// the spread along the line: lines through strong structure are not lines
+// that stand out); 0 where the mean is below the floor; n = 0 where fewer
+// than 16 pixels count.
+struct Profile {
+  std::vector<double> t[2];
+  std::vector<int> n;
+};
+
+Profile lineProfile(const cv::Mat& sd, const cv::Mat& readable, const cv::Mat& counted, double floor, double slope,
+                    const std::vector<bool>& skip) {
+  Profile p;
+  for (int m = 0; m < 2; ++m) p.t[m].assign(size_t(sd.rows), 0.0);
+  p.n.assign(size_t(sd.rows), 0);
+  std::vector<int> shift(size_t(sd.cols));
+  for (int i = 0; i < sd.cols; ++i) shift[size_t(i)] = int(std::lround(slope * (i - 0.5 * sd.cols)));
+  float f[7];
+  for (int r = 0; r < sd.rows; ++r) {
+    if (size_t(r) < skip.size() && skip[size_t(r)]) continue;
+    double sum[2] = {0.0, 0.0}, squares[2] = {0.0, 0.0};
+    int n = 0;
+    for (int i = 0; i < sd.cols; ++i) {
+      const int y = r + shift[size_t(i)];
+      if (y < 3 || y + 3 >= sd.rows || !counted.at<uint8_t>(y, i)) continue;
+      bool ok = true;
+      for (int t = -3; t <= 3 && ok; ++t) {
+        ok = readable.at<uint8_t>(y + t, i) != 0;
+        f[t + 3] = sd.at<float>(y + t, i);
+      }
+      if (!ok) continue;
+      const double v[2] = {kinkAcross(f + 3), stepAcross(f + 3)};
+      for (int m = 0; m < 2; ++m) sum[m] += v[m], squares[m] += v[m] * v[m];
+      ++n;
+    }
+    if (n < 16) continue;
+    p.n[size_t(r)] = n;
+    for (int m = 0; m < 2; ++m) {
+      const double mean = sum[m] / n, spread = std::sqrt(std::max(0.0, squares[m] / n - mean * mean));
+      if (std::abs(mean) > floor && spread > 0.0) p.t[m][size_t(r)] = mean / (spread / std::sqrt(double(n)));
+    }
+  }
+  return p;
+}
+
+// A family's lines that stand out: for each measure, h = t less the median
+// of t over the 17 lines around (a single line's artifact spreads over seven,
+// so the median ignores it, and t varying smoothly from line to line, as under
+// a smooth blob, cancels); |z| = |h| / (1.4826 MAD of h over all lines).
+struct FamilyStatistics {
+  std::vector<std::pair<int, double>> z;  // (line, |z|)
+  int tests = 0;
+  double largest = 0.0;  // the largest |z|, uncapped (p saturates)
+  double p() const { return tests > 0 ? std::min(1.0, 2.0 * tests * pOfZ(largest)) : 1.0; }
+};
+
+FamilyStatistics familyStatistics(const Profile& p) {
+  FamilyStatistics s;
+  const int rows = int(p.n.size());
+  for (int m = 0; m < 2; ++m) {
+    std::vector<double> h(size_t(rows), 0.0), absH;
+    std::vector<bool> has(size_t(rows), false);
+    for (int r = 0; r < rows; ++r) {
+      if (p.n[size_t(r)] == 0) continue;
+      std::vector<double> around;
+      for (int q = std::max(0, r - 8); q <= std::min(rows - 1, r + 8); ++q)
+        if (p.n[size_t(q)] > 0) around.push_back(p.t[m][size_t(q)]);
+      if (around.size() < 9) continue;
+      h[size_t(r)] = p.t[m][size_t(r)] - median(around), has[size_t(r)] = true;
+      absH.push_back(std::abs(h[size_t(r)]));
+    }
+    if (absH.size() < 32) continue;
+    const double scale = 1.4826 * median(absH);
+    if (!(scale > 0.0)) continue;
+    s.tests += int(absH.size());
+    for (int r = 0; r < rows; ++r)
+      if (has[size_t(r)])
+        s.z.emplace_back(r, std::abs(h[size_t(r)]) / scale), s.largest = std::max(s.largest, std::abs(h[size_t(r)]) / scale);
+  }
+  return s;
+}
+
+}  // namespace
+
+double pOfZ(double z) { return 0.5 * std::erfc(z / std::numbers::sqrt2); }
+
+double zOfP(double p) {
+  if (!(p < 0.5)) return 0.0;
+  p = std::max(p, 1e-300);
+  // Bisection on the monotone pOfZ: exact enough and simple.
+  double lo = 0.0, hi = 40.0;
+  for (int i = 0; i < 100; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (pOfZ(mid) > p ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+RowColumnEvidence rowColumnEvidence(const cv::Mat& sd, const cv::Mat& readable, const cv::Mat& counted,
+                                    const std::vector<bool>& dataRows, const std::vector<bool>& dataColumns) {
+  CV_Assert(sd.type() == CV_32F && readable.type() == CV_8U && counted.type() == CV_8U && sd.size() == readable.size() &&
+            sd.size() == counted.size());
+  RowColumnEvidence e;
+  // Mean kinks and steps below a hundredth of RMS(SD) are not structure: the
+  // floor keeps a smooth SD (whose kinks are tiny but coherent along a row)
+  // from scoring.
+  const double floor = 1e-2 * rms(sd, counted);
+  // Rows, then columns (the transposed images' rows).
+  const cv::Mat images[2][3] = {{sd, readable, counted}, {sd.t(), readable.t(), counted.t()}};
+  const std::vector<bool>* skip[2] = {&dataRows, &dataColumns};
+  double bestZ = 0.0;
+  for (int axis = 0; axis < 2; ++axis) {
+    const cv::Mat* im = images[axis];
+    const FamilyStatistics s = familyStatistics(lineProfile(im[0], im[1], im[2], floor, 0.0, *skip[axis]));
+    double z = zOfP(std::min(1.0, 2.0 * s.p()));  // corrected for rows and columns
+    // Lines of the data (projected edges, say) within a few degrees of the
+    // axis stand out as well as the rows they run along; a row artifact
+    // stands out on the row only. So the axis must beat the same lines turned
+    // 1, 2 and 3 degrees either way by half again in |z|.
+    if (z >= 3.0)
+      for (double degrees : {-3.0, -2.0, -1.0, 1.0, 2.0, 3.0}) {
+        const double slope = std::tan(degrees * std::numbers::pi / 180.0);
+        if (s.largest < 1.5 * familyStatistics(lineProfile(im[0], im[1], im[2], floor, slope, {})).largest) z = 0.0;
+      }
+    bestZ = std::max(bestZ, z);
+  }
+  e.z = bestZ;
+  // The rows and columns that stand out on their own (corrected p <= 2.9e-7),
+  // where the axis decided.
+  if (e.z > 0.0)
+    for (int axis = 0; axis < 2; ++axis) {
+      const FamilyStatistics s =
+          familyStatistics(lineProfile(images[axis][0], images[axis][1], images[axis][2], floor, 0.0, *skip[axis]));
+      std::vector<int>& list = axis == 0 ? e.rows : e.columns;
+      for (const auto& [line, value] : s.z)
+        if (2.0 * s.tests * pOfZ(value) <= pOfZ(5.0)) list.push_back(line);
+      std::sort(list.begin(), list.end());
+      list.erase(std::unique(list.begin(), list.end()), list.end());
+    }
+  return e;
+}
+
+namespace {
+
+// A depth field over the counted pixels: its range, median gradient and the
+// frequencies looked at (j / range cycles per unit of depth, j in [first,
+// last]); empty when too few pixels or too little range for 16 of them.
+struct DepthBand {
+  double lo = 0.0, range = 0.0, gradient = 0.0;
+  int first = 6, last = 0, bins = 0;
+  int64_t pixels = 0;
+  bool empty() const { return last < first + 16; }
+};
+
+DepthBand depthBand(const cv::Mat& counted, const cv::Mat& depth) {
+  DepthBand band;
+  double lo = HUGE_VAL, hi = -HUGE_VAL;
+  std::vector<double> gradients;
+  for (int j = 0; j < depth.rows; ++j)
+    for (int i = 0; i < depth.cols; ++i) {
+      const float d = depth.at<float>(j, i);
+      if (!counted.at<uint8_t>(j, i) || !std::isfinite(d)) continue;
+      lo = std::min(lo, double(d)), hi = std::max(hi, double(d)), ++band.pixels;
+      if (i + 1 < depth.cols && j + 1 < depth.rows && std::isfinite(depth.at<float>(j, i + 1)) &&
+          std::isfinite(depth.at<float>(j + 1, i)) && (i + j) % 7 == 0)
+        gradients.push_back(std::hypot(depth.at<float>(j, i + 1) - d, depth.at<float>(j + 1, i) - d));
+    }
+  band.lo = lo, band.range = hi - lo, band.gradient = median(gradients);
+  if (band.pixels < 256 || !(band.range > 0.0) || !(band.gradient > 0.0)) return band;
+  // Up to a period of kMinPeriodPx at the median gradient; bins four to a
+  // cycle at the highest frequency.
+  band.last = int(std::floor(band.range / (kMinPeriodPx * band.gradient)));
+  band.bins = 1;
+  while (band.bins < 4 * band.last) band.bins *= 2;
+  return band;
+}
+
+// The Fourier transform (complex, 1 x bins) of `values` summed in the band's
+// depth bins over the counted pixels, with the sum of their squares.
+cv::Mat depthTransform(const cv::Mat& values, const cv::Mat& counted, const cv::Mat& depth, const DepthBand& band,
+                       double& squares) {
+  std::vector<double> h(size_t(band.bins), 0.0);
+  squares = 0.0;
+  for (int j = 0; j < values.rows; ++j)
+    for (int i = 0; i < values.cols; ++i) {
+      const float d = depth.at<float>(j, i);
+      if (!counted.at<uint8_t>(j, i) || !std::isfinite(d)) continue;
+      const int b = std::min(band.bins - 1, int((d - band.lo) / band.range * band.bins));
+      h[size_t(b)] += values.at<float>(j, i);
+      squares += double(values.at<float>(j, i)) * values.at<float>(j, i);
+    }
+  cv::Mat spectrum;
+  cv::dft(cv::Mat(h).reshape(1, 1), spectrum, cv::DFT_COMPLEX_OUTPUT);
+  return spectrum;
+}
+
+double powerAt(const cv::Mat& spectrum, int k) {
+  const cv::Vec2d c = spectrum.at<cv::Vec2d>(0, k);
+  return c[0] * c[0] + c[1] * c[1];
+}
+
+// The local background power at frequency k: the median over the 16
+// frequencies around it, over ln 2 (the mean of an exponential).
+double background(const cv::Mat& spectrum, int k, const DepthBand& band) {
+  std::vector<double> around;
+  for (int q = k - 8; q <= k + 8; ++q)
+    if (q != k && q >= 1 && q < band.bins / 2) around.push_back(powerAt(spectrum, q));
+  return median(around) / std::numbers::ln2;
+}
+
+// g at frequency k: its power over the local background (exponential under
+// "no pattern").
+double peakness(const cv::Mat& spectrum, int k, const DepthBand& band) {
+  const double b = background(spectrum, k, band);
+  return b > 0.0 ? powerAt(spectrum, k) / b : 0.0;
+}
+
+}  // namespace
+
+DepthShellEvidence depthShellEvidence(const cv::Mat& sd, const cv::Mat& counted, const cv::Mat& depth,
+                                      const std::vector<cv::Mat>& dataPatterns) {
+  CV_Assert(sd.type() == CV_32F && counted.type() == CV_8U && depth.type() == CV_32F && sd.size() == counted.size() &&
+            sd.size() == depth.size());
+  DepthShellEvidence e;
+  const DepthBand band = depthBand(counted, depth);
+  if (band.empty()) return e;
+  // The two halves of the pixels by (i + j) parity see the same depths with
+  // independent noise: an oscillation with depth has the same phase in both,
+  // a chance peak (or one that correlated noise makes on a flat face) does
+  // not. So the cross-spectrum's real part, Re(X1 conj X2) / (s1 s2) with s^2
+  // each half's local background power (the median of the 16 frequencies
+  // around, over ln 2), is the statistic; for independent halves it is
+  // Laplace: P(> c) = e^{-2c} / 2.
+  cv::Mat halves[2] = {counted.clone(), counted.clone()};
+  for (int j = 0; j < counted.rows; ++j)
+    for (int i = 0; i < counted.cols; ++i) halves[(i + j) % 2].at<uint8_t>(j, i) = 0;
+  double squares[2] = {0.0, 0.0};
+  const cv::Mat spectra[2] = {depthTransform(sd, halves[0], depth, band, squares[0]),
+                              depthTransform(sd, halves[1], depth, band, squares[1])};
+  if (!(squares[0] > 0.0) || !(squares[1] > 0.0)) return e;
+  double bestC = 0.0;
+  int bestK = 0;
+  for (int k = band.first; k <= band.last; ++k) {
+    const double s1 = std::sqrt(background(spectra[0], k, band)), s2 = std::sqrt(background(spectra[1], k, band));
+    if (!(s1 > 0.0) || !(s2 > 0.0)) continue;
+    const cv::Vec2d x1 = spectra[0].at<cv::Vec2d>(0, k), x2 = spectra[1].at<cv::Vec2d>(0, k);
+    const double c = (x1[0] * x2[0] + x1[1] * x2[1]) / (s1 * s2);
+    if (c > bestC) bestC = c, bestK = k;
+  }
+  if (bestK == 0) return e;
+  cv::Mat spectrum = spectra[0] + spectra[1];
+  // The data's own patterns (projected edges: a regular grid on a flat
+  // boundary; a checkerboard behind a tilted face) periodic in this depth put
+  // their structure at the same frequency, or half or twice it: not the view's.
+  for (const cv::Mat& pattern : dataPatterns) {
+    cv::Mat values;
+    pattern.convertTo(values, CV_32F);
+    values -= cv::mean(values, counted)[0];
+    double patternSquares = 0.0;
+    const cv::Mat patternSpectrum = depthTransform(values, counted, depth, band, patternSquares);
+    if (!(patternSquares > 0.0)) continue;
+    double g = 0.0;
+    int tried = 0;
+    for (const int centre : {bestK / 2, bestK, 2 * bestK})
+      for (int k = std::max(1, centre - 1); k <= centre + 1 && k < band.bins / 2; ++k, ++tried)
+        g = std::max(g, peakness(patternSpectrum, k, band));
+    if (tried * std::exp(-g) <= 0.01) {
+      e.dataPeriodic = true;
+      return e;
+    }
+  }
+  const double p = std::min(1.0, double(band.last - band.first + 1) * 0.5 * std::exp(-2.0 * bestC));
+  e.z = zOfP(p);
+  e.stepWorld = band.range / bestK;
+  e.periodPx = e.stepWorld / band.gradient;
+  // SD ~ A cos(2 pi f (D - lo) + phi): the bin sums' transform at the peak
+  // is (A / 2) n e^{i phi} when the depths spread over many cycles; phase is
+  // that of A cos(2 pi f D + phase).
+  const cv::Vec2d c = spectrum.at<cv::Vec2d>(0, bestK);
+  e.amplitude = 2.0 * std::hypot(c[0], c[1]) / double(band.pixels);
+  e.phase = std::atan2(c[1], c[0]) - 2.0 * std::numbers::pi * bestK * band.lo / band.range;
+  return e;
+}
+
+DepthShellEvidence depthShellEvidence(const cv::Mat& sd, const cv::Mat& counted, const BoundaryDepth& depth,
+                                      bool perspective, const std::vector<cv::Mat>& dataPatterns) {
+  struct Field {
+    const cv::Mat* map;
+    const char* name;
+  };
+  std::vector<Field> fields = {{&depth.entryDepth, "entry_depth"}, {&depth.exitDepth, "exit_depth"}};
+  if (perspective) {
+    fields.push_back({&depth.entryDistance, "entry_distance"});
+    fields.push_back({&depth.exitDistance, "exit_distance"});
+  }
+  // SD less its smooth part (a Gaussian of 4 px over the counted pixels):
+  // blobs and gradients, whose depth sums would carry the shape of the depth
+  // histogram into the spectrum, go; an oscillation of period 6 px or more
+  // stays (attenuated by at most 12 % at 6 px, e^{-2 pi^2 4^2 / P^2}).
+  cv::Mat weight, smooth, countedF;
+  counted.convertTo(countedF, CV_32F, 1.0 / 255.0);
+  cv::GaussianBlur(sd.mul(countedF), smooth, {0, 0}, 4.0);
+  cv::GaussianBlur(countedF, weight, {0, 0}, 4.0);
+  const cv::Mat detail = (sd - smooth / cv::max(weight, 1e-6f)).mul(countedF);
+  DepthShellEvidence best;
+  for (const Field& f : fields) {
+    DepthShellEvidence e = depthShellEvidence(detail, counted, *f.map, dataPatterns);
+    e.field = f.name;
+    if (e.z > best.z || best.field.empty()) best = e;
+  }
+  best.z = zOfP(std::min(1.0, double(fields.size()) * pOfZ(best.z)));
+  return best;
+}
+
+}  // namespace vkvr::harness
