@@ -4,12 +4,11 @@
 // "CELLS n size" layout or the 5.x OFFSETS/CONNECTIVITY layout, and every
 // attribute kind of POINT_DATA / CELL_DATA kept as a MeshField.
 #include <algorithm>
-#include <bit>
 #include <cmath>
-#include <cstring>
 #include <limits>
 
 #include "mesh/readers.h"
+#include "mesh/sample_type.h"
 #include "mesh/scanner.h"
 #include "mesh/tetrahedralize.h"
 #include "util/error.h"
@@ -19,38 +18,18 @@ namespace {
 
 struct VtkType {
   const char* name;
-  int size;  // bytes in a BINARY block
-  bool integral;
-  bool isSigned;
+  SampleType type;  // BINARY blocks hold it big-endian
 };
 
 constexpr VtkType kTypes[] = {
-    {"unsigned_char", 1, true, false},  {"char", 1, true, true},
-    {"unsigned_short", 2, true, false}, {"short", 2, true, true},
-    {"unsigned_int", 4, true, false},   {"int", 4, true, true},
-    {"unsigned_long", 8, true, false},  {"long", 8, true, true},
-    {"vtktypeuint64", 8, true, false},  {"vtktypeint64", 8, true, true},
-    {"vtkidtype", 8, true, true},       {"float", 4, false, true},
-    {"double", 8, false, true},
+    {"unsigned_char", SampleType::UInt8},  {"char", SampleType::Int8},
+    {"unsigned_short", SampleType::UInt16}, {"short", SampleType::Int16},
+    {"unsigned_int", SampleType::UInt32},  {"int", SampleType::Int32},
+    {"unsigned_long", SampleType::UInt64}, {"long", SampleType::Int64},
+    {"vtktypeuint64", SampleType::UInt64}, {"vtktypeint64", SampleType::Int64},
+    {"vtkidtype", SampleType::Int64},      {"float", SampleType::Float32},
+    {"double", SampleType::Float64},
 };
-
-// One big-endian value of type t at p.
-double decodeBigEndian(const VtkType& t, const char* p) {
-  unsigned char b[8];
-  for (int i = 0; i < t.size; ++i) b[i] = static_cast<unsigned char>(p[i]);
-  if constexpr (std::endian::native == std::endian::little) std::reverse(b, b + t.size);
-  auto as = [&](auto v) {
-    std::memcpy(&v, b, sizeof v);
-    return double(v);
-  };
-  if (!t.integral) return t.size == 4 ? as(float{}) : as(double{});
-  switch (t.size) {
-    case 1: return t.isSigned ? as(int8_t{}) : as(uint8_t{});
-    case 2: return t.isSigned ? as(int16_t{}) : as(uint16_t{});
-    case 4: return t.isSigned ? as(int32_t{}) : as(uint32_t{});
-    default: return t.isSigned ? as(int64_t{}) : as(uint64_t{});
-  }
-}
 
 // An integer read as a double, without undefined behaviour for garbage:
 // anything beyond +-2^62 becomes INT64_MIN, which every range check rejects.
@@ -101,7 +80,7 @@ const char* vtkCellName(int64_t type) {
 class VtkLegacyParser {
  public:
   explicit VtkLegacyParser(const std::filesystem::path& file) : s_(file) {}
-  TetMesh parse();
+  GridData parse();
 
  private:
   const VtkType& type(std::string_view name, size_t pos);
@@ -118,8 +97,13 @@ class VtkLegacyParser {
   void readAttribute(std::string_view kw, size_t kwPos);
   void readFieldArrays(bool keep);
   void skipMetadata();
-  void addField(const std::string& name, int components, std::vector<double> values, size_t pos);
-  TetMesh build();
+  // sampleType: as stored, or "" where values are converted (colour scalars).
+  void addField(const std::string& name, int components, std::vector<double> values, size_t pos,
+                const std::string& sampleType);
+  GridData build();
+  RegularGrid buildLattice();
+  // The fields as read, their sizes checked against the points and the source cells.
+  std::vector<MeshField> takeFields(size_t points, size_t sourceCells);
 
   Scanner s_;
   bool binary_ = false;
@@ -131,6 +115,8 @@ class VtkLegacyParser {
   bool haveDims_ = false;
   size_t dimsPos_ = 0;
   glm::dvec3 origin_{0.0}, spacing_{1.0};
+  size_t spacingPos_ = 0;
+  std::string sampleType_;  // the first attribute's stored type
   std::array<Located, 3> axes_;  // rectilinear coordinates
   std::array<bool, 3> haveAxis_{false, false, false};
   std::vector<int64_t> cellOffsets_, cellConn_;
@@ -166,24 +152,25 @@ size_t VtkLegacyParser::countToken(std::string_view what, int64_t max) {
 
 Located VtkLegacyParser::readArray(size_t count, const VtkType& t, std::string_view what, bool integral,
                                    bool keepPositions, bool requireFinite) {
-  if (integral && !t.integral)
+  if (integral && !isIntegral(t.type))
     s_.fail(s_.pos(), std::string(what) + ": expected an integer data type, found " + t.name);
   beginData();
   Located out;
   if (binary_) {
-    if (count > s_.remaining() / size_t(t.size))
-      s_.failAtByte(s_.pos(), "short binary block: " + std::string(what) + " needs " +
-                                  std::to_string(count) + " x " + std::to_string(t.size) + " bytes, " +
-                                  std::to_string(s_.remaining()) + " left");
+    const size_t size = sampleSize(t.type);
+    if (count > s_.remaining() / size)
+      s_.failAtByte(s_.pos(), "short binary block: " + std::string(what) + " needs " + std::to_string(count) +
+                                  " x " + std::to_string(size) + " bytes, " + std::to_string(s_.remaining()) +
+                                  " left");
     out.start = s_.pos();
-    out.elemSize = t.size;
-    const char* p = s_.bytes(count * size_t(t.size), what);
+    out.elemSize = int(size);
+    const char* p = s_.bytes(count * size, what);
     out.values.resize(count);
-    for (size_t i = 0; i < count; ++i) {
-      out.values[i] = decodeBigEndian(t, p + i * size_t(t.size));
-      if (requireFinite && !std::isfinite(out.values[i]))
-        s_.failAtByte(out.at(i), std::string(what) + ": non-finite value (NaN or Inf)");
-    }
+    loadSamples(t.type, reinterpret_cast<const uint8_t*>(p), count, true, out.values.data());
+    if (requireFinite)
+      for (size_t i = 0; i < count; ++i)
+        if (!std::isfinite(out.values[i]))
+          s_.failAtByte(out.at(i), std::string(what) + ": non-finite value (NaN or Inf)");
     return out;
   }
   // ASCII: every value needs at least one character and a separator.
@@ -242,7 +229,7 @@ void VtkLegacyParser::readCells(size_t tokenPos) {
     return;
   }
   // Classic layout: per cell its point count, then its point ids.
-  static const VtkType kInt32{"int", 4, true, true};
+  static const VtkType kInt32{"int", SampleType::Int32};
   const Located raw = readArray(size, kInt32, "CELLS", true, true);
   cellOffsets_.assign(1, 0);
   cellPos_.clear();
@@ -268,18 +255,20 @@ void VtkLegacyParser::readCells(size_t tokenPos) {
 
 void VtkLegacyParser::readCellTypes() {
   const size_t n = countToken("cell type count");
-  static const VtkType kInt32{"int", 4, true, true};
+  static const VtkType kInt32{"int", SampleType::Int32};
   cellTypes_ = readArray(n, kInt32, "CELL_TYPES", true, true);
   haveTypes_ = true;
 }
 
-void VtkLegacyParser::addField(const std::string& name, int components, std::vector<double> values, size_t pos) {
+void VtkLegacyParser::addField(const std::string& name, int components, std::vector<double> values, size_t pos,
+                               const std::string& sampleType) {
   if (section_ == Section::None) return;  // dataset-level FIELD data describes no points or cells
   RawField f;
   f.field.name = name;
   f.field.location = section_ == Section::Point ? FieldLocation::Vertex : FieldLocation::Cell;
   f.field.components = components;
   f.field.values = std::move(values);
+  f.field.sampleType = sampleType;
   f.pos = pos;
   (section_ == Section::Point ? pointFields_ : cellFields_).push_back(std::move(f));
 }
@@ -311,7 +300,7 @@ void VtkLegacyParser::readFieldArrays(bool keep) {
       s_.fail(at, "FIELD array '" + name + "' has " + std::to_string(tuples) + " tuples, expected " +
                       std::to_string(sectionCount_));
     Located v = readArray(comps * tuples, t, "FIELD array '" + name + "'", false, false);
-    if (keep) addField(name, int(comps), std::move(v.values), at);
+    if (keep) addField(name, int(comps), std::move(v.values), at, sampleTypeName(t.type));
     if (equalsIgnoreCase(s_.peekToken(), "METADATA")) {
       s_.token("METADATA");
       skipMetadata();
@@ -328,8 +317,9 @@ void VtkLegacyParser::readAttribute(std::string_view kw, size_t kwPos) {
     return std::ref(type(s_.token("data type"), p));
   };
   auto readTuples = [&](const std::string& name, int comps, const VtkType& t) {
+    if (sampleType_.empty()) sampleType_ = sampleTypeName(t.type);
     Located v = readArray(sectionCount_ * size_t(comps), t, std::string(kw) + " '" + name + "'", false, false);
-    addField(name, comps, std::move(v.values), kwPos);
+    addField(name, comps, std::move(v.values), kwPos, sampleTypeName(t.type));
   };
   if (equalsIgnoreCase(kw, "SCALARS")) {
     const auto tok = s_.lineTokens();
@@ -367,16 +357,16 @@ void VtkLegacyParser::readAttribute(std::string_view kw, size_t kwPos) {
     const size_t at = s_.pos();
     const int64_t comps = s_.integer("colour components");
     if (comps < 1 || comps > 4) s_.fail(at, "COLOR_SCALARS components must be 1 to 4");
-    static const VtkType kUChar{"unsigned_char", 1, true, false}, kFloat{"float", 4, false, true};
+    static const VtkType kUChar{"unsigned_char", SampleType::UInt8}, kFloat{"float", SampleType::Float32};
     Located v = readArray(sectionCount_ * size_t(comps), binary_ ? kUChar : kFloat, "COLOR_SCALARS", false, false);
     if (binary_)
       for (double& x : v.values) x /= 255.0;
-    addField(name, int(comps), std::move(v.values), kwPos);
+    addField(name, int(comps), std::move(v.values), kwPos, "");
   } else if (equalsIgnoreCase(kw, "LOOKUP_TABLE")) {
     // A colour table for SCALARS, not data on the mesh: read past it.
     s_.token("lookup table name");
     const size_t n = countToken("lookup table size");
-    static const VtkType kUChar{"unsigned_char", 1, true, false}, kFloat{"float", 4, false, true};
+    static const VtkType kUChar{"unsigned_char", SampleType::UInt8}, kFloat{"float", SampleType::Float32};
     readArray(4 * n, binary_ ? kUChar : kFloat, "LOOKUP_TABLE", false, false);
   } else if (equalsIgnoreCase(kw, "FIELD")) {
     readFieldArrays(true);
@@ -385,7 +375,7 @@ void VtkLegacyParser::readAttribute(std::string_view kw, size_t kwPos) {
   }
 }
 
-TetMesh VtkLegacyParser::parse() {
+GridData VtkLegacyParser::parse() {
   const std::string_view header = s_.restOfLine();
   if (header.size() < 14 || !equalsIgnoreCase(header.substr(0, 14), "# vtk DataFile"))
     s_.failAtLine(0, "not a VTK legacy file: expected '# vtk DataFile Version x.x' on line 1");
@@ -453,13 +443,14 @@ TetMesh VtkLegacyParser::parse() {
       origin_ = vec3("ORIGIN");
     } else if ((equalsIgnoreCase(kw, "SPACING") || equalsIgnoreCase(kw, "ASPECT_RATIO")) &&
                dataset_ == Dataset::StructuredPoints) {
+      spacingPos_ = kwPos;
       spacing_ = vec3(kw);
     } else if (dataset_ == Dataset::Rectilinear && kw.size() == 13 &&
                equalsIgnoreCase(kw.substr(1), "_COORDINATES") && (kw[0] | 0x20) >= 'x' && (kw[0] | 0x20) <= 'z') {
       const int axis = (kw[0] | 0x20) - 'x';
       const size_t n = countToken("coordinate count");
       const size_t tpos = s_.pos();
-      axes_[size_t(axis)] = readArray(n, type(s_.token("coordinate type"), tpos), kw, false, false, true);
+      axes_[size_t(axis)] = readArray(n, type(s_.token("coordinate type"), tpos), kw, false, true, true);
       haveAxis_[size_t(axis)] = true;
     } else if (equalsIgnoreCase(kw, "FIELD")) {
       readFieldArrays(false);
@@ -472,7 +463,8 @@ TetMesh VtkLegacyParser::parse() {
   return build();
 }
 
-TetMesh VtkLegacyParser::build() {
+GridData VtkLegacyParser::build() {
+  if (dataset_ == Dataset::StructuredPoints || dataset_ == Dataset::Rectilinear) return buildLattice();
   TetMesh mesh;
   MeshDiagnostics& diag = mesh.diagnostics;
   std::vector<int64_t> tetSource;
@@ -520,42 +512,16 @@ TetMesh VtkLegacyParser::build() {
   } else {
     if (!haveDims_) s_.fail(end, "no DIMENSIONS");
     const int64_t np = dims_[0] * dims_[1] * dims_[2];
-    if (dataset_ == Dataset::StructuredGrid) {
-      if (!havePoints_) s_.fail(end, "no POINTS section");
-      if (np != int64_t(points_.size()))
-        s_.fail(dimsPos_, "DIMENSIONS give " + std::to_string(np) + " points, POINTS has " +
-                              std::to_string(points_.size()));
-      mesh.points = std::move(points_);
-    } else {
-      // Generated points: refuse grids far larger than the file could hold data for.
-      if (np > std::max<int64_t>(int64_t(s_.size()), int64_t(1) << 24))
-        s_.fail(dimsPos_, "DIMENSIONS give " + std::to_string(np) + " points, more than a file of " +
-                              std::to_string(s_.size()) + " bytes can describe");
-      std::array<std::vector<double>, 3> coord;
-      for (size_t a = 0; a < 3; ++a) {
-        if (dataset_ == Dataset::Rectilinear) {
-          if (!haveAxis_[a]) s_.fail(end, std::string(1, char('X' + a)) + "_COORDINATES missing");
-          if (int64_t(axes_[a].values.size()) != dims_[a])
-            s_.fail(axes_[a].start, std::string(1, char('X' + a)) + "_COORDINATES has " +
-                                        std::to_string(axes_[a].values.size()) + " values, DIMENSIONS say " +
-                                        std::to_string(dims_[a]));
-          coord[a] = axes_[a].values;
-        } else {
-          for (int64_t i = 0; i < dims_[a]; ++i) coord[a].push_back(origin_[int(a)] + double(i) * spacing_[int(a)]);
-        }
-      }
-      mesh.points.reserve(size_t(np));
-      for (int64_t k = 0; k < dims_[2]; ++k)
-        for (int64_t j = 0; j < dims_[1]; ++j)
-          for (int64_t i = 0; i < dims_[0]; ++i)
-            mesh.points.push_back({coord[0][size_t(i)], coord[1][size_t(j)], coord[2][size_t(k)]});
-    }
+    if (!havePoints_) s_.fail(end, "no POINTS section");
+    if (np != int64_t(points_.size()))
+      s_.fail(dimsPos_, "DIMENSIONS give " + std::to_string(np) + " points, POINTS has " +
+                            std::to_string(points_.size()));
+    mesh.points = std::move(points_);
     if (dims_[0] < 2 || dims_[1] < 2 || dims_[2] < 2)
       s_.fail(dimsPos_, "DIMENSIONS " + std::to_string(dims_[0]) + " " + std::to_string(dims_[1]) + " " +
                             std::to_string(dims_[2]) + " describe no volume cells (each must be at least 2)");
     sourceCells = size_t((dims_[0] - 1) * (dims_[1] - 1) * (dims_[2] - 1));
-    const char* name = dataset_ == Dataset::StructuredGrid ? "hexahedron" : "voxel";
-    diag.source_cells[name] += int64_t(sourceCells);
+    diag.source_cells["hexahedron"] += int64_t(sourceCells);
     appendStructuredGridAsTets({int(dims_[0]), int(dims_[1]), int(dims_[2])}, mesh.points, {}, mesh.tets, diag,
                                tetSource);
   }
@@ -563,33 +529,73 @@ TetMesh VtkLegacyParser::build() {
     s_.fail(end, "no volume cells (tetra, voxel, hexahedron, wedge or pyramid) in the file");
   if (diag.skipped_cells > 0)
     diag.notes.push_back("skipped " + std::to_string(diag.skipped_cells) + " non-volume cells");
+  for (MeshField& f : takeFields(mesh.points.size(), sourceCells))
+    mesh.fields.push_back(f.location == FieldLocation::Vertex ? std::move(f) : cellFieldPerTet(f, tetSource));
+  return mesh;
+}
 
+RegularGrid VtkLegacyParser::buildLattice() {
+  const size_t end = s_.size();
+  if (!haveDims_) s_.fail(end, "no DIMENSIONS");
+  if (dims_[0] < 2 || dims_[1] < 2 || dims_[2] < 2)
+    s_.fail(dimsPos_, "DIMENSIONS " + std::to_string(dims_[0]) + " " + std::to_string(dims_[1]) + " " +
+                          std::to_string(dims_[2]) + " describe no volume cells (each must be at least 2)");
+  const int64_t np = dims_[0] * dims_[1] * dims_[2];
+  // Refuse lattices far larger than the file could hold data for.
+  if (np > std::max<int64_t>(int64_t(s_.size()), int64_t(1) << 24))
+    s_.fail(dimsPos_, "DIMENSIONS give " + std::to_string(np) + " points, more than a file of " +
+                          std::to_string(s_.size()) + " bytes can describe");
+  RegularGrid grid;
+  const std::string file = s_.name();
+  for (size_t a = 0; a < 3; ++a) {
+    grid.dims[a] = int(dims_[a]);
+    const std::string axis(1, char('X' + a));
+    if (dataset_ == Dataset::Rectilinear) {
+      if (!haveAxis_[a]) s_.fail(end, axis + "_COORDINATES missing");
+      if (int64_t(axes_[a].values.size()) != dims_[a])
+        s_.fail(axes_[a].start, axis + "_COORDINATES has " + std::to_string(axes_[a].values.size()) +
+                                    " values, DIMENSIONS say " + std::to_string(dims_[a]));
+      setLatticeAxis(grid, int(a), axes_[a].values, file, s_.place(axes_[a].at(0)));
+    } else {
+      setLatticeAxis(grid, int(a), equallySpaced(grid.dims[a], spacing_[int(a)]), file, s_.place(spacingPos_));
+    }
+  }
+  if (dataset_ == Dataset::StructuredPoints) grid.origin = origin_;
+  grid.rectilinear = dataset_ == Dataset::Rectilinear;
+  grid.sampleType = sampleType_;
+  grid.fields = takeFields(size_t(np), size_t(grid.cellCount()));
+  validateGrid(grid, file);
+  return grid;
+}
+
+std::vector<MeshField> VtkLegacyParser::takeFields(size_t points, size_t sourceCells) {
   for (const SectionHeader& h : sections_) {
     const bool point = h.section == Section::Point;
-    const size_t expected = point ? mesh.points.size() : sourceCells;
+    const size_t expected = point ? points : sourceCells;
     if (h.count != expected)
       s_.fail(h.pos, std::string(point ? "POINT_DATA " : "CELL_DATA ") + std::to_string(h.count) + " for " +
                          std::to_string(expected) + (point ? " points" : " cells"));
   }
+  std::vector<MeshField> fields;
   for (RawField& f : pointFields_) {
-    if (f.field.values.size() != mesh.points.size() * size_t(f.field.components))
+    if (f.field.values.size() != points * size_t(f.field.components))
       s_.fail(f.pos, "POINT_DATA '" + f.field.name + "' has " +
                          std::to_string(f.field.values.size() / size_t(f.field.components)) + " values for " +
-                         std::to_string(mesh.points.size()) + " points");
-    mesh.fields.push_back(std::move(f.field));
+                         std::to_string(points) + " points");
+    fields.push_back(std::move(f.field));
   }
   for (RawField& f : cellFields_) {
     const size_t nc = size_t(f.field.components);
     if (f.field.values.size() != sourceCells * nc)
       s_.fail(f.pos, "CELL_DATA '" + f.field.name + "' has " + std::to_string(f.field.values.size() / nc) +
                          " values for " + std::to_string(sourceCells) + " cells");
-    mesh.fields.push_back(cellFieldPerTet(f.field, tetSource));
+    fields.push_back(std::move(f.field));
   }
-  return mesh;
+  return fields;
 }
 
 }  // namespace
 
-TetMesh readVtkLegacy(const std::filesystem::path& file) { return VtkLegacyParser(file).parse(); }
+GridData readVtkLegacy(const std::filesystem::path& file) { return VtkLegacyParser(file).parse(); }
 
 }  // namespace vkvr
