@@ -45,10 +45,13 @@ int main(int argc, char** argv) {
   for (int i = 4; i + 1 < argc; ++i)
     if (std::strcmp(argv[i], "--runs") == 0) runs = std::max(1, std::atoi(argv[i + 1]));
   try {
-    const vkvr::Spec spec = vkvr::loadSpec(argv[3]);
+    vkvr::Spec spec = vkvr::loadSpec(argv[3]);
     CompareOptions options;
     options.background = spec.background;
     const Comparison c = compareImages(loadImage(argv[1]), loadImage(argv[2]), options);
+    // The spec's camera at the images' size, as alignComparison takes it.
+    spec.image.width = c.size.width;
+    spec.image.height = c.size.height;
     const std::vector<vkvr::Volume> volumes = vkvr::loadVolumes(spec);
     size_t tets = 0;
     for (const vkvr::Volume& v : volumes) tets += v.mesh.tets.size();

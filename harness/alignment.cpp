@@ -42,6 +42,30 @@ double sumOver(const cv::Mat& absSD, const cv::Mat& mask) {
   return n ? cv::mean(absSD, mask)[0] * n : 0.0;
 }
 
+}  // namespace
+
+cv::Mat localCoverage(const cv::Mat& lines, const cv::Mat& region) {
+  constexpr int kWindowPx = 31;
+  cv::Mat near, onRegion, regionF, covered, around;
+  cv::dilate(lines, near, cv::Mat::ones(3, 3, CV_8U));
+  near &= region;
+  near.convertTo(onRegion, CV_32F, 1.0 / 255.0);
+  region.convertTo(regionF, CV_32F, 1.0 / 255.0);
+  cv::boxFilter(onRegion, covered, CV_32F, {kWindowPx, kWindowPx}, {-1, -1}, false, cv::BORDER_CONSTANT);
+  cv::boxFilter(regionF, around, CV_32F, {kWindowPx, kWindowPx}, {-1, -1}, false, cv::BORDER_CONSTANT);
+  return covered / cv::max(around, 1.0f);
+}
+
+namespace {
+
+// A coverage map's mean with weight |SD| over `counted`.
+double weightedCoverage(const cv::Mat& coverage, const cv::Mat& absSD, const cv::Mat& counted) {
+  cv::Mat weights = cv::Mat::zeros(absSD.size(), CV_32F);
+  absSD.copyTo(weights, counted);
+  const double total = cv::sum(weights)[0];
+  return total > 0.0 ? cv::sum(weights.mul(coverage))[0] / total : 0.0;
+}
+
 // The share of |SD| the lines explain.
 double lineShare(const LineEvidence& e, double total) {
   return total > 0.0 ? std::clamp(e.explained / total, 0.0, 1.0) : 0.0;
@@ -273,6 +297,8 @@ AlignmentGeometry alignmentGeometry(const Spec& spec, const std::vector<Volume>&
   g.edgeIndex = segmentIndex(g.edges, size);
   g.isoIndex = segmentIndex(g.isoContours, size);
   g.checkerboardIndex = segmentIndex(g.checkerboard, size);
+  g.gridCoverage = localCoverage(g.edgeLines, g.region);
+  g.tfCoverage = localCoverage(drawSegments(g.isoContours, size.width, size.height), g.region);
   return g;
 }
 
@@ -296,6 +322,8 @@ std::vector<Alignment> classifyAlignment(const std::vector<cv::Mat>& sd, const A
     a.gridLines = grid[c], a.tfLines = tf[c], a.checkerboardLines = checker[c];
     const cv::Mat absSD = cv::abs(sd[c]);
     const double total = sumOver(absSD, g.region);
+    a.gridCoverage = weightedCoverage(g.gridCoverage, absSD, g.region);
+    a.tfCoverage = weightedCoverage(g.tfCoverage, absSD, g.region);
     a.grid = lineClass(AlignmentLabel::Grid, a.gridLines, lineShare(a.gridLines, total));
     a.tf = lineClass(AlignmentLabel::Tf, a.tfLines, lineShare(a.tfLines, total));
     a.rowsColumns = rowColumnEvidence(sd[c], g.region, g.region, whole.edgeRows, whole.edgeColumns);
@@ -340,6 +368,8 @@ std::vector<Alignment> classifyBlobs(const cv::Mat& sd, const cv::Mat& labels, i
           lineEvidence(one, region, blob, linesNear(g.checkerboard, g.checkerboardIndex, box), options.lines)[0];
     const cv::Mat absSD = cv::abs(blobSD);
     const double total = sumOver(absSD, blob);
+    a.gridCoverage = weightedCoverage(g.gridCoverage(box), absSD, blob);
+    a.tfCoverage = weightedCoverage(g.tfCoverage(box), absSD, blob);
     a.grid = lineClass(AlignmentLabel::Grid, a.gridLines, lineShare(a.gridLines, total));
     a.tf = lineClass(AlignmentLabel::Tf, a.tfLines, lineShare(a.tfLines, total));
     // A blob's rows and columns against those around it: the blob's box and
@@ -373,6 +403,7 @@ nlohmann::json toJson(const Alignment& a) {
                                      {"checkerboard", linesJson(a.checkerboardLines)}};
   return {{"label", toString(a.label)},
           {"classes", classes},
+          {"coverage", {{"grid", a.gridCoverage}, {"tf", a.tfCoverage}}},
           {"relative_rms", std::isfinite(a.relativeRms) ? nlohmann::json(a.relativeRms) : nlohmann::json()},
           {"evidence",
            {{"grid", classJson(a.grid, linesJson(a.gridLines))},

@@ -79,7 +79,18 @@ struct AlignmentGeometry {
   // test leaves out.
   std::vector<bool> edgeRows, edgeColumns;
   SegmentIndex edgeIndex, isoIndex, checkerboardIndex;
+  // Local coverage (CV_32F): the share of the non-background pixels of the
+  // 31 x 31 window around each pixel that lie within a pixel of a projected
+  // edge (grid) or iso-contour (tf). Reported, not tested: it says how densely
+  // the lines cover the picture (the former mask ratios could not exceed
+  // about 1 / coverage; the line tests do not depend on it).
+  cv::Mat gridCoverage, tfCoverage;
 };
+
+// The local coverage of lines (CV_8U, drawn) over a region (CV_8U): per
+// pixel, the share of the region's pixels in the 31 x 31 window around it
+// that lie within a pixel of the lines (a 3 x 3 dilation). CV_32F.
+cv::Mat localCoverage(const cv::Mat& lines, const cv::Mat& region);
 
 AlignmentGeometry alignmentGeometry(const Spec& spec, const std::vector<Volume>& volumes, const cv::Mat& nonBackground);
 
@@ -105,6 +116,9 @@ struct Alignment {
   RowColumnEvidence rowsColumns;
   DepthShellEvidence depthShells;
   RimEvidence rim;
+  // The local coverages of AlignmentGeometry averaged with weight |SD| over
+  // the tested pixels.
+  double gridCoverage = 0.0, tfCoverage = 0.0;
   // RMS(SD) / RMS(B) over non-background pixels (image level only).
   double relativeRms = 0.0;
 };

@@ -415,6 +415,23 @@ TEST(Alignment, NoneFloorIsRelativeToTheBenchmark) {
   EXPECT_EQ(classifyAlignment({-sd}, s.geometry, {kBenchmarkRms})[0].label, faint.label);
 }
 
+TEST(Alignment, LocalCoverageIsTheWindowsShareWithinAPixelOfTheLines) {
+  // One line along row 64 of a 128 x 128 region: every window that meets it
+  // holds the 3 rows within a pixel of it (3/31 of the window's region pixels,
+  // also where the image border clips the window); 17 rows off, none.
+  cv::Mat lines = cv::Mat::zeros(128, 128, CV_8U), region(128, 128, CV_8U, cv::Scalar(255));
+  lines.row(64) = 255;
+  const cv::Mat c = localCoverage(lines, region);
+  for (int i : {0, 5, 64, 127}) {
+    EXPECT_NEAR(c.at<float>(64, i), 3.0 / 31.0, 1e-6) << i;
+    EXPECT_NEAR(c.at<float>(50, i), 3.0 / 31.0, 1e-6) << i;  // 14 rows off: the window still holds the 3
+    EXPECT_EQ(c.at<float>(81, i), 0.0f) << i;  // 17 rows off
+  }
+  // Half the region background: the share is of the region's pixels.
+  region.colRange(64, 128) = 0;
+  EXPECT_NEAR(localCoverage(lines, region).at<float>(64, 64), 3.0 / 31.0, 1e-6);
+}
+
 TEST(Alignment, JsonHasTheDocumentedKeys) {
   const Scene s(2, 128);
   cv::Mat sd = s.floorImage();
@@ -436,6 +453,8 @@ TEST(Alignment, JsonHasTheDocumentedKeys) {
   EXPECT_TRUE(j.at("evidence").at("view").at("depth_shells").contains("step"));
   EXPECT_TRUE(j.at("evidence").at("background").at("rim").contains("z"));
   EXPECT_TRUE(j.contains("relative_rms"));
+  EXPECT_DOUBLE_EQ(j.at("coverage").at("grid").get<double>(), a.gridCoverage);
+  EXPECT_DOUBLE_EQ(j.at("coverage").at("tf").get<double>(), a.tfCoverage);
   for (auto l : {AlignmentLabel::Grid, AlignmentLabel::View, AlignmentLabel::Background, AlignmentLabel::Tf,
                  AlignmentLabel::Unaligned, AlignmentLabel::None})
     EXPECT_STRNE(toString(l), "");
