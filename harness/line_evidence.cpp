@@ -97,8 +97,30 @@ class LineSampler {
       bent = {};
       piece.samples = 0;
     };
+    // Only the sample points whose rounded position can lie in the image:
+    // the others are skipped below anyway, and a blob's lines run far beyond
+    // its box. Pieces close at multiples of kPieceSamples and hold nothing
+    // before the first point inside, so starting later changes nothing.
+    int kFirst = 0, kLast = n - 1;
+    {
+      double u0 = 0.0, u1 = 1.0;  // p(u) = a + u d, sample k at u = (k + 0.5) / n
+      const double lo[2] = {-0.5, -0.5}, hi[2] = {size_.width - 0.5, size_.height - 0.5};
+      for (int axis = 0; axis < 2; ++axis) {
+        const double a = segment.a[axis], da = d[axis];
+        if (da == 0.0) {
+          if (a < lo[axis] || a > hi[axis]) return;
+          continue;
+        }
+        double t0 = (lo[axis] - a) / da, t1 = (hi[axis] - a) / da;
+        if (t0 > t1) std::swap(t0, t1);
+        u0 = std::max(u0, t0), u1 = std::min(u1, t1);
+      }
+      if (u0 > u1) return;
+      kFirst = std::max(0, int(std::floor(u0 * n - 0.5)) - 1);
+      kLast = std::min(n - 1, int(std::ceil(u1 * n - 0.5)) + 1);
+    }
     float f[kMaxChannels * kReads];
-    for (int k = 0; k < n; ++k) {
+    for (int k = kFirst; k <= kLast; ++k) {
       if (k % kPieceSamples == 0) close();
       const glm::dvec2 p = segment.a + ((k + 0.5) * length / n) * along;
       const int ci = int(std::lround(p.x)), cj = int(std::lround(p.y));
