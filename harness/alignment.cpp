@@ -351,6 +351,12 @@ std::vector<Alignment> classifyBlobs(const cv::Mat& sd, const cv::Mat& labels, i
   }
   const cv::Rect all(0, 0, sd.cols, sd.rows);
   std::vector<Alignment> result(static_cast<size_t>(blobCount));
+  // No motion null for blobs: its 32 re-samplings of every blob's lines were
+  // nearly all of the stage's time (hundreds of listed blobs at 512^2 and
+  // more; docs/alignment.md, "Time"). A blob's line tests are the diffuse
+  // and sparse ones, which need no re-sampling.
+  LineEvidenceOptions blobLines = options.lines;
+  blobLines.motionSamples = 0;
   for (int k = 0; k < blobCount; ++k) {
     if (!seen[size_t(k)]) continue;  // an empty label (a dropped speck): label none
     // The blob and what its line reads reach around it.
@@ -361,11 +367,11 @@ std::vector<Alignment> classifyBlobs(const cv::Mat& sd, const cv::Mat& labels, i
     const cv::Mat blobSD = sd(box).clone(), region = g.region(box);
     const std::vector<cv::Mat> one{blobSD};
     Alignment& a = result[size_t(k)];
-    a.gridLines = lineEvidence(one, region, blob, linesNear(g.edges, g.edgeIndex, box), options.lines)[0];
-    a.tfLines = lineEvidence(one, region, blob, linesNear(g.isoContours, g.isoIndex, box), options.lines)[0];
+    a.gridLines = lineEvidence(one, region, blob, linesNear(g.edges, g.edgeIndex, box), blobLines)[0];
+    a.tfLines = lineEvidence(one, region, blob, linesNear(g.isoContours, g.isoIndex, box), blobLines)[0];
     if (!g.checkerboard.empty())
       a.checkerboardLines =
-          lineEvidence(one, region, blob, linesNear(g.checkerboard, g.checkerboardIndex, box), options.lines)[0];
+          lineEvidence(one, region, blob, linesNear(g.checkerboard, g.checkerboardIndex, box), blobLines)[0];
     const cv::Mat absSD = cv::abs(blobSD);
     const double total = sumOver(absSD, blob);
     a.gridCoverage = weightedCoverage(g.gridCoverage(box), absSD, blob);
