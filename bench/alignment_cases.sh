@@ -6,12 +6,13 @@
 # compares each with `harness compare --spec --json`, times the alignment
 # stage with bench/alignment_bench, and prints one markdown table row per case.
 #
-#   bash bench/alignment_cases.sh [BUILD_DIR] [OUT_DIR] [SIZE]
+#   [RUNS=3] bash bench/alignment_cases.sh [BUILD_DIR] [OUT_DIR] [SIZE]
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 build="$(realpath "${1:-$here/build}")"
 out="${2:-/tmp/vkvr_alignment_cases}"
 size="${3:-512}"
+runs="${RUNS:-3}"  # alignment_bench runs per case (the median is printed)
 mkdir -p "$out"
 vkvr="$build/renderer/vkvr"
 [ -x "$vkvr" ] || vkvr="$(find "$build" -maxdepth 3 -type f -name vkvr -perm -u+x | head -1)"
@@ -53,7 +54,7 @@ render() {  # name spec renderer approx -> prints the image path
   echo "$file"
 }
 
-echo "| case | label | classes (confidence, share) | grid z | tf z | view z | background z | RMS(SD)/RMS(B) | dominant | stage s |"
+echo "| case | label | classes present (p = 1 − confidence, share of Σ\|SD\|) | grid z | tf z | view z | background z | RMS(SD)/RMS(B) | dominant | stage s |"
 echo "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
 for c in "${cases[@]}"; do
   read -r name renderer approx <<<"$c"
@@ -62,16 +63,18 @@ for c in "${cases[@]}"; do
   image="$(render "$name" "$spec" "$renderer" "$approx")" || { echo "| $name $renderer $approx | (could not render) |"; continue; }
   json="${image%.exr}.json"
   "$harness" compare "$image" "$exact" --spec "$spec" --json "$json" >/dev/null || [ $? -eq 1 ]
-  stage="$("$bench" "$image" "$exact" "$spec" --runs 3 | sed -n 's/^alignment stage: median \([0-9.]*\) s wall.*/\1/p')"
+  stage="$("$bench" "$image" "$exact" "$spec" --runs "$runs" | sed -n 's/^alignment stage: median \([0-9.]*\) s wall.*/\1/p')"
   label="$name $renderer ${approx/-/(all exact)}"
   [ "$renderer" = pt ] && [ "$approx" = - ] && label="$name all exact (PT)"
   /usr/bin/python3 - "$json" "$label" "$stage" <<'EOF'
-import json, sys
+import json, math, sys
 j = json.load(open(sys.argv[1]))
 ch = j["channels"]["combined"]
 a = ch["structured"]["alignment"]
 e = a["evidence"]
-classes = ", ".join("%s (%.6f, %.3f)" % (c["label"], c["confidence"], c["share"]) for c in a["classes"]) or "–"
+# p = 1 - confidence, from the class's z (confidence rounds to 1 in a double).
+p = lambda z: 0.5 * math.erfc(z / math.sqrt(2))
+classes = ", ".join("%s (p %.0e, share %.3f)" % (c["label"], p(e[c["label"]]["z"]), c["share"]) for c in a["classes"]) or "–"
 z = lambda k: "%.1f" % e[k]["z"]
 rms = a["relative_rms"]
 print("| %s | **%s** | %s | %s | %s | %s | %s | %s | %s | %s |" % (sys.argv[2], a["label"], classes, z("grid"), z("tf"),

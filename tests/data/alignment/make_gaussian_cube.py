@@ -9,12 +9,19 @@ multi-point transfer function, perspective) on which VTK's projected tetrahedra 
 tf-aligned structure. Deterministic; rerun to regenerate:
 
     python3 tests/data/alignment/make_gaussian_cube.py
+
+With N and OUT, an N x N x N-point lattice of the same field to OUT instead (bench/alignment_bench.cpp's
+large case: N = 36, 35^3 hexes, 257,250 tets):
+
+    python3 tests/data/alignment/make_gaussian_cube.py 36 /tmp/gaussian_cube_36.vtk
 """
 import math
 import pathlib
+import sys
 
 here = pathlib.Path(__file__).resolve().parent
-n = 14
+n = int(sys.argv[1]) if len(sys.argv) > 1 else 14
+out = pathlib.Path(sys.argv[2]) if len(sys.argv) > 2 else here / "gaussian_cube.vtk"
 blobs = [((-0.3, -0.25, 0.15), 0.32, 1.0), ((0.38, 0.3, -0.2), 0.28, 0.75)]
 
 
@@ -28,4 +35,4 @@ points = [tuple(-1 + 2 * q / (n - 1) for q in (i, j, k)) for k in range(n) for j
 lines += ["%.9g %.9g %.9g" % p for p in points]
 lines += [f"POINT_DATA {n**3}", "SCALARS s double 1", "LOOKUP_TABLE default"]
 lines += ["%.9g" % field(p) for p in points]
-(here / "gaussian_cube.vtk").write_text("\n".join(lines) + "\n")
+out.write_text("\n".join(lines) + "\n")
