@@ -31,6 +31,17 @@ std::vector<ReportOverlay> reportOverlays(const ComparisonRun& run) {
     overlays.push_back({"breakpoint contours",
                         "Where a tetrahedron face's scalar equals a transfer-function breakpoint, projected.",
                         {235, 0, 235}, drawSegments(run.alignment->geometry.isoContours, size.width, size.height)});
+    // Where the combined channel's SD kinks or steps on them (the line
+    // pieces in the upper tail of the sparse test), for a present class.
+    const Alignment& combined = run.alignment->channels[3];
+    if (combined.grid.present)
+      overlays.push_back({"grid evidence",
+                          "The projected edges along which the combined channel's SD kinks or steps (grid present).",
+                          {120, 255, 120}, drawSegments(combined.gridLines.plus, size.width, size.height)});
+    if (combined.tf.present)
+      overlays.push_back({"tf evidence",
+                          "The breakpoint contours along which the combined channel's SD kinks or steps (tf present).",
+                          {255, 140, 255}, drawSegments(combined.tfLines.plus, size.width, size.height)});
   }
   return overlays;
 }

@@ -38,7 +38,8 @@ ComparisonRun runComparison(const LoadedImage& a, const LoadedImage& b, CompareO
                             const BenchmarkScene* scene);
 
 // The overlays the interactive report offers for a run: the silhouette always,
-// the projected mesh edges and breakpoint contours with a scene.
+// the projected mesh edges and breakpoint contours with a scene, and where
+// the combined channel's SD kinks or steps on them when grid or tf is present.
 std::vector<ReportOverlay> reportOverlays(const ComparisonRun& run);
 
 // writeReport with the run's JSON, alignment pictures and overlays.

@@ -346,8 +346,15 @@ TEST_F(RealRenders, CliWritesAlignmentJsonReportAndCells) {
       EXPECT_GT(region.at("cells").at("count").get<int>(), 0);
     }
   EXPECT_GT(regions, 0);
-  // The report: one picture per class present.
-  EXPECT_TRUE(fs::exists(report / "combined_alignment_grid.png"));
+  // The report (one page, pictures embedded): one picture per class present,
+  // captioned with its z and share.
+  std::ifstream page(report / "index.html");
+  const std::string html((std::istreambuf_iterator<char>(page)), std::istreambuf_iterator<char>());
+  for (const ClassEvidence& c : r.combined.classes)
+    EXPECT_NE(html.find(std::string("alt=\"") + toString(c.label) + ": z "), std::string::npos) << toString(c.label);
+  // The viewer's overlays: the geometry, and the evidence of the grid class.
+  for (const char* overlay : {"\"mesh edges\"", "\"breakpoint contours\"", "\"grid evidence\""})
+    EXPECT_NE(html.find(overlay), std::string::npos) << overlay;
   std::ifstream vtu(cells);
   std::string first;
   std::getline(vtu, first);
