@@ -26,17 +26,30 @@ std::vector<ReportOverlay> reportOverlays(const ComparisonRun& run) {
        {255, 190, 0}, silhouetteLines(run.comparison.mask)}};
   if (run.alignment) {
     overlays.push_back({"mesh edges", "Every tetrahedron edge of the benchmark's meshes, projected with its camera.",
-                        {0, 220, 0}, run.alignment->masks.edgeLines});
+                        {0, 220, 0}, run.alignment->geometry.edgeLines});
+    const cv::Size size = run.comparison.size;
     overlays.push_back({"breakpoint contours",
                         "Where a tetrahedron face's scalar equals a transfer-function breakpoint, projected.",
-                        {235, 0, 235}, run.alignment->masks.isoLines});
+                        {235, 0, 235}, drawSegments(run.alignment->geometry.isoContours, size.width, size.height)});
+    // Where the combined channel's SD kinks or steps on them (the line
+    // pieces in the upper tail of the sparse test), for a present class.
+    const Alignment& combined = run.alignment->channels[3];
+    if (combined.grid.present)
+      overlays.push_back({"grid evidence",
+                          "The projected edges along which the combined channel's SD kinks or steps (grid present).",
+                          {120, 255, 120}, drawSegments(combined.gridLines.plus, size.width, size.height)});
+    if (combined.tf.present)
+      overlays.push_back({"tf evidence",
+                          "The breakpoint contours along which the combined channel's SD kinks or steps (tf present).",
+                          {255, 140, 255}, drawSegments(combined.tfLines.plus, size.width, size.height)});
   }
   return overlays;
 }
 
 void writeRunReport(const std::filesystem::path& dir, const ComparisonRun& run) {
   writeReport(dir, run.comparison, run.json,
-              run.alignment ? alignmentOverlays(*run.alignment, run.comparison) : std::array<cv::Mat, 4>{},
+              run.alignment ? alignmentPictures(*run.alignment, run.comparison)
+                            : std::array<std::vector<ReportPicture>, 4>{},
               reportOverlays(run));
 }
 

@@ -153,7 +153,8 @@ cv::Mat plotHistogram(const Histogram& h, const std::string& title, double norma
 }
 
 void writeReport(const fs::path& dir, const Comparison& c, const nlohmann::json& json,
-                 const std::array<cv::Mat, 4>& alignmentOverlays, const std::vector<ReportOverlay>& overlays) {
+                 const std::array<std::vector<ReportPicture>, 4>& alignmentPictures,
+                 const std::vector<ReportOverlay>& overlays) {
   fs::path parent = dir.parent_path();
   if (parent.empty()) parent = ".";
   std::error_code ec;
@@ -218,8 +219,11 @@ void writeReport(const fs::path& dir, const Comparison& c, const nlohmann::json&
 
     for (const auto& ch : ca) {
       const std::string p = ch.name + "_";
-      const cv::Mat& overlay = alignmentOverlays[size_t(&ch - ca.data())];
-      if (!overlay.empty()) pictures.save(p + "alignment.png", overlay);
+      std::string alignment;
+      for (const ReportPicture& picture : alignmentPictures[size_t(&ch - ca.data())]) {
+        pictures.save(p + picture.name + ".png", picture.image);
+        alignment += pictures.img(p + picture.name + ".png", picture.caption);
+      }
       pictures.save(p + "diff_abs.png", displayAbsolute(ch.D));
       pictures.save(p + "diff_clamped.png", displayClamped(ch.D));
       pictures.save(p + "diff_scaled.png", displayScaled(ch.D));
@@ -257,10 +261,7 @@ void writeReport(const fs::path& dir, const Comparison& c, const nlohmann::json&
            << metricRow("M_bias_overall", ch.bias.M_bias_overall) << metricRow("M_bias2", ch.bias.M_bias2)
            << "</table>\n<h3>Structured difference</h3>\n<div class=row>"
            << pictures.img(p + "structured.png", "SD = NF − M_bias") << pictures.img(p + "blobs.png", "blobs (boxes, colour per threshold)")
-           << (overlay.empty() ? std::string()
-                               : pictures.img(p + "alignment.png",
-                                     "|SD| with projected mesh edges (green) and TF-breakpoint contours (magenta); "
-                                     "alignment: " + json["channels"][ch.name]["structured"]["alignment"].value("label", "")))
+           << alignment
            << "</div>\n<table><tr><th>metric</th><th>value</th><th>meaning</th></tr>\n"
            << metricRow("M_struc", ch.structured.M_struc)
            << "<tr><td>rms / mean |SD|</td><td>" << num(ch.structured.rms) << " / " << num(ch.structured.mean)

@@ -21,6 +21,13 @@
 
 namespace vkvr::harness {
 
+// A picture for a channel's structured-difference section, shown under its
+// caption (alignment_stage.h makes one per alignment class present).
+struct ReportPicture {
+  std::string name, caption;
+  cv::Mat image;
+};
+
 // A named line picture the reader lays over every view of the interactive
 // report with a toggle (alignment features: mesh edges, breakpoint contours,
 // the silhouette, ...). The report shows whatever list it is given.
@@ -33,10 +40,10 @@ struct ReportOverlay {
 
 // Writes the folder atomically: everything goes to a temporary folder beside
 // `dir`, which then replaces `dir`. Throws InputError if it cannot be written.
-// alignmentOverlays (per channel, optional): the static |SD| pictures with the
-// projected mesh edges and breakpoint contours (alignment_stage.h).
+// alignmentPictures (per channel R, G, B, combined; optional): the static
+// pictures of the alignment classes (alignment_stage.h).
 void writeReport(const std::filesystem::path& dir, const Comparison& comparison, const nlohmann::json& json,
-                 const std::array<cv::Mat, 4>& alignmentOverlays = {},
+                 const std::array<std::vector<ReportPicture>, 4>& alignmentPictures = {},
                  const std::vector<ReportOverlay>& overlays = {});
 
 // A histogram drawn as a bar plot (BGR, 8-bit), with an optional normal
