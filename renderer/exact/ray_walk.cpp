@@ -41,7 +41,21 @@ SortedFace sortedFace(const std::array<int32_t, 4>& v, int k) {
 
 }  // namespace
 
-RayWalker::RayWalker(const Volume& volume, const Camera& camera) : volume_(volume) {
+std::vector<std::array<glm::dvec3, 3>> RayWalker::faceCorners(const Volume& volume) {
+  std::vector<std::array<glm::dvec3, 3>> corners;
+  const auto& tets = volume.mesh.tets;
+  const auto& pts = volume.mesh.points;
+  for (const auto* list : {&volume.topology.boundary, &volume.topology.nonmanifold})
+    for (const auto& bf : *list) {
+      const auto& v = tets[size_t(bf.tet)];
+      const SortedFace sf = sortedFace(v, bf.face);
+      corners.push_back({pts[size_t(v[sf.l[0]])], pts[size_t(v[sf.l[1]])], pts[size_t(v[sf.l[2]])]});
+    }
+  return corners;
+}
+
+RayWalker::RayWalker(const Volume& volume, const Camera& camera)
+    : volume_(volume), bins_(camera, faceCorners(volume)) {
   const auto& tets = volume.mesh.tets;
   auto addFace = [&](const TetTopology::BoundaryFace& bf) {
     const auto& v = tets[size_t(bf.tet)];
@@ -50,50 +64,6 @@ RayWalker::RayWalker(const Volume& volume, const Camera& camera) : volume_(volum
   };
   for (const auto& bf : volume.topology.boundary) addFace(bf);
   for (const auto& bf : volume.topology.nonmanifold) addFace(bf);
-
-  const int w = camera.width(), h = camera.height();
-  const double perBin = double(w) * h / std::max<size_t>(faces_.size(), 1);
-  binSize_ = std::clamp(int(std::lround(2 * std::sqrt(perBin))), 1, 64);
-  binsX_ = (w + binSize_ - 1) / binSize_;
-  binsY_ = (h + binSize_ - 1) / binSize_;
-
-  // Two passes (count, fill) into a compressed bin -> faces table.
-  struct Box {
-    int x0, x1, y0, y1;
-  };
-  std::vector<Box> boxes(faces_.size(), Box{0, -1, 0, -1});
-  for (size_t f = 0; f < faces_.size(); ++f) {
-    glm::dvec3 p[3];
-    for (int i = 0; i < 3; ++i) p[i] = camera.project(volume.mesh.points[size_t(faces_[f].v[i])]);
-    if (camera.perspective()) {
-      const double zs = std::max({std::fabs(p[0].z), std::fabs(p[1].z), std::fabs(p[2].z)}) * 1e-9;
-      const bool front = p[0].z > zs && p[1].z > zs && p[2].z > zs;
-      const bool behind = p[0].z < -zs && p[1].z < -zs && p[2].z < -zs;
-      if (!front && !behind) {
-        everywhere_.push_back(int32_t(f));
-        continue;
-      }
-    }
-    const double x0 = std::min({p[0].x, p[1].x, p[2].x}), x1 = std::max({p[0].x, p[1].x, p[2].x});
-    const double y0 = std::min({p[0].y, p[1].y, p[2].y}), y1 = std::max({p[0].y, p[1].y, p[2].y});
-    // A margin far above the rounding of project() against rayThrough().
-    const double mx = 1e-6 * (1 + std::max(std::fabs(x0), std::fabs(x1)));
-    const double my = 1e-6 * (1 + std::max(std::fabs(y0), std::fabs(y1)));
-    if (x1 < -mx || y1 < -my || x0 > w + mx || y0 > h + my) continue;
-    auto bin = [&](double v, int n) { return std::clamp(int(std::floor(v / binSize_)), 0, n - 1); };
-    boxes[f] = {bin(x0 - mx, binsX_), bin(x1 + mx, binsX_), bin(y0 - my, binsY_), bin(y1 + my, binsY_)};
-  }
-  binStart_.assign(size_t(binsX_) * size_t(binsY_) + 1, 0);
-  for (const Box& b : boxes)
-    for (int y = b.y0; y <= b.y1; ++y)
-      for (int x = b.x0; x <= b.x1; ++x) ++binStart_[size_t(y) * size_t(binsX_) + size_t(x) + 1];
-  for (size_t i = 1; i < binStart_.size(); ++i) binStart_[i] += binStart_[i - 1];
-  binFaces_.resize(size_t(binStart_.back()));
-  std::vector<int32_t> fill(binStart_.begin(), binStart_.end() - 1);
-  for (size_t f = 0; f < boxes.size(); ++f)
-    for (int y = boxes[f].y0; y <= boxes[f].y1; ++y)
-      for (int x = boxes[f].x0; x <= boxes[f].x1; ++x)
-        binFaces_[size_t(fill[size_t(y) * size_t(binsX_) + size_t(x)]++)] = int32_t(f);
 }
 
 void RayWalker::segments(const Ray& ray, double px, double py, Scratch& sc, std::vector<TetSegment>& out,
@@ -121,13 +91,7 @@ void RayWalker::segments(const Ray& ray, double px, double py, Scratch& sc, std:
                           : (wa * sc_[size_t(face.v[0])] + wb * sc_[size_t(face.v[1])] + wc * sc_[size_t(face.v[2])]) / sum;
     sc.hits.push_back({t, s, face.tet, face.face});
   };
-  if (binsX_ > 0 && binsY_ > 0) {
-    const int bx = std::clamp(int(std::floor(px / binSize_)), 0, binsX_ - 1);
-    const int by = std::clamp(int(std::floor(py / binSize_)), 0, binsY_ - 1);
-    const size_t b = size_t(by) * size_t(binsX_) + size_t(bx);
-    for (int32_t i = binStart_[b]; i < binStart_[b + 1]; ++i) test(binFaces_[size_t(i)]);
-  }
-  for (int32_t f : everywhere_) test(f);
+  bins_.forEach(px, py, test);
   std::sort(sc.hits.begin(), sc.hits.end(), [](const Scratch::Hit& x, const Scratch::Hit& y) {
     return x.t != y.t ? x.t < y.t : x.tet != y.tet ? x.tet < y.tet : x.face < y.face;
   });
@@ -240,7 +204,7 @@ void RayWalker::walk(const Ray& ray, const Scratch::Hit& entry, Scratch& sc, std
     }
     tOut = std::max(tOut, tIn);
     if (cell) sIn = sOut = scalar[size_t(tet)];
-    out.push_back({tIn, tOut, sIn, sOut});
+    out.push_back({tIn, tOut, sIn, sOut, tet});
 
     const int32_t next = neighbor[size_t(tet)][size_t(exitFace)];
     if (next < 0 || tOut > ray.tMax) return;

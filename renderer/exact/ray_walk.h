@@ -20,6 +20,7 @@
 #include <glm/glm.hpp>
 
 #include "camera/camera.h"
+#include "exact/screen_bins.h"
 #include "mesh/tet_mesh.h"
 
 namespace vkvr {
@@ -27,6 +28,7 @@ namespace vkvr {
 struct TetSegment {
   double tFront = 0.0, tBack = 0.0;  // ray parameters, tFront <= tBack
   double sFront = 0.0, sBack = 0.0;  // the scalar there (equal for cell data)
+  int32_t tet = -1;                  // the tet crossed
 };
 
 class RayWalker {
@@ -70,13 +72,12 @@ class RayWalker {
   void walk(const Ray& ray, const Scratch::Hit& entry, Scratch& scratch, std::vector<TetSegment>& out,
             Counters& counters) const;
 
+  // The world corners of the faces a ray may enter through, in faces_' order.
+  static std::vector<std::array<glm::dvec3, 3>> faceCorners(const Volume& volume);
+
   const Volume& volume_;
   std::vector<Face> faces_;
-  // Screen grid: cell (x, y) of binSize_ pixels lists faces whose projected
-  // bounding box overlaps it; faces that straddle the eye plane (perspective)
-  // cannot be projected and are tested by every ray.
-  int binSize_ = 1, binsX_ = 0, binsY_ = 0;
-  std::vector<int32_t> binStart_, binFaces_, everywhere_;
+  ScreenBins bins_;  // faces_ by their projections
 };
 
 }  // namespace vkvr
