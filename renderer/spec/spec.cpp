@@ -201,6 +201,11 @@ std::map<std::string, std::string> readStringMap(const Context& ctx, const json&
   return m;
 }
 
+bool readBool(const Context& ctx, const json& j, const std::string& ptr) {
+  if (!j.is_boolean()) fail(ctx, ptr, "expected true or false, got " + describeType(j));
+  return j.get<bool>();
+}
+
 const json& readArray(const Context& ctx, const json& j, const std::string& ptr) {
   if (!j.is_array()) fail(ctx, ptr, "expected an array, got " + describeType(j));
   return j;
@@ -268,7 +273,7 @@ glm::dmat4 readTransform(const Context& ctx, const json& j, const std::string& p
 GridSpec readGrid(const Context& ctx, const json& j, const std::string& ptr) {
   SpecObject o(ctx, j, ptr,
                {"path", "solution", "format", "field", "location", "time_step", "transform", "symmetry", "derived",
-                "interpolation", "reader_options", "nonfinite"});
+                "interpolation", "reader_options", "nonfinite", "shaded"});
   GridSpec g;
   g.format = readChoice(ctx, o.require("format", "one of " + joinNames(kFormats)), o.at("format"), kFormats);
   g.path = resolvePath(ctx, o.require("path", "the data file's path"), o.at("path"));
@@ -326,6 +331,7 @@ GridSpec readGrid(const Context& ctx, const json& j, const std::string& ptr) {
                                         "multigrid, gamma); remove them");
   }
   if (const json* v = o.get("nonfinite")) g.nonfinite = readChoice(ctx, *v, o.at("nonfinite"), {"error", "zero"});
+  if (const json* v = o.get("shaded")) g.shaded = readBool(ctx, *v, o.at("shaded"));
   o.finish();
   return g;
 }
@@ -399,50 +405,148 @@ BackgroundSpec readBackground(const Context& ctx, const json& j, const std::stri
   return b;
 }
 
+MaterialSpec readMaterial(const Context& ctx, const json& j, const std::string& ptr, bool specular) {
+  const std::vector<std::string> keys = specular ? std::vector<std::string>{"ambient", "diffuse", "specular", "specular_power"}
+                                                 : std::vector<std::string>{"ambient", "diffuse"};
+  SpecObject o(ctx, j, ptr, keys);
+  MaterialSpec m;
+  auto coefficient = [&](const char* key, double& out) {
+    if (const json* v = o.get(key)) {
+      out = readNumber(ctx, *v, o.at(key));
+      if (out < 0) fail(ctx, o.at(key), "expected a coefficient >= 0, got " + num(out));
+    }
+  };
+  coefficient("ambient", m.ambient);
+  coefficient("diffuse", m.diffuse);
+  if (specular) {
+    coefficient("specular", m.specular);
+    if (const json* v = o.get("specular_power")) {
+      m.specular_power = readNumber(ctx, *v, o.at("specular_power"));
+      if (!(m.specular_power >= 1))
+        fail(ctx, o.at("specular_power"), "expected a specular power >= 1, got " + num(m.specular_power));
+    }
+  } else {
+    const std::string why = "is a specular coefficient, and model \"lambert\" has no specular term; remove it, or "
+                            "use \"phong\" or \"blinn_phong\"";
+    o.forbid("specular", why);
+    o.forbid("specular_power", why);
+  }
+  o.finish();
+  return m;
+}
+
 LightingSpec readLighting(const Context& ctx, const json& j, const std::string& ptr) {
-  SpecObject o(ctx, j, ptr, {"model", "ambient", "lights"});
+  SpecObject o(ctx, j, ptr, {"model", "ambient", "lights", "material", "two_sided", "normal", "gradient_floor"});
   LightingSpec l;
   if (const json* v = o.get("model"))
     l.model = readChoice(ctx, *v, o.at("model"), {"none", "lambert", "phong", "blinn_phong"});
+  // Under "none" no light reaches anything: every other key would be ignored.
+  const std::string unlit = "has no effect with model \"none\" (nothing is shaded); remove it, or choose a "
+                            "model (lambert, phong, blinn_phong)";
+  if (l.model == "none")
+    for (const char* key : {"material", "two_sided", "normal", "gradient_floor"}) o.forbid(key, unlit);
   if (const json* v = o.get("ambient")) l.ambient = readColor(ctx, *v, o.at("ambient"));
   if (const json* v = o.get("lights")) {
     const json& a = readArray(ctx, *v, o.at("lights"));
     for (size_t k = 0; k < a.size(); ++k) {
       SpecObject s(ctx, a[k], o.at("lights") + "/" + std::to_string(k), {"type", "direction", "position", "color"});
       LightingSpec::Light light;
-      light.type = readChoice(ctx, s.require("type", "directional or point"), s.at("type"), {"directional", "point"});
-      const std::string where = light.type == "directional" ? "direction" : "position";
-      s.forbid(light.type == "directional" ? "position" : "direction",
-               "a " + light.type + " light has a " + where + " only");
-      light.position_or_direction = readVec3(ctx, s.require(where, "a 3-vector"), s.at(where));
-      if (light.type == "directional" && glm::length(light.position_or_direction) == 0)
-        fail(ctx, s.at(where), "expected a non-zero direction");
+      light.type = readChoice(ctx, s.require("type", "directional, point or headlight"), s.at("type"),
+                              {"directional", "point", "headlight"});
+      if (light.type == "headlight") {
+        const std::string why = "a headlight shines along the view direction; it has no direction or position";
+        s.forbid("direction", why);
+        s.forbid("position", why);
+      } else {
+        const std::string where = light.type == "directional" ? "direction" : "position";
+        s.forbid(light.type == "directional" ? "position" : "direction",
+                 "a " + light.type + " light has a " + where + " only");
+        light.position_or_direction = readVec3(ctx, s.require(where, "a 3-vector"), s.at(where));
+        if (light.type == "directional" && glm::length(light.position_or_direction) == 0)
+          fail(ctx, s.at(where), "expected a non-zero direction");
+      }
       if (const json* c = s.get("color")) light.color = readColor(ctx, *c, s.at("color"));
       s.finish();
       l.lights.push_back(light);
     }
   }
+  if (l.model == "none") {
+    o.finish();
+    if (!l.lights.empty()) fail(ctx, o.at("lights"), unlit);
+    if (l.ambient != glm::dvec3(0.0)) fail(ctx, o.at("ambient"), unlit);
+    return l;
+  }
+  if (const json* v = o.get("material")) l.material = readMaterial(ctx, *v, o.at("material"), l.model != "lambert");
+  if (const json* v = o.get("two_sided")) l.two_sided = readBool(ctx, *v, o.at("two_sided"));
+  if (const json* v = o.get("normal")) l.normal = readChoice(ctx, *v, o.at("normal"), {"gradient"});
+  if (const json* v = o.get("gradient_floor")) {
+    l.gradient_floor = readNumber(ctx, *v, o.at("gradient_floor"));
+    if (l.gradient_floor < 0)
+      fail(ctx, o.at("gradient_floor"), "expected a gradient magnitude >= 0, got " + num(l.gradient_floor));
+  }
   o.finish();
-  // Under "none" no light reaches the volume: lights stated with it would be ignored.
-  const std::string unlit = "has no effect with model \"none\" (unshaded volumes); remove it, or state the "
-                            "model it lights with (which vkvr's renderers refuse)";
-  if (l.model == "none" && !l.lights.empty()) fail(ctx, o.at("lights"), unlit);
-  if (l.model == "none" && l.ambient != glm::dvec3(0.0)) fail(ctx, o.at("ambient"), unlit);
+  if (l.ambient == glm::dvec3(0.0) && l.lights.empty())
+    fail(ctx, ptr, "model \"" + l.model + "\" with no lights and no ambient light shades everything black; add "
+                   "\"lights\" (e.g. [{\"type\": \"headlight\"}]) or \"ambient\", or use model \"none\"");
   return l;
+}
+
+const std::vector<std::string> kSurfaceFormats = {"off", "ply", "obj", "stl"};
+
+ObjectSpec readObject(const Context& ctx, const json& j, const std::string& ptr) {
+  // The keys of either type, so that an unknown key lists what both accept.
+  SpecObject o(ctx, j, ptr,
+               {"type", "color", "shaded", "path", "format", "transform", "normals", "grid", "field", "value",
+                "opacity"});
+  ObjectSpec obj;
+  obj.type = readChoice(ctx, o.require("type", "opaque_mesh or isosurface"), o.at("type"), {"opaque_mesh", "isosurface"});
+  if (const json* v = o.get("color")) obj.color = readColor(ctx, *v, o.at("color"));
+  if (const json* v = o.get("shaded")) obj.shaded = readBool(ctx, *v, o.at("shaded"));
+  if (obj.type == "opaque_mesh") {
+    for (const char* key : {"grid", "field", "value", "opacity"})
+      o.forbid(key, std::string("is an isosurface's key; an opaque_mesh is read from its \"path\"") +
+                        (std::string(key) == "opacity" ? " and is opaque" : ""));
+    obj.format = readChoice(ctx, o.require("format", "one of " + joinNames(kSurfaceFormats)), o.at("format"),
+                            kSurfaceFormats);
+    obj.path = resolvePath(ctx, o.require("path", "the surface mesh's path"), o.at("path"));
+    if (const json* v = o.get("transform")) obj.transform = readTransform(ctx, *v, o.at("transform"));
+    if (const json* v = o.get("normals")) obj.normals = readChoice(ctx, *v, o.at("normals"), {"face", "vertex"});
+  } else {
+    for (const char* key : {"path", "format", "transform", "normals"})
+      o.forbid(key, "is an opaque_mesh's key; an isosurface is of a grid's field (\"grid\": an index into "
+                    "/dataset/grids, or a grid object of its own)");
+    const json& g = o.require("grid", "an index into /dataset/grids, or a grid object");
+    if (g.is_object()) {
+      if (g.contains("shaded"))
+        fail(ctx, o.at("grid") + "/shaded", "an isosurface's grid is not rendered as a volume; the isosurface's own "
+                                            "\"shaded\" says whether it is lit");
+      obj.source = readGrid(ctx, g, o.at("grid"));
+      o.forbid("field", "the isosurface's own grid names its field; remove this key");
+      obj.field = obj.source->field;
+      if (obj.source->symmetry.size() > 0)
+        fail(ctx, o.at("grid") + "/symmetry", "an isosurface's grid takes no symmetry; state the copies as objects");
+    } else {
+      obj.grid = int(readInteger(ctx, g, o.at("grid"), 0, std::numeric_limits<int>::max()));
+      if (const json* v = o.get("field")) {
+        obj.field = readString(ctx, *v, o.at("field"));
+        if (obj.field.empty()) fail(ctx, o.at("field"), "expected a field name, got an empty string");
+      }
+    }
+    obj.value = readNumber(ctx, o.require("value", "the isovalue"), o.at("value"));
+    if (const json* v = o.get("opacity")) {
+      obj.opacity = readNumber(ctx, *v, o.at("opacity"));
+      if (!(obj.opacity > 0 && obj.opacity <= 1))
+        fail(ctx, o.at("opacity"), "expected an opacity in (0, 1], got " + num(obj.opacity));
+    }
+  }
+  o.finish();
+  return obj;
 }
 
 std::vector<ObjectSpec> readObjects(const Context& ctx, const json& j, const std::string& ptr) {
   const json& a = readArray(ctx, j, ptr);
   std::vector<ObjectSpec> objects;
-  for (size_t k = 0; k < a.size(); ++k) {
-    SpecObject o(ctx, a[k], ptr + "/" + std::to_string(k), {"type", "path", "color"});
-    ObjectSpec obj;
-    obj.type = readChoice(ctx, o.require("type", "opaque_mesh"), o.at("type"), {"opaque_mesh"});
-    obj.path = resolvePath(ctx, o.require("path", "the surface mesh's path"), o.at("path"));
-    if (const json* v = o.get("color")) obj.color = readColor(ctx, *v, o.at("color"));
-    o.finish();
-    objects.push_back(obj);
-  }
+  for (size_t k = 0; k < a.size(); ++k) objects.push_back(readObject(ctx, a[k], ptr + "/" + std::to_string(k)));
   return objects;
 }
 
@@ -558,10 +662,16 @@ json vec3Json(const glm::dvec3& v) { return json::array({v.x, v.y, v.z}); }
 
 std::string pathString(const fs::path& p) { return fs::absolute(p).lexically_normal().generic_string(); }
 
-json gridJson(const GridSpec& g) {
+// Row-major, as the spec writes a transform.
+json transformJson(const glm::dmat4& m) {
   json t = json::array();
   for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) t.push_back(g.transform[c][r]);
+    for (int c = 0; c < 4; ++c) t.push_back(m[c][r]);
+  return t;
+}
+
+// lit: the lighting model is not "none", so that "shaded" means something.
+json gridJson(const GridSpec& g, bool lit) {
   json sym = json::array();
   for (const auto& m : g.symmetry) sym.push_back({{"mirror", std::string(1, char('x' + m.axis))}, {"offset", m.offset}});
   json j = {{"path", pathString(g.path)},
@@ -569,13 +679,14 @@ json gridJson(const GridSpec& g) {
             {"field", g.field},
             {"location", toString(g.location)},
             {"time_step", g.time_step},
-            {"transform", t},
+            {"transform", transformJson(g.transform)},
             {"symmetry", sym},
             {"derived", g.derived ? json(*g.derived) : json(nullptr)},
             {"interpolation", g.interpolation},
             {"reader_options", json(g.reader_options)},
             {"nonfinite", g.nonfinite}};
   if (g.format == "plot3d") j["solution"] = pathString(g.solution_path);
+  if (lit) j["shaded"] = g.shaded;
   return j;
 }
 
@@ -639,6 +750,55 @@ int lineOf(const std::string& text, size_t byte, int* column) {
   return line;
 }
 
+// What needs more than one section: isosurfaces name a grid, and lighting
+// must light something that is shaded (nothing is silently ignored).
+void checkObjectsAndShading(const Context& ctx, const json& doc, Spec& s) {
+  const bool lit = s.lighting.model != "none";
+  const std::vector<GridSpec>& grids = s.dataset.grids;
+  auto at = [](const char* section, size_t k, const char* key) {
+    return std::string(section) + "/" + std::to_string(k) + "/" + key;
+  };
+  bool anyShaded = false;
+  for (size_t k = 0; k < grids.size(); ++k) {
+    if (!lit) {
+      if (doc["dataset"]["grids"][k].contains("shaded"))
+        fail(ctx, at("/dataset/grids", k, "shaded"), "has no effect with lighting model \"none\" (nothing is "
+                                                     "shaded); remove it, or choose a lighting model");
+      continue;
+    }
+    if (!grids[k].shaded) continue;
+    if (grids[k].location == FieldLocation::Cell)
+      fail(ctx, at("/dataset/grids", k, "location"),
+           "cell data are constant in each cell, so the gradient that gives the normal is 0 and nothing of this "
+           "grid would be lit; set \"shaded\": false on the grid, or use vertex data");
+    anyShaded = anyShaded || s.optical_model.model != OpticalModel::AbsorptionOnly;
+  }
+  for (size_t k = 0; k < s.objects.size(); ++k) {
+    ObjectSpec& obj = s.objects[k];
+    if (!lit && doc["objects"][k].contains("shaded"))
+      fail(ctx, at("/objects", k, "shaded"), "has no effect with lighting model \"none\" (nothing is shaded); remove "
+                                             "it, or choose a lighting model");
+    anyShaded = anyShaded || (lit && obj.shaded);
+    if (obj.type != "isosurface") continue;
+    const GridSpec* g = obj.source ? &*obj.source : nullptr;
+    if (!g) {
+      if (obj.grid >= int(grids.size()))
+        fail(ctx, at("/objects", k, "grid"), "grid " + std::to_string(obj.grid) + " does not exist; the dataset has " +
+                                                 std::to_string(grids.size()) + " grid(s)");
+      g = &grids[size_t(obj.grid)];
+      if (obj.field.empty()) obj.field = g->field;
+    }
+    if (g->location == FieldLocation::Cell)
+      fail(ctx, obj.source ? at("/objects", k, "grid") + "/location" : at("/objects", k, "grid"),
+           "an isosurface needs vertex data (cell data are constant in each cell and have no level set inside it)");
+  }
+  if (lit && !anyShaded)
+    fail(ctx, "/lighting/model",
+         "\"" + s.lighting.model + "\" shades nothing: every grid and object is \"shaded\": false" +
+             (s.optical_model.model == OpticalModel::AbsorptionOnly ? " or emits nothing (absorption_only)" : "") +
+             "; use model \"none\", or shade something");
+}
+
 }  // namespace
 
 const char* toString(FieldLocation v) { return nameOf(v, kLocations); }
@@ -676,6 +836,7 @@ Spec parseSpec(const json& doc, const fs::path& baseDir, const std::string& sour
   s.image = readImage(ctx, o.get("image") ? *o.get("image") : json::object(), o.at("image"), s.limits);
   if (const json* v = o.get("renderer")) s.renderer = readRenderer(ctx, *v, o.at("renderer"));
   o.finish();
+  checkObjectsAndShading(ctx, doc, s);
   return s;
 }
 
@@ -692,8 +853,15 @@ void checkSpecFiles(const Spec& spec) {
     check(g.path, at + "/path", "data file");
     if (g.format == "plot3d") check(g.solution_path, at + "/solution", "PLOT3D solution file");
   }
-  for (size_t k = 0; k < spec.objects.size(); ++k)
-    check(spec.objects[k].path, "/objects/" + std::to_string(k) + "/path", "object file");
+  for (size_t k = 0; k < spec.objects.size(); ++k) {
+    const ObjectSpec& o = spec.objects[k];
+    const std::string at = "/objects/" + std::to_string(k);
+    if (o.type == "opaque_mesh") check(o.path, at + "/path", "object file");
+    if (o.source) {
+      check(o.source->path, at + "/grid/path", "isosurface data file");
+      if (o.source->format == "plot3d") check(o.source->solution_path, at + "/grid/solution", "PLOT3D solution file");
+    }
+  }
 }
 
 Spec loadSpec(const fs::path& file) {
@@ -735,9 +903,53 @@ Spec loadSpec(const fs::path& file) {
   return spec;
 }
 
+json lightingJson(const LightingSpec& l) {
+  json lights = json::array();
+  for (const auto& light : l.lights) {
+    json j = {{"type", light.type}, {"color", vec3Json(light.color)}};
+    if (light.type != "headlight")
+      j[light.type == "directional" ? "direction" : "position"] = vec3Json(light.position_or_direction);
+    lights.push_back(j);
+  }
+  json out = {{"model", l.model}, {"ambient", vec3Json(l.ambient)}, {"lights", lights}};
+  if (l.model == "none") return out;
+  json material = {{"ambient", l.material.ambient}, {"diffuse", l.material.diffuse}};
+  if (l.model != "lambert") {
+    material["specular"] = l.material.specular;
+    material["specular_power"] = l.material.specular_power;
+  }
+  out["material"] = material;
+  out["two_sided"] = l.two_sided;
+  out["normal"] = l.normal;
+  out["gradient_floor"] = l.gradient_floor;
+  return out;
+}
+
+json objectJson(const ObjectSpec& o, bool lit) {
+  json j = {{"type", o.type}, {"color", vec3Json(o.color)}};
+  if (lit) j["shaded"] = o.shaded;
+  if (o.type == "opaque_mesh") {
+    j["path"] = pathString(o.path);
+    j["format"] = o.format;
+    j["transform"] = transformJson(o.transform);
+    j["normals"] = o.normals;
+  } else {
+    if (o.source) {
+      j["grid"] = gridJson(*o.source, false);
+    } else {
+      j["grid"] = o.grid;
+      j["field"] = o.field;
+    }
+    j["value"] = o.value;
+    j["opacity"] = o.opacity;
+  }
+  return j;
+}
+
 json toJson(const Spec& s) {
+  const bool lit = s.lighting.model != "none";
   json grids = json::array();
-  for (const auto& g : s.dataset.grids) grids.push_back(gridJson(g));
+  for (const auto& g : s.dataset.grids) grids.push_back(gridJson(g, lit));
   json points = json::array();
   for (const auto& p : s.transfer_function.points)
     points.push_back({{"s", p.s}, {"color", vec3Json(p.color)}, {"extinction", p.extinction}});
@@ -746,14 +958,8 @@ json toJson(const Spec& s) {
     background["color2"] = vec3Json(s.background.color2);
     background["square_size"] = s.background.square_size;
   }
-  json lights = json::array();
-  for (const auto& l : s.lighting.lights)
-    lights.push_back({{"type", l.type},
-                      {l.type == "directional" ? "direction" : "position", vec3Json(l.position_or_direction)},
-                      {"color", vec3Json(l.color)}});
   json objects = json::array();
-  for (const auto& o : s.objects)
-    objects.push_back({{"type", o.type}, {"path", pathString(o.path)}, {"color", vec3Json(o.color)}});
+  for (const auto& o : s.objects) objects.push_back(objectJson(o, lit));
   const ViewSpec& v = s.view;
   return {
       {"spec_version", s.spec_version},
@@ -765,7 +971,7 @@ json toJson(const Spec& s) {
         {"precision", s.dataset.precision}}},
       {"transfer_function", {{"color_model", s.transfer_function.color_model}, {"points", points}}},
       {"background", background},
-      {"lighting", {{"model", s.lighting.model}, {"ambient", vec3Json(s.lighting.ambient)}, {"lights", lights}}},
+      {"lighting", lightingJson(s.lighting)},
       {"objects", objects},
       {"view",
        {{"projection", toString(v.projection)},

@@ -56,6 +56,9 @@ struct GridSpec {
   // or "trilinear" in each cell of a lattice (regular and rectilinear grids
   // only; rendered by the exact integrator). Cell data: constant per cell.
   std::string interpolation = "linear";
+  // Whether lighting shades this grid's emission (lighting.model other than
+  // "none" only; the key is refused under "none").
+  bool shaded = true;
   bool operator==(const GridSpec&) const = default;
 };
 
@@ -90,23 +93,51 @@ struct BackgroundSpec {
   bool operator==(const BackgroundSpec&) const = default;
 };
 
+// The illumination model (specs/README.md, "lighting", writes out every
+// formula; optics/shading.h evaluates them).
+struct MaterialSpec {
+  double ambient = 1.0;         // k_a
+  double diffuse = 1.0;         // k_d
+  double specular = 1.0;        // k_s (phong, blinn_phong)
+  double specular_power = 32.0; // p (phong, blinn_phong)
+  bool operator==(const MaterialSpec&) const = default;
+};
+
 struct LightingSpec {
-  std::string model = "none";  // vkvr renders unshaded volumes; stated, not implied
+  std::string model = "none";  // "none" | "lambert" | "phong" | "blinn_phong"
   glm::dvec3 ambient{0.0};
   struct Light {
-    std::string type;  // "directional" | "point"
-    glm::dvec3 position_or_direction{0.0};
+    std::string type;  // "directional" | "point" | "headlight"
+    glm::dvec3 position_or_direction{0.0};  // unused for a headlight
     glm::dvec3 color{1.0};
     bool operator==(const Light&) const = default;
   };
   std::vector<Light> lights;
+  MaterialSpec material;
+  bool two_sided = true;
+  std::string normal = "gradient";  // the normal is -grad s / |grad s| of the interpolant
+  double gradient_floor = 0.0;      // |grad s| <= this: unshaded
   bool operator==(const LightingSpec&) const = default;
 };
 
+// Derived and embedded objects: an opaque triangle mesh from a file, or an
+// isosurface of a field (exact per ray, not triangulated).
 struct ObjectSpec {
-  std::string type;  // e.g. "opaque_mesh"; renderers refuse types they cannot draw
-  std::filesystem::path path;
+  std::string type;  // "opaque_mesh" | "isosurface"
   glm::dvec3 color{1.0};
+  bool shaded = true;  // lit by lighting (model other than "none" only)
+  // opaque_mesh
+  std::filesystem::path path;
+  std::string format;             // "off" | "ply" | "obj" | "stl"
+  glm::dmat4 transform{1.0};      // world = M * file
+  std::string normals = "face";   // "face" (geometric) | "vertex" (the file's, interpolated)
+  // isosurface: of grid `grid` of the dataset (field `field`, default that
+  // grid's), or of `source`, a grid of its own (grid = -1)
+  int grid = -1;
+  std::optional<GridSpec> source;
+  std::string field;
+  double value = 0.0;
+  double opacity = 1.0;
   bool operator==(const ObjectSpec&) const = default;
 };
 

@@ -218,8 +218,19 @@ Spec everythingNonDefault() {
                                       "color2": [0.7, 0.8, 0.9], "square_size": 8})");
   doc["lighting"] = json::parse(R"({"model": "phong", "ambient": [0.1, 0.1, 0.1], "lights": [
       {"type": "directional", "direction": [0, 0, -1], "color": [1, 0.5, 0.25]},
-      {"type": "point", "position": [1, 2, 3]}]})");
-  doc["objects"] = json::parse(R"([{"type": "opaque_mesh", "path": "fin.off", "color": [0.5, 0.5, 0.5]}])");
+      {"type": "point", "position": [1, 2, 3]}, {"type": "headlight", "color": [0.5, 0.5, 0.5]}],
+      "material": {"ambient": 0.25, "diffuse": 0.75, "specular": 0.5, "specular_power": 12},
+      "two_sided": false, "normal": "gradient", "gradient_floor": 0.125})");
+  // Cell data have no gradient: that grid is not shaded.
+  doc["dataset"]["grids"][0]["shaded"] = false;
+  doc["objects"] = json::parse(R"([
+      {"type": "opaque_mesh", "path": "fin.off", "format": "off", "color": [0.5, 0.5, 0.5],
+       "transform": [2,0,0,1, 0,2,0,0, 0,0,2,0, 0,0,0,1], "normals": "vertex", "shaded": false},
+      {"type": "isosurface", "grid": 1, "field": "density", "value": 0.75, "opacity": 0.5, "color": [1, 0, 0]},
+      {"type": "isosurface", "value": 80, "grid": {"path": "neghip.slc", "format": "slc", "field": "scalars",
+       "interpolation": "trilinear"}},
+      {"type": "isosurface", "value": 0.5, "grid": {"path": "grid.xyz", "solution": "grid.q", "format": "plot3d",
+       "field": "density"}}])");
   doc["view"] = json::parse(R"({"projection": "perspective", "eye": [1.1, 2.2, 3.3], "look_at": [0.1, 0.2, 0.3],
       "up": [0, 0, 1], "window": {"left": -0.3, "right": 0.7, "bottom": -0.2, "top": 0.4},
       "view_plane_distance": 0.75, "near": 0.5, "far": 12.5, "handedness": "left"})");
@@ -235,7 +246,14 @@ TEST(Spec, RoundTripKeepsEveryField) {
   const Spec s = everythingNonDefault();
   // The parse really saw the non-defaults (so the round trip is not vacuous).
   EXPECT_EQ(s.background.square_size, 8);
-  EXPECT_EQ(s.lighting.lights.size(), 2u);
+  EXPECT_EQ(s.lighting.lights.size(), 3u);
+  EXPECT_EQ(s.lighting.material.specular_power, 12);
+  EXPECT_FALSE(s.lighting.two_sided);
+  EXPECT_FALSE(s.dataset.grids[0].shaded);
+  EXPECT_EQ(s.objects.at(0).normals, "vertex");
+  EXPECT_EQ(s.objects.at(1).grid, 1);
+  EXPECT_EQ(s.objects.at(2).source->format, "slc");
+  EXPECT_EQ(s.objects.at(2).field, "scalars");
   EXPECT_EQ(s.dataset.grids[0].symmetry.at(1).axis, 2);
   EXPECT_EQ(s.view.handedness, Handedness::Left);
   EXPECT_EQ(s.renderer.approximations.at("integration"), "psi:64");
@@ -354,8 +372,8 @@ const ErrorCase kErrors[] = {
      "/transfer_function/color_model", "expected one of rgb"},
     {"LightingModel", R"([{"op":"replace","path":"/lighting/model","value":"gouraud"}])", "/lighting/model",
      "expected one of none, lambert, phong, blinn_phong"},
-    {"ObjectType", R"([{"op":"add","path":"/objects/0","value":{"type":"isosurface","path":"a.off"}}])",
-     "/objects/0/type", "expected one of opaque_mesh"},
+    {"ObjectType", R"([{"op":"add","path":"/objects/0","value":{"type":"cylinder","path":"a.off"}}])",
+     "/objects/0/type", "expected one of opaque_mesh, isosurface"},
     {"Mirror", R"([{"op":"replace","path":"/dataset/grids/0/symmetry/0/mirror","value":"w"}])",
      "/dataset/grids/0/symmetry/0/mirror", "expected one of x, y, z"},
     {"ImageFormat", R"([{"op":"replace","path":"/image/format","value":"png"}])", "/image/format",
@@ -363,7 +381,7 @@ const ErrorCase kErrors[] = {
     {"PixelType", R"([{"op":"add","path":"/image/pixel_type","value":"uint8"}])", "/image/pixel_type",
      "expected one of float32"},
     {"LightType", R"([{"op":"add","path":"/lighting/lights","value":[{"type":"spot","position":[0,0,0]}]}])",
-     "/lighting/lights/0/type", "expected one of directional, point"},
+     "/lighting/lights/0/type", "expected one of directional, point, headlight"},
     // the transfer-function table
     {"UnsortedTable", R"([{"op":"replace","path":"/transfer_function/points/2/s","value":0.25}])",
      "/transfer_function/points/2/s", "s must be non-decreasing, got 0.25 after 0.5"},
@@ -451,8 +469,83 @@ const ErrorCase kErrors[] = {
     {"DirectionalLightWithPosition",
      R"([{"op":"add","path":"/lighting/lights","value":[{"type":"directional","position":[0,0,0]}]}])",
      "/lighting/lights/0/position", "a directional light has a direction only"},
-    {"ObjectWithoutPath", R"([{"op":"add","path":"/objects/0","value":{"type":"opaque_mesh"}}])",
+    {"ObjectWithoutPath", R"([{"op":"add","path":"/objects/0","value":{"type":"opaque_mesh","format":"ply"}}])",
      "/objects/0/path", "missing"},
+    {"ObjectWithoutFormat", R"([{"op":"add","path":"/objects/0","value":{"type":"opaque_mesh","path":"a.ply"}}])",
+     "/objects/0/format", "missing; expected one of off, ply, obj, stl"},
+    {"MeshFormat", R"([{"op":"add","path":"/objects/0","value":{"type":"opaque_mesh","path":"a","format":"vtk"}}])",
+     "/objects/0/format", "expected one of off, ply, obj, stl"},
+    {"MeshNormals",
+     R"([{"op":"add","path":"/objects/0","value":{"type":"opaque_mesh","path":"a","format":"off","normals":"smooth"}}])",
+     "/objects/0/normals", "expected one of face, vertex"},
+    {"MeshWithAnIsovalue",
+     R"([{"op":"add","path":"/objects/0","value":{"type":"opaque_mesh","path":"a","format":"off","value":1}}])",
+     "/objects/0/value", "is an isosurface's key"},
+    {"MeshOpacity",
+     R"([{"op":"add","path":"/objects/0","value":{"type":"opaque_mesh","path":"a","format":"off","opacity":0.5}}])",
+     "/objects/0/opacity", "and is opaque"},
+    {"IsosurfaceWithAPath",
+     R"([{"op":"add","path":"/objects/0","value":{"type":"isosurface","grid":0,"value":1,"path":"a.off"}}])",
+     "/objects/0/path", "is an opaque_mesh's key"},
+    {"IsosurfaceWithoutValue", R"([{"op":"add","path":"/objects/0","value":{"type":"isosurface","grid":0}}])",
+     "/objects/0/value", "missing; expected the isovalue"},
+    {"IsosurfaceOfAMissingGrid", R"([{"op":"add","path":"/objects/0","value":{"type":"isosurface","grid":2,"value":1}}])",
+     "/objects/0/grid", "grid 2 does not exist; the dataset has 2 grid(s)"},
+    {"IsosurfaceGridNotAnIndex", R"([{"op":"add","path":"/objects/0","value":{"type":"isosurface","grid":"0","value":1}}])",
+     "/objects/0/grid", "expected an integer"},
+    {"IsosurfaceOfCellData",
+     R"([{"op":"replace","path":"/dataset/grids/0/location","value":"cell"},
+         {"op":"add","path":"/objects/0","value":{"type":"isosurface","grid":0,"value":1}}])",
+     "/objects/0/grid", "an isosurface needs vertex data"},
+    {"IsosurfaceOpacityZero",
+     R"([{"op":"add","path":"/objects/0","value":{"type":"isosurface","grid":0,"value":1,"opacity":0}}])",
+     "/objects/0/opacity", "expected an opacity in (0, 1]"},
+    {"IsosurfaceOwnGridWithField",
+     R"([{"op":"add","path":"/objects/0","value":{"type":"isosurface","value":1,"field":"s",
+         "grid":{"path":"b.vtk","format":"vtk","field":"s"}}}])",
+     "/objects/0/field", "the isosurface's own grid names its field"},
+    {"IsosurfaceOwnGridShaded",
+     R"([{"op":"add","path":"/objects/0","value":{"type":"isosurface","value":1,
+         "grid":{"path":"b.vtk","format":"vtk","field":"s","shaded":false}}}])",
+     "/objects/0/grid/shaded", "is not rendered as a volume"},
+    {"IsosurfaceOwnGridMirrored",
+     R"([{"op":"add","path":"/objects/0","value":{"type":"isosurface","value":1,
+         "grid":{"path":"b.vtk","format":"vtk","field":"s","symmetry":[{"mirror":"x"}]}}}])",
+     "/objects/0/grid/symmetry", "takes no symmetry"},
+    {"IsosurfaceOwnGridBad",
+     R"([{"op":"add","path":"/objects/0","value":{"type":"isosurface","value":1,"grid":{"path":"b.vtk","format":"vtk"}}}])",
+     "/objects/0/grid/field", "missing; expected the name of the scalar field"},
+    // lighting
+    {"HeadlightWithDirection",
+     R"([{"op":"replace","path":"/lighting","value":{"model":"lambert","lights":[{"type":"headlight","direction":[0,0,1]}]}}])",
+     "/lighting/lights/0/direction", "a headlight shines along the view direction"},
+    {"LambertWithSpecular",
+     R"([{"op":"replace","path":"/lighting","value":{"model":"lambert","lights":[{"type":"headlight"}],
+         "material":{"specular":0.5}}}])",
+     "/lighting/material/specular", "model \"lambert\" has no specular term"},
+    {"SpecularPowerBelowOne",
+     R"([{"op":"replace","path":"/lighting","value":{"model":"phong","lights":[{"type":"headlight"}],
+         "material":{"specular_power":0.5}}}])",
+     "/lighting/material/specular_power", "expected a specular power >= 1"},
+    {"NegativeDiffuse",
+     R"([{"op":"replace","path":"/lighting","value":{"model":"phong","lights":[{"type":"headlight"}],
+         "material":{"diffuse":-1}}}])",
+     "/lighting/material/diffuse", "expected a coefficient >= 0"},
+    {"UnknownMaterialKey",
+     R"([{"op":"replace","path":"/lighting","value":{"model":"phong","lights":[{"type":"headlight"}],
+         "material":{"shininess":3}}}])",
+     "/lighting/material/shininess", "unknown key; expected one of ambient, diffuse, specular, specular_power"},
+    {"NegativeGradientFloor",
+     R"([{"op":"replace","path":"/lighting","value":{"model":"lambert","lights":[{"type":"headlight"}],"gradient_floor":-1}}])",
+     "/lighting/gradient_floor", "expected a gradient magnitude >= 0"},
+    {"NormalKind",
+     R"([{"op":"replace","path":"/lighting","value":{"model":"lambert","lights":[{"type":"headlight"}],"normal":"central"}}])",
+     "/lighting/normal", "expected one of gradient"},
+    {"TwoSidedNotBoolean",
+     R"([{"op":"replace","path":"/lighting","value":{"model":"lambert","lights":[{"type":"headlight"}],"two_sided":1}}])",
+     "/lighting/two_sided", "expected true or false"},
+    {"LitModelWithNoLight", R"([{"op":"replace","path":"/lighting","value":{"model":"phong"}}])", "/lighting",
+     "with no lights and no ambient light shades everything black"},
     // what no renderer would read: refused, never ignored (docs/reliability.md)
     {"ApproximationsWithMethodExact", R"([{"op":"add","path":"/renderer/approximations/sort","value":"centroid"}])",
      "/renderer/approximations",
@@ -465,6 +558,30 @@ const ErrorCase kErrors[] = {
      "/lighting/lights", "has no effect with model \"none\""},
     {"AmbientWithoutALightingModel", R"([{"op":"add","path":"/lighting/ambient","value":[0.2,0.2,0.2]}])",
      "/lighting/ambient", "has no effect with model \"none\""},
+    {"MaterialWithoutALightingModel", R"([{"op":"add","path":"/lighting/material","value":{"diffuse":0.5}}])",
+     "/lighting/material", "has no effect with model \"none\""},
+    {"TwoSidedWithoutALightingModel", R"([{"op":"add","path":"/lighting/two_sided","value":false}])",
+     "/lighting/two_sided", "has no effect with model \"none\""},
+    {"GradientFloorWithoutALightingModel", R"([{"op":"add","path":"/lighting/gradient_floor","value":0.1}])",
+     "/lighting/gradient_floor", "has no effect with model \"none\""},
+    {"GridShadedWithoutALightingModel", R"([{"op":"add","path":"/dataset/grids/1/shaded","value":false}])",
+     "/dataset/grids/1/shaded", "has no effect with lighting model \"none\""},
+    {"ObjectShadedWithoutALightingModel",
+     R"([{"op":"add","path":"/objects/0","value":{"type":"opaque_mesh","path":"a","format":"off","shaded":true}}])",
+     "/objects/0/shaded", "has no effect with lighting model \"none\""},
+    {"LightingThatShadesNothing",
+     R"([{"op":"replace","path":"/lighting","value":{"model":"lambert","lights":[{"type":"headlight"}]}},
+         {"op":"add","path":"/dataset/grids/0/shaded","value":false},
+         {"op":"add","path":"/dataset/grids/1/shaded","value":false}])",
+     "/lighting/model", "\"lambert\" shades nothing: every grid and object is \"shaded\": false"},
+    {"LightingOfAnAbsorptionOnlyVolume",
+     R"([{"op":"replace","path":"/lighting","value":{"model":"lambert","lights":[{"type":"headlight"}]}},
+         {"op":"replace","path":"/optical_model/model","value":"absorption_only"}])",
+     "/lighting/model", "or emits nothing (absorption_only)"},
+    {"ShadedCellData",
+     R"([{"op":"replace","path":"/lighting","value":{"model":"lambert","lights":[{"type":"headlight"}]}},
+         {"op":"replace","path":"/dataset/grids/0/location","value":"cell"}])",
+     "/dataset/grids/0/location", "set \"shaded\": false on the grid, or use vertex data"},
     {"CornerSampleWithSupersampling",
      R"([{"op":"replace","path":"/image/sample","value":"corner"},{"op":"replace","path":"/image/samples_per_pixel","value":2}])",
      "/image/sample", "has no effect with samples_per_pixel 2"},
@@ -575,7 +692,7 @@ TEST_F(SpecFiles, MissingDataFileIsAnError) {
   write("data/g.q", "x");
   EXPECT_NO_THROW(loadSpec(file));
   // parseSpec alone never looks at files; checkSpecFiles does.
-  doc["objects"] = json::parse(R"([{"type": "opaque_mesh", "path": "data/none.off"}])");
+  doc["objects"] = json::parse(R"([{"type": "opaque_mesh", "path": "data/none.off", "format": "off"}])");
   const Spec s = parseSpec(doc, dir_, "x.json");
   try {
     checkSpecFiles(s);
@@ -675,6 +792,11 @@ const json& deref(const json& node) {
 void collectKeys(const json& value, const json& node, const std::string& where,
                  std::map<std::string, std::pair<std::set<std::string>, std::set<std::string>>>& seen) {
   const json& s = deref(node);
+  // A key that holds one of several kinds (an isosurface's grid: an index or a grid object).
+  if (value.is_object() && s.contains("oneOf") && !s.contains("properties")) {
+    for (const json& branch : s["oneOf"])
+      if (deref(branch).contains("properties")) return collectKeys(value, branch, where, seen);
+  }
   // Maps of free-form keys (reader_options, approximations) have no property list.
   if (value.is_object() && !s.contains("properties") && s.value("additionalProperties", json(true)).is_object())
     return;
@@ -682,6 +804,9 @@ void collectKeys(const json& value, const json& node, const std::string& where,
     ASSERT_TRUE(s.contains("properties")) << where;
     auto& entry = seen[where];
     for (auto it = s["properties"].begin(); it != s["properties"].end(); ++it) entry.first.insert(it.key());
+    // A reference that forbids some of the referred schema's keys here (an isosurface's grid: no "shaded").
+    if (node.contains("not") && node["not"].contains("required"))
+      for (const auto& k : node["not"]["required"]) entry.first.erase(k.get<std::string>());
     for (auto it = value.begin(); it != value.end(); ++it) {
       entry.second.insert(it.key());
       ASSERT_TRUE(s["properties"].contains(it.key())) << where << "/" << it.key() << " is not in the schema";
