@@ -9,8 +9,13 @@
 // recurrences. T is double or glm::dvec3 (one polynomial per colour channel).
 #pragma once
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstddef>
+#include <vector>
+
+#include <glm/glm.hpp>
 
 namespace vkvr::bernstein {
 
@@ -117,6 +122,164 @@ T horner(const Poly<T, N>& a, double x) {
   T r = a[N - 1];
   for (size_t j = N - 1; j-- > 0;) r = r * x + a[j];
   return r;
+}
+
+}  // namespace vkvr::bernstein
+
+namespace vkvr::bernstein {
+
+// p and p' at x by de Casteljau (the last two intermediate values give p').
+template <size_t N>
+void evaluateWithSlope(const Poly<double, N>& b, double x, double& value, double& slope) {
+  static_assert(N >= 2);
+  Poly<double, N> w = b;
+  for (size_t r = 1; r + 1 < N; ++r)
+    for (size_t i = 0; i + r < N; ++i) w[i] = (1 - x) * w[i] + x * w[i + 1];
+  value = (1 - x) * w[0] + x * w[1];
+  slope = double(N - 1) * (w[1] - w[0]);
+}
+
+// The derivative, degree one lower: d_k = n (b_{k+1} - b_k).
+template <size_t N>
+Poly<double, N - 1> derivative(const Poly<double, N>& b) {
+  Poly<double, N - 1> d;
+  for (size_t k = 0; k + 1 < N; ++k) d[k] = double(N - 1) * (b[k + 1] - b[k]);
+  return d;
+}
+
+// Sum_i a_i . b_i of two vector polynomials, the products in Bernstein form
+// (as multiply): e.g. the gradient along a ray dotted with a direction.
+template <size_t N, size_t M>
+Poly<double, N + M - 1> dot(const Poly<glm::dvec3, N>& a, const Poly<glm::dvec3, M>& b) {
+  constexpr size_t n = N - 1, m = M - 1;
+  Poly<double, N + M - 1> out;
+  out.fill(0.0);
+  for (size_t i = 0; i <= n; ++i)
+    for (size_t j = 0; j <= m; ++j)
+      out[i + j] += (binomial(n, i) * binomial(m, j) / binomial(n + m, i + j)) * glm::dot(a[i], b[j]);
+  return out;
+}
+
+// Where p is monotone: the ends 0 < x_1 < ... < 1 of the intervals between
+// the interior roots of p' (the critical points), and p there.
+template <size_t N>
+struct MonotonePieces {
+  double x[N + 1] = {};
+  double value[N + 1] = {};
+  int intervals = 0;
+};
+
+// The interior roots of p' solved in closed form up to a quadratic (without
+// cancellation: q = -(B + sign(B) sqrt(disc)) / 2, roots q / A and C / q),
+// beyond that by isolating the roots of p' itself.
+template <size_t N>
+int criticalPoints(const Poly<double, N>& b, double* out);
+
+template <size_t N>
+MonotonePieces<N> monotonePieces(const Poly<double, N>& b) {
+  MonotonePieces<N> m;
+  double crit[N + 1];
+  const int nc = criticalPoints(b, crit);
+  m.x[0] = 0.0;
+  m.value[0] = b[0];
+  for (int i = 0; i < nc; ++i) {
+    m.x[i + 1] = crit[i];
+    m.value[i + 1] = evaluate(b, crit[i]);
+  }
+  m.x[nc + 1] = 1.0;
+  m.value[nc + 1] = b[N - 1];
+  m.intervals = nc + 1;
+  return m;
+}
+
+// The root of p(x) = c in (lo, hi), where p - c changes sign and p is
+// monotone: Newton's method, falling back to bisection whenever a step
+// leaves the bracket, until the bracket is a few ulps wide.
+template <size_t N>
+double bracketedRoot(const Poly<double, N>& b, double c, double lo, double hi, double pLo) {
+  const bool risingAtLo = pLo < c;  // p - c < 0 at lo
+  double x = 0.5 * (lo + hi);
+  for (int it = 0; it < 100; ++it) {
+    double v, dv;
+    evaluateWithSlope(b, x, v, dv);
+    v -= c;
+    if (v == 0) return x;
+    if ((v < 0) == risingAtLo) lo = x;
+    else hi = x;
+    if (hi - lo <= 4e-16 * std::max(1.0, std::fabs(x))) break;
+    const double next = dv != 0 ? x - v / dv : lo;
+    x = (next > lo && next < hi) ? next : 0.5 * (lo + hi);
+  }
+  return x;
+}
+
+// The roots of p(x) = c in (0, 1) (not at the ends), appended ascending:
+// one in every monotone interval whose end values c lies strictly between,
+// and every interior critical point where p = c exactly (a tangency or a
+// double root).
+template <size_t N>
+void levelRoots(const Poly<double, N>& b, const MonotonePieces<N>& m, double c, std::vector<double>& out) {
+  for (int i = 0; i < m.intervals; ++i) {
+    const double sa = m.value[i], sb = m.value[i + 1];
+    if ((sa < c && c < sb) || (sb < c && c < sa)) out.push_back(bracketedRoot(b, c, m.x[i], m.x[i + 1], sa));
+    else if (c == sb && i + 1 < m.intervals) out.push_back(m.x[i + 1]);
+  }
+}
+
+template <size_t N>
+void levelRoots(const Poly<double, N>& b, double c, std::vector<double>& out) {
+  double lo = b[0], hi = b[0];
+  for (double v : b) lo = std::min(lo, v), hi = std::max(hi, v);
+  // A Bernstein polynomial takes its coefficients' extremes inside only if constant.
+  if (!(lo < c && c < hi)) return;
+  levelRoots(b, monotonePieces(b), c, out);
+}
+
+template <size_t N>
+int criticalPoints(const Poly<double, N>& b, double* out) {
+  if constexpr (N <= 2) {
+    return 0;
+  } else if constexpr (N == 3) {
+    const double d0 = b[1] - b[0], d1 = b[2] - b[1];
+    if (d0 == d1) return 0;
+    const double x = d0 / (d0 - d1);
+    if (!(x > 0 && x < 1)) return 0;
+    out[0] = x;
+    return 1;
+  } else if constexpr (N == 4) {
+    // p' = 3 (d0 (1-x)^2 + 2 d1 x (1-x) + d2 x^2) = A x^2 + B x + C (times 3).
+    const double d0 = b[1] - b[0], d1 = b[2] - b[1], d2 = b[3] - b[2];
+    const double A = d0 - 2 * d1 + d2, B = 2 * (d1 - d0), C = d0;
+    double r[2];
+    int n = 0;
+    if (A == 0) {
+      if (B != 0) r[n++] = -C / B;
+    } else {
+      const double disc = B * B - 4 * A * C;
+      if (disc >= 0) {
+        const double q = -0.5 * (B + std::copysign(std::sqrt(disc), B));
+        r[n++] = q / A;
+        if (q != 0) r[n++] = C / q;
+      }
+    }
+    int m = 0;
+    for (int i = 0; i < n; ++i)
+      if (r[i] > 0 && r[i] < 1) out[m++] = r[i];
+    if (m == 2) {
+      if (out[0] > out[1]) std::swap(out[0], out[1]);
+      if (out[0] == out[1]) m = 1;
+    }
+    return m;
+  } else {
+    const Poly<double, N - 1> d = derivative(b);
+    std::vector<double> roots;
+    const MonotonePieces<N - 1> pieces = monotonePieces(d);
+    levelRoots(d, pieces, 0.0, roots);
+    int m = 0;
+    for (double x : roots)
+      if (m == 0 || x != out[m - 1]) out[m++] = x;
+    return m;
+  }
 }
 
 }  // namespace vkvr::bernstein

@@ -57,13 +57,33 @@ CubicGlowPiece glowPieceOf(const CubicRayPiece& piece, Glow glow) {
   return g;
 }
 
+namespace detail {
+
+bernstein::Poly<double, 5> opticalDepth(double length, const Poly<double, 4>& tau) {
+  Poly<double, 4> lengthTau;
+  for (size_t k = 0; k < 4; ++k) lengthTau[k] = length * tau[k];
+  return bernstein::integral(lengthTau);
+}
+
+const double* gaussNodes(int n) {
+  static const GaussLegendre<8> g8;
+  static const GaussLegendre<16> g16;
+  return n == 8 ? g8.x.data() : g16.x.data();
+}
+
+const double* gaussWeights(int n) {
+  static const GaussLegendre<8> g8;
+  static const GaussLegendre<16> g16;
+  return n == 8 ? g8.w.data() : g16.w.data();
+}
+
+}  // namespace detail
+
 PieceLight integrateGlowPiece(const CubicGlowPiece& piece, OpticalModel model) {
   PieceLight light;
   const double len = piece.length;
   if (!(len > 0)) return light;
-  Poly<double, 4> lengthTau;
-  for (size_t k = 0; k < 4; ++k) lengthTau[k] = len * piece.tau[k];
-  const Poly<double, 5> depth = bernstein::integral(lengthTau);  // O(x), Bernstein
+  const Poly<double, 5> depth = detail::opticalDepth(len, piece.tau);  // O(x), Bernstein
   const double total = depth[4];
   switch (model) {
     case OpticalModel::AbsorptionOnly:
@@ -83,33 +103,11 @@ PieceLight integrateGlowPiece(const CubicGlowPiece& piece, OpticalModel model) {
   Integrand f;
   f.depth = bernstein::toMonomial(depth);
   f.glow = bernstein::toMonomial(piece.glow);
-  if (total <= kPartDepth) {
-    light.emitted = len * integratePart(f, 0.0, 1.0, total);
-    return light;
-  }
-  // Parts of depth <= kPartDepth, front to back, by halving: the depth at a
-  // part's ends is the exact antiderivative, so every split is decided on
-  // exact numbers (up to rounding) and the parts tile [0, 1].
   glm::dvec3 glowBound(0.0);  // max_k g_k per channel: g(x) <= glowBound on [0, 1]
   for (const glm::dvec3& g : piece.glow) glowBound = glm::max(glowBound, g);
-  glm::dvec3 emitted(0.0);
-  double a = 0.0, depthA = 0.0;
-  while (a < 1.0) {
-    // What the rest of the piece can still emit, e^{-O(a)} L (1 - a) max g:
-    // once that is negligible beside what has been emitted, stop.
-    const glm::dvec3 rest = std::exp(-depthA) * len * (1 - a) * glowBound;
-    if (rest.r <= 1e-14 * len * emitted.r && rest.g <= 1e-14 * len * emitted.g && rest.b <= 1e-14 * len * emitted.b)
-      break;
-    double b = 1.0, depthB = total;
-    while (depthB - depthA > kPartDepth) {
-      b = 0.5 * (a + b);
-      depthB = bernstein::evaluate(depth, b);
-    }
-    emitted += integratePart(f, a, b, depthB - depthA);
-    a = b;
-    depthA = depthB;
-  }
-  light.emitted = len * emitted;
+  static const std::vector<double> kNoCuts;
+  light.emitted = len * detail::sumParts(depth, len, glowBound, kNoCuts,
+                                         [&](double a, double b, double d) { return integratePart(f, a, b, d); });
   return light;
 }
 

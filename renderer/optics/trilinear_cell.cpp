@@ -9,65 +9,6 @@ namespace {
 
 using bernstein::Poly;
 
-// s(x) and s'(x) by de Casteljau (the last two intermediate values give the
-// derivative).
-void evaluateWithSlope(const Poly<double, 4>& b, double x, double& value, double& slope) {
-  const double y = 1 - x;
-  const double p0 = y * b[0] + x * b[1], p1 = y * b[1] + x * b[2], p2 = y * b[2] + x * b[3];
-  const double q0 = y * p0 + x * p1, q1 = y * p1 + x * p2;
-  value = y * q0 + x * q1;
-  slope = 3 * (q1 - q0);
-}
-
-// The roots of s' in (0, 1), ascending: s' = 3 (d0 (1-x)^2 + 2 d1 x (1-x) + d2 x^2)
-// with d_k = b_{k+1} - b_k, i.e. A x^2 + B x + C with C = d0, B = 2 (d1 - d0),
-// A = d0 - 2 d1 + d2; solved without cancellation (q = -(B + sign(B) sqrt(disc)) / 2,
-// roots q / A and C / q).
-int criticalPoints(const Poly<double, 4>& b, double out[2]) {
-  const double d0 = b[1] - b[0], d1 = b[2] - b[1], d2 = b[3] - b[2];
-  const double A = d0 - 2 * d1 + d2, B = 2 * (d1 - d0), C = d0;
-  double r[2];
-  int n = 0;
-  if (A == 0) {
-    if (B != 0) r[n++] = -C / B;
-  } else {
-    const double disc = B * B - 4 * A * C;
-    if (disc >= 0) {
-      const double q = -0.5 * (B + std::copysign(std::sqrt(disc), B));
-      r[n++] = q / A;
-      if (q != 0) r[n++] = C / q;
-    }
-  }
-  int m = 0;
-  for (int i = 0; i < n; ++i)
-    if (r[i] > 0 && r[i] < 1) out[m++] = r[i];
-  if (m == 2) {
-    if (out[0] > out[1]) std::swap(out[0], out[1]);
-    if (out[0] == out[1]) m = 1;
-  }
-  return m;
-}
-
-// The root of s(x) = c in (lo, hi), where s - c changes sign and s is
-// monotone: Newton's method, falling back to bisection whenever a step
-// leaves the bracket, until the bracket is a few ulps wide.
-double bracketedRoot(const Poly<double, 4>& b, double c, double lo, double hi, double sLo) {
-  const bool risingAtLo = sLo < c;  // s - c < 0 at lo
-  double x = 0.5 * (lo + hi);
-  for (int it = 0; it < 100; ++it) {
-    double v, dv;
-    evaluateWithSlope(b, x, v, dv);
-    v -= c;
-    if (v == 0) return x;
-    if ((v < 0) == risingAtLo) lo = x;
-    else hi = x;
-    if (hi - lo <= 4e-16 * std::max(1.0, std::fabs(x))) break;
-    const double next = dv != 0 ? x - v / dv : lo;
-    x = (next > lo && next < hi) ? next : 0.5 * (lo + hi);
-  }
-  return x;
-}
-
 // Calls visit(x0, x1, tau, colour) for every piece of the segment, front to back.
 template <class Visit>
 void forEachPiece(const Poly<double, 4>& s, const TransferFunction& tf, std::vector<double>& cuts, Visit&& visit) {
@@ -120,6 +61,35 @@ Poly<double, 4> scalarAlong(const TrilinearSegment& seg) {
   return {v[0], (v[1] + v[2] + v[4]) / 3, (v[3] + v[5] + v[6]) / 3, v[7]};
 }
 
+glm::dvec3 cellGradient(const std::array<double, 8>& f, const glm::dvec3& u) {
+  glm::dvec3 g(0.0);
+  // Differences of the corners along each axis, weighted bilinearly in the other two.
+  for (int c = 0; c < 8; ++c) {
+    const int i = c & 1, j = (c >> 1) & 1, k = c >> 2;
+    const double wx = i ? u.x : 1 - u.x, wy = j ? u.y : 1 - u.y, wz = k ? u.z : 1 - u.z;
+    const double v = f[size_t(c)];
+    g.x += (i ? v : -v) * wy * wz;
+    g.y += (j ? v : -v) * wx * wz;
+    g.z += (k ? v : -v) * wx * wy;
+  }
+  return g;
+}
+
+Poly<glm::dvec3, 3> gradientAlong(const TrilinearSegment& seg) {
+  const glm::dvec3 &u0 = seg.entry, &u1 = seg.exit;
+  // Component a does not depend on u_a, so each mixed point takes the other
+  // two coordinates one from each end.
+  glm::dvec3 mid;
+  for (int a = 0; a < 3; ++a) {
+    const int b = (a + 1) % 3, c = (a + 2) % 3;
+    glm::dvec3 p = u0, q = u0;
+    p[b] = u1[b];
+    q[c] = u1[c];
+    mid[a] = 0.5 * (cellGradient(seg.corner, p)[a] + cellGradient(seg.corner, q)[a]);
+  }
+  return {cellGradient(seg.corner, u0), mid, cellGradient(seg.corner, u1)};
+}
+
 void breakpointCuts(const Poly<double, 4>& s, const TransferFunction& tf, std::vector<double>& cuts) {
   const double lo = std::min(std::min(s[0], s[1]), std::min(s[2], s[3]));
   const double hi = std::max(std::max(s[0], s[1]), std::max(s[2], s[3]));
@@ -129,23 +99,9 @@ void breakpointCuts(const Poly<double, 4>& s, const TransferFunction& tf, std::v
   const auto first = std::upper_bound(bp.begin(), bp.end(), lo);
   const auto last = std::lower_bound(first, bp.end(), hi);
   if (first >= last) return;
-  double ends[4] = {0.0, 0.0, 0.0, 1.0};
-  double crit[2];
-  const int nc = criticalPoints(s, crit);
-  for (int i = 0; i < nc; ++i) ends[1 + i] = crit[i];
-  ends[1 + nc] = 1.0;
+  const bernstein::MonotonePieces<4> pieces = bernstein::monotonePieces(s);  // once for every breakpoint
   const size_t start = cuts.size();
-  double sa = s[0];
-  for (int m = 0; m <= nc; ++m) {  // monotone interval [ends[m], ends[m + 1]]
-    const double xa = ends[m], xb = ends[m + 1];
-    const double sb = m == nc ? s[3] : bernstein::evaluate(s, xb);
-    for (auto it = first; it < last; ++it) {
-      const double c = *it;
-      if ((sa < c && c < sb) || (sb < c && c < sa)) cuts.push_back(bracketedRoot(s, c, xa, xb, sa));
-      else if (c == sb && m < nc) cuts.push_back(xb);  // touches c at a critical point
-    }
-    sa = sb;
-  }
+  for (auto it = first; it < last; ++it) bernstein::levelRoots(s, pieces, *it, cuts);
   std::sort(cuts.begin() + std::ptrdiff_t(start), cuts.end());
   cuts.erase(std::unique(cuts.begin() + std::ptrdiff_t(start), cuts.end()), cuts.end());
 }

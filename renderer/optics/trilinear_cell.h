@@ -45,6 +45,14 @@ struct TrilinearSegment {
 // s(x) along the segment, Bernstein coefficients (b0 = f(entry), b3 = f(exit)).
 bernstein::Poly<double, 4> scalarAlong(const TrilinearSegment& segment);
 
+// The gradient of f in cell coordinates, (df/du_x, df/du_y, df/du_z), at u.
+glm::dvec3 cellGradient(const std::array<double, 8>& corner, const glm::dvec3& u);
+
+// The same along the segment: df/du_x is bilinear in (u_y, u_z), so along the
+// segment a quadratic in x, whose Bernstein coefficients are its blossom:
+// the value at u0, the mean of the two mixed points, the value at u1.
+bernstein::Poly<glm::dvec3, 3> gradientAlong(const TrilinearSegment& segment);
+
 // The pieces of the segment between consecutive breakpoint roots, front to
 // back: x0 < x1 (fractions of the segment) and the piece's tau and colour.
 struct CellPiece {

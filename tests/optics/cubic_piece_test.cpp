@@ -11,13 +11,16 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "optics/gauss_kronrod.h"
+#include "optics/shading.h"
 
 namespace vkvr {
 namespace {
@@ -52,8 +55,13 @@ struct Reference {
 };
 
 // The defining integrals of a glow given as a function of x in [0, 1].
+// cuts: where the glow jumps or kinks (ascending, in (0, 1)); the rule is
+// applied between them only, where the glow is smooth (a Kronrod rule that
+// straddles a jump can agree with its Gauss rule when the jump falls
+// between their outermost nodes and the interval's end).
 template <class GlowAt>
-Reference reference(double length, const std::array<Ld, 4>& tau, OpticalModel model, const GlowAt& glowAt) {
+Reference reference(double length, const std::array<Ld, 4>& tau, OpticalModel model, const GlowAt& glowAt,
+                    const std::vector<Ld>& cuts = {}) {
   const Ld L = length;
   const std::array<Ld, 4> m = powerCoefficients(tau);
   auto depth = [&](Ld x) {  // L int_0^x tau, term by term
@@ -68,7 +76,18 @@ Reference reference(double length, const std::array<Ld, 4>& tau, OpticalModel mo
     auto f = [&](Ld x) {
       return glowAt(x, ch) * (model == OpticalModel::EmissionOnly ? Ld(1) : std::exp(-depth(x)));
     };
-    r.emitted[ch] = L * integrate(f, 0, 1, 1e-14L);
+    if (cuts.empty()) {
+      r.emitted[ch] = L * integrate(f, 0, 1, 1e-14L);
+      continue;
+    }
+    // One budget for all the smooth parts, from the whole's scale.
+    std::vector<Ld> ends{0};
+    ends.insert(ends.end(), cuts.begin(), cuts.end());
+    ends.push_back(1);
+    Ld scale = 0, sum = 0;
+    for (size_t k = 0; k + 1 < ends.size(); ++k) scale += gk15(f, ends[k], ends[k + 1]).value;
+    for (size_t k = 0; k + 1 < ends.size(); ++k) sum += integrateOn(f, ends[k], ends[k + 1], 1e-14L * std::fabs(scale), 0);
+    r.emitted[ch] = L * sum;
   }
   return r;
 }
@@ -227,6 +246,157 @@ TEST(CubicPiece, LinearPiecesAgreeWithTheClosedForms) {
     }
   }
 }
+
+// A shaded glow: the lighting factor of a quadratic gradient lit by a
+// directional and a point light, two-sided, with a gradient floor, written
+// out here in long double (specs/README.md's formulas: D = k_a A + k_d
+// sum C max(0, n.L), S = k_s sum C [n.L > 0] max(0, R.V)^p; the glow
+// g D + tau S, g where |grad| <= floor), against integrateGlowFunction with
+// the cuts shadingBreaks gives.
+class ShadedPieceDepths : public testing::TestWithParam<double> {};
+
+TEST_P(ShadedPieceDepths, MatchTheDefiningIntegralTo1e9Relative) {
+  const double depth = GetParam();
+  std::mt19937 rng(unsigned(1000 * std::log10(depth) + 77));
+  std::uniform_real_distribution<double> u(0, 1), s(-1, 1);
+  using V3 = std::array<Ld, 3>;
+  auto dotL = [](const V3& a, const V3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; };
+  for (int trial = 0; trial < 12; ++trial) {
+    LightingSpec spec;
+    spec.model = "phong";
+    spec.ambient = {0.1, 0.2, 0.3};
+    spec.material = {0.5, 0.8, 0.6, 1 + 20 * u(rng)};
+    spec.gradient_floor = 0.3;
+    spec.lights = {{"directional", {s(rng), s(rng), -1}, {1, 0.9, 0.8}}, {"point", {s(rng), s(rng), 0.5}, {0.5, 0.5, 1}}};
+    const glm::dvec3 toEye = glm::normalize(glm::dvec3(s(rng), s(rng), 2));
+    const Illumination il = illuminationOf(spec, toEye);
+    const bernstein::Poly<glm::dvec3, 3> grad{glm::dvec3(s(rng), s(rng), s(rng)), glm::dvec3(s(rng), s(rng), s(rng)),
+                                              glm::dvec3(s(rng), s(rng), s(rng))};
+    const glm::dvec3 p0(s(rng), s(rng), -1), p1(s(rng), s(rng), -2);
+    CubicRayPiece p;
+    p.length = 0.5 + u(rng);
+    const std::array<double, 4> shape = randomCubic(rng);
+    const double mean = (shape[0] + shape[1] + shape[2] + shape[3]) / 4;
+    for (size_t k = 0; k < 4; ++k) p.tau[k] = shape[k] * depth / (mean * p.length);
+    for (size_t k = 0; k < 4; ++k) p.color[k] = {u(rng), u(rng), u(rng)};
+    for (Glow glow : {Glow::WilliamsMax, Glow::WilhelmsVanGelder}) {
+      std::vector<double> cuts;
+      shadingBreaks(il, grad, p0, p1, toEye, cuts);
+      glm::dvec3 bound(0.0);
+      for (size_t k = 0; k < 4; ++k) bound = glm::max(bound, p.color[k] * (glow == Glow::WilliamsMax ? 40 * depth : 1.0));
+      bound = bound * 3.0 + glm::dvec3(10 * depth);
+      const PieceLight got = integrateGlowFunction(p.length, p.tau, bound, cuts, OpticalModel::AbsorptionEmission, [&](double x) {
+        const double tauX = bernstein::evaluate(p.tau, x);
+        const glm::dvec3 c = bernstein::evaluate(p.color, x), g = glow == Glow::WilliamsMax ? c * tauX : c;
+        const std::optional<glm::dvec3> n = gradientNormal(bernstein::evaluate(grad, x), il.gradientFloor);
+        if (!n) return g;
+        const LightFactors f = lightFactors(il, *n, p0 + x * (p1 - p0), toEye);
+        return g * f.diffuse + tauX * f.specular;
+      });
+      std::array<Ld, 4> tau;
+      for (size_t k = 0; k < 4; ++k) tau[k] = p.tau[k];
+      const std::array<Ld, 4> tauPower = powerCoefficients(tau);
+      std::array<std::array<Ld, 4>, 3> color;
+      for (int ch = 0; ch < 3; ++ch) {
+        for (size_t k = 0; k < 4; ++k) color[size_t(ch)][k] = p.color[k][ch];
+        color[size_t(ch)] = powerCoefficients(color[size_t(ch)]);
+      }
+      auto wantAt = [&](Ld x, int ch) {
+        const Ld tauX = power(tauPower, x), c = power(color[size_t(ch)], x);
+        const Ld g = glow == Glow::WilliamsMax ? c * tauX : c;
+        V3 gr;
+        for (int a = 0; a < 3; ++a)
+          gr[size_t(a)] = (1 - x) * (1 - x) * Ld(grad[0][a]) + 2 * x * (1 - x) * Ld(grad[1][a]) + x * x * Ld(grad[2][a]);
+        const Ld len = std::sqrt(dotL(gr, gr));
+        if (!(len > Ld(0.3))) return g;
+        V3 n{-gr[0] / len, -gr[1] / len, -gr[2] / len};
+        const V3 v{toEye.x, toEye.y, toEye.z};
+        if (dotL(n, v) < 0) n = {-n[0], -n[1], -n[2]};  // two-sided
+        Ld d = Ld(0.5) * Ld(spec.ambient[ch]), sp = 0;
+        for (size_t l = 0; l < 2; ++l) {
+          V3 L;
+          if (l == 0) {
+            const glm::dvec3 dir = glm::normalize(spec.lights[0].position_or_direction);
+            L = {-Ld(dir.x), -Ld(dir.y), -Ld(dir.z)};
+          } else {
+            const glm::dvec3 P = spec.lights[1].position_or_direction;
+            L = {Ld(P.x) - (Ld(p0.x) + x * (Ld(p1.x) - Ld(p0.x))), Ld(P.y) - (Ld(p0.y) + x * (Ld(p1.y) - Ld(p0.y))),
+                 Ld(P.z) - (Ld(p0.z) + x * (Ld(p1.z) - Ld(p0.z)))};
+            const Ld ll = std::sqrt(dotL(L, L));
+            L = {L[0] / ll, L[1] / ll, L[2] / ll};
+          }
+          const Ld nl = dotL(n, L), color = Ld(spec.lights[l].color[ch]);
+          if (!(nl > 0)) continue;
+          d += Ld(0.8) * nl * color;
+          const V3 r{2 * nl * n[0] - L[0], 2 * nl * n[1] - L[1], 2 * nl * n[2] - L[2]};
+          const Ld rv = dotL(r, v);
+          if (rv > 0) sp += Ld(0.6) * std::pow(rv, Ld(spec.material.specular_power)) * color;
+        }
+        return g * d + tauX * sp;
+      };
+      // Where that glow jumps or kinks, found here from its own terms: the
+      // zeros of g.V (the two-sided turn), |g|^2 - floor^2, n.L and R.V of
+      // each light, located by sampling 20000 points and bisecting in long
+      // double (not by shadingBreaks).
+      auto terms = [&](Ld x) {
+        V3 gr;
+        for (int a = 0; a < 3; ++a)
+          gr[size_t(a)] = (1 - x) * (1 - x) * Ld(grad[0][a]) + 2 * x * (1 - x) * Ld(grad[1][a]) + x * x * Ld(grad[2][a]);
+        const V3 v{toEye.x, toEye.y, toEye.z};
+        const Ld len = std::sqrt(dotL(gr, gr));
+        std::array<Ld, 6> f{dotL(gr, v), len - Ld(0.3)};
+        V3 n{-gr[0] / len, -gr[1] / len, -gr[2] / len};
+        if (dotL(n, v) < 0) n = {-n[0], -n[1], -n[2]};
+        for (size_t l = 0; l < 2; ++l) {
+          V3 L;
+          if (l == 0) {
+            const glm::dvec3 dir = glm::normalize(spec.lights[0].position_or_direction);
+            L = {-Ld(dir.x), -Ld(dir.y), -Ld(dir.z)};
+          } else {
+            const glm::dvec3 P = spec.lights[1].position_or_direction;
+            L = {Ld(P.x) - (Ld(p0.x) + x * (Ld(p1.x) - Ld(p0.x))), Ld(P.y) - (Ld(p0.y) + x * (Ld(p1.y) - Ld(p0.y))),
+                 Ld(P.z) - (Ld(p0.z) + x * (Ld(p1.z) - Ld(p0.z)))};
+          }
+          const Ld nl = dotL(n, L);
+          f[2 + 2 * l] = nl;
+          f[3 + 2 * l] = dotL(V3{2 * nl * n[0] - L[0], 2 * nl * n[1] - L[1], 2 * nl * n[2] - L[2]}, v);
+        }
+        return f;
+      };
+      std::vector<Ld> jumps;
+      const int samples = 20000;
+      std::array<Ld, 6> before = terms(0);
+      for (int i = 1; i <= samples; ++i) {
+        const Ld x = Ld(i) / samples;
+        const std::array<Ld, 6> now = terms(x);
+        for (size_t k = 0; k < now.size(); ++k) {
+          if ((before[k] < 0) == (now[k] < 0)) continue;
+          Ld lo = Ld(i - 1) / samples, hi = x;
+          for (int it = 0; it < 80; ++it) {
+            const Ld mid = (lo + hi) / 2;
+            ((terms(mid)[k] < 0) == (before[k] < 0) ? lo : hi) = mid;
+          }
+          jumps.push_back(lo);
+        }
+        before = now;
+      }
+      std::sort(jumps.begin(), jumps.end());
+      const Reference want = reference(p.length, tau, OpticalModel::AbsorptionEmission, wantAt, jumps);
+      const std::string what = "shaded depth " + std::to_string(depth) + " trial " + std::to_string(trial) +
+                               (glow == Glow::WilliamsMax ? " williams_max" : " wvg");
+      expectRelative(got.transmittance, want.transmittance, what + " transmittance");
+      for (int ch = 0; ch < 3; ++ch) expectRelative(got.emitted[ch], want.emitted[ch], what + " emitted");
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Depths, ShadedPieceDepths, testing::Values(1e-6, 0.01, 0.5, 2.0, 30.0),
+                         [](const testing::TestParamInfo<double>& info) {
+                           std::string s = std::to_string(info.param);
+                           for (char& c : s)
+                             if (c == '.') c = '_';
+                           return "depth_" + s;
+                         });
 
 TEST(CubicPiece, EmptyAndZeroLengthPieces) {
   CubicRayPiece p;
