@@ -277,6 +277,9 @@ naming the file and the JSON pointer of the offending value.)")
           result = vkvr::renderSpec(resolved, vkvr::loadVolumes(resolved), request);
           attributes = vkvr::renderAttributes(resolved, result);
         }
+        // What is surely a mistake but drawn as asked (mesh/objects.h), as Python warnings.
+        for (const std::string& w : result.warnings)
+          if (PyErr_WarnEx(PyExc_UserWarning, w.c_str(), 1) != 0) throw py::error_already_set();
         return std::make_pair(rgbaArray(result.image), attributes);
       },
       py::arg("spec"), py::arg("method"), py::arg("approximations"), py::arg("width"), py::arg("height"),

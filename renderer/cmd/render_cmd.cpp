@@ -56,6 +56,7 @@ void run(const RenderOptions& o) {
   const std::vector<Volume> volumes = loadVolumes(spec);
   const double meshMs = msSince(meshStart);
   const RenderResult r = renderSpec(spec, volumes, request);
+  for (const std::string& w : r.warnings) std::cerr << "vkvr: warning: " << w << "\n";
   if (o.verbose) {
     int64_t cells = 0;
     for (const Volume& v : volumes) cells += v.cellCount();

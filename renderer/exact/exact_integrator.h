@@ -11,6 +11,18 @@
 // samples_per_pixel = N > 1 averages an N x N stratified pattern (the centres
 // of N x N equal sub-squares of the pixel's unit square around its sample
 // point). The result does not depend on the thread count.
+//
+// Lighting (optics/shading.h) shades each lit grid's glow with the normal of
+// its interpolant's gradient: constant per tet (folded into the pieces'
+// colours where the lights are directional, so the closed forms stay), the
+// analytic gradient of a trilinear cell (integrated by cubic_piece.h's
+// adaptive rule, cut where the lighting is not smooth). Objects
+// (mesh/objects.h): the first opaque one along the ray (an exact, watertight
+// ray-triangle hit, or the first crossing of an opaque isosurface) ends it,
+// its shaded colour taking the background's place with no light through it;
+// a semi-transparent isosurface is composited at each crossing, found
+// exactly per ray (in a tet, where its linear field is v; in a lattice cell,
+// at the roots of its cubic).
 #pragma once
 
 #include <cstdint>
@@ -18,6 +30,7 @@
 
 #include "camera/camera.h"
 #include "image/image.h"
+#include "mesh/objects.h"
 #include "mesh/tet_mesh.h"
 #include "spec/spec.h"
 
@@ -36,6 +49,9 @@ struct ExactStats {
   double seconds = 0.0;
 };
 
+ImageRGBA renderExact(const Spec& spec, const std::vector<Volume>& volumes, const SceneObjects& objects,
+                      const ExactOptions& options, ExactStats* stats = nullptr);
+// The same, the spec's objects loaded here (their warnings dropped).
 ImageRGBA renderExact(const Spec& spec, const std::vector<Volume>& volumes, const ExactOptions& options,
                       ExactStats* stats = nullptr);
 

@@ -82,4 +82,17 @@ TetTopology buildTopology(const TetMesh& mesh) {
   return topo;
 }
 
+std::vector<glm::dvec3> tetGradients(const TetMesh& mesh, const std::vector<double>& s) {
+  std::vector<glm::dvec3> g(mesh.tets.size());
+  for (size_t t = 0; t < mesh.tets.size(); ++t) {
+    const auto& v = mesh.tets[t];
+    const glm::dvec3 p0 = mesh.points[size_t(v[0])];
+    // Rows of m are the edges from corner 0: m g = (s_k - s_0).
+    const glm::dmat3 edges(mesh.points[size_t(v[1])] - p0, mesh.points[size_t(v[2])] - p0, mesh.points[size_t(v[3])] - p0);
+    const glm::dvec3 ds(s[size_t(v[1])] - s[size_t(v[0])], s[size_t(v[2])] - s[size_t(v[0])], s[size_t(v[3])] - s[size_t(v[0])]);
+    g[t] = glm::inverse(glm::transpose(edges)) * ds;
+  }
+  return g;
+}
+
 }  // namespace vkvr

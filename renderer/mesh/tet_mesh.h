@@ -53,6 +53,10 @@ std::array<int32_t, 3> tetFace(const std::array<int32_t, 4>& tet, int k);
 
 double signedVolume(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c, const glm::dvec3& d);
 
+// The gradient of the linear interpolant of vertex values in each tet
+// (constant there): g with g . (p_k - p_0) = s_k - s_0, k = 1, 2, 3.
+std::vector<glm::dvec3> tetGradients(const TetMesh& mesh, const std::vector<double>& vertexScalar);
+
 // A renderable volume: one grid of the spec, loaded, transformed, mirrored,
 // with its scalar chosen. Several grids of a spec become several Volumes
 // (a trilinear grid with mirror symmetry becomes one per mirror image).
@@ -71,6 +75,7 @@ struct Volume {
   // spec's transform, then the mirror.
   std::optional<RegularGrid> lattice;
   glm::dmat4 worldFromLattice{1.0};
+  int grid = -1;  // the index of the spec's grid it came from (loadVolumes; -1 for an isosurface's own grid)
 
   bool trilinear() const { return lattice.has_value(); }
   int64_t cellCount() const { return lattice ? lattice->cellCount() : int64_t(mesh.tets.size()); }
@@ -80,5 +85,9 @@ struct Volume {
 // a missing field, NaN/Inf scalars (with their count), trilinear
 // interpolation asked of a grid that is not a lattice, etc.
 std::vector<Volume> loadVolumes(const Spec& spec);
+
+// The volumes of one grid (one, or one per mirror image of a lattice),
+// appended; pointer names the grid in the spec for messages.
+void appendGridVolumes(const Spec& spec, const GridSpec& grid, const std::string& pointer, std::vector<Volume>& volumes);
 
 }  // namespace vkvr

@@ -214,26 +214,31 @@ void appendLatticeVolumes(RegularGrid lattice, const GridSpec& grid, const Spec&
 
 }  // namespace
 
+void appendGridVolumes(const Spec& spec, const GridSpec& grid, const std::string& pointer, std::vector<Volume>& volumes) {
+  const std::string field = grid.derived ? *grid.derived : grid.field;
+  if (grid.reader_options.count("gamma") && !dependsOnGamma(field))
+    throw InputError(grid.path.string(), "reader option 'gamma'",
+                     "has no effect on field '" + field +
+                         "' (gamma enters pressure, temperature, mach, enthalpy and entropy only); remove it");
+  GridData data = readGrid(grid);
+  if (grid.interpolation == "trilinear") {
+    RegularGrid* lattice = std::get_if<RegularGrid>(&data);
+    if (!lattice)
+      throw InputError(spec.source.string(), pointer + "/interpolation",
+                       "trilinear interpolation needs a regular or rectilinear grid, and " + grid.path.string() +
+                           " holds cells of an unstructured or curvilinear mesh; use \"linear\"");
+    appendLatticeVolumes(std::move(*lattice), grid, spec, volumes);
+  } else {
+    volumes.push_back(tetVolume(toTetMesh(std::move(data)), grid, spec));
+  }
+}
+
 std::vector<Volume> loadVolumes(const Spec& spec) {
   std::vector<Volume> volumes;
   for (size_t n = 0; n < spec.dataset.grids.size(); ++n) {
-    const GridSpec& grid = spec.dataset.grids[n];
-    const std::string field = grid.derived ? *grid.derived : grid.field;
-    if (grid.reader_options.count("gamma") && !dependsOnGamma(field))
-      throw InputError(grid.path.string(), "reader option 'gamma'",
-                       "has no effect on field '" + field +
-                           "' (gamma enters pressure, temperature, mach, enthalpy and entropy only); remove it");
-    GridData data = readGrid(grid);
-    if (grid.interpolation == "trilinear") {
-      RegularGrid* lattice = std::get_if<RegularGrid>(&data);
-      if (!lattice)
-        throw InputError(spec.source.string(), "/dataset/grids/" + std::to_string(n) + "/interpolation",
-                         "trilinear interpolation needs a regular or rectilinear grid, and " + grid.path.string() +
-                             " holds cells of an unstructured or curvilinear mesh; use \"linear\"");
-      appendLatticeVolumes(std::move(*lattice), grid, spec, volumes);
-    } else {
-      volumes.push_back(tetVolume(toTetMesh(std::move(data)), grid, spec));
-    }
+    const size_t first = volumes.size();
+    appendGridVolumes(spec, spec.dataset.grids[n], "/dataset/grids/" + std::to_string(n), volumes);
+    for (size_t v = first; v < volumes.size(); ++v) volumes[v].grid = int(n);
   }
   return volumes;
 }

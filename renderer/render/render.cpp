@@ -18,19 +18,25 @@ std::string format(const char* fmt, auto... args) {
   return buf;
 }
 
-RenderResult renderExactMethod(const Spec& spec, const std::vector<Volume>& volumes, const RenderRequest& request) {
+RenderResult renderExactMethod(const Spec& spec, const std::vector<Volume>& volumes, const SceneObjects& objects,
+                               const RenderRequest& request) {
   ExactOptions options;
   options.threads = request.threads.value_or(0);
   options.progress = request.progress;
   ExactStats stats;
   RenderResult r;
-  r.image = renderExact(spec, volumes, options, &stats);
+  r.image = renderExact(spec, volumes, objects, options, &stats);
   r.renderer = {{"method", "exact"},
                 {"version", VKVR_VERSION},
                 {"integration",
                  "closed-form piece integrals, split at every transfer-function breakpoint; trilinear cells cut "
                  "at every breakpoint root of their cubic, pieces by Gauss-Legendre rules on parts of optical "
                  "depth <= 1 (about 1e-12 relative)"},
+                {"shading",
+                 "constant factors (linear tets, directional lights) folded into the closed forms; varying ones "
+                 "(point lights, trilinear gradients) by adaptive Gauss-Legendre (16 against 8 nodes) to 1e-11 of "
+                 "each part, cut where the lighting is not smooth"},
+                {"objects", "exact watertight ray-triangle hits; isosurfaces crossed exactly per ray"},
                 {"samples_per_pixel", spec.image.samples_per_pixel}};
   r.summary = std::to_string(stats.rays) + " rays, " + std::to_string(stats.steps) + " tet steps (" +
               std::to_string(stats.degenerateSteps) + " in a face plane), " + std::to_string(stats.latticeCells) +
@@ -45,7 +51,8 @@ std::string ptStages(const pt::PtStats& s) {
                 s.totalMs, s.pipelineMs, s.sortMs, s.setupMs, s.classifyMs, s.rasterMs, s.readbackMs);
 }
 
-RenderResult renderPtMethod(const Spec& spec, const std::vector<Volume>& volumes, const RenderRequest& request) {
+RenderResult renderPtMethod(const Spec& spec, const std::vector<Volume>& volumes, const SceneObjects&,
+                            const RenderRequest& request) {
   const pt::Approximations settings = pt::parseApproximations(spec.renderer.approximations, spec.source.string());
   pt::PtRenderer renderer(request.device);
   const pt::PtResult result = renderer.render(spec, volumes, settings);
@@ -70,7 +77,7 @@ RenderResult renderPtMethod(const Spec& spec, const std::vector<Volume>& volumes
   return r;
 }
 
-using Renderer = RenderResult (*)(const Spec&, const std::vector<Volume>&, const RenderRequest&);
+using Renderer = RenderResult (*)(const Spec&, const std::vector<Volume>&, const SceneObjects&, const RenderRequest&);
 
 // The renderer of each method of spec/render_method.h, by name
 // (tests/render checks that the two name the same methods).
@@ -134,7 +141,10 @@ RenderResult renderSpec(const Spec& spec, const std::vector<Volume>& volumes, co
   const auto renderer = kRenderers.find(spec.renderer.method);
   if (renderer == kRenderers.end())
     throw InputError(spec.source.string(), "/renderer/method", "unknown method '" + spec.renderer.method + "'");
-  return renderer->second(spec, volumes, request);
+  const SceneObjects objects = loadObjects(spec, volumes);
+  RenderResult r = renderer->second(spec, volumes, objects, request);
+  for (const std::string& w : objects.warnings) r.warnings.push_back(spec.source.string() + ": " + w);
+  return r;
 }
 
 std::map<std::string, std::string> renderAttributes(const Spec& spec, const RenderResult& result) {

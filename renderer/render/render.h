@@ -45,6 +45,7 @@ struct RenderResult {
   nlohmann::json renderer;  // the vkvr.renderer header: method and settings (never the thread count)
   std::string summary;      // one line for a terminal
   std::string details;      // request.verbose: the start-up parts, the first frame and the steady state
+  std::vector<std::string> warnings;  // "FILE: /objects/N: ..." (mesh/objects.h): what is surely a mistake, drawn as asked
 };
 
 // Renders a resolved spec (resolveRenderSpec) with spec.renderer.method.

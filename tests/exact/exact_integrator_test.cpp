@@ -1007,9 +1007,6 @@ TEST(ExactIntegrator, RefusesWhatItCannotIntegrate) {
   spec.transfer_function = discontinuousTable();
   spec.transfer_function.color_model = "hsv";
   EXPECT_THROW(render(spec, {}), InputError);
-  spec.transfer_function.color_model = "rgb";
-  spec.lighting.model = "phong";
-  EXPECT_THROW(render(spec, {}), InputError);
 }
 
 
