@@ -9,8 +9,8 @@ packages=(
   libglm-dev libopenexr-dev libopencv-dev libgtest-dev libgmock-dev
   nlohmann-json3-dev libcli11-dev libcerf-dev zlib1g-dev
   clang libclang-rt-14-dev
-  python3-vtk9 python3-numpy python3-venv xvfb xauth
-  python3-dev python3-pip pybind11-dev python3-pybind11 python3-pytest python3-matplotlib
+  python3-vtk9 python3-numpy xvfb xauth
+  python3-dev python3-venv python3-pip pybind11-dev python3-pybind11 python3-pytest python3-matplotlib
   chromium
 )
 
@@ -32,7 +32,8 @@ echo "vkvr setup: all ${#packages[@]} packages present"
 # for `pip install ./python`, Playwright for the report's browser test, NVIDIA
 # FLIP as a peer), downloaded once as wheels so that ctest installs them with
 # no network. Skipped when the wheels of these exact pins are already there.
-cd "$(dirname "$0")/.."
+root=$(cd "$(dirname "$0")/.." && pwd)
+cd "$root"
 wheels=.python-wheels
 pins=python/requirements-test.txt
 if ! cmp -s "$pins" "$wheels/requirements-test.txt" 2>/dev/null; then
@@ -49,7 +50,6 @@ echo "vkvr setup: Python test wheels in $wheels"
 # pinned) in a venv over Debian's python3, so that VTK (python3-vtk9) is there
 # too. tests/CMakeLists.txt points the tests at it (VKVR_TEST_PYTHON); they
 # fail, naming this script, where it is missing. Rebuilt when the list changes.
-root=$(cd "$(dirname "$0")/.." && pwd)
 venv=$root/.venv
 requirements=$root/scripts/test-requirements.txt
 if ! cmp -s "$requirements" "$venv/installed-requirements.txt"; then

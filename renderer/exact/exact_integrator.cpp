@@ -101,7 +101,7 @@ struct ThreadState {
   std::vector<GlowTerm> terms;
   glm::dvec3 toEye{0.0};  // the ray's, -direction
   RayWalker::Counters counters;
-  int64_t pieceCount = 0, latticeCells = 0, clearCells = 0;
+  int64_t pieceCount = 0, latticeCells = 0, clearCells = 0, clearBricks = 0;
 };
 
 // One volume as the integrator walks it: by tet adjacency, or through its
@@ -116,11 +116,13 @@ struct VolumeWalk {
   glm::dmat3 gradientToWorld{1.0};    // lattices: world gradient = this * (lattice-coordinate gradient)
 };
 
-VolumeWalk makeWalk(const Volume& v, const Camera& camera, bool needGradients) {
+// clear: a lattice's clear cells (clearCells), stepped over; empty: none.
+VolumeWalk makeWalk(const Volume& v, const Camera& camera, bool needGradients, std::vector<uint8_t> clear) {
   VolumeWalk w;
   w.volume = &v;
   if (v.trilinear()) {
-    w.lattice.emplace(v);
+    w.clear = std::move(clear);
+    w.lattice.emplace(v, w.clear);
     w.gradientToWorld = glm::transpose(glm::inverse(glm::dmat3(v.worldFromLattice)));
   } else {
     w.tets.emplace(v, camera);
@@ -134,25 +136,32 @@ VolumeWalk makeWalk(const Volume& v, const Camera& camera, bool needGradients) {
 std::vector<uint8_t> clearCells(const Volume& v, const TransferFunction& tf, OpticalModel model, Glow glow) {
   const RegularGrid& g = *v.lattice;
   const bool colorToo = glow == Glow::WilhelmsVanGelder && model != OpticalModel::AbsorptionOnly;
-  const int64_t nx = g.dims[0], ny = g.dims[1], cx = nx - 1, cy = ny - 1;
-  std::vector<uint8_t> clear(size_t(g.cellCount()));
-  parallelRanges(uint32_t(clear.size()), [&](uint32_t begin, uint32_t end) {
-    for (uint32_t c = begin; c < end; ++c) {
+  const std::vector<TransferFunction::Interval> vanishing = tf.vanishingIntervals(colorToo);
+  std::vector<uint8_t> clear(size_t(g.cellCount()), 0);
+  if (vanishing.empty()) return clear;
+  auto isClear = [&](double lo, double hi) {
+    for (const TransferFunction::Interval& i : vanishing)
+      if (i.holds(lo, hi)) return true;
+    return false;
+  };
+  const int64_t nx = g.dims[0], nxy = nx * g.dims[1], cx = nx - 1, cy = g.dims[1] - 1, cz = g.dims[2] - 1;
+  // One row of cells (fixed j, k) at a time: the range of the four samples
+  // at each x first, then of two neighbouring x.
+  parallelRanges(uint32_t(cy * cz), [&](uint32_t begin, uint32_t end) {
+    std::vector<double> lo(static_cast<size_t>(nx)), hi(static_cast<size_t>(nx));
+    for (uint32_t row = begin; row < end; ++row) {
+      const int64_t j = row % cy, k = row / cy, first = cx * row;
       if (v.location == FieldLocation::Cell) {
-        clear[c] = tf.vanishesOn(v.scalar[c], v.scalar[c], colorToo);
+        for (int64_t i = 0; i < cx; ++i) clear[size_t(first + i)] = isClear(v.scalar[size_t(first + i)], v.scalar[size_t(first + i)]);
         continue;
       }
-      const int64_t i = c % cx, j = (c / cx) % cy, k = c / (cx * cy);
-      const int64_t base = i + nx * (j + ny * k);
-      double lo = v.scalar[size_t(base)], hi = lo;
-      for (int64_t dk = 0; dk < 2; ++dk)
-        for (int64_t dj = 0; dj < 2; ++dj)
-          for (int64_t di = 0; di < 2; ++di) {
-            const double s = v.scalar[size_t(base + di + nx * (dj + ny * dk))];
-            lo = std::min(lo, s);
-            hi = std::max(hi, s);
-          }
-      clear[c] = tf.vanishesOn(lo, hi, colorToo);
+      const double* s = v.scalar.data() + nx * j + nxy * k;
+      for (int64_t i = 0; i < nx; ++i) {
+        lo[size_t(i)] = std::min(std::min(s[i], s[i + nx]), std::min(s[i + nxy], s[i + nxy + nx]));
+        hi[size_t(i)] = std::max(std::max(s[i], s[i + nx]), std::max(s[i + nxy], s[i + nxy + nx]));
+      }
+      for (int64_t i = 0; i < cx; ++i)
+        clear[size_t(first + i)] = isClear(std::min(lo[size_t(i)], lo[size_t(i) + 1]), std::max(hi[size_t(i)], hi[size_t(i) + 1]));
     }
   });
   return clear;
@@ -179,9 +188,10 @@ class RayIntegrator {
     for (size_t v = 0; v < volumes.size(); ++v) {
       const bool shaded = illumination_ && volumes[v].grid >= 0 && spec.dataset.grids[size_t(volumes[v].grid)].shaded &&
                           model_ != OpticalModel::AbsorptionOnly;
-      walks_.push_back(makeWalk(volumes[v], camera, shaded));
+      walks_.push_back(makeWalk(volumes[v], camera, shaded,
+                                volumes[v].trilinear() ? clearCells(volumes[v], tf_, model_, glow_)
+                                                       : std::vector<uint8_t>{}));
       walks_.back().shaded = shaded;
-      if (volumes[v].trilinear()) walks_.back().clear = clearCells(volumes[v], tf_, model_, glow_);
     }
     for (const OpaqueSurface& s : objects.surfaces) {
       surfaces_.emplace_back();
@@ -191,7 +201,7 @@ class RayIntegrator {
     for (const IsosurfaceField& f : objects.isosurfaces) {
       IsoWalk iso;
       iso.field = &f;
-      for (const Volume& v : f.volumes) iso.walks.push_back(makeWalk(v, camera, true));
+      for (const Volume& v : f.volumes) iso.walks.push_back(makeWalk(v, camera, true, {}));  // every cell: no clear space for a level set
       isosurfaces_.push_back(std::move(iso));
     }
   }
@@ -342,7 +352,7 @@ class RayIntegrator {
       if (!w.lattice->start(r, walk)) continue;
       LatticeSegment seg;
       while (w.lattice->next(walk, seg)) {
-        const TrilinearSegment cell = cellSegment(*w.volume, seg);
+        const TrilinearSegment cell = cellSegment(w, walk, seg);
         const Poly<double, 4> sAlong = scalarAlong(cell);
         ts.roots.clear();
         bernstein::levelRoots(sAlong, v, ts.roots);
@@ -408,7 +418,9 @@ class RayIntegrator {
   }
 
   // The scalar segment of one lattice cell, corners gathered.
-  static TrilinearSegment cellSegment(const Volume& v, const LatticeSegment& seg) {
+  static TrilinearSegment cellSegment(const VolumeWalk& w, const LatticeWalker::Walk& walk, LatticeSegment& seg) {
+    w.lattice->locate(walk, seg);
+    const Volume& v = *w.volume;
     const RegularGrid& g = *v.lattice;
     const int64_t nx = g.dims[0], nxy = nx * g.dims[1];
     const int64_t base = seg.cell.x + nx * seg.cell.y + nxy * seg.cell.z;
@@ -421,13 +433,8 @@ class RayIntegrator {
     return t;
   }
 
-  static int64_t cellIndex(const Volume& v, const glm::ivec3& c) {
-    const RegularGrid& g = *v.lattice;
-    return c.x + int64_t(g.dims[0] - 1) * (c.y + int64_t(g.dims[1] - 1) * c.z);
-  }
-
-  // Calls visit(segment, cell index) for every cell of the lattice the ray
-  // crosses, front to back, except the clear ones (nothing to add).
+  // Calls visit(walk, segment, cell index) for every cell of the lattice the
+  // ray crosses, front to back, except the clear ones (nothing to add).
   template <class Visit>
   void forEachCell(const VolumeWalk& w, const Ray& ray, ThreadState& ts, Visit&& visit) const {
     LatticeWalker::Walk walk;
@@ -435,24 +442,24 @@ class RayIntegrator {
     LatticeSegment seg;
     while (w.lattice->next(walk, seg)) {
       ++ts.latticeCells;
-      const int64_t c = cellIndex(*w.volume, seg.cell);
-      if (w.clear[size_t(c)]) {
+      if (w.clear[size_t(seg.index)]) {
         ++ts.clearCells;
         continue;
       }
-      visit(seg, c);
+      visit(walk, seg, seg.index);
     }
+    ts.clearBricks += walk.bricksSkipped;
   }
 
   void latticeLights(const VolumeWalk& w, const Ray& ray, ThreadState& ts) const {
     const Volume& v = *w.volume;
-    forEachCell(w, ray, ts, [&](const LatticeSegment& seg, int64_t c) {
+    forEachCell(w, ray, ts, [&](const LatticeWalker::Walk& walk, LatticeSegment& seg, int64_t c) {
       if (v.location == FieldLocation::Cell) {
         const TransferSample m = tf_.evaluate(v.scalar[size_t(c)]);
         ts.lights.push_back(integratePiece({seg.tBack - seg.tFront, m.extinction, m.extinction, m.color, m.color},
                                            model_, glow_));
       } else {
-        ts.lights.push_back(integrateTrilinearSegment(cellSegment(v, seg), tf_, model_, glow_, ts.cuts));
+        ts.lights.push_back(integrateTrilinearSegment(cellSegment(w, walk, seg), tf_, model_, glow_, ts.cuts));
       }
       ts.lightEnds.push_back(seg.tBack);
     });
@@ -460,13 +467,13 @@ class RayIntegrator {
 
   void appendLatticePieces(const VolumeWalk& w, const Ray& ray, ThreadState& ts) const {
     const Volume& v = *w.volume;
-    forEachCell(w, ray, ts, [&](const LatticeSegment& seg, int64_t c) {
+    forEachCell(w, ray, ts, [&](const LatticeWalker::Walk& walk, LatticeSegment& seg, int64_t c) {
       if (v.location == FieldLocation::Cell) {
         const TransferSample m = tf_.evaluate(v.scalar[size_t(c)]);
         ts.pieces.push_back(linearPiece(seg.tFront, seg.tBack, m.extinction, m.extinction, m.color, m.color));
         return;
       }
-      const TrilinearSegment cell = cellSegment(v, seg);
+      const TrilinearSegment cell = cellSegment(w, walk, seg);
       ts.cellPieces.clear();
       cellPieces(cell, tf_, ts.cuts, ts.cellPieces);
       PieceShading shading;
@@ -733,6 +740,7 @@ ImageRGBA renderExact(const Spec& spec, const std::vector<Volume>& volumes, cons
       stats->pieces += ts.pieceCount;
       stats->latticeCells += ts.latticeCells;
       stats->clearCells += ts.clearCells;
+      stats->clearBricks += ts.clearBricks;
     }
     stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }

@@ -73,7 +73,7 @@ namespace detail {
 // The depth O(x) of a piece (the exact antiderivative of L tau, Bernstein).
 bernstein::Poly<double, 5> opticalDepth(double length, const bernstein::Poly<double, 4>& tau);
 
-// Sums part(a, b, O(b) - O(a)) over the parts of [0, 1], front to back: each
+// Sums part(a, b, O(a), O(b)) over the parts of [0, 1], front to back: each
 // of optical depth at most kPartDepth (by halving; the depth at every end is
 // the exact antiderivative, so the parts tile [0, 1]) and ended at every
 // cut. Once what the rest of the piece can still emit, e^{-O(a)} L (1 - a)
@@ -93,11 +93,11 @@ glm::dvec3 sumParts(const bernstein::Poly<double, 5>& depth, double length, cons
     while (cut < cuts.size() && cuts[cut] <= a) ++cut;
     double b = cut < cuts.size() ? cuts[cut] : 1.0;
     double depthB = b == 1.0 ? depth[4] : bernstein::evaluate(depth, b);
-    while (depthB - depthA > kPartDepth) {
+    while (depthB - depthA > kPartDepth && 0.5 * (a + b) > a) {
       b = 0.5 * (a + b);
       depthB = bernstein::evaluate(depth, b);
     }
-    emitted += part(a, b, depthB - depthA);
+    emitted += part(a, b, depthA, depthB);
     a = b;
     depthA = depthB;
   }
@@ -141,9 +141,8 @@ PieceLight integrateGlowFunction(double length, const bernstein::Poly<double, 4>
   if (model != OpticalModel::EmissionOnly) depth = detail::opticalDepth(length, tau);
   light.transmittance = std::exp(-depth[4]);
   if (model == OpticalModel::AbsorptionOnly) return light;
-  const bernstein::Poly<double, 5> depthMonomial = bernstein::toMonomial(depth);
-  auto integrand = [&](double x) { return std::exp(-bernstein::horner(depthMonomial, x)) * glowAt(x); };
-  light.emitted = length * detail::sumParts(depth, length, glowBound, cuts, [&](double a, double b, double) {
+  auto integrand = [&](double x) { return std::exp(-bernstein::evaluate(depth, x)) * glowAt(x); };
+  light.emitted = length * detail::sumParts(depth, length, glowBound, cuts, [&](double a, double b, double, double) {
     const glm::dvec3 fine = detail::gaussRule(integrand, a, b, detail::gaussNodes(16), detail::gaussWeights(16), 16);
     const double scale = std::max(fine.r, std::max(fine.g, fine.b));
     return detail::adaptiveGauss(integrand, a, b, 1e-11 * scale / (b - a), 0, fine);
