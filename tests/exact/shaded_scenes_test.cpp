@@ -175,6 +175,62 @@ TEST(ShadedScenes, SlabUnderAPointLightMatchesQuadrature) {
     }
 }
 
+// A lattice [-1, 1]^2 x [-0.5, 0.5] of n^3 cells under trilinear
+// interpolation, field f at its samples.
+Volume latticeSlab(int n, const std::function<double(glm::dvec3)>& f) {
+  RegularGrid g;
+  g.dims = {n + 1, n + 1, n + 1};
+  for (int a = 0; a < 3; ++a)
+    for (int i = 0; i <= n; ++i) g.coords[size_t(a)].push_back(a == 2 ? -0.5 + double(i) / n : -1 + 2.0 * i / n);
+  Volume v;
+  for (int k = 0; k <= n; ++k)
+    for (int j = 0; j <= n; ++j)
+      for (int i = 0; i <= n; ++i) v.scalar.push_back(f(g.point(i, j, k)));
+  v.lattice = g;
+  v.location = FieldLocation::Vertex;
+  v.grid = 0;
+  return v;
+}
+
+// A trilinear field (x y + z x + z / 2 is reproduced exactly by the
+// trilinear interpolant, so its gradient (y + z, x, x + 1/2) is known here),
+// lambert, one-sided (no turn: the factor is continuous, with kinks where
+// n.L = 0), a directional and a point light, against Simpson quadrature.
+TEST(ShadedScenes, TrilinearCellsLitByTheirAnalyticGradient) {
+  auto field = [](glm::dvec3 p) { return p.x * p.y + p.z * p.x + 0.5 * p.z; };
+  const Volume v = latticeSlab(3, field);
+  const glm::dvec3 dir(0.3, -0.2, -1), light(0.4, -0.3, 1.5);
+  for (Glow glow : {Glow::WilliamsMax, Glow::WilhelmsVanGelder}) {
+    Spec spec = sceneSpec({0.2, 0.1, 5});
+    constantTable(spec);
+    spec.optical_model.glow = glow;
+    spec.lighting = lights("lambert", {{"directional", dir, glm::dvec3(1.0)}, {"point", light, {0.5, 0.6, 0.7}}}, false);
+    spec.lighting.material = {0.5, 0.7, 1, 32};
+    const ImageRGBA image = render(spec, {v});
+    const Camera camera(spec.view, spec.image);
+    const glm::dvec3 toEye = glm::normalize(spec.view.eye);
+    for (int j = 0; j < 8; ++j)
+      for (int i = 0; i < 8; ++i) {
+        const glm::dvec2 c = camera.samplePosition(i, j);
+        const Ray ray = camera.rayThrough(c.x, c.y);
+        const double t0 = (0.5 - ray.origin.z) / ray.direction.z, t1 = (-0.5 - ray.origin.z) / ray.direction.z;
+        const double len = t1 - t0;
+        auto integrand = [&](double u) {
+          const glm::dvec3 p = ray.origin + (t0 + u) * ray.direction;
+          const glm::dvec3 grad(p.y + p.z, p.x, p.x + 0.5);
+          const Factors f = factors(spec.lighting, -glm::normalize(grad), {-glm::normalize(dir), glm::normalize(light - p)},
+                                    {glm::dvec3(1.0), {0.5, 0.6, 0.7}}, toEye);
+          return glowOf(glow) * f.d * std::exp(-kTau * u);
+        };
+        const int n = 20000;  // Simpson; the kinks cost O(h^2)
+        glm::dvec3 sum = integrand(0) + integrand(len);
+        for (int k = 1; k < n; ++k) sum += (k % 2 ? 4.0 : 2.0) * integrand(len * k / n);
+        const double t = std::exp(-kTau * len);
+        expectPixel(image, i, j, sum * len / (3.0 * n) + spec.background.color * t, 1 - t);
+      }
+  }
+}
+
 // One cube [-0.5, 0.5]^3 of a nonlinear field, split into six tets.
 TEST(ShadedScenes, FlatShadedTetsAreLitByTheirOwnGradients) {
   auto field = [](glm::dvec3 p) { return p.x * p.y + 0.7 * p.z * p.z + 0.4 * p.x - 0.2 * p.y * p.z; };

@@ -66,6 +66,38 @@ TEST(TrilinearCell, ScalarAlongTheSegmentIsTheTrilinearInterpolant) {
   }
 }
 
+// The analytic gradient (the normal of lit trilinear cells) against central
+// differences of the interpolant written out above (exact for a trilinear
+// function up to rounding: it is linear in each coordinate), at points and
+// along segments (gradientAlong's quadratic at every x).
+TEST(TrilinearCell, GradientIsTheInterpolantsDerivative) {
+  std::mt19937 rng(5);
+  const double h = 1e-4;
+  auto difference = [&](const std::array<double, 8>& f, glm::dvec3 u) {
+    glm::dvec3 g;
+    for (int a = 0; a < 3; ++a) {
+      glm::dvec3 lo = u, hi = u;
+      lo[a] -= h;
+      hi[a] += h;
+      g[a] = (trilinear(f, hi) - trilinear(f, lo)) / (2 * h);
+    }
+    return g;
+  };
+  for (int trial = 0; trial < 200; ++trial) {
+    const TrilinearSegment seg = randomSegment(rng);
+    const auto g = gradientAlong(seg);
+    for (double x = 0; x <= 1; x += 1.0 / 16) {
+      const glm::dvec3 u = seg.entry + x * (seg.exit - seg.entry);
+      const glm::dvec3 want = difference(seg.corner, u), point = cellGradient(seg.corner, u),
+                       quadratic = bernstein::evaluate(g, x);
+      for (int a = 0; a < 3; ++a) {
+        EXPECT_NEAR(point[a], want[a], 1e-10);
+        EXPECT_NEAR(quadratic[a], want[a], 1e-10);
+      }
+    }
+  }
+}
+
 // Sign changes of s - c seen on a fine grid, for comparing counts.
 int signChanges(const bernstein::Poly<double, 4>& s, double c) {
   int n = 0;
