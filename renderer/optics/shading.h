@@ -1,8 +1,7 @@
 // The illumination model of the generation spec (specs/README.md,
 // "lighting", writes out every formula): how lights shade the volume's
-// emission and the surfaces' colours. This is the one C++ statement of it;
-// shaders/shading.glsl is its GLSL twin, and tests/vk/optics_glsl_test
-// proves they agree.
+// emission and the surfaces' colours. This is the one C++ statement of it
+// (the GPU renderers do not shade yet: they refuse lit specs).
 //
 // At a point x with unit normal n, seen from the eye along the unit vector V
 // (from x toward the eye), with lights l of colour C_l whose unit vector
@@ -19,8 +18,8 @@
 // wilhelms_van_gelder) becomes g_shaded = g D + tau S: ambient and diffuse
 // light take the sample's colour, the specular highlight does not (it is the
 // light's colour) and is scaled by the extinction (the density of what
-// reflects), as in VTK's GPU and fixed-point ray casters, which scale it by
-// the sample's opacity. Where |grad s| <= gradient_floor the glow is g, unshaded.
+// reflects), as a ray caster compositing a sample's shaded colour with its
+// opacity does. Where |grad s| <= gradient_floor the glow is g, unshaded.
 // A surface of colour c is seen as c D + S.
 #pragma once
 
