@@ -39,6 +39,17 @@
 namespace vkvr {
 namespace {
 
+// The lattice g split into tets, field f at its points (grid 0 of the spec).
+Volume tetVolume(const RegularGrid& g, const std::function<double(glm::dvec3)>& f) {
+  Volume v;
+  v.mesh = tetrahedralize(g);
+  for (const glm::dvec3& p : v.mesh.points) v.scalar.push_back(f(p));
+  v.location = FieldLocation::Vertex;
+  v.topology = buildTopology(v.mesh);
+  v.grid = 0;
+  return v;
+}
+
 // The slab [-1, 1]^2 x [z0, z1] of n^3 cells split into tets, field f.
 Volume slab(double z0, double z1, int n, const std::function<double(glm::dvec3)>& f) {
   RegularGrid g;
@@ -48,13 +59,7 @@ Volume slab(double z0, double z1, int n, const std::function<double(glm::dvec3)>
       const double lo = a == 2 ? z0 : -1, hi = a == 2 ? z1 : 1;
       g.coords[size_t(a)].push_back(lo + (hi - lo) * i / n);
     }
-  Volume v;
-  v.mesh = tetrahedralize(g);
-  for (const glm::dvec3& p : v.mesh.points) v.scalar.push_back(f(p));
-  v.location = FieldLocation::Vertex;
-  v.topology = buildTopology(v.mesh);
-  v.grid = 0;
-  return v;
+  return tetVolume(g, f);
 }
 
 Spec sceneSpec(glm::dvec3 eye, double half = 0.9, int size = 8) {
@@ -237,12 +242,7 @@ TEST(ShadedScenes, FlatShadedTetsAreLitByTheirOwnGradients) {
   RegularGrid g;
   g.dims = {2, 2, 2};
   for (auto& c : g.coords) c = {-0.5, 0.5};
-  Volume v;
-  v.mesh = tetrahedralize(g);
-  for (const glm::dvec3& p : v.mesh.points) v.scalar.push_back(field(p));
-  v.location = FieldLocation::Vertex;
-  v.topology = buildTopology(v.mesh);
-  v.grid = 0;
+  const Volume v = tetVolume(g, field);
   ASSERT_EQ(v.mesh.tets.size(), 6u);
   const glm::dvec3 dir(-0.4, -0.5, -1), head(0.5, 0.5, 0.5);
   for (const auto& [model, twoSided] : {std::pair{"phong", true}, std::pair{"blinn_phong", false}})

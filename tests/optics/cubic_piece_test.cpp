@@ -301,65 +301,64 @@ TEST_P(ShadedPieceDepths, MatchTheDefiningIntegralTo1e9Relative) {
         for (size_t k = 0; k < 4; ++k) color[size_t(ch)][k] = p.color[k][ch];
         color[size_t(ch)] = powerCoefficients(color[size_t(ch)]);
       }
-      auto wantAt = [&](Ld x, int ch) {
-        const Ld tauX = power(tauPower, x), c = power(color[size_t(ch)], x);
-        const Ld g = glow == Glow::WilliamsMax ? c * tauX : c;
+      // The gradient, the two-sided normal and the unit vector toward light l at x, in long double.
+      const V3 v{toEye.x, toEye.y, toEye.z};
+      auto gradientAt = [&](Ld x) {
         V3 gr;
         for (int a = 0; a < 3; ++a)
           gr[size_t(a)] = (1 - x) * (1 - x) * Ld(grad[0][a]) + 2 * x * (1 - x) * Ld(grad[1][a]) + x * x * Ld(grad[2][a]);
+        return gr;
+      };
+      auto normalOf = [&](const V3& gr) {
         const Ld len = std::sqrt(dotL(gr, gr));
-        if (!(len > Ld(0.3))) return g;
         V3 n{-gr[0] / len, -gr[1] / len, -gr[2] / len};
-        const V3 v{toEye.x, toEye.y, toEye.z};
         if (dotL(n, v) < 0) n = {-n[0], -n[1], -n[2]};  // two-sided
+        return n;
+      };
+      auto towardLight = [&](size_t l, Ld x) {
+        if (l == 0) {
+          const glm::dvec3 dir = glm::normalize(spec.lights[0].position_or_direction);
+          return V3{-Ld(dir.x), -Ld(dir.y), -Ld(dir.z)};
+        }
+        const glm::dvec3 P = spec.lights[1].position_or_direction;
+        V3 L{Ld(P.x) - (Ld(p0.x) + x * (Ld(p1.x) - Ld(p0.x))), Ld(P.y) - (Ld(p0.y) + x * (Ld(p1.y) - Ld(p0.y))),
+             Ld(P.z) - (Ld(p0.z) + x * (Ld(p1.z) - Ld(p0.z)))};
+        const Ld ll = std::sqrt(dotL(L, L));
+        return V3{L[0] / ll, L[1] / ll, L[2] / ll};
+      };
+      auto reflectedDotV = [&](const V3& n, const V3& L, Ld nl) {
+        return dotL(V3{2 * nl * n[0] - L[0], 2 * nl * n[1] - L[1], 2 * nl * n[2] - L[2]}, v);
+      };
+      auto wantAt = [&](Ld x, int ch) {
+        const Ld tauX = power(tauPower, x), c = power(color[size_t(ch)], x);
+        const Ld g = glow == Glow::WilliamsMax ? c * tauX : c;
+        const V3 gr = gradientAt(x);
+        if (!(std::sqrt(dotL(gr, gr)) > Ld(0.3))) return g;
+        const V3 n = normalOf(gr);
         Ld d = Ld(0.5) * Ld(spec.ambient[ch]), sp = 0;
         for (size_t l = 0; l < 2; ++l) {
-          V3 L;
-          if (l == 0) {
-            const glm::dvec3 dir = glm::normalize(spec.lights[0].position_or_direction);
-            L = {-Ld(dir.x), -Ld(dir.y), -Ld(dir.z)};
-          } else {
-            const glm::dvec3 P = spec.lights[1].position_or_direction;
-            L = {Ld(P.x) - (Ld(p0.x) + x * (Ld(p1.x) - Ld(p0.x))), Ld(P.y) - (Ld(p0.y) + x * (Ld(p1.y) - Ld(p0.y))),
-                 Ld(P.z) - (Ld(p0.z) + x * (Ld(p1.z) - Ld(p0.z)))};
-            const Ld ll = std::sqrt(dotL(L, L));
-            L = {L[0] / ll, L[1] / ll, L[2] / ll};
-          }
+          const V3 L = towardLight(l, x);
           const Ld nl = dotL(n, L), color = Ld(spec.lights[l].color[ch]);
           if (!(nl > 0)) continue;
           d += Ld(0.8) * nl * color;
-          const V3 r{2 * nl * n[0] - L[0], 2 * nl * n[1] - L[1], 2 * nl * n[2] - L[2]};
-          const Ld rv = dotL(r, v);
+          const Ld rv = reflectedDotV(n, L, nl);
           if (rv > 0) sp += Ld(0.6) * std::pow(rv, Ld(spec.material.specular_power)) * color;
         }
         return g * d + tauX * sp;
       };
       // Where that glow jumps or kinks, found here from its own terms: the
-      // zeros of g.V (the two-sided turn), |g|^2 - floor^2, n.L and R.V of
-      // each light, located by sampling 20000 points and bisecting in long
+      // zeros of g.V (the two-sided turn), |g| - floor, n.L and R.V of each
+      // light, located by sampling 20000 points and bisecting in long
       // double (not by shadingBreaks).
       auto terms = [&](Ld x) {
-        V3 gr;
-        for (int a = 0; a < 3; ++a)
-          gr[size_t(a)] = (1 - x) * (1 - x) * Ld(grad[0][a]) + 2 * x * (1 - x) * Ld(grad[1][a]) + x * x * Ld(grad[2][a]);
-        const V3 v{toEye.x, toEye.y, toEye.z};
-        const Ld len = std::sqrt(dotL(gr, gr));
-        std::array<Ld, 6> f{dotL(gr, v), len - Ld(0.3)};
-        V3 n{-gr[0] / len, -gr[1] / len, -gr[2] / len};
-        if (dotL(n, v) < 0) n = {-n[0], -n[1], -n[2]};
+        const V3 gr = gradientAt(x);
+        std::array<Ld, 6> f{dotL(gr, v), std::sqrt(dotL(gr, gr)) - Ld(0.3)};
+        const V3 n = normalOf(gr);
         for (size_t l = 0; l < 2; ++l) {
-          V3 L;
-          if (l == 0) {
-            const glm::dvec3 dir = glm::normalize(spec.lights[0].position_or_direction);
-            L = {-Ld(dir.x), -Ld(dir.y), -Ld(dir.z)};
-          } else {
-            const glm::dvec3 P = spec.lights[1].position_or_direction;
-            L = {Ld(P.x) - (Ld(p0.x) + x * (Ld(p1.x) - Ld(p0.x))), Ld(P.y) - (Ld(p0.y) + x * (Ld(p1.y) - Ld(p0.y))),
-                 Ld(P.z) - (Ld(p0.z) + x * (Ld(p1.z) - Ld(p0.z)))};
-          }
+          const V3 L = towardLight(l, x);
           const Ld nl = dotL(n, L);
           f[2 + 2 * l] = nl;
-          f[3 + 2 * l] = dotL(V3{2 * nl * n[0] - L[0], 2 * nl * n[1] - L[1], 2 * nl * n[2] - L[2]}, v);
+          f[3 + 2 * l] = reflectedDotV(n, L, nl);
         }
         return f;
       };
