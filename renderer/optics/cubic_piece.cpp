@@ -65,13 +65,6 @@ glm::dvec3 weighted(const Poly<glm::dvec3, 7>& g, const Poly<double, 7>& m) {
   return sum;
 }
 
-// O(x) = L int_0^x tau, Bernstein (O_0 = 0, O_4 = the piece's depth).
-Poly<double, 5> depthOf(double length, const Poly<double, 4>& tau) {
-  Poly<double, 4> lengthTau;
-  for (size_t k = 0; k < 4; ++k) lengthTau[k] = length * tau[k];
-  return bernstein::integral(lengthTau);
-}
-
 // sum_k g_k m_k for the glow of one material, without forming it: under
 // williams_max g_{i+j} gathers w_ij kappa_i tau_j (bernstein::multiply), so
 // the sum is sum_i kappa_i sum_j w_ij tau_j m_{i+j}; under
@@ -120,11 +113,33 @@ CubicGlowPiece glowPieceOf(const CubicRayPiece& piece, Glow glow) {
   return g;
 }
 
+namespace detail {
+
+bernstein::Poly<double, 5> opticalDepth(double length, const Poly<double, 4>& tau) {
+  Poly<double, 4> lengthTau;
+  for (size_t k = 0; k < 4; ++k) lengthTau[k] = length * tau[k];
+  return bernstein::integral(lengthTau);
+}
+
+const double* gaussNodes(int n) {
+  static const GaussLegendre<8> g8;
+  static const GaussLegendre<16> g16;
+  return n == 8 ? g8.x.data() : g16.x.data();
+}
+
+const double* gaussWeights(int n) {
+  static const GaussLegendre<8> g8;
+  static const GaussLegendre<16> g16;
+  return n == 8 ? g8.w.data() : g16.w.data();
+}
+
+}  // namespace detail
+
 PieceLight integrateGlowPiece(const CubicGlowPiece& piece, OpticalModel model) {
   PieceLight light;
   const double len = piece.length;
   if (!(len > 0)) return light;
-  const Poly<double, 5> depth = depthOf(len, piece.tau);
+  const Poly<double, 5> depth = detail::opticalDepth(len, piece.tau);  // O(x), Bernstein (O_0 = 0)
   const double total = depth[4];
   switch (model) {
     case OpticalModel::AbsorptionOnly:
@@ -145,34 +160,17 @@ PieceLight integrateGlowPiece(const CubicGlowPiece& piece, OpticalModel model) {
     light.emitted = len * weighted(piece.glow, moments(depth, total));
     return light;
   }
-  // Parts of depth <= kPartDepth, front to back, by halving: the depth at a
-  // part's ends is the exact antiderivative, so every split is decided on
-  // exact numbers (up to rounding) and the parts tile [0, 1]. Each part is
-  // integrated as a piece of its own: glow and depth restricted to it (the
-  // depth less its value at the part's front), times e^{-O(a)} (b - a).
+  // Parts of depth <= kPartDepth (detail::sumParts), each integrated as a
+  // piece of its own: glow and depth restricted to it (the depth less its
+  // value at the part's front), times e^{-O(a)} (b - a).
   glm::dvec3 glowBound(0.0);  // max_k g_k per channel: g(x) <= glowBound on [0, 1]
   for (const glm::dvec3& g : piece.glow) glowBound = glm::max(glowBound, g);
-  glm::dvec3 emitted(0.0);
-  double a = 0.0, depthA = 0.0;
-  while (a < 1.0) {
-    // What the rest of the piece can still emit, e^{-O(a)} L (1 - a) max g:
-    // once that is negligible beside what has been emitted, stop.
-    const glm::dvec3 rest = std::exp(-depthA) * len * (1 - a) * glowBound;
-    if (rest.r <= 1e-14 * len * emitted.r && rest.g <= 1e-14 * len * emitted.g && rest.b <= 1e-14 * len * emitted.b)
-      break;
-    double b = 1.0, depthB = total;
-    while (depthB - depthA > kPartDepth && 0.5 * (a + b) > a) {
-      b = 0.5 * (a + b);
-      depthB = bernstein::evaluate(depth, b);
-    }
+  static const std::vector<double> kNoCuts;
+  light.emitted = len * detail::sumParts(depth, len, glowBound, kNoCuts, [&](double a, double b, double depthA, double depthB) {
     Poly<double, 5> part = bernstein::restrict(depth, a, b);
     for (double& o : part) o -= depthA;
-    emitted += (std::exp(-depthA) * (b - a)) *
-               weighted(bernstein::restrict(piece.glow, a, b), moments(part, depthB - depthA));
-    a = b;
-    depthA = depthB;
-  }
-  light.emitted = len * emitted;
+    return (std::exp(-depthA) * (b - a)) * weighted(bernstein::restrict(piece.glow, a, b), moments(part, depthB - depthA));
+  });
   return light;
 }
 
@@ -180,7 +178,7 @@ PieceLight integratePiece(const CubicRayPiece& piece, OpticalModel model, Glow g
   // The common case, absorption plus emission on one part, by the moments
   // directly; everything else through the glow's Bernstein form.
   if (model == OpticalModel::AbsorptionEmission && piece.length > 0) {
-    const Poly<double, 5> depth = depthOf(piece.length, piece.tau);
+    const Poly<double, 5> depth = detail::opticalDepth(piece.length, piece.tau);
     if (depth[4] <= kPartDepth) {
       PieceLight light;
       light.transmittance = std::exp(-depth[4]);

@@ -76,6 +76,8 @@ void checkSupported(const Spec& spec, const std::vector<Volume>& volumes, const 
     throw InputError(src, "/transfer_function/points", "the ray marcher needs at least one point");
   if (!spec.objects.empty())
     throw InputError(src, "/objects", "method raymarch draws volumes only; remove the objects or use method exact");
+  if (spec.lighting.model != "none")
+    throw InputError(src, "/lighting/model", "method raymarch renders unshaded volumes (\"none\"); use method exact");
   if (spec.image.samples_per_pixel != 1)
     throw InputError(src, "/image/samples_per_pixel", "method raymarch casts one ray per pixel");
   for (size_t n = 0; n < spec.dataset.grids.size(); ++n)
