@@ -9,16 +9,27 @@ file(GLOB VKVR_SHADER_INCLUDES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.g
 
 set(gen ${CMAKE_CURRENT_BINARY_DIR}/generated)
 set(spv_files "")
-foreach(src ${VKVR_SHADER_SOURCES})
-  get_filename_component(name ${src} NAME)
+# glslang SOURCE into generated/NAME.spv with the preprocessor definitions that follow.
+function(vkvr_spirv name src)
   set(spv ${gen}/${name}.spv)
+  list(TRANSFORM ARGN PREPEND -D OUTPUT_VARIABLE defines)
   add_custom_command(OUTPUT ${spv}
     COMMAND ${CMAKE_COMMAND} -E make_directory ${gen}
-    COMMAND ${GLSLANG_VALIDATOR} --target-env vulkan1.2 -I${CMAKE_CURRENT_SOURCE_DIR} -o ${spv} ${src}
+    COMMAND ${GLSLANG_VALIDATOR} --target-env vulkan1.2 -I${CMAKE_CURRENT_SOURCE_DIR} ${defines} -o ${spv} ${src}
     DEPENDS ${src} ${VKVR_SHADER_INCLUDES}
     COMMENT "glslang ${name}" VERBATIM)
-  list(APPEND spv_files ${spv})
+  set(spv_files ${spv_files} ${spv} PARENT_SCOPE)
+endfunction()
+foreach(src ${VKVR_SHADER_SOURCES})
+  get_filename_component(name ${src} NAME)
+  vkvr_spirv(${name} ${src})
 endforeach()
+# Variants of one source, each holding only the code of the pipelines that
+# use it: lavapipe's compile time grows with all the code a shader reaches,
+# before its specialization constants prune the branches they rule out
+# (docs/pt.md, "Start-up").
+vkvr_spirv(pt_simple.frag ${CMAKE_CURRENT_SOURCE_DIR}/pt.frag VKVR_SIMPLE_TETS)
+vkvr_spirv(tet_project_gouraud.comp ${CMAKE_CURRENT_SOURCE_DIR}/tet_project.comp VKVR_GOURAUD)
 
 add_custom_command(OUTPUT ${gen}/spirv.h ${gen}/spirv.cpp
   COMMAND ${CMAKE_COMMAND} -DOUT_DIR=${gen} "-DSPV_FILES=${spv_files}"

@@ -1,7 +1,10 @@
 #version 450
 // Integrates the ray segment of one tetrahedron per fragment and outputs
 // vec4(emitted, transmittance) for back-to-front blending
-// (dst = src + src.a * dst; alpha holds the transmittance product).
+// (dst = src + src.a * dst; alpha holds the transmittance product). Compiled
+// twice (shaders/CMakeLists.txt): as is for the general pipeline, and with
+// VKVR_SIMPLE_TETS for the simple tets (pt_common.glsl's kSimpleTets), each
+// holding only its own path.
 #extension GL_GOOGLE_include_directive : require
 #include "pt_common.glsl"
 
@@ -105,11 +108,20 @@ bool reconstruct(out float L, out vec4 vf, out vec4 vb) {
   return true;
 }
 
+#ifdef VKVR_SIMPLE_TETS
 vec4 line(float s, bool above) {
   return above ? aboveValue + (s - breakpoint) * aboveSlope : belowValue + (s - breakpoint) * belowSlope;
 }
 
-// kSimpleTets: the segment integrated from the back in pieces, each ending
+// A piece whose ends carry colour and tau (a region's line, or tf=pre):
+// vec4(emitted, transmittance); average makes both ends their mean.
+vec4 colouredPiece(float L, vec4 front, vec4 back) {
+  if (!(L > 0.0)) return vec4(0.0, 0.0, 0.0, 1.0);
+  if (kIntegration == 3) front = back = 0.5 * (front + back);
+  return piece(L, front.a, back.a, front.rgb, back.rgb);
+}
+
+// The segment integrated from the back in pieces, each ending
 // where the ray crosses the tet's breakpoint (tf=post: on the lines of the
 // table, no lookups) or at the next of the tet's equal parts (kPartsShift).
 // A do-while: lavapipe runs another iteration only while one of the fragments
@@ -149,7 +161,7 @@ vec4 simpleSegment(float L, vec4 vf, vec4 vb) {
     } else {  // tf=pre: colours linear along the ray, the back the last piece's front
       front = hi >= 1.0 ? vf : vb + (vf - vb) * hi;
     }
-    acc = over(integrateSegment(L * (hi - u), front, back, false, true), acc);
+    acc = over(colouredPiece(L * (hi - u), front, back), acc);
     k += atCross ? 0 : 1;
     u = hi;
     s0 = s1;
@@ -157,6 +169,7 @@ vec4 simpleSegment(float L, vec4 vf, vec4 vb) {
   } while (k <= parts);
   return acc;
 }
+#endif
 
 void main() {
   flags = floatBitsToUint(tetMisc.w);
@@ -176,17 +189,10 @@ void main() {
     vf = frontN;
     vb = backN;
   }
-  vec4 seg;
-  if (kIntegration == 4) {  // gouraud on a clipped tet: the average of its exact segment
-    vec4 f = kTfPre != 0 ? vf : tfLookup(vf.x);
-    vec4 b = kTfPre != 0 ? vb : tfLookup(vb.x);
-    vec4 m = 0.5 * (f + b);
-    seg = piece(L, m.a, m.a, m.rgb, m.rgb);
-  } else {
-    // The other pipeline keeps the table walk: its code is already large, and
-    // more inlined pieces beside it multiply LLVM's compile time on lavapipe.
-    if (kSimpleTets != 0) seg = simpleSegment(L, vf, vb);
-    else seg = integrateSegment(L, vf, vb, (flags & kFlagSplits) != 0u, false);
-  }
-  outColor = seg;
+#ifdef VKVR_SIMPLE_TETS
+  outColor = simpleSegment(L, vf, vb);
+#else
+  // Gouraud on a clipped tet: the average of its exact segment (integrateSegment).
+  outColor = integrateSegment(L, vf, vb, (flags & kFlagSplits) != 0u, false);
+#endif
 }

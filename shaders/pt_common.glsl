@@ -98,17 +98,23 @@ layout(constant_id = 8) const float kTauMax = 1.0;  // largest tau of the table,
 // not crossing the near plane, at most one breakpoint within the corner
 // scalars (kAffineRegions), and, for absorption_emission, thin enough that
 // at most kMaxParts parts leave no piece deeper than kSmallDepth (optics.glsl's
-// thinPiece). On lavapipe a fragment shader runs
-// every branch it contains, taken or not, so these tets get a shader without
-// the others' code.
-layout(constant_id = 9) const int kSimpleTets = 0;
+// thinPiece). On lavapipe a fragment shader runs every branch it contains,
+// taken or not, so these tets get a shader without the others' code: pt.frag
+// compiled with VKVR_SIMPLE_TETS (shaders/CMakeLists.txt), whose SPIR-V does
+// not even hold that code, since lavapipe's compile time grows with all the
+// code a shader reaches before the constants prune it.
+#ifdef VKVR_SIMPLE_TETS
+const int kSimpleTets = 1;
+#else
+const int kSimpleTets = 0;
+#endif
 // The projection (a constant, not a push constant: lavapipe would run both
 // sides of every test of it in each fragment).
-layout(constant_id = 10) const int kPerspective = 0;
+layout(constant_id = 9) const int kPerspective = 0;
 // The transfer-function table, (s,0,0,0),(r,g,b,tau) per point, as a uniform
 // buffer: lavapipe loads a storage buffer lane by lane, a uniform buffer with
 // one gather (or, at an index alike in all lanes, one load).
-layout(constant_id = 11) const int kTfEntries = 2;
+layout(constant_id = 10) const int kTfEntries = 2;
 layout(std140, set = 0, binding = 4) uniform TransferTable { vec4 tf[kTfEntries]; };
 // Orthographic rays are parallel: where a pixel's ray crosses a tet's faces is
 // affine in the pixel, so the fragments evaluate precomputed planes instead of
@@ -183,8 +189,10 @@ vec4 piece(float L, float tauF, float tauB, vec3 cF, vec3 cB) {
     float T = exp(-0.5 * (a + b));
     float P = psiFromTable(a, b);
     r = vec4(cF * (1.0 - P) + cB * (P - T), T);
-  } else if (kSimpleTets != 0 && kModel == kAbsorptionEmission) {
+#ifdef VKVR_SIMPLE_TETS
+  } else if (kModel == kAbsorptionEmission) {
     r = thinPiece(L, tauF, tauB, cF, cB, kGlow);
+#endif
   } else {
     r = integratePiece(L, tauF, tauB, cF, cB, kModel, kGlow);
   }
@@ -222,43 +230,46 @@ void tfRegionLine(int k, float origin, out vec4 value, out vec4 slope) {
   slope = k < 0 || k >= n - 1 ? vec4(0.0) : (tfValue(k + 1) - tfValue(k)) / (tfS(k + 1) - tfS(k));
 }
 
-// The piece of the segment between scalars s0 (back) and s1 (front), both in
-// one region of the table, so that tau and colour are linear on it.
-vec4 regionPiece(float L, float sf, float sb, float s0, float s1) {
-  int k = tfRegion(0.5 * (s0 + s1));
-  vec4 cb = tfInRegion(k, s0), cf = tfInRegion(k, s1);
-  return piece(L * abs(s1 - s0) / abs(sf - sb), cf.a, cb.a, cf.rgb, cb.rgb);
-}
-
 // The segment of length L with front/back values (scalars for tf=post, rgb+tau
 // for tf=pre or when colours says so): vec4(emitted, transmittance).
 // splits = false promises that no table point lies within the scalars of the
-// segment (kFlagSplits).
+// segment (kFlagSplits). Gouraud reaches here only for tets crossing the near
+// plane, integrated as average. Every piece goes through the one call of
+// piece() below: lavapipe inlines a function at each call before it prunes
+// what the constants rule out, so each call would cost its compile time.
 vec4 integrateSegment(float L, vec4 vf, vec4 vb, bool splits, bool colours) {
   if (!(L > 0.0)) return vec4(0.0, 0.0, 0.0, 1.0);
   if (kIntegration == 2) return preintLookup(vf.x, vb.x, L);  // tf=post only (pt_renderer.cpp)
   colours = colours || kTfPre != 0;
-  if (kIntegration == 3) {  // average: constant tau and colour from the front/back means
-    vec4 m = 0.5 * (colours ? vf + vb : tfLookup(vf.x) + tfLookup(vb.x));
-    return piece(L, m.a, m.a, m.rgb, m.rgb);
-  }
-  if (colours) return piece(L, vf.a, vb.a, vf.rgb, vb.rgb);
-  // tf=post, exact or psi: split at every breakpoint between the back and the
-  // front scalar, so that tau and colour are linear on each piece.
+  bool average = kIntegration >= 3;  // average or gouraud: constant tau and colour, the front/back means
   float sf = vf.x, sb = vb.x;
-  if (sf == sb) {
-    vec4 c = tfLookup(sf);
-    return piece(L, c.a, c.a, c.rgb, c.rgb);
-  }
-  // Most tets (three in four on SPX) hold no table point: one piece, no walk
-  // of the breakpoints (on lavapipe the walk cost more than the integral).
-  if (!splits) return regionPiece(L, sf, sb, sb, sf);
-  float next = nextBreakpoint(sb, sf);
-  vec4 acc = regionPiece(L, sf, sb, sb, next);
-  for (int j = 0; j < int(cam.counts.z) && next != sf; ++j) {
-    float cur = next;
+  // tf=post, exact or psi: split at every breakpoint between the back and the
+  // front scalar, so that tau and colour are linear on each piece. Most tets
+  // (three in four on SPX) hold no table point: one piece, no walk of the
+  // breakpoints (on lavapipe the walk cost more than the integral).
+  bool walk = !average && !colours && sf != sb && splits;
+  float cur = sb, next = walk ? nextBreakpoint(sb, sf) : sf;
+  vec4 acc = vec4(0.0, 0.0, 0.0, 1.0);
+  for (int j = 0; j <= int(cam.counts.z); ++j) {
+    float len = L;
+    vec4 cf, cb;
+    if (average) {
+      cf = cb = 0.5 * (colours ? vf + vb : tfLookup(vf.x) + tfLookup(vb.x));
+    } else if (colours) {
+      cf = vf;
+      cb = vb;
+    } else if (sf == sb) {
+      cf = cb = tfLookup(sf);
+    } else {  // the piece between scalars cur (back) and next (front), in one region of the table
+      int k = tfRegion(0.5 * (cur + next));
+      cb = tfInRegion(k, cur);
+      cf = tfInRegion(k, next);
+      len = L * abs(next - cur) / abs(sf - sb);
+    }
+    acc = over(piece(len, cf.a, cb.a, cf.rgb, cb.rgb), acc);
+    if (!walk || next == sf) break;
+    cur = next;
     next = nextBreakpoint(cur, sf);
-    acc = over(regionPiece(L, sf, sb, cur, next), acc);
   }
   return acc;
 }

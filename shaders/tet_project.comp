@@ -50,8 +50,11 @@ vec4 clipOf(vec2 s, float z) {
   return vec4(ndc * w, 0.5 * w, w);
 }
 
+#ifdef VKVR_GOURAUD
 // Gouraud (Shirley-Tuchman): colour and opacity of the segment at a vertex,
-// from the means of its front and back values.
+// from the means of its front and back values. Only the compute pipeline of
+// integration=gouraud is compiled with it (shaders/CMakeLists.txt): the
+// segment integral it needs would otherwise add to every variant's compile.
 vec4 gouraud(vec4 f, vec4 b, float thickness) {
   vec4 cf = kTfPre != 0 ? f : tfLookup(f.x);
   vec4 cb = kTfPre != 0 ? b : tfLookup(b.x);
@@ -59,6 +62,7 @@ vec4 gouraud(vec4 f, vec4 b, float thickness) {
   vec4 seg = piece(thickness, m.a, m.a, m.rgb, m.rgb);
   return vec4(seg.rgb, 1.0 - seg.a);
 }
+#endif
 
 // The front and back values (and the thickness, misc.x) are written only
 // where pt.frag interpolates them (it re-intersects every ray otherwise), and
@@ -73,7 +77,9 @@ void writeVertex(uint slot, vec4 pos, vec4 f, vec4 b, vec4 misc) {
 }
 
 void emit(uint slot, vec2 s, float z, vec4 f, vec4 b, float thickness, uint flags) {
-  if (kIntegration == 4 && flags == 0u) f = b = gouraud(f, b, thickness);
+#ifdef VKVR_GOURAUD
+  if (flags == 0u) f = b = gouraud(f, b, thickness);
+#endif
   writeVertex(slot, clipOf(s, z), f, b,
               vec4(thickness, uintBitsToFloat(tetIndex), uintBitsToFloat(flags | tetSplits), breakpoint));
 }

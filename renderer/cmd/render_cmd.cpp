@@ -26,6 +26,7 @@
 #include "util/error.h"
 #include "vk/approximations.h"
 #include "vk/context.h"
+#include "vk/pipeline_cache.h"
 #include "vk/pt_renderer.h"
 
 namespace vkvr::cmd {
@@ -73,8 +74,9 @@ Rendered renderExactMethod(const Spec& spec, const std::vector<Volume>& volumes,
 
 // A PT frame's stages, for --verbose.
 std::string ptStages(const pt::PtStats& s) {
-  return format("%.1f ms: pipeline creation %.1f, sort %.1f, setup %.1f, classify %.1f, rasterize %.1f, read-back %.1f",
-                s.totalMs, s.pipelineMs, s.sortMs, s.setupMs, s.classifyMs, s.rasterMs, s.readbackMs);
+  return format("%.1f ms: pipeline creation %.1f (beside the sort and setup; waited for %.1f), sort %.1f, setup %.1f, "
+                "classify %.1f, rasterize %.1f, read-back %.1f",
+                s.totalMs, s.pipelineMs, s.pipelineWaitMs, s.sortMs, s.setupMs, s.classifyMs, s.rasterMs, s.readbackMs);
 }
 
 Rendered renderPtMethod(const Spec& spec, const std::vector<Volume>& volumes, const RenderOptions& o) {
@@ -85,13 +87,19 @@ Rendered renderPtMethod(const Spec& spec, const std::vector<Volume>& volumes, co
   Rendered r;
   if (o.verbose) {
     // The same frame again shows the steady state: the driver compiles a
-    // pipeline's shaders at its first draw (lavapipe), inside the first rasterize.
+    // pipeline's shaders at its first dispatch and draw (lavapipe), inside the
+    // first classify and rasterize.
     const pt::PtStats warm = renderer.render(spec, volumes, settings).stats;
+    const pt::PipelineCache& cache = renderer.pipelineCache();
     r.details = format("Vulkan start-up: instance %.1f ms, device %.1f ms (%s)\n", renderer.context().instanceMs(),
                        renderer.context().deviceMs(), renderer.deviceName().c_str()) +
+                "pipeline cache: " + (cache.file().empty() ? "none" : cache.file().string()) +
+                (cache.rejected().empty() ? ", read" : " not read (" + cache.rejected() + ")") +
+                format(", now %zu bytes of driver data\n", cache.storedBytes()) +
                 "first frame " + ptStages(s) + "\nsteady frame (the same frame again) " + ptStages(warm) + "\n" +
-                format("shader compilation at the first draw: about %.1f ms (first rasterize - steady rasterize)\n",
-                       s.rasterMs - warm.rasterMs);
+                format("shader compilation at the first dispatch and draw: about %.1f ms (first classify and "
+                       "rasterize - steady ones)\n",
+                       s.classifyMs + s.rasterMs - warm.classifyMs - warm.rasterMs);
   }
   r.image = result.image;
   r.renderer = nlohmann::json::parse(pt::rendererAttribute(settings, renderer.deviceName(), VKVR_VERSION, s));

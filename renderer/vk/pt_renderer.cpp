@@ -6,7 +6,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstddef>
+#include <cstdlib>
 #include <cstring>
+#include <future>
 #include <span>
 #include <tuple>
 
@@ -21,6 +23,7 @@
 #include "util/error.h"
 #include "util/parallel.h"
 #include "vk/context.h"
+#include "vk/pipeline_cache.h"
 #include "vk/visibility_sort.h"
 
 namespace vkvr::pt {
@@ -49,9 +52,9 @@ struct PushConstants {
 struct SpecConstants {
   int32_t integration, tfPre, interpScreen, opacityLinear, model, glow, psiSize, quantize;
   float tauMax;
-  int32_t simpleTets, perspective, tfEntries;
+  int32_t perspective, tfEntries;
 };
-constexpr uint32_t kSpecConstants = 12;
+constexpr uint32_t kSpecConstants = 11;
 struct DrawCommand {  // VkDrawIndexedIndirectCommand
   uint32_t indexCount, instanceCount, firstIndex;
   int32_t vertexOffset;
@@ -433,15 +436,20 @@ const PtRenderer::Pipelines& PtRenderer::pipelinesFor(const void* specConstants,
   std::vector<vk::SpecializationMapEntry> entries;
   for (uint32_t i = 0; i < kSpecConstants; ++i) entries.emplace_back(i, 4 * i, 4);
   vk::SpecializationInfo specInfo(uint32_t(entries.size()), entries.data(), size, specConstants);
-  vk::raii::ShaderModule compModule = shaderModule(*context_, spirv::ktet_project_comp);
+  const bool gouraud = static_cast<const SpecConstants*>(specConstants)->integration == int32_t(Integration::Gouraud);
+  vk::raii::ShaderModule compModule =
+      shaderModule(*context_, gouraud ? spirv::ktet_project_gouraud_comp : spirv::ktet_project_comp);
   vk::raii::ShaderModule vertModule = shaderModule(*context_, spirv::kpt_vert);
   vk::raii::ShaderModule fragModule = shaderModule(*context_, spirv::kpt_frag);
-  p->compute = vk::raii::Pipeline(dev, nullptr,
-      vk::ComputePipelineCreateInfo({}, {{}, vk::ShaderStageFlagBits::eCompute, *compModule, "main", &specInfo}, *p->layout));
+  vk::raii::ShaderModule simpleModule = shaderModule(*context_, spirv::kpt_simple_frag);
+  const vk::ComputePipelineCreateInfo computeInfo(
+      {}, {{}, vk::ShaderStageFlagBits::eCompute, *compModule, "main", &specInfo}, *p->layout);
 
   vk::PipelineShaderStageCreateInfo stages[2] = {
       {{}, vk::ShaderStageFlagBits::eVertex, *vertModule, "main", &specInfo},
       {{}, vk::ShaderStageFlagBits::eFragment, *fragModule, "main", &specInfo}};
+  vk::PipelineShaderStageCreateInfo simpleStages[2] = {
+      stages[0], {{}, vk::ShaderStageFlagBits::eFragment, *simpleModule, "main", &specInfo}};
   // pt.vert's inputs: the four vec4 of a GpuVertex.
   const vk::VertexInputBindingDescription vertexBinding(0, sizeof(GpuVertex), vk::VertexInputRate::eVertex);
   std::array<vk::VertexInputAttributeDescription, 4> vertexAttributes;
@@ -465,15 +473,18 @@ const PtRenderer::Pipelines& PtRenderer::pipelinesFor(const void* specConstants,
   const vk::GraphicsPipelineCreateInfo graphicsInfo({}, stages, &vertexInput, &assembly, nullptr, &viewportState, &raster,
                                                     &multisample, nullptr, &blendState, &dynamic, *p->layout,
                                                     *p->renderPass, 0);
-  p->graphics = vk::raii::Pipeline(dev, nullptr, graphicsInfo);
-  if (simple) {
-    std::vector<char> simpleConstants(static_cast<const char*>(specConstants), static_cast<const char*>(specConstants) + size);
-    const int32_t one = 1;
-    std::memcpy(simpleConstants.data() + offsetof(SpecConstants, simpleTets), &one, sizeof one);
-    vk::SpecializationInfo simpleInfo(uint32_t(entries.size()), entries.data(), size, simpleConstants.data());
-    stages[0].pSpecializationInfo = stages[1].pSpecializationInfo = &simpleInfo;
-    p->simple = vk::raii::Pipeline(dev, nullptr, graphicsInfo);
-  }
+  vk::GraphicsPipelineCreateInfo simpleInfo = graphicsInfo;
+  simpleInfo.setStages(simpleStages);
+  // Each pipeline compiles on its own thread (lavapipe compiles on the
+  // calling one), through the cache kept on disk (pipeline_cache.h).
+  const vk::raii::PipelineCache& cache = pipelineCache_->cache();
+  auto computeMade = std::async(std::launch::async, [&] { return vk::raii::Pipeline(dev, cache, computeInfo); });
+  std::future<vk::raii::Pipeline> simpleMade;
+  if (simple) simpleMade = std::async(std::launch::async, [&] { return vk::raii::Pipeline(dev, cache, simpleInfo); });
+  p->graphics = vk::raii::Pipeline(dev, cache, graphicsInfo);
+  p->compute = computeMade.get();
+  if (simple) p->simple = simpleMade.get();
+  pipelineCache_->save();
   pipelines_.push_back(std::move(p));
   return *pipelines_.back();
 }
@@ -496,8 +507,17 @@ Buffer& atLeast(Buffer& b, const Context& ctx, vk::DeviceSize size, vk::BufferUs
 }
 }  // namespace
 
-PtRenderer::PtRenderer(const std::string& device, FramebufferAccess access)
-    : context_(std::make_unique<Context>(device)), access_(access), buffers_(std::make_unique<Buffers>()) {}
+std::filesystem::path defaultPipelineCacheFolder() {
+  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg) return std::filesystem::path(xdg) / "vkvr";
+  if (const char* home = std::getenv("HOME"); home && *home) return std::filesystem::path(home) / ".cache" / "vkvr";
+  return {};
+}
+
+PtRenderer::PtRenderer(const std::string& device, FramebufferAccess access, const std::filesystem::path& cacheFolder)
+    : context_(std::make_unique<Context>(device)),
+      access_(access),
+      pipelineCache_(std::make_unique<PipelineCache>(*context_, cacheFolder)),
+      buffers_(std::make_unique<Buffers>()) {}
 PtRenderer::~PtRenderer() = default;
 std::string PtRenderer::deviceName() const { return context_->info().name; }
 // Two vec4 per point in pt_common.glsl's TransferTable.
@@ -515,6 +535,30 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
 
   const Camera camera(spec.view, spec.image);
   const int W = camera.width(), H = camera.height();
+
+  // The pipelines, made on another thread while this one merges, sorts and
+  // sets up: their creation is the driver's shader compilation (on lavapipe
+  // most of a first frame).
+  std::vector<glm::vec4> tf;
+  float tauMax = 0.0f;
+  for (const auto& pt : spec.transfer_function.points) {
+    tf.push_back(glm::vec4(float(pt.s), 0, 0, 0));
+    tf.push_back(glm::vec4(glm::vec3(pt.color), float(pt.extinction)));
+    tauMax = std::max(tauMax, float(pt.extinction));
+  }
+  const int psiN = a.integration == Integration::Psi ? a.tableSize : 2;
+  const bool simplePipeline = hasSimplePipeline(a);
+  const SpecConstants sc{int32_t(a.integration), a.tf == TransferOrder::Pre, a.interp == Interpolation::Screen,
+                         a.opacity == OpacityModel::Linear, int32_t(spec.optical_model.model),
+                         int32_t(spec.optical_model.glow), psiN, a.quantizeVertexColors, std::max(tauMax, 1e-30f),
+                         camera.perspective(), int32_t(tf.size())};
+  std::future<const Pipelines*> pipelinesMade = std::async(std::launch::async, [this, sc, &a, simplePipeline, &st] {
+    const auto made = Clock::now();
+    const Pipelines* p = &pipelinesFor(&sc, sizeof(sc), int(a.framebuffer), simplePipeline);
+    st.pipelineMs = msSince(made);
+    return p;
+  });
+
   const MergedMesh mesh = merge(volumes);
   const uint32_t nTets = uint32_t(mesh.tets.size());
   st.tets = nTets;
@@ -543,7 +587,6 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   GpuTet* const gpuTets = tetBuf.data<GpuTet>();
   if (nTets == 0) *gpuTets = GpuTet{};
   std::vector<uint8_t> simpleTet(nTets, 0), drawn(nTets, 0);
-  const bool simplePipeline = hasSimplePipeline(a);
   const SimpleTetTest isSimple(spec, a);
   const SampleCover covers(camera);
   const bool orthographicRays = !camera.perspective() && a.tf != TransferOrder::Pre;  // kOrthographicRays
@@ -596,14 +639,6 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   st.culledTets = int64_t(nTets) - int64_t(drawOrder.size());
   const uint32_t nDrawn = uint32_t(drawOrder.size());
 
-  std::vector<glm::vec4> tf;
-  float tauMax = 0.0f;
-  for (const auto& pt : spec.transfer_function.points) {
-    tf.push_back(glm::vec4(float(pt.s), 0, 0, 0));
-    tf.push_back(glm::vec4(glm::vec3(pt.color), float(pt.extinction)));
-    tauMax = std::max(tauMax, float(pt.extinction));
-  }
-  const int psiN = a.integration == Integration::Psi ? a.tableSize : 2;
   const std::vector<float> psiValues = a.integration == Integration::PreIntegrated ? preintegrated(spec, mesh, a.tableSize)
                                                                                    : psiTable(psiN);
 
@@ -700,13 +735,9 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   st.deviceBytes = tetBuf.size + orderBuf.size + tfBuf.size + psiBuf.size + vertBuf.size + linesBuf.size +
                    indirectBuf.size + indexBuf.size + imageReq.size + (staging ? staging->size : 0);
 
-  const SpecConstants sc{int32_t(a.integration), a.tf == TransferOrder::Pre, a.interp == Interpolation::Screen,
-                         a.opacity == OpacityModel::Linear, int32_t(spec.optical_model.model),
-                         int32_t(spec.optical_model.glow), psiN, a.quantizeVertexColors, std::max(tauMax, 1e-30f), 0,
-                         camera.perspective(), int32_t(tf.size())};
-  const auto pipelineStart = Clock::now();
-  const Pipelines& pipes = pipelinesFor(&sc, sizeof(sc), int(a.framebuffer), simplePipeline);
-  st.pipelineMs = msSince(pipelineStart);
+  const auto waitStart = Clock::now();
+  const Pipelines& pipes = *pipelinesMade.get();
+  st.pipelineWaitMs = msSince(waitStart);
   const auto& renderPass = pipes.renderPass;
   const auto& layout = pipes.layout;
   const auto& computePipeline = pipes.compute;
@@ -750,7 +781,7 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   const bool timestamps = ctx.limits().timestampComputeAndGraphics;
   const uint32_t queries = 4 * std::max(chunks, 1u) + 2;
   vk::raii::QueryPool queryPool(dev, vk::QueryPoolCreateInfo({}, vk::QueryType::eTimestamp, queries));
-  st.setupMs = msSince(t0) - st.pipelineMs;
+  st.setupMs = msSince(t0) - st.pipelineWaitMs;
 
   const vk::ImageSubresourceRange range(vk::ImageAspectFlagBits::eColor, 0, 1, 0, 1);
   const vk::BufferImageCopy copyRegion(0, 0, 0, {vk::ImageAspectFlagBits::eColor, 0, 0, 1}, {0, 0, 0},

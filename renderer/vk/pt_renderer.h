@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -21,6 +22,10 @@
 namespace vkvr::pt {
 
 class Context;
+class PipelineCache;
+
+// $XDG_CACHE_HOME/vkvr, else $HOME/.cache/vkvr; empty when neither is set.
+std::filesystem::path defaultPipelineCacheFolder();
 
 struct PtStats {
   int64_t tets = 0;             // tetrahedra submitted
@@ -30,10 +35,12 @@ struct PtStats {
   int64_t simpleTets = 0;       // tets drawn by the simple-tet pipeline (pt_common.glsl's kSimpleTets)
   int64_t draws = 0;            // indirect draws: one per run of tets that share a pipeline
   double sortMs = 0, classifyMs = 0, rasterMs = 0, readbackMs = 0, setupMs = 0, totalMs = 0;
-  // Creating this frame's pipelines (0 where an earlier frame made them). The
-  // driver may compile shaders later, at their first draw: on lavapipe that
-  // is in the first frame's rasterMs.
-  double pipelineMs = 0;
+  // Creating this frame's pipelines (about 0 where an earlier frame made
+  // them), on a thread of its own while the sort and setup run, and how long
+  // the frame then waited for them. The driver may also compile at a
+  // pipeline's first draw or dispatch: that is in the first frame's
+  // classifyMs and rasterMs.
+  double pipelineMs = 0, pipelineWaitMs = 0;
   uint64_t deviceBytes = 0;     // Vulkan buffers and images the frame used (as allocated, kept for the next)
 };
 
@@ -50,8 +57,11 @@ enum class FramebufferAccess { Auto, Staged };
 
 class PtRenderer {
  public:
-  // device: as Context ("" = first usable, an index, or a name substring).
-  explicit PtRenderer(const std::string& device = "", FramebufferAccess access = FramebufferAccess::Auto);
+  // device: as Context ("" = first usable, an index, or a name substring);
+  // pipelineCacheFolder: where the pipeline cache lives (pipeline_cache.h;
+  // empty: none).
+  explicit PtRenderer(const std::string& device = "", FramebufferAccess access = FramebufferAccess::Auto,
+                      const std::filesystem::path& pipelineCacheFolder = defaultPipelineCacheFolder());
   ~PtRenderer();
 
   // Renders the volumes as the spec says, with the given settings. Throws
@@ -60,6 +70,7 @@ class PtRenderer {
 
   std::string deviceName() const;
   const Context& context() const { return *context_; }
+  const PipelineCache& pipelineCache() const { return *pipelineCache_; }
   // The most transfer-function points the shaders take on this device (they
   // hold the table in a uniform buffer); render refuses more.
   size_t maxTransferFunctionPoints() const;
@@ -67,6 +78,7 @@ class PtRenderer {
  private:
   std::unique_ptr<Context> context_;
   FramebufferAccess access_;
+  std::unique_ptr<PipelineCache> pipelineCache_;
   struct Pipelines;  // compiled once per distinct setting (shader compilation dominates small frames)
   std::vector<std::unique_ptr<Pipelines>> pipelines_;
   // The per-tet, per-vertex and pixel buffers, kept from frame to frame and

@@ -84,11 +84,16 @@ TEST_F(RenderCommand, VerbosePrintsTheStartUpPartsAndTheFirstFrameBesideTheStead
   const CliResult r = runVkvr("render " + spec.string() + " -o " + path("pt.exr").string() + " --method pt --verbose");
   ASSERT_EQ(r.status, 0) << r.out;
   const std::string ms = R"(\d+\.\d ms)";
-  for (const std::string& line :
-       {"load: spec " + ms + ", mesh " + ms + R"( \(12 tets\))", "Vulkan start-up: instance " + ms + ", device " + ms,
-        "first frame " + ms + R"(: pipeline creation \d+\.\d, sort \d+\.\d, setup \d+\.\d, classify -?\d+\.\d, rasterize)",
-        "steady frame \\(the same frame again\\) " + ms + R"(: pipeline creation 0\.0,)",
-        "shader compilation at the first draw: about -?" + ms})
+  const std::vector<std::string> lines = {
+      "load: spec " + ms + ", mesh " + ms + R"( \(12 tets\))",
+      "Vulkan start-up: instance " + ms + ", device " + ms,
+      R"(pipeline cache: .*(, read| not read \(.*\)), now \d+ bytes of driver data)",
+      "first frame " + ms + R"(: pipeline creation \d+\.\d \(beside the sort and setup; waited for \d+\.\d\), sort )"
+          R"(\d+\.\d, setup -?\d+\.\d, classify \d+\.\d, rasterize)",
+      "steady frame \\(the same frame again\\) " + ms +
+          R"(: pipeline creation \d+\.\d \(beside the sort and setup; waited for \d+\.\d\),)",
+      "shader compilation at the first dispatch and draw: about -?" + ms};
+  for (const std::string& line : lines)
     EXPECT_TRUE(std::regex_search(r.out, std::regex(line))) << "no line matching '" << line << "' in:\n" << r.out;
 }
 
