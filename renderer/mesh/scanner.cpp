@@ -18,6 +18,12 @@ std::string printable(std::string_view token) {
   return out + (token.size() > 40 ? "...'" : "'");
 }
 
+std::string shortNumber(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
 bool equalsIgnoreCase(std::string_view a, std::string_view b) {
   return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
            return std::tolower(static_cast<unsigned char>(x)) == std::tolower(static_cast<unsigned char>(y));
@@ -132,10 +138,11 @@ int64_t Scanner::lineOf(size_t offset) const {
   return 1 + std::count(data_.begin(), data_.begin() + std::ptrdiff_t(offset), '\n');
 }
 
-void Scanner::fail(size_t offset, const std::string& what) const {
-  if (byteOffsets_) failAtByte(offset, what);
-  failAtLine(offset, what);
+std::string Scanner::place(size_t offset) const {
+  return byteOffsets_ ? "byte " + std::to_string(offset) : "line " + std::to_string(lineOf(offset));
 }
+
+void Scanner::fail(size_t offset, const std::string& what) const { throw InputError(name_, place(offset), what); }
 
 void Scanner::failAtLine(size_t offset, const std::string& what) const {
   throw InputError(name_, "line " + std::to_string(lineOf(offset)), what);

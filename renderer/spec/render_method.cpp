@@ -18,6 +18,12 @@ const RenderMethod* findRenderMethod(std::string_view name) {
   return it == methods.end() ? nullptr : &*it;
 }
 
+std::string methodNames() {
+  std::string names;
+  for (const RenderMethod& m : renderMethods()) names += (names.empty() ? "" : ", ") + std::string(m.name);
+  return names;
+}
+
 std::string methodsWith(bool RenderMethod::*option, std::string_view prefix) {
   std::string names;
   for (const RenderMethod& m : renderMethods())

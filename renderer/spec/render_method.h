@@ -22,6 +22,8 @@ struct RenderMethod {
 std::span<const RenderMethod> renderMethods();
 // The method of that name, or nullptr.
 const RenderMethod* findRenderMethod(std::string_view name);
+// Every method's name, joined by ", " (for messages).
+std::string methodNames();
 // The names of the methods for which `option` is true, each after `prefix`,
 // joined by " or " (e.g. "--method pt"): what to use instead.
 std::string methodsWith(bool RenderMethod::*option, std::string_view prefix = "");

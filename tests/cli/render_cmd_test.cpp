@@ -85,7 +85,7 @@ TEST_F(RenderCommand, VerbosePrintsTheStartUpPartsAndTheFirstFrameBesideTheStead
   ASSERT_EQ(r.status, 0) << r.out;
   const std::string ms = R"(\d+\.\d ms)";
   const std::vector<std::string> lines = {
-      "load: spec " + ms + ", mesh " + ms + R"( \(12 tets\))",
+      "load: spec " + ms + ", mesh " + ms + R"( \(12 cells\))",
       "Vulkan start-up: instance " + ms + ", device " + ms,
       R"(pipeline cache: .*(, read| not read \(.*\)), now \d+ bytes of driver data)",
       "first frame " + ms + R"(: pipeline creation \d+\.\d \(beside the sort and setup; waited for \d+\.\d\), sort )"
