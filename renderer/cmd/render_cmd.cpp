@@ -20,7 +20,7 @@
 #include "spec/render_method.h"
 #include "spec/spec.h"
 #include "util/atomic_file.h"
-#include "vk/approximations.h"
+#include "vk/pt/approximations.h"
 
 namespace vkvr::cmd {
 namespace {

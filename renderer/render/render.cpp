@@ -5,10 +5,10 @@
 #include "exact/exact_integrator.h"
 #include "spec/render_method.h"
 #include "util/error.h"
-#include "vk/approximations.h"
+#include "vk/pt/approximations.h"
 #include "vk/context.h"
 #include "vk/pipeline_cache.h"
-#include "vk/pt_renderer.h"
+#include "vk/pt/pt_renderer.h"
 
 namespace vkvr {
 namespace {
@@ -53,7 +53,7 @@ RenderResult renderPtMethod(const Spec& spec, const std::vector<Volume>& volumes
     // pipeline's shaders at its first dispatch and draw (lavapipe), inside the
     // first classify and rasterize.
     const pt::PtStats warm = renderer.render(spec, volumes, settings).stats;
-    const pt::PipelineCache& cache = renderer.pipelineCache();
+    const gpu::PipelineCache& cache = renderer.pipelineCache();
     r.details = format("Vulkan start-up: instance %.1f ms, device %.1f ms (%s)\n", renderer.context().instanceMs(),
                        renderer.context().deviceMs(), renderer.deviceName().c_str()) +
                 "pipeline cache: " + (cache.file().empty() ? "none" : cache.file().string()) +

@@ -1,6 +1,7 @@
 #include "vk/pipeline_cache.h"
 
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <iterator>
@@ -9,7 +10,7 @@
 #include "util/atomic_file.h"
 #include "vk/context.h"
 
-namespace vkvr::pt {
+namespace vkvr::gpu {
 namespace {
 
 namespace fs = std::filesystem;
@@ -34,6 +35,12 @@ void appendU64(std::vector<char>& out, uint64_t v) {
 }
 
 }  // namespace
+
+std::filesystem::path defaultPipelineCacheFolder() {
+  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg) return std::filesystem::path(xdg) / "vkvr";
+  if (const char* home = std::getenv("HOME"); home && *home) return std::filesystem::path(home) / ".cache" / "vkvr";
+  return {};
+}
 
 PipelineCache::PipelineCache(const Context& ctx, const fs::path& folder) {
   const vk::PhysicalDeviceProperties props = ctx.physicalDevice().getProperties();
@@ -107,4 +114,4 @@ void PipelineCache::save() {
   }
 }
 
-}  // namespace vkvr::pt
+}  // namespace vkvr::gpu

@@ -16,9 +16,12 @@
 
 #include <vulkan/vulkan_raii.hpp>
 
-namespace vkvr::pt {
+namespace vkvr::gpu {
 
 class Context;
+
+// $XDG_CACHE_HOME/vkvr, else $HOME/.cache/vkvr; empty when neither is set.
+std::filesystem::path defaultPipelineCacheFolder();
 
 class PipelineCache {
  public:
@@ -46,4 +49,4 @@ class PipelineCache {
   std::string rejected_;
 };
 
-}  // namespace vkvr::pt
+}  // namespace vkvr::gpu

@@ -20,7 +20,7 @@ namespace fs = std::filesystem;
 // Why no Vulkan device can be opened ("" when one can).
 std::string noVulkan() {
   try {
-    pt::Context probe("");
+    gpu::Context probe("");
     return "";
   } catch (const std::exception& e) {
     return e.what();

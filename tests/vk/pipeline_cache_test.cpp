@@ -58,10 +58,10 @@ class PipelineCacheFile : public ::testing::Test {
 };
 
 TEST_F(PipelineCacheFile, AMissingFileIsWrittenAndAcceptedByTheNextRun) {
-  const pt::Context ctx;
+  const gpu::Context ctx;
   fs::path file;
   {
-    pt::PipelineCache first(ctx, folder_ / "vkvr");
+    gpu::PipelineCache first(ctx, folder_ / "vkvr");
     EXPECT_EQ(first.rejected(), "no file");
     first.save();
     file = first.file();
@@ -70,15 +70,15 @@ TEST_F(PipelineCacheFile, AMissingFileIsWrittenAndAcceptedByTheNextRun) {
   const std::string bytes = readFile(file);
   ASSERT_GE(bytes.size(), 24u + 32u);  // the prefix and at least the Vulkan header
   EXPECT_EQ(bytes, cacheFile(bytes.substr(24)));  // the format as documented
-  pt::PipelineCache second(ctx, folder_ / "vkvr");
+  gpu::PipelineCache second(ctx, folder_ / "vkvr");
   EXPECT_EQ(second.rejected(), "");
   EXPECT_EQ(second.file(), file);
 }
 
 TEST_F(PipelineCacheFile, BadFilesAreIgnoredAndReplaced) {
   const ImageRGBA reference = render();  // writes a valid file
-  const pt::Context ctx;
-  const fs::path file = pt::PipelineCache(ctx, folder_ / "vkvr").file();
+  const gpu::Context ctx;
+  const fs::path file = gpu::PipelineCache(ctx, folder_ / "vkvr").file();
   const std::string valid = readFile(file);
   ASSERT_EQ(valid, cacheFile(valid.substr(24)));
   std::string otherVendor = valid.substr(24), otherUuid = otherVendor, corrupt = valid;
@@ -106,10 +106,10 @@ TEST_F(PipelineCacheFile, BadFilesAreIgnoredAndReplaced) {
   for (size_t i = 0; i < std::size(cases); ++i) {
     SCOPED_TRACE(cases[i].first);
     writeFile(file, cases[i].second);
-    EXPECT_EQ(pt::PipelineCache(ctx, folder_ / "vkvr").rejected(), expected[i].second);
+    EXPECT_EQ(gpu::PipelineCache(ctx, folder_ / "vkvr").rejected(), expected[i].second);
     const ImageRGBA image = render();
     EXPECT_EQ(image.rgba, reference.rgba);
-    EXPECT_EQ(pt::PipelineCache(ctx, folder_ / "vkvr").rejected(), "") << "the bad file was not replaced";
+    EXPECT_EQ(gpu::PipelineCache(ctx, folder_ / "vkvr").rejected(), "") << "the bad file was not replaced";
   }
 }
 
@@ -117,9 +117,9 @@ TEST_F(PipelineCacheFile, BadFilesAreIgnoredAndReplaced) {
 TEST(PipelineCacheFolder, IsTheXdgCacheFolder) {
   const char* xdg = std::getenv("XDG_CACHE_HOME");
   const char* home = std::getenv("HOME");
-  if (xdg && *xdg) EXPECT_EQ(pt::defaultPipelineCacheFolder(), fs::path(xdg) / "vkvr");
-  else if (home && *home) EXPECT_EQ(pt::defaultPipelineCacheFolder(), fs::path(home) / ".cache/vkvr");
-  else EXPECT_TRUE(pt::defaultPipelineCacheFolder().empty());
+  if (xdg && *xdg) EXPECT_EQ(gpu::defaultPipelineCacheFolder(), fs::path(xdg) / "vkvr");
+  else if (home && *home) EXPECT_EQ(gpu::defaultPipelineCacheFolder(), fs::path(home) / ".cache/vkvr");
+  else EXPECT_TRUE(gpu::defaultPipelineCacheFolder().empty());
 }
 
 TEST_F(PipelineCacheFile, AnUnwritableFolderOnlySkipsTheSave) {

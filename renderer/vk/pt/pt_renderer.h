@@ -17,15 +17,16 @@
 #include "image/image.h"
 #include "mesh/tet_mesh.h"
 #include "spec/spec.h"
-#include "vk/approximations.h"
+#include "vk/framebuffer_access.h"
+#include "vk/pt/approximations.h"
 
-namespace vkvr::pt {
-
+namespace vkvr::gpu {
 class Context;
 class PipelineCache;
+std::filesystem::path defaultPipelineCacheFolder();  // vk/pipeline_cache.h
+}
 
-// $XDG_CACHE_HOME/vkvr, else $HOME/.cache/vkvr; empty when neither is set.
-std::filesystem::path defaultPipelineCacheFolder();
+namespace vkvr::pt {
 
 struct PtStats {
   int64_t tets = 0;             // tetrahedra submitted
@@ -49,11 +50,7 @@ struct PtResult {
   PtStats stats;
 };
 
-// How the host reaches the framebuffer: Auto writes the background into and
-// reads the picture from a linear, host-visible image where the device blends
-// into one (lavapipe does), else through a buffer and two copies; Staged always
-// takes the buffer (the portable path, kept testable).
-enum class FramebufferAccess { Auto, Staged };
+using gpu::FramebufferAccess;  // vk/framebuffer_access.h: how the host reaches the framebuffer
 
 class PtRenderer {
  public:
@@ -61,7 +58,7 @@ class PtRenderer {
   // pipelineCacheFolder: where the pipeline cache lives (pipeline_cache.h;
   // empty: none).
   explicit PtRenderer(const std::string& device = "", FramebufferAccess access = FramebufferAccess::Auto,
-                      const std::filesystem::path& pipelineCacheFolder = defaultPipelineCacheFolder());
+                      const std::filesystem::path& pipelineCacheFolder = gpu::defaultPipelineCacheFolder());
   ~PtRenderer();
 
   // Renders the volumes as the spec says, with the given settings. Throws
@@ -69,16 +66,16 @@ class PtRenderer {
   PtResult render(const Spec& spec, const std::vector<Volume>& volumes, const Approximations& settings);
 
   std::string deviceName() const;
-  const Context& context() const { return *context_; }
-  const PipelineCache& pipelineCache() const { return *pipelineCache_; }
+  const gpu::Context& context() const { return *context_; }
+  const gpu::PipelineCache& pipelineCache() const { return *pipelineCache_; }
   // The most transfer-function points the shaders take on this device (they
   // hold the table in a uniform buffer); render refuses more.
   size_t maxTransferFunctionPoints() const;
 
  private:
-  std::unique_ptr<Context> context_;
+  std::unique_ptr<gpu::Context> context_;
   FramebufferAccess access_;
-  std::unique_ptr<PipelineCache> pipelineCache_;
+  std::unique_ptr<gpu::PipelineCache> pipelineCache_;
   struct Pipelines;  // compiled once per distinct setting (shader compilation dominates small frames)
   std::vector<std::unique_ptr<Pipelines>> pipelines_;
   // The per-tet, per-vertex and pixel buffers, kept from frame to frame and
