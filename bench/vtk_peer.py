@@ -5,9 +5,11 @@
         [--sizes 512 1024] [--rounds 3] SPEC...
     /usr/bin/python3 bench/vtk_peer.py --method pt --bench BUILD/bench/pt_bench \\
         [--sizes 512 1024] [--rounds 3] SPEC...
+    /usr/bin/python3 bench/vtk_peer.py --method exact|pt --cold BUILD/renderer/cmd/vkvr \\
+        [--sizes 512 1024] [--rounds 3] SPEC...
 
 For every spec and size it alternates, --rounds times, one vkvr frame and one
-VTK frame, and prints the medians as one JSON line:
+VTK frame, and prints the medians as one JSON line. Warm (--bench):
   exact: bench/exact_bench (all threads) against vtkUnstructuredGridVolumeRayCastMapper
     with vtkUnstructuredGridLinearRayIntegrator; vkvr's time includes building its
     boundary-face grid;
@@ -16,16 +18,23 @@ VTK frame, and prints the medians as one JSON line:
     vtkProjectedTetrahedraMapper on Mesa llvmpipe.
 VTK runs through tools/vtk_time.py on the same tets (tools/tet_split.py), view
 and size, offscreen on a private Xvfb; its warm-up frame (which builds its
-tables) is not timed. Needs Debian's python3-vtk9 (/usr/bin/python3).
+tables) is not timed. Cold (--cold VKVR_CLI), as a user meets it: one process
+per image, spec in, EXR out, timed from start to exit: `vkvr render SPEC -o
+OUT.exr --method METHOD` against tools/vtk_render.py (Python, VTK's import, the
+mesh, the frame, the EXR). Both see one X server (Xvfb) started here for the
+whole run, so neither pays for a display. Needs Debian's python3-vtk9
+(/usr/bin/python3).
 """
 
 import argparse
 import json
 import os
+import re
 import statistics
 import subprocess
 import sys
 import tempfile
+import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 TOOLS = os.path.join(HERE, "..", "tools")
@@ -92,22 +101,60 @@ def vkvr_frame(method, bench, spec, size):
     header = next(line.split() for line in lines if line.split()[:2] == ["spec", "size"])
     rows = [line.split() for line in lines if line and not line[0].isspace() and len(line.split()) == len(header)]
     row = dict(zip(header, rows[-1]))
-    return {"seconds": float(row["frame_ms"]) * 1e-3, "tets": int(row["tets"]), "peak_rss_mb": float(row["rss_MiB"])}
+    draws = re.search(r"; (\d+) draws$", run.stdout, re.M)
+    return {"seconds": float(row["frame_ms"]) * 1e-3, "tets": int(row["tets"]), "peak_rss_mb": float(row["rss_MiB"]),
+            "draws": int(draws.group(1)) if draws else None}
+
+
+def timed_process(cmd):
+    """Wall seconds of one process run to its end (exit 0 required)."""
+    start = time.perf_counter()
+    run = subprocess.run(cmd, capture_output=True, text=True)
+    seconds = time.perf_counter() - start
+    if run.returncode != 0:
+        sys.stderr.write("failed: %s\n%s%s" % (" ".join(cmd), run.stdout, run.stderr))
+        sys.exit(1)
+    return seconds
+
+
+def cold_rounds(args, spec, vtk_mapper, folder):
+    """(vkvr seconds, VTK seconds) per round, alternating, one process each."""
+    out = os.path.join(folder, "cold.exr")
+    vkvr, vtk = [], []
+    for _ in range(args.rounds):
+        vkvr.append(timed_process([args.cold, "render", spec, "-o", out, "--method", args.method]))
+        vtk.append(timed_process(["/usr/bin/python3", os.path.join(TOOLS, "vtk_render.py"), spec, "-o", out,
+                                  "--vkvr", ""] + vtk_mapper))
+        print("  cold round: vkvr %.3f s, VTK %.3f s" % (vkvr[-1], vtk[-1]), file=sys.stderr, flush=True)
+    return vkvr, vtk
 
 
 def main(argv):
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("specs", nargs="+")
     p.add_argument("--method", choices=["exact", "pt"], required=True)
-    p.add_argument("--bench", required=True, help="bench/exact_bench or bench/pt_bench of a Release build")
+    mode = p.add_mutually_exclusive_group(required=True)
+    mode.add_argument("--bench", help="warm frames: bench/exact_bench or bench/pt_bench of a Release build")
+    mode.add_argument("--cold", help="cold processes: the vkvr CLI of a Release build")
     p.add_argument("--sizes", type=int, nargs="+", default=[512, 1024])
     p.add_argument("--rounds", type=int, default=3)
     args = p.parse_args(argv)
     vtk_mapper = ["--mapper", "raycast", "--integrator", "linear"] if args.method == "exact" else ["--mapper", "projected"]
+    sys.path.insert(0, TOOLS)
+    import xvfb
+    if not xvfb.start(persistent=True):
+        sys.exit("vtk_peer: VTK needs an X display; install xvfb")
     with tempfile.TemporaryDirectory() as folder:
         for spec_file in args.specs:
             for size in args.sizes:
                 spec = sized_spec(spec_file, size, folder)
+                if args.cold:
+                    vkvr, vtk = cold_rounds(args, spec, vtk_mapper, folder)
+                    print(json.dumps({"mode": "cold", "method": args.method, "spec": os.path.basename(spec_file),
+                                      "size": size, "rounds": args.rounds,
+                                      "vkvr_seconds": statistics.median(vkvr), "vtk_seconds": statistics.median(vtk),
+                                      "vtk_over_vkvr": statistics.median(vtk) / statistics.median(vkvr)}), flush=True)
+                    continue
                 vkvr, vtk = [], []
                 for _ in range(args.rounds):
                     vkvr.append(vkvr_frame(args.method, args.bench, spec, size))
@@ -117,7 +164,7 @@ def main(argv):
                           file=sys.stderr, flush=True)
                 med = lambda rows, key: statistics.median(r[key] for r in rows)
                 rays = size * size
-                out = {"method": args.method, "spec": os.path.basename(spec_file), "size": size,
+                out = {"mode": "warm", "method": args.method, "spec": os.path.basename(spec_file), "size": size,
                        "rounds": args.rounds, "tets_vkvr": vkvr[0]["tets"], "tets_vtk": vtk[0]["tets"],
                        "vkvr_seconds": med(vkvr, "seconds"),
                        "vkvr_peak_rss_mb": max(r["peak_rss_mb"] for r in vkvr),
@@ -130,7 +177,9 @@ def main(argv):
                 else:
                     out["vkvr_tets_per_s"] = vkvr[0]["tets"] / med(vkvr, "seconds")
                     out["vtk_tets_per_s"] = vtk[0]["tets"] / med(vtk, "seconds")
+                    out["vkvr_draws"] = vkvr[0]["draws"]
                 print(json.dumps(out), flush=True)
+    xvfb.stop()
     return 0
 
 
