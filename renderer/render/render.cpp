@@ -6,6 +6,7 @@
 #include "spec/render_method.h"
 #include "util/error.h"
 #include "vk/context.h"
+#include "vk/pipeline_cache.h"
 #include "vk/pt/approximations.h"
 #include "vk/pt/pt_renderer.h"
 #include "vk/raymarch/approximations.h"
@@ -55,8 +56,9 @@ std::string vulkanStartUp(const gpu::Context& context, const std::string& device
 
 // A PT frame's stages, for details.
 std::string ptStages(const pt::PtStats& s) {
-  return format("%.1f ms: pipeline creation %.1f, sort %.1f, setup %.1f, classify %.1f, rasterize %.1f, read-back %.1f",
-                s.totalMs, s.pipelineMs, s.sortMs, s.setupMs, s.classifyMs, s.rasterMs, s.readbackMs);
+  return format("%.1f ms: pipeline creation %.1f (beside the sort and setup; waited for %.1f), sort %.1f, setup %.1f, "
+                "classify %.1f, rasterize %.1f, read-back %.1f",
+                s.totalMs, s.pipelineMs, s.pipelineWaitMs, s.sortMs, s.setupMs, s.classifyMs, s.rasterMs, s.readbackMs);
 }
 
 RenderResult renderPtMethod(const Spec& spec, const std::vector<Volume>& volumes, const SceneObjects&,
@@ -68,12 +70,18 @@ RenderResult renderPtMethod(const Spec& spec, const std::vector<Volume>& volumes
   RenderResult r;
   if (request.verbose) {
     // The same frame again shows the steady state: the driver compiles a
-    // pipeline's shaders at its first draw (lavapipe), inside the first rasterize.
+    // pipeline's shaders at its first dispatch and draw (lavapipe), inside the
+    // first classify and rasterize.
     const pt::PtStats warm = renderer.render(spec, volumes, settings).stats;
-    r.details = vulkanStartUp(renderer.context(), renderer.deviceName()) + "first frame " + ptStages(s) +
+    const gpu::PipelineCache& cache = renderer.pipelineCache();
+    r.details = vulkanStartUp(renderer.context(), renderer.deviceName()) + "pipeline cache: " +
+                (cache.file().empty() ? "none" : cache.file().string()) +
+                (cache.rejected().empty() ? ", read" : " not read (" + cache.rejected() + ")") +
+                format(", now %zu bytes of driver data\n", cache.storedBytes()) + "first frame " + ptStages(s) +
                 "\nsteady frame (the same frame again) " + ptStages(warm) + "\n" +
-                format("shader compilation at the first draw: about %.1f ms (first rasterize - steady rasterize)\n",
-                       s.rasterMs - warm.rasterMs);
+                format("shader compilation at the first dispatch and draw: about %.1f ms (first classify and "
+                       "rasterize - steady ones)\n",
+                       s.classifyMs + s.rasterMs - warm.classifyMs - warm.rasterMs);
   }
   r.image = result.image;
   r.renderer = nlohmann::json::parse(pt::rendererAttribute(settings, renderer.deviceName(), VKVR_VERSION, s));

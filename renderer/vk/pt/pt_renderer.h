@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -21,6 +22,8 @@
 
 namespace vkvr::gpu {
 class Context;
+class PipelineCache;
+std::filesystem::path defaultPipelineCacheFolder();  // vk/pipeline_cache.h
 }
 
 namespace vkvr::pt {
@@ -33,10 +36,12 @@ struct PtStats {
   int64_t simpleTets = 0;       // tets drawn by the simple-tet pipeline (pt_common.glsl's kSimpleTets)
   int64_t draws = 0;            // indirect draws: one per run of tets that share a pipeline
   double sortMs = 0, classifyMs = 0, rasterMs = 0, readbackMs = 0, setupMs = 0, totalMs = 0;
-  // Creating this frame's pipelines (0 where an earlier frame made them). The
-  // driver may compile shaders later, at their first draw: on lavapipe that
-  // is in the first frame's rasterMs.
-  double pipelineMs = 0;
+  // Creating this frame's pipelines (about 0 where an earlier frame made
+  // them), on a thread of its own while the sort and setup run, and how long
+  // the frame then waited for them. The driver may also compile at a
+  // pipeline's first draw or dispatch: that is in the first frame's
+  // classifyMs and rasterMs.
+  double pipelineMs = 0, pipelineWaitMs = 0;
   uint64_t deviceBytes = 0;     // Vulkan buffers and images the frame used (as allocated, kept for the next)
 };
 
@@ -49,8 +54,11 @@ using gpu::FramebufferAccess;  // vk/framebuffer_access.h: how the host reaches 
 
 class PtRenderer {
  public:
-  // device: as Context ("" = first usable, an index, or a name substring).
-  explicit PtRenderer(const std::string& device = "", FramebufferAccess access = FramebufferAccess::Auto);
+  // device: as Context ("" = first usable, an index, or a name substring);
+  // pipelineCacheFolder: where the pipeline cache lives (pipeline_cache.h;
+  // empty: none).
+  explicit PtRenderer(const std::string& device = "", FramebufferAccess access = FramebufferAccess::Auto,
+                      const std::filesystem::path& pipelineCacheFolder = gpu::defaultPipelineCacheFolder());
   ~PtRenderer();
 
   // Renders the volumes as the spec says, with the given settings. Throws
@@ -59,6 +67,7 @@ class PtRenderer {
 
   std::string deviceName() const;
   const gpu::Context& context() const { return *context_; }
+  const gpu::PipelineCache& pipelineCache() const { return *pipelineCache_; }
   // The most transfer-function points the shaders take on this device (they
   // hold the table in a uniform buffer); render refuses more.
   size_t maxTransferFunctionPoints() const;
@@ -66,6 +75,7 @@ class PtRenderer {
  private:
   std::unique_ptr<gpu::Context> context_;
   FramebufferAccess access_;
+  std::unique_ptr<gpu::PipelineCache> pipelineCache_;
   struct Pipelines;  // compiled once per distinct setting (shader compilation dominates small frames)
   std::vector<std::unique_ptr<Pipelines>> pipelines_;
   // The per-tet, per-vertex and pixel buffers, kept from frame to frame and
