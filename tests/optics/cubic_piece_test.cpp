@@ -152,7 +152,8 @@ class CubicPieceDepths : public testing::TestWithParam<double> {};
 // Random cubic pieces whose optical depth is the parameter, every model and glow.
 TEST_P(CubicPieceDepths, MatchTheDefiningIntegralsTo1e9Relative) {
   const double depth = GetParam();
-  std::mt19937 rng(unsigned(1000 * std::log10(depth) + 5000));
+  // Through int64_t: a seed below zero wraps (a negative double to unsigned is undefined).
+  std::mt19937 rng(unsigned(int64_t(1000 * std::log10(depth) + 5000)));
   std::uniform_real_distribution<double> u(0, 1);
   for (int trial = 0; trial < 24; ++trial) {
     CubicRayPiece p;
@@ -257,7 +258,7 @@ class ShadedPieceDepths : public testing::TestWithParam<double> {};
 
 TEST_P(ShadedPieceDepths, MatchTheDefiningIntegralTo1e9Relative) {
   const double depth = GetParam();
-  std::mt19937 rng(unsigned(1000 * std::log10(depth) + 77));
+  std::mt19937 rng(unsigned(int64_t(1000 * std::log10(depth) + 77)));  // wraps below zero, as above
   std::uniform_real_distribution<double> u(0, 1), s(-1, 1);
   using V3 = std::array<Ld, 3>;
   auto dotL = [](const V3& a, const V3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; };
