@@ -16,6 +16,7 @@
 #include <ctime>
 
 #include "alignment_stage.h"
+#include "bench_stats.h"
 #include "analysis.h"
 #include "image_loading.h"
 #include "util/error.h"
@@ -29,14 +30,11 @@ double cpuSeconds() {
   return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
 }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : v[v.size() / 2];
-}
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace vkvr::harness;
+  using vkvr::bench::median;
   if (argc < 4) {
     std::fprintf(stderr, "usage: alignment_bench A.exr B.exr SPEC.json [--runs N]\n");
     return 2;

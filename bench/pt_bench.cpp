@@ -17,18 +17,16 @@
 #include <vector>
 
 #include "exact/exact_integrator.h"
+#include "bench_stats.h"
 #include "spec/spec.h"
 #include "vk/pt/approximations.h"
 #include "vk/pt/pt_renderer.h"
 
 using namespace vkvr;
+using vkvr::bench::median;
+using vkvr::bench::peakRssMiB;
 
 namespace {
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0 : v[v.size() / 2];
-}
 
 // CPU time of all threads of the process (llvmpipe's rasterizer threads
 // included): on a shared machine it varies less with load than the frame time.
@@ -36,12 +34,6 @@ double cpuMs() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
   return (u.ru_utime.tv_sec + u.ru_stime.tv_sec) * 1e3 + (u.ru_utime.tv_usec + u.ru_stime.tv_usec) * 1e-3;
-}
-
-double peakRssMiB() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return u.ru_maxrss / 1024.0;
 }
 
 }  // namespace
@@ -55,15 +47,8 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--runs" && i + 1 < argc) runs = std::max(1, std::atoi(argv[++i]));
-    else if (a == "--sizes" && i + 1 < argc) {
-      sizes.clear();
-      for (const char* p = argv[++i]; *p;) {
-        sizes.push_back(std::atoi(p));
-        p = std::strchr(p, ',');
-        if (!p) break;
-        ++p;
-      }
-    } else if (a == "--approx" && i + 1 < argc) approx = argv[++i];
+    else if (a == "--sizes" && i + 1 < argc) sizes = bench::parseSizes(argv[++i]);
+    else if (a == "--approx" && i + 1 < argc) approx = argv[++i];
     else if (a == "--compare") compare = true;
     else specs.push_back(a);
   }

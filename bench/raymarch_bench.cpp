@@ -16,24 +16,16 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bench_stats.h"
 #include "spec/spec.h"
 #include "vk/raymarch/approximations.h"
 #include "vk/raymarch/raymarch_renderer.h"
 
 using namespace vkvr;
+using vkvr::bench::median;
+using vkvr::bench::peakRssMiB;
 
 namespace {
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0 : v[v.size() / 2];
-}
-
-double peakRssMiB() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return u.ru_maxrss / 1024.0;
-}
 
 }  // namespace
 
@@ -45,15 +37,8 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--runs" && i + 1 < argc) runs = std::max(1, std::atoi(argv[++i]));
-    else if (a == "--sizes" && i + 1 < argc) {
-      sizes.clear();
-      for (const char* p = argv[++i]; *p;) {
-        sizes.push_back(std::atoi(p));
-        p = std::strchr(p, ',');
-        if (!p) break;
-        ++p;
-      }
-    } else if (a == "--approx" && i + 1 < argc) approx = argv[++i];
+    else if (a == "--sizes" && i + 1 < argc) sizes = bench::parseSizes(argv[++i]);
+    else if (a == "--approx" && i + 1 < argc) approx = argv[++i];
     else if (a == "--device" && i + 1 < argc) device = argv[++i];
     else specs.push_back(a);
   }

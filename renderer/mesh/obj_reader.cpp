@@ -14,7 +14,7 @@ namespace {
 
 // A 1-based (or negative, relative) OBJ index into a list of n so far, as 0-based.
 int64_t objIndex(const Scanner& s, std::string_view t, size_t at, size_t n, const char* what) {
-  const int64_t i = tokenInteger(s, t, at, what);
+  const int64_t i = s.integerIn(t, at, what);
   if (i == 0) s.failAtLine(at, std::string(what) + " 0: OBJ indices start at 1 (or count back from -1)");
   const int64_t k = i > 0 ? i - 1 : int64_t(n) + i;
   if (k < 0 || k >= int64_t(n))
@@ -35,10 +35,10 @@ TriangleMesh readObj(const std::filesystem::path& file) {
     if (tok.empty() || tok[0][0] == '#') continue;
     if (tok[0] == "v") {
       if (tok.size() != 4 && tok.size() != 5) s.failAtLine(at, "expected 'v x y z [w]'");
-      b.addPoint({tokenNumber(s, tok[1], at, "x"), tokenNumber(s, tok[2], at, "y"), tokenNumber(s, tok[3], at, "z")}, at);
+      b.addPoint({s.numberIn(tok[1], at, "x"), s.numberIn(tok[2], at, "y"), s.numberIn(tok[3], at, "z")}, at);
     } else if (tok[0] == "vn") {
       if (tok.size() != 4) s.failAtLine(at, "expected 'vn x y z'");
-      b.addNormal({tokenNumber(s, tok[1], at, "x"), tokenNumber(s, tok[2], at, "y"), tokenNumber(s, tok[3], at, "z")});
+      b.addNormal({s.numberIn(tok[1], at, "x"), s.numberIn(tok[2], at, "y"), s.numberIn(tok[3], at, "z")});
     } else if (tok[0] == "f") {
       ids.clear();
       normals.clear();

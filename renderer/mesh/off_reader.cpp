@@ -15,15 +15,6 @@
 namespace vkvr {
 namespace {
 
-double parseNumber(const Scanner& s, std::string_view t, size_t at, const char* what) {
-  if (!t.empty() && t[0] == '+') t.remove_prefix(1);
-  double v = 0;
-  const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
-  if (ec != std::errc() || end != t.data() + t.size())
-    s.failAtLine(at, std::string("expected ") + what + " (a number), found " + printable(t));
-  return v;
-}
-
 int64_t parseIndex(const Scanner& s, std::string_view t, size_t at) {
   int64_t v = 0;
   const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
@@ -63,11 +54,11 @@ TetMesh readOff(const std::filesystem::path& file) {
       s.failAtLine(at, "vertex " + std::to_string(i) + ": expected 'x y z scalar' (" + std::to_string(perLine) +
                            " values like the first vertex), found " + std::to_string(tok.size()) + " values");
     for (int a = 0; a < 3; ++a) {
-      const double x = parseNumber(s, tok[size_t(a)], at, "a coordinate");
+      const double x = s.numberIn(tok[size_t(a)], at, "a coordinate");
       if (!std::isfinite(x)) s.failAtLine(at, "vertex " + std::to_string(i) + ": non-finite coordinate");
       mesh.points[size_t(i)][a] = x;
     }
-    if (perLine == 4) scalar.values.push_back(parseNumber(s, tok[3], at, "a scalar"));
+    if (perLine == 4) scalar.values.push_back(s.numberIn(tok[3], at, "a scalar"));
   }
   mesh.diagnostics.source_cells["tetra"] = nt;
   for (int64_t t = 0; t < nt; ++t) {

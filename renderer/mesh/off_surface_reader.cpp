@@ -43,9 +43,9 @@ TriangleMesh readOffSurface(const std::filesystem::path& file) {
     if (tok.size() != perVertex)
       s.failAtLine(at, "vertex " + std::to_string(i) + ": expected " + (normals ? "'x y z nx ny nz'" : "'x y z'") +
                            ", found " + std::to_string(tok.size()) + " values");
-    b.addPoint({tokenNumber(s, tok[0], at, "x"), tokenNumber(s, tok[1], at, "y"), tokenNumber(s, tok[2], at, "z")}, at);
+    b.addPoint({s.numberIn(tok[0], at, "x"), s.numberIn(tok[1], at, "y"), s.numberIn(tok[2], at, "z")}, at);
     if (normals)
-      b.addNormal({tokenNumber(s, tok[3], at, "nx"), tokenNumber(s, tok[4], at, "ny"), tokenNumber(s, tok[5], at, "nz")});
+      b.addNormal({s.numberIn(tok[3], at, "nx"), s.numberIn(tok[4], at, "ny"), s.numberIn(tok[5], at, "nz")});
   }
   std::vector<int64_t> ids;
   for (int64_t f = 0; f < nf; ++f) {
@@ -54,13 +54,13 @@ TriangleMesh readOffSurface(const std::filesystem::path& file) {
       s.fail(s.pos(), "unexpected end of file after " + std::to_string(f) + " of " + std::to_string(nf) + " faces");
     const size_t at = s.pos();
     const auto tok = s.lineTokens();  // not empty: atEnd() stopped at a token
-    const int64_t n = tokenInteger(s, tok[0], at, "the face's vertex count");
+    const int64_t n = s.integerIn(tok[0], at, "the face's vertex count");
     if (n < 0 || size_t(n) + 1 != tok.size())
       s.failAtLine(at, "face " + std::to_string(f) + ": " + std::to_string(tok.size() - 1) +
                            " values after a vertex count of " + std::to_string(n) +
                            " (face colours are not read; the object's colour is the spec's)");
     ids.resize(size_t(n));
-    for (int64_t k = 0; k < n; ++k) ids[size_t(k)] = tokenInteger(s, tok[size_t(k) + 1], at, "a vertex index");
+    for (int64_t k = 0; k < n; ++k) ids[size_t(k)] = s.integerIn(tok[size_t(k) + 1], at, "a vertex index");
     b.addPolygon(ids.data(), normals ? ids.data() : nullptr, ids.size(), at);
   }
   if (!s.atEnd()) s.failAtLine(s.pos(), "unexpected data after the last face (wrong counts?)");

@@ -49,7 +49,7 @@ class PlyValues {
     if (encoding_ == 0) {
       const size_t at = s_.pos();
       const std::string_view tok = s_.token(what);
-      const double v = tokenNumber(s_, tok, at, what);
+      const double v = s_.numberIn(tok, at, what);
       if (isIntegral(t) && (v != std::floor(v) || v < sampleMin(t) || v > sampleMax(t)))
         s_.fail(at, std::string("expected ") + what + " of type " + sampleTypeName(t) + ", found " + printable(tok));
       return v;
@@ -89,7 +89,7 @@ TriangleMesh readPly(const std::filesystem::path& file) {
                                 "; expected ascii, binary_little_endian or binary_big_endian");
     } else if (tok[0] == "element") {
       if (tok.size() != 3) s.failAtLine(at, "expected 'element <name> <count>'");
-      const int64_t n = tokenInteger(s, tok[2], at, "the element count");
+      const int64_t n = s.integerIn(tok[2], at, "the element count");
       if (n < 0) s.failAtLine(at, "negative element count");
       elements.push_back({std::string(tok[1]), n, at, {}});
     } else if (tok[0] == "property") {

@@ -103,8 +103,16 @@ void Scanner::skipCommentLines(char c) {
 }
 
 double Scanner::number(std::string_view what) {
-  std::string_view t = token(what);
-  const size_t at = pos_ - t.size();
+  const std::string_view t = token(what);
+  return numberIn(t, pos_ - t.size(), what);
+}
+
+int64_t Scanner::integer(std::string_view what) {
+  const std::string_view t = token(what);
+  return integerIn(t, pos_ - t.size(), what);
+}
+
+double Scanner::numberIn(std::string_view t, size_t at, std::string_view what) const {
   if (!t.empty() && t[0] == '+') t.remove_prefix(1);
   double v = 0;
   const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
@@ -113,9 +121,7 @@ double Scanner::number(std::string_view what) {
   return v;
 }
 
-int64_t Scanner::integer(std::string_view what) {
-  std::string_view t = token(what);
-  const size_t at = pos_ - t.size();
+int64_t Scanner::integerIn(std::string_view t, size_t at, std::string_view what) const {
   if (!t.empty() && t[0] == '+') t.remove_prefix(1);
   int64_t v = 0;
   const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);

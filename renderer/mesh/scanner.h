@@ -41,6 +41,9 @@ class Scanner {
 
   double number(std::string_view what);    // a decimal floating-point token (nan/inf allowed)
   int64_t integer(std::string_view what);  // a decimal integer token
+  // The same for a token already taken (lineTokens()) that starts at offset.
+  double numberIn(std::string_view token, size_t offset, std::string_view what) const;
+  int64_t integerIn(std::string_view token, size_t offset, std::string_view what) const;
 
   // n raw bytes, or an InputError "short binary block" naming the byte offset.
   const char* bytes(size_t n, std::string_view what);

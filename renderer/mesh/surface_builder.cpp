@@ -1,6 +1,5 @@
 #include "mesh/surface_builder.h"
 
-#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <unordered_map>
@@ -8,24 +7,6 @@
 #include "util/error.h"
 
 namespace vkvr {
-
-double tokenNumber(const Scanner& s, std::string_view t, size_t at, const char* what) {
-  if (!t.empty() && t[0] == '+') t.remove_prefix(1);
-  double v = 0;
-  const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
-  if (ec != std::errc() || end != t.data() + t.size())
-    s.fail(at, std::string("expected ") + what + " (a number), found " + printable(t));
-  return v;
-}
-
-int64_t tokenInteger(const Scanner& s, std::string_view t, size_t at, const char* what) {
-  if (!t.empty() && t[0] == '+') t.remove_prefix(1);
-  int64_t v = 0;
-  const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
-  if (ec != std::errc() || end != t.data() + t.size())
-    s.fail(at, std::string("expected ") + what + " (an integer), found " + printable(t));
-  return v;
-}
 
 void SurfaceBuilder::addPoint(const glm::dvec3& p, size_t offset) {
   if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))

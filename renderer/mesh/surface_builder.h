@@ -43,8 +43,4 @@ class SurfaceBuilder {
   std::string normalsMissing_;
 };
 
-// A token as a number or an integer, or an InputError at offset naming what was expected.
-double tokenNumber(const Scanner& s, std::string_view token, size_t offset, const char* what);
-int64_t tokenInteger(const Scanner& s, std::string_view token, size_t offset, const char* what);
-
 }  // namespace vkvr

@@ -55,14 +55,6 @@ class UcdParser {
       s_.failAtLine(at, std::string("expected ") + what + " (an integer), found " + printable(t));
     return v;
   }
-  double numberOn(std::string_view t, size_t at, const char* what) const {
-    if (!t.empty() && t[0] == '+') t.remove_prefix(1);
-    double v = 0;
-    const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
-    if (ec != std::errc() || end != t.data() + t.size())
-      s_.failAtLine(at, std::string("expected ") + what + " (a number), found " + printable(t));
-    return v;
-  }
   std::vector<std::string_view> line(const char* what, size_t& at) {
     s_.atEnd();
     at = s_.pos();
@@ -121,7 +113,7 @@ std::vector<MeshField> UcdParser::readData(int64_t count, const std::unordered_m
     size_t k = 1;
     for (MeshField& f : fields)
       for (int c = 0; c < f.components; ++c)
-        f.values[size_t(it->second) * size_t(f.components) + size_t(c)] = numberOn(tok[k++], at, "a data value");
+        f.values[size_t(it->second) * size_t(f.components) + size_t(c)] = s_.numberIn(tok[k++], at, "a data value");
   }
   return fields;
 }
@@ -149,7 +141,7 @@ TetMesh UcdParser::parse() {
     const int64_t id = integerOn(tok[0], at, "a node id");
     if (!nodeIndex.emplace(id, i).second) s_.failAtLine(at, "node id " + std::to_string(id) + " given twice");
     for (int a = 0; a < 3; ++a) {
-      const double x = numberOn(tok[size_t(a) + 1], at, "a coordinate");
+      const double x = s_.numberIn(tok[size_t(a) + 1], at, "a coordinate");
       if (!std::isfinite(x)) s_.failAtLine(at, "node id " + std::to_string(id) + ": non-finite coordinate");
       mesh.points[size_t(i)][a] = x;
     }

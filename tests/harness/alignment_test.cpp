@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <iostream>
+#include <optional>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -240,6 +241,15 @@ TEST(Alignment, OscillationWithTheBoundarysDepthIsViewAligned) {
   // the eye plane leave it; in perspective, with the distance from the eye
   // (shells around it). Found with its step; a pattern in a depth the rays
   // do not have (the exit) at a step whose period is under 6 px is not.
+  // Where a ray enters the box [0, 2]^3 (slab test), if it meets it.
+  const auto boxEntry = [](const Ray& r) -> std::optional<double> {
+    double t0 = 0, t1 = 1e9;
+    for (int axis = 0; axis < 3; ++axis) {
+      const double a = (0 - r.origin[axis]) / r.direction[axis], b = (2 - r.origin[axis]) / r.direction[axis];
+      t0 = std::max(t0, std::min(a, b)), t1 = std::min(t1, std::max(a, b));
+    }
+    return t0 < t1 ? std::optional<double>(t0) : std::nullopt;
+  };
   for (bool perspective : {false, true}) {
     Scene s(2, kSize);
     if (perspective) {
@@ -252,14 +262,7 @@ TEST(Alignment, OscillationWithTheBoundarysDepthIsViewAligned) {
       for (int j = 0; j < kSize; ++j)
         for (int i = 0; i < kSize; ++i) {
           const glm::dvec2 p = camera.samplePosition(i, j);
-          const Ray r = camera.rayThrough(p.x, p.y);
-          // Slab test against [0, 2]^3.
-          double t0 = 0, t1 = 1e9;
-          for (int axis = 0; axis < 3; ++axis) {
-            const double a = (0 - r.origin[axis]) / r.direction[axis], b = (2 - r.origin[axis]) / r.direction[axis];
-            t0 = std::max(t0, std::min(a, b)), t1 = std::min(t1, std::max(a, b));
-          }
-          if (t0 < t1) s.nonBackground.at<uint8_t>(j, i) = 255;
+          if (boxEntry(camera.rayThrough(p.x, p.y))) s.nonBackground.at<uint8_t>(j, i) = 255;
         }
       s.remake();
     }
@@ -271,13 +274,9 @@ TEST(Alignment, OscillationWithTheBoundarysDepthIsViewAligned) {
         if (!s.nonBackground.at<uint8_t>(j, i)) continue;
         const glm::dvec2 p = camera.samplePosition(i, j);
         const Ray r = camera.rayThrough(p.x, p.y);
-        double t0 = 0, t1 = 1e9;
-        for (int axis = 0; axis < 3; ++axis) {
-          const double a = (0 - r.origin[axis]) / r.direction[axis], b = (2 - r.origin[axis]) / r.direction[axis];
-          t0 = std::max(t0, std::min(a, b)), t1 = std::min(t1, std::max(a, b));
-        }
-        if (!(t0 < t1)) continue;
-        const double d = perspective ? t0 : camera.depth(r.origin + t0 * r.direction);
+        const std::optional<double> t0 = boxEntry(r);
+        if (!t0) continue;
+        const double d = perspective ? *t0 : camera.depth(r.origin + *t0 * r.direction);
         sd.at<float>(j, i) += float(0.01 * std::sin(2 * M_PI * d / step));
       }
     const Alignment a = s.classify(sd, perspective ? "shells around the eye" : "slices of constant depth");
