@@ -10,21 +10,16 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# The libraries can go into a Python extension module (python/), which links
+# this build's own (build/vkvr-targets.cmake) in the test fixture.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(VKVR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(VKVR_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 option(VKVR_BUILD_TESTS "Build the GoogleTest unit and regression tests" ON)
 
-find_package(PkgConfig REQUIRED)
-find_package(Vulkan REQUIRED)
-find_package(glm REQUIRED)
-find_package(OpenEXR REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
-find_package(nlohmann_json 3 REQUIRED)
+include(cmake/vkvr_dependencies.cmake)
 find_package(CLI11 REQUIRED)
-find_package(ZLIB REQUIRED)
-find_package(Threads REQUIRED)
-pkg_check_modules(CERF REQUIRED IMPORTED_TARGET libcerf)
 find_program(GLSLANG_VALIDATOR NAMES glslangValidator glslang REQUIRED)
 
 # Warnings apply to the project's own targets only (not to third-party headers,
@@ -35,6 +30,9 @@ target_compile_options(vkvr_warnings INTERFACE -Wall -Wextra -Wpedantic)
 if(VKVR_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  # Statistical tests run fewer seeded trials here: the sanitizers check the
+  # code paths, the Release suite checks the statistics.
+  add_compile_definitions(VKVR_SANITIZED=1)
 endif()
 
 if(VKVR_FUZZ)
@@ -45,6 +43,7 @@ endif()
 add_subdirectory(shaders)
 add_subdirectory(renderer)
 add_subdirectory(harness)
+export(TARGETS vkvr_harness vkvr_renderer vkvr_shaders vkvr_warnings FILE ${CMAKE_BINARY_DIR}/vkvr-targets.cmake)
 
 if(VKVR_BUILD_TESTS)
   enable_testing()

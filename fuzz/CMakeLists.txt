@@ -63,6 +63,19 @@ vkvr_fuzz_target(fuzz_plot3d_grid SOURCES fuzz_mesh_readers.cpp
 vkvr_fuzz_target(fuzz_plot3d_solution SOURCES fuzz_mesh_readers.cpp
   DEFINES VKVR_FUZZ_PLOT3D_SOLUTION="${p3d}/single_be_f64.xyz"
   SEEDS "${p3d}/single_be_f64.q")
+set(surface ${CMAKE_SOURCE_DIR}/tests/data/surface)
+vkvr_fuzz_target(fuzz_off_surface SOURCES fuzz_mesh_readers.cpp
+  DEFINES VKVR_FUZZ_READER=readOffSurface VKVR_FUZZ_EXT="off"
+  SEEDS "${surface}/*.off")
+vkvr_fuzz_target(fuzz_ply SOURCES fuzz_mesh_readers.cpp
+  DEFINES VKVR_FUZZ_READER=readPly VKVR_FUZZ_EXT="ply"
+  SEEDS "${surface}/*.ply")
+vkvr_fuzz_target(fuzz_obj SOURCES fuzz_mesh_readers.cpp
+  DEFINES VKVR_FUZZ_READER=readObj VKVR_FUZZ_EXT="obj"
+  SEEDS "${surface}/*.obj")
+vkvr_fuzz_target(fuzz_stl SOURCES fuzz_mesh_readers.cpp
+  DEFINES VKVR_FUZZ_READER=readStl VKVR_FUZZ_EXT="stl"
+  SEEDS "${surface}/*.stl")
 vkvr_fuzz_target(fuzz_spec SOURCES fuzz_spec.cpp
   SEEDS "${CMAKE_SOURCE_DIR}/specs/*.json")
 vkvr_fuzz_target(fuzz_exr SOURCES fuzz_exr.cpp

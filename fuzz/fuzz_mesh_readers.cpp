@@ -1,10 +1,11 @@
-// One libFuzzer target per mesh or lattice reader, selected at compile time
-// by VKVR_FUZZ_READER (see fuzz/CMakeLists.txt).
+// One libFuzzer target per mesh, lattice or surface reader, selected at
+// compile time by VKVR_FUZZ_READER (see fuzz/CMakeLists.txt).
 #include <cstddef>
 #include <cstdint>
 
 #include "fuzz_input.h"
 #include "mesh/readers.h"
+#include "mesh/triangle_mesh.h"
 #include "util/error.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

@@ -6,9 +6,21 @@
 cmake_minimum_required(VERSION 3.25)
 project(vkvr_python LANGUAGES CXX C)
 
-set(CMAKE_POSITION_INDEPENDENT_CODE ON)
-set(VKVR_BUILD_TESTS OFF CACHE BOOL "the Python package builds no C++ tests" FORCE)
-add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/.. vkvr EXCLUDE_FROM_ALL)
+# VKVR_BUILD_DIR: link the libraries of an existing vkvr build of the same
+# sources instead of compiling them again (the ctest fixture python.install
+# does, so the suite compiles the libraries once).
+set(VKVR_BUILD_DIR "" CACHE PATH "a vkvr build folder whose libraries vkvr._core links")
+if(VKVR_BUILD_DIR)
+  if(NOT EXISTS ${VKVR_BUILD_DIR}/vkvr-targets.cmake)
+    message(FATAL_ERROR "VKVR_BUILD_DIR=${VKVR_BUILD_DIR}: no vkvr-targets.cmake there (configure and build vkvr in it first)")
+  endif()
+  include(${CMAKE_CURRENT_SOURCE_DIR}/../cmake/vkvr_dependencies.cmake)
+  include(${VKVR_BUILD_DIR}/vkvr-targets.cmake)
+else()
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  set(VKVR_BUILD_TESTS OFF CACHE BOOL "the Python package builds no C++ tests" FORCE)
+  add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/.. vkvr EXCLUDE_FROM_ALL)
+endif()
 
 find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 CONFIG REQUIRED)

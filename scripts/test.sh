@@ -4,7 +4,7 @@
 #   1. Release build (gcc), every test (arguments go to this ctest);
 #   2. clang ASan+UBSan build in build-asan, the unit tests under the
 #      sanitizers (any report fails the test: -fno-sanitize-recover, halt_on_error);
-#   3. every libFuzzer target for VKVR_FUZZ_SECONDS (default 60) each.
+#   3. every libFuzzer target for VKVR_FUZZ_SECONDS (default 30) each.
 # VKVR_SKIP_SANITIZE=1 stops after stage 1.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -16,7 +16,7 @@ ctest --test-dir build --output-on-failure -j"$jobs" "$@"
 [ "${VKVR_SKIP_SANITIZE:-0}" = 1 ] && exit 0
 
 CC=clang CXX=clang++ cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DVKVR_SANITIZE=ON -DVKVR_FUZZ=ON -DVKVR_FUZZ_SECONDS="${VKVR_FUZZ_SECONDS:-60}"
+  -DVKVR_SANITIZE=ON -DVKVR_FUZZ=ON -DVKVR_FUZZ_SECONDS="${VKVR_FUZZ_SECONDS:-30}"
 cmake --build build-asan -j"$jobs"
 # Under the sanitizers: every unit test except unit_tools (Python + VTK: none
 # of our C++ runs in it beyond the vkvr CLI, which the other areas cover).

@@ -205,7 +205,8 @@ TEST_F(RealRenders, LinesMovedOffTheMeshFindNothing) {
   // The calibration of the line tests on real structure: the projected edges
   // and iso-contours turned by 10-30 degrees and shifted by 5-15 px are lines
   // that SD (gouraud on SPX, grid z 19 on the true edges) ignores. Their z
-  // stays below the threshold in all 24 motions, with spread about 1.
+  // stays below the threshold in all 24 motions, with spread about 1 (every
+  // third motion under the sanitizers, which check the code paths).
   const Result r = pt(spx(), "integration=gouraud");
   if (!skipReason.empty()) GTEST_SKIP() << skipReason;
   Spec spec = loadSpec(spx());
@@ -213,7 +214,12 @@ TEST_F(RealRenders, LinesMovedOffTheMeshFindNothing) {
   const AlignmentGeometry g = alignmentGeometry(spec, loadVolumes(spec), r.comparison.mask);
   const cv::Mat& sd = r.comparison.channels[3].SD;
   std::vector<double> zs;
-  for (int k = 0; k < 24; ++k) {
+#ifdef VKVR_SANITIZED
+  constexpr int kEvery = 3;
+#else
+  constexpr int kEvery = 1;
+#endif
+  for (int k = 0; k < 24; k += kEvery) {
     const double angle = (10.0 + 20.0 * ((k * 7) % 24) / 24.0) * (k % 2 ? 1 : -1) * M_PI / 180.0;
     const double shift = 5.0 + 10.0 * ((k * 5) % 24) / 24.0, direction = 2 * M_PI * k / 24.0;
     const glm::dvec2 centre(0.5 * kSize), offset = shift * glm::dvec2(std::cos(direction), std::sin(direction));
@@ -248,7 +254,8 @@ TEST_F(RealRenders, NoiseOrSmoothBlobsAddedToABenchmarkHaveNoClass) {
   // or with 3 to 6 smooth Gaussian blobs (sigma 8 to 30 px, amplitude -0.05
   // to 0.05) added on its non-background pixels, 100 seeded trials each, at
   // the spec's 256 x 256 (the CI's budget; docs/alignment.md has 512 x 512):
-  // no class present, in any channel, in at least 99 of 100.
+  // no class present, in any channel, in at least 99 of 100. Under the
+  // sanitizers (about 6x slower) 5 trials check the code paths, all clean.
   Spec spec = loadSpec(spx());
   std::string log;
   const fs::path exact = dir / "spx_null_exact.exr";
@@ -262,10 +269,15 @@ TEST_F(RealRenders, NoiseOrSmoothBlobsAddedToABenchmarkHaveNoClass) {
   ASSERT_GT(cv::countNonZero(inVolume), 1000);
   const std::vector<Volume> volumes = loadVolumes(spec);
   const AlignmentGeometry g = alignmentGeometry(spec, volumes, inVolume);
+#ifdef VKVR_SANITIZED
+  constexpr unsigned kTrials = 5;
+#else
+  constexpr unsigned kTrials = 100;
+#endif
   for (bool blobs : {false, true}) {
-    int clean = 0;
+    unsigned clean = 0;
     ClassEvidence largest;  // the largest z of any class, present or not
-    for (unsigned seed = 1; seed <= 100; ++seed) {
+    for (unsigned seed = 1; seed <= kTrials; ++seed) {
       std::mt19937 rng(seed);
       LoadedImage a = b;
       for (cv::Mat& plane : a.planes) plane = plane.clone();
@@ -313,9 +325,9 @@ TEST_F(RealRenders, NoiseOrSmoothBlobsAddedToABenchmarkHaveNoClass) {
       clean += !anyClass;
     }
     std::cout << "  " << (blobs ? "smooth blobs" : "i.i.d. noise") << ": " << clean
-              << " of 100 trials with no class; largest z " << largest.z << " (" << toString(largest.label) << ", share "
+              << " of " << kTrials << " trials with no class; largest z " << largest.z << " (" << toString(largest.label) << ", share "
               << largest.share << ")\n";
-    EXPECT_GE(clean, 99) << (blobs ? "blobs" : "noise");
+    EXPECT_GE(clean, kTrials - kTrials / 100) << (blobs ? "blobs" : "noise");
   }
 }
 

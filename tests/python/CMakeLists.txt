@@ -1,7 +1,9 @@
 # The Python package (python/), tested as users install it: the fixture
 # python.install pip-installs it (scikit-build-core, Debian's pybind11) with
 # the pinned test tools into a venv under this build folder, all offline from
-# the wheels scripts/setup.sh downloaded; then each test_*.py runs under
+# the wheels scripts/setup.sh downloaded; vkvr._core links this build's
+# libraries (python/CMakeLists.txt, VKVR_BUILD_DIR) rather than compiling the
+# same sources a second time; then each test_*.py runs under
 # pytest on that installed package, the report's browser test among them
 # (Debian's Chromium, driven by Playwright).
 set(VKVR_SYSTEM_PYTHON /usr/bin/python3 CACHE FILEPATH
@@ -13,7 +15,7 @@ set(venv ${CMAKE_CURRENT_BINARY_DIR}/venv)
 add_test(NAME python.install
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_package.sh ${VKVR_SYSTEM_PYTHON} ${venv}
                  ${VKVR_PYTHON_WHEELS} ${CMAKE_SOURCE_DIR}/python ${CMAKE_CURRENT_BINARY_DIR}/skbuild
-                 "${CMAKE_CXX_COMPILER_LAUNCHER}")
+                 ${CMAKE_BINARY_DIR} "${CMAKE_CXX_COMPILER_LAUNCHER}")
 set_tests_properties(python.install PROPERTIES FIXTURES_SETUP vkvr_python LABELS python TIMEOUT 2400)
 
 file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.py)
