@@ -18,7 +18,7 @@ option(VKVR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer
 option(VKVR_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 option(VKVR_BUILD_TESTS "Build the GoogleTest unit and regression tests" ON)
 
-include(cmake/vkvr_dependencies.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/vkvr_dependencies.cmake)
 find_package(CLI11 REQUIRED)
 find_program(GLSLANG_VALIDATOR NAMES glslangValidator glslang REQUIRED)
 
