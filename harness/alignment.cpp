@@ -1,6 +1,7 @@
 #include "alignment.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 
 #include <opencv2/imgproc.hpp>
@@ -223,18 +224,19 @@ SegmentIndex segmentIndex(const ImageSegments& lines, cv::Size size) {
 
 // The lines whose bounding boxes meet `box`, translated by -box.tl().
 ImageSegments linesNear(const ImageSegments& lines, const SegmentIndex& index, const cv::Rect& box) {
-  std::vector<uint32_t> ids;
+  // A bit per line: each once, in index order (a line meets many cells).
+  std::vector<uint64_t> near((lines.size() + 63) / 64, 0);
   const cv::Rect r = cellRange(index, box.x, box.y, box.x + box.width, box.y + box.height);
   for (int y = r.y; y < r.y + r.height; ++y)
-    for (int x = r.x; x < r.x + r.width; ++x) {
-      const auto& cell = index.cells[size_t(y * index.cols + x)];
-      ids.insert(ids.end(), cell.begin(), cell.end());
-    }
-  std::sort(ids.begin(), ids.end());
-  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+    for (int x = r.x; x < r.x + r.width; ++x)
+      for (uint32_t l : index.cells[size_t(y * index.cols + x)]) near[l >> 6] |= uint64_t(1) << (l & 63);
   ImageSegments out;
   const glm::dvec2 origin(box.x, box.y);
-  for (uint32_t l : ids) out.push_back({lines[l].a - origin, lines[l].b - origin});
+  for (size_t w = 0; w < near.size(); ++w)
+    for (uint64_t bits = near[w]; bits != 0; bits &= bits - 1) {
+      const size_t l = 64 * w + size_t(std::countr_zero(bits));
+      out.push_back({lines[l].a - origin, lines[l].b - origin});
+    }
   return out;
 }
 
@@ -357,41 +359,45 @@ std::vector<Alignment> classifyBlobs(const cv::Mat& sd, const cv::Mat& labels, i
   // and sparse ones, which need no re-sampling.
   LineEvidenceOptions blobLines = options.lines;
   blobLines.motionSamples = 0;
-  for (int k = 0; k < blobCount; ++k) {
-    if (!seen[size_t(k)]) continue;  // an empty label (a dropped speck): label none
-    // The blob and what its line reads reach around it.
-    constexpr int kMargin = 8;
-    const cv::Rect& b = boxes[size_t(k)];
-    const cv::Rect box = cv::Rect(b.x - kMargin, b.y - kMargin, b.width + 2 * kMargin, b.height + 2 * kMargin) & all;
-    const cv::Mat blob = labels(box) == (k + 1);
-    const cv::Mat blobSD = sd(box).clone(), region = g.region(box);
-    const std::vector<cv::Mat> one{blobSD};
-    Alignment& a = result[size_t(k)];
-    a.gridLines = lineEvidence(one, region, blob, linesNear(g.edges, g.edgeIndex, box), blobLines)[0];
-    a.tfLines = lineEvidence(one, region, blob, linesNear(g.isoContours, g.isoIndex, box), blobLines)[0];
-    if (!g.checkerboard.empty())
-      a.checkerboardLines =
-          lineEvidence(one, region, blob, linesNear(g.checkerboard, g.checkerboardIndex, box), blobLines)[0];
-    const cv::Mat absSD = cv::abs(blobSD);
-    const double total = sumOver(absSD, blob);
-    a.gridCoverage = weightedCoverage(g.gridCoverage(box), absSD, blob);
-    a.tfCoverage = weightedCoverage(g.tfCoverage(box), absSD, blob);
-    a.grid = lineClass(AlignmentLabel::Grid, a.gridLines, lineShare(a.gridLines, total));
-    a.tf = lineClass(AlignmentLabel::Tf, a.tfLines, lineShare(a.tfLines, total));
-    // A blob's rows and columns against those around it: the blob's box and
-    // 24 px more each way (a row that is the blob stands out of them).
-    constexpr int kAround = 24;
-    const cv::Rect around = cv::Rect(b.x - kAround, b.y - kAround, b.width + 2 * kAround, b.height + 2 * kAround) & all;
-    const Frame aroundFrame = frame(g, around);
-    a.rowsColumns = rowColumnEvidence(sd(around), aroundFrame.region, aroundFrame.region, aroundFrame.edgeRows,
-                                      aroundFrame.edgeColumns);
-    // Shifted to the blob's box, whose rows and columns the share counts.
-    for (int& r : a.rowsColumns.rows) r += around.y - box.y;
-    for (int& c : a.rowsColumns.columns) c += around.x - box.x;
-    std::erase_if(a.rowsColumns.rows, [&](int r) { return r < 0 || r >= box.height; });
-    std::erase_if(a.rowsColumns.columns, [&](int c) { return c < 0 || c >= box.width; });
-    otherClasses(a, blobSD, blob, frame(g, box), g.perspective, total, options);
-  }
+  // The blobs in parallel: each fills its own result.
+  cv::parallel_for_(cv::Range(0, blobCount), [&](const cv::Range& range) {
+    for (int k = range.start; k < range.end; ++k) {
+      if (!seen[size_t(k)]) continue;  // an empty label (a dropped speck): label none
+      // The blob and what its line reads reach around it.
+      constexpr int kMargin = 8;
+      const cv::Rect& b = boxes[size_t(k)];
+      const cv::Rect box = cv::Rect(b.x - kMargin, b.y - kMargin, b.width + 2 * kMargin, b.height + 2 * kMargin) & all;
+      const cv::Mat blob = labels(box) == (k + 1);
+      const cv::Mat blobSD = sd(box).clone(), region = g.region(box);
+      const std::vector<cv::Mat> one{blobSD};
+      Alignment& a = result[size_t(k)];
+      a.gridLines = lineEvidence(one, region, blob, linesNear(g.edges, g.edgeIndex, box), blobLines)[0];
+      a.tfLines = lineEvidence(one, region, blob, linesNear(g.isoContours, g.isoIndex, box), blobLines)[0];
+      if (!g.checkerboard.empty())
+        a.checkerboardLines =
+            lineEvidence(one, region, blob, linesNear(g.checkerboard, g.checkerboardIndex, box), blobLines)[0];
+      const cv::Mat absSD = cv::abs(blobSD);
+      const double total = sumOver(absSD, blob);
+      a.gridCoverage = weightedCoverage(g.gridCoverage(box), absSD, blob);
+      a.tfCoverage = weightedCoverage(g.tfCoverage(box), absSD, blob);
+      a.grid = lineClass(AlignmentLabel::Grid, a.gridLines, lineShare(a.gridLines, total));
+      a.tf = lineClass(AlignmentLabel::Tf, a.tfLines, lineShare(a.tfLines, total));
+      // A blob's rows and columns against those around it: the blob's box and
+      // 24 px more each way (a row that is the blob stands out of them).
+      constexpr int kAround = 24;
+      const cv::Rect around =
+          cv::Rect(b.x - kAround, b.y - kAround, b.width + 2 * kAround, b.height + 2 * kAround) & all;
+      const Frame aroundFrame = frame(g, around);
+      a.rowsColumns = rowColumnEvidence(sd(around), aroundFrame.region, aroundFrame.region, aroundFrame.edgeRows,
+                                        aroundFrame.edgeColumns);
+      // Shifted to the blob's box, whose rows and columns the share counts.
+      for (int& r : a.rowsColumns.rows) r += around.y - box.y;
+      for (int& c : a.rowsColumns.columns) c += around.x - box.x;
+      std::erase_if(a.rowsColumns.rows, [&](int r) { return r < 0 || r >= box.height; });
+      std::erase_if(a.rowsColumns.columns, [&](int c) { return c < 0 || c >= box.width; });
+      otherClasses(a, blobSD, blob, frame(g, box), g.perspective, total, options);
+    }
+  });
   return result;
 }
 

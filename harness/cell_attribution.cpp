@@ -51,59 +51,82 @@ std::vector<std::vector<CellRef>> attributeCells(const Camera& camera, const std
 
 std::vector<std::vector<std::vector<CellRef>>> attributeCells(const Camera& camera, const std::vector<Volume>& volumes,
                                                               const std::vector<BlobLabels>& images) {
-  std::vector<std::vector<std::vector<CellRef>>> result(images.size());
   // Per image: labelled pixels summed over rectangles (to pass over tets that
-  // cover none), and the last tet added to each blob (so a tet covering many
-  // pixels of one blob is listed once without a set per blob).
+  // cover none).
   std::vector<cv::Mat> labelled(images.size());
-  std::vector<std::vector<CellRef>> last(images.size());
   for (size_t m = 0; m < images.size(); ++m) {
     const cv::Mat& labels = images[m].labels;
     CV_Assert(labels.type() == CV_32S && labels.cols == camera.width() && labels.rows == camera.height());
-    result[m].resize(static_cast<size_t>(std::max(images[m].blobCount, 0)));
-    last[m].assign(result[m].size(), CellRef{-1, -1});
     cv::integral(labels > 0, labelled[m], CV_32S);
   }
+  // The tets of all volumes in chunks, in parallel, each chunk with its own
+  // lists; concatenated and sorted at the end.
+  std::vector<CellRef> all;
+  for (size_t v = 0; v < volumes.size(); ++v)
+    for (size_t t = 0; t < volumes[v].mesh.tets.size(); ++t) all.push_back({int32_t(v), int32_t(t)});
+  constexpr int kChunks = 32;
+  using Lists = std::vector<std::vector<std::vector<CellRef>>>;  // [image][blob]
+  std::vector<Lists> chunkLists(kChunks);
   const double near = camera.view().near, far = camera.view().far;
   const int width = camera.width(), height = camera.height();
-  for (size_t v = 0; v < volumes.size(); ++v) {
-    const TetMesh& mesh = volumes[v].mesh;
-    for (size_t t = 0; t < mesh.tets.size(); ++t) {
-      std::array<glm::dvec2, 4> p;
-      bool inRange = true;
-      for (int k = 0; k < 4; ++k) {
-        const glm::dvec3 q = camera.project(mesh.points[mesh.tets[t][k]]);
-        inRange = inRange && q.z >= near && q.z <= far;
-        p[k] = storedPixel(camera, q);
-      }
-      if (!inRange) continue;
-      const std::vector<glm::dvec2> h = hull(p);
-      double x0 = h[0].x, x1 = h[0].x, y0 = h[0].y, y1 = h[0].y;
-      for (const auto& q : h) x0 = std::min(x0, q.x), x1 = std::max(x1, q.x), y0 = std::min(y0, q.y), y1 = std::max(y1, q.y);
-      const int i0 = std::max(0, int(std::ceil(x0))), i1 = std::min(width - 1, int(std::floor(x1)));
-      const int j0 = std::max(0, int(std::ceil(y0))), j1 = std::min(height - 1, int(std::floor(y1)));
-      if (i0 > i1 || j0 > j1) continue;
-      const CellRef cell{int32_t(v), int32_t(t)};
+  cv::parallel_for_(cv::Range(0, kChunks), [&](const cv::Range& range) {
+    for (int chunk = range.start; chunk < range.end; ++chunk) {
+      Lists& result = chunkLists[size_t(chunk)];
+      // The last tet added to each blob, so that a tet covering many pixels
+      // of one blob is listed once without a set per blob.
+      std::vector<std::vector<CellRef>> last(images.size());
+      result.resize(images.size());
       for (size_t m = 0; m < images.size(); ++m) {
-        const cv::Mat& sums = labelled[m];
-        if (sums.at<int32_t>(j1 + 1, i1 + 1) - sums.at<int32_t>(j0, i1 + 1) - sums.at<int32_t>(j1 + 1, i0) +
-                sums.at<int32_t>(j0, i0) == 0)
-          continue;
-        const int blobCount = images[m].blobCount;
-        for (int j = j0; j <= j1; ++j) {
-          const int32_t* l = images[m].labels.ptr<int32_t>(j);
-          for (int i = i0; i <= i1; ++i) {
-            const int32_t k = l[i] - 1;
-            if (k < 0 || k >= blobCount || last[m][size_t(k)] == cell || !inside(h, {i, j})) continue;
-            result[m][size_t(k)].push_back(cell);
-            last[m][size_t(k)] = cell;
+        result[m].resize(static_cast<size_t>(std::max(images[m].blobCount, 0)));
+        last[m].assign(result[m].size(), CellRef{-1, -1});
+      }
+      for (size_t c = all.size() * size_t(chunk) / kChunks; c < all.size() * size_t(chunk + 1) / kChunks; ++c) {
+        const CellRef cell = all[c];
+        const TetMesh& mesh = volumes[size_t(cell.volume)].mesh;
+        const auto& tet = mesh.tets[size_t(cell.tet)];
+        std::array<glm::dvec2, 4> p;
+        bool inRange = true;
+        for (int k = 0; k < 4; ++k) {
+          const glm::dvec3 q = camera.project(mesh.points[tet[k]]);
+          inRange = inRange && q.z >= near && q.z <= far;
+          p[k] = storedPixel(camera, q);
+        }
+        if (!inRange) continue;
+        const std::vector<glm::dvec2> h = hull(p);
+        double x0 = h[0].x, x1 = h[0].x, y0 = h[0].y, y1 = h[0].y;
+        for (const auto& q : h)
+          x0 = std::min(x0, q.x), x1 = std::max(x1, q.x), y0 = std::min(y0, q.y), y1 = std::max(y1, q.y);
+        const int i0 = std::max(0, int(std::ceil(x0))), i1 = std::min(width - 1, int(std::floor(x1)));
+        const int j0 = std::max(0, int(std::ceil(y0))), j1 = std::min(height - 1, int(std::floor(y1)));
+        if (i0 > i1 || j0 > j1) continue;
+        for (size_t m = 0; m < images.size(); ++m) {
+          const cv::Mat& sums = labelled[m];
+          if (sums.at<int32_t>(j1 + 1, i1 + 1) - sums.at<int32_t>(j0, i1 + 1) - sums.at<int32_t>(j1 + 1, i0) +
+                  sums.at<int32_t>(j0, i0) == 0)
+            continue;
+          const int blobCount = images[m].blobCount;
+          for (int j = j0; j <= j1; ++j) {
+            const int32_t* l = images[m].labels.ptr<int32_t>(j);
+            for (int i = i0; i <= i1; ++i) {
+              const int32_t k = l[i] - 1;
+              if (k < 0 || k >= blobCount || last[m][size_t(k)] == cell || !inside(h, {i, j})) continue;
+              result[m][size_t(k)].push_back(cell);
+              last[m][size_t(k)] = cell;
+            }
           }
         }
       }
     }
+  });
+  std::vector<std::vector<std::vector<CellRef>>> result(images.size());
+  for (size_t m = 0; m < images.size(); ++m) {
+    result[m].resize(static_cast<size_t>(std::max(images[m].blobCount, 0)));
+    for (size_t k = 0; k < result[m].size(); ++k) {
+      for (const Lists& lists : chunkLists)
+        result[m][k].insert(result[m][k].end(), lists[m][k].begin(), lists[m][k].end());
+      std::sort(result[m][k].begin(), result[m][k].end());
+    }
   }
-  for (auto& image : result)
-    for (auto& cells : image) std::sort(cells.begin(), cells.end());
   return result;
 }
 

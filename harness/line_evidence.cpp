@@ -19,17 +19,23 @@ constexpr int kPieceSamples = 16;
 constexpr double kTailFactor = 4.0;
 
 // A piece of a line: its sample points' span and, per channel and measure
-// (kink, step), the coherent energy at each offset of kOffsets.
+// (kink, step), the coherent energy at each offset of kOffsets. Its sample
+// points are those of the line's block `block` of kPieceSamples.
 struct Piece {
   size_t line = 0;
+  int block = 0;
   glm::dvec2 first{0.0}, last{0.0};
   int samples = 0;
   std::array<std::array<std::array<float, kOffsets.size()>, 2>, kMaxChannels> energy{};
-  // Per channel and offset: SD's departure from a straight line over the
-  // seven reads around the offset, |f - (mean + slope t)| summed over them and
-  // over the piece's sample points: the non-linear |SD| in a 7 px band.
-  std::array<std::array<float, kOffsets.size()>, kMaxChannels> bent{};
 };
+
+// std::lround inline, for the small coordinates of a line's sample points
+// (ties away from zero, as lround: checkerboard lines sit on half pixels).
+int roundHalfAway(double x) {
+  const int i = int(x);  // towards zero
+  const double rest = x - i;
+  return rest >= 0.5 ? i + 1 : rest <= -0.5 ? i - 1 : i;
+}
 
 // |f(t) - (mean + slope t)| summed over t = -3..3 (f[-3..3]).
 double bentness(const float* f) {
@@ -72,80 +78,117 @@ class LineSampler {
   }
 
   void pieces(size_t line, const ImageSegment& segment, int minSamples, std::vector<Piece>& out) const {
-    const glm::dvec2 d = segment.b - segment.a;
-    const double length = glm::length(d);
-    const int n = int(std::floor(length));
-    if (n < minSamples) return;
-    const glm::dvec2 along = d / length, normal(-along.y, along.x);
-    std::array<std::array<std::array<double, kOffsets.size()>, 2>, kMaxChannels> sums{};
-    std::array<std::array<double, kOffsets.size()>, kMaxChannels> bent{};
+    const Walk w(segment, minSamples, size_);
+    if (w.empty()) return;
+    // The reads summed over the piece's sample points: kink and step are
+    // linear in the reads, so their sums over the points are the kink and
+    // step of these sums, taken once when the piece closes.
+    std::array<std::array<double, kReads>, kMaxChannels> reads{};
     Piece piece;
     piece.line = line;
     const auto close = [&] {
       if (piece.samples >= minSamples) {
         for (int c = 0; c < channels_; ++c)
-          for (int m = 0; m < 2; ++m)
-            for (size_t o = 0; o < kOffsets.size(); ++o) {
-              const double s = sums[size_t(c)][size_t(m)][o];
-              piece.energy[size_t(c)][size_t(m)][o] = float(s * s / piece.samples);
-            }
-        for (int c = 0; c < channels_; ++c)
-          for (size_t o = 0; o < kOffsets.size(); ++o) piece.bent[size_t(c)][o] = float(bent[size_t(c)][o]);
+          for (size_t o = 0; o < kOffsets.size(); ++o) {
+            const double* centre = reads[size_t(c)].data() + kReach + kOffsets[o];
+            const double sums[2] = {kinkAcross(centre), stepAcross(centre)};
+            for (int m = 0; m < 2; ++m)
+              piece.energy[size_t(c)][size_t(m)][o] = float(sums[m] * sums[m] / piece.samples);
+          }
         out.push_back(piece);
       }
-      sums = {};
-      bent = {};
+      reads = {};
       piece.samples = 0;
     };
-    // Only the sample points whose rounded position can lie in the image:
-    // the others are skipped below anyway, and a blob's lines run far beyond
-    // its box. Pieces close at multiples of kPieceSamples and hold nothing
-    // before the first point inside, so starting later changes nothing.
-    int kFirst = 0, kLast = n - 1;
-    {
-      double u0 = 0.0, u1 = 1.0;  // p(u) = a + u d, sample k at u = (k + 0.5) / n
-      const double lo[2] = {-0.5, -0.5}, hi[2] = {size_.width - 0.5, size_.height - 0.5};
-      for (int axis = 0; axis < 2; ++axis) {
-        const double a = segment.a[axis], da = d[axis];
-        if (da == 0.0) {
-          if (a < lo[axis] || a > hi[axis]) return;
-          continue;
-        }
-        double t0 = (lo[axis] - a) / da, t1 = (hi[axis] - a) / da;
-        if (t0 > t1) std::swap(t0, t1);
-        u0 = std::max(u0, t0), u1 = std::min(u1, t1);
-      }
-      if (u0 > u1) return;
-      kFirst = std::max(0, int(std::floor(u0 * n - 0.5)) - 1);
-      kLast = std::min(n - 1, int(std::ceil(u1 * n - 0.5)) + 1);
-    }
     float f[kMaxChannels * kReads];
-    for (int k = kFirst; k <= kLast; ++k) {
+    glm::dvec2 p;
+    for (int k = w.first; k <= w.last; ++k) {
       if (k % kPieceSamples == 0) close();
-      const glm::dvec2 p = segment.a + ((k + 0.5) * length / n) * along;
-      const int ci = int(std::lround(p.x)), cj = int(std::lround(p.y));
-      if (ci < 0 || cj < 0 || ci >= size_.width || cj >= size_.height || !counted_.at<uint8_t>(cj, ci)) continue;
-      bool ok = true;
-      if (deep_.at<uint8_t>(cj, ci))
-        for (int t = -kReach; t <= kReach; ++t) readInside(p + double(t) * normal, f + (t + kReach));
-      else
-        for (int t = -kReach; t <= kReach && ok; ++t) ok = read(p + double(t) * normal, f + (t + kReach));
-      if (!ok) continue;
-      if (piece.samples == 0) piece.first = p;
+      if (!sample(w, k, p, f)) continue;
+      if (piece.samples == 0) piece.first = p, piece.block = k / kPieceSamples;
       piece.last = p;
       ++piece.samples;
       for (int c = 0; c < channels_; ++c)
-        for (size_t o = 0; o < kOffsets.size(); ++o) {
-          const float* centre = f + c * kReads + kReach + kOffsets[o];
-          sums[size_t(c)][0][o] += kinkAcross(centre);
-          sums[size_t(c)][1][o] += stepAcross(centre);
-          bent[size_t(c)][o] += bentness(centre);
-        }
+        for (int t = 0; t < kReads; ++t) reads[size_t(c)][size_t(t)] += f[c * kReads + t];
     }
     close();
   }
 
+  // A piece's bentness (SD's departure from a straight line over the seven
+  // reads around an offset, |f - (mean + slope t)| summed over them and over
+  // the piece's sample points: the non-linear |SD| in a 7 px band) at
+  // kOffsets[0] and kOffsets[beside] into bent[c][0, 1], for the channels c
+  // with wanted[c]. Only the pieces that explain |SD| need it, so it is taken
+  // after the tests, on the same sample points.
+  void bent(const ImageSegment& segment, const Piece& piece, int minSamples, size_t beside,
+            const std::array<bool, kMaxChannels>& wanted, std::array<std::array<float, 2>, kMaxChannels>& out) const {
+    const Walk w(segment, minSamples, size_);
+    std::array<std::array<double, 2>, kMaxChannels> sums{};
+    float f[kMaxChannels * kReads];
+    glm::dvec2 p;
+    const int end = std::min(w.last, (piece.block + 1) * kPieceSamples - 1);
+    for (int k = std::max(w.first, piece.block * kPieceSamples); k <= end; ++k) {
+      if (!sample(w, k, p, f)) continue;
+      for (int c = 0; c < channels_; ++c)
+        if (wanted[size_t(c)])
+          for (size_t o = 0; o < 2; ++o)
+            sums[size_t(c)][o] += bentness(f + c * kReads + kReach + kOffsets[o == 0 ? 0 : beside]);
+    }
+    for (int c = 0; c < channels_; ++c)
+      for (size_t o = 0; o < 2; ++o) out[size_t(c)][o] = float(sums[size_t(c)][o]);
+  }
+
  private:
+  // A line's sample points, one per pixel of its length (sample k at
+  // (k + 0.5) / n of the way), first..last those whose rounded position can
+  // lie in the image: the others are skipped anyway, and a blob's lines run
+  // far beyond its box. Pieces close at multiples of kPieceSamples and hold
+  // nothing before the first point inside, so starting later changes nothing.
+  struct Walk {
+    glm::dvec2 a, along, normal;
+    double length = 0.0;
+    int n = 0, first = 0, last = -1;
+    Walk(const ImageSegment& segment, int minSamples, cv::Size size) : a(segment.a) {
+      const glm::dvec2 d = segment.b - segment.a;
+      length = glm::length(d);
+      n = int(std::floor(length));
+      if (n < minSamples) return;
+      along = d / length, normal = glm::dvec2(-along.y, along.x);
+      double u0 = 0.0, u1 = 1.0;  // p(u) = a + u d, sample k at u = (k + 0.5) / n
+      const double lo[2] = {-0.5, -0.5}, hi[2] = {size.width - 0.5, size.height - 0.5};
+      for (int axis = 0; axis < 2; ++axis) {
+        const double a0 = segment.a[axis], da = d[axis];
+        if (da == 0.0) {
+          if (a0 < lo[axis] || a0 > hi[axis]) return;
+          continue;
+        }
+        double t0 = (lo[axis] - a0) / da, t1 = (hi[axis] - a0) / da;
+        if (t0 > t1) std::swap(t0, t1);
+        u0 = std::max(u0, t0), u1 = std::min(u1, t1);
+      }
+      if (u0 > u1) return;
+      first = std::max(0, int(std::floor(u0 * n - 0.5)) - 1);
+      last = std::min(n - 1, int(std::ceil(u1 * n - 0.5)) + 1);
+    }
+    bool empty() const { return last < first; }
+  };
+
+  // Sample point k of a walk at p, and its reads (t = -kReach..kReach along
+  // the normal, every channel) into f; false where it does not count or a
+  // read is not valid.
+  bool sample(const Walk& w, int k, glm::dvec2& p, float* f) const {
+    p = w.a + ((k + 0.5) * w.length / w.n) * w.along;
+    const int ci = roundHalfAway(p.x), cj = roundHalfAway(p.y);
+    if (ci < 0 || cj < 0 || ci >= size_.width || cj >= size_.height || !counted_.at<uint8_t>(cj, ci)) return false;
+    if (deep_.at<uint8_t>(cj, ci)) {
+      for (int t = -kReach; t <= kReach; ++t) readInside(p + double(t) * w.normal, f + (t + kReach));
+      return true;
+    }
+    for (int t = -kReach; t <= kReach; ++t)
+      if (!read(p + double(t) * w.normal, f + (t + kReach))) return false;
+    return true;
+  }
+
   // Every channel at p into f[c * kReads]; false off the readable pixels.
   bool read(const glm::dvec2& p, float* f) const {
     const double fx = std::floor(p.x), fy = std::floor(p.y);
@@ -254,11 +297,24 @@ ImageSegments moved(const ImageSegments& lines, const std::vector<size_t>& which
 
 }  // namespace
 
-double kinkAcross(const float* f) {
+namespace {
+
+template <class T>
+double kink(const T* f) {
   return 0.5 * (double(f[1]) + f[-1]) - 2.0 * f[0] + f[2] + f[-2] - 0.5 * (double(f[3]) + f[-3]);
 }
 
-double stepAcross(const float* f) { return 1.5 * (double(f[1]) - f[-1]) - 0.5 * (double(f[3]) - f[-3]); }
+template <class T>
+double step(const T* f) {
+  return 1.5 * (double(f[1]) - f[-1]) - 0.5 * (double(f[3]) - f[-3]);
+}
+
+}  // namespace
+
+double kinkAcross(const float* f) { return kink(f); }
+double kinkAcross(const double* f) { return kink(f); }
+double stepAcross(const float* f) { return step(f); }
+double stepAcross(const double* f) { return step(f); }
 
 std::vector<LineEvidence> lineEvidence(const std::vector<cv::Mat>& sd, const cv::Mat& readable,
                                        const cv::Mat& counted, const ImageSegments& lines,
@@ -308,9 +364,10 @@ std::vector<LineEvidence> lineEvidence(const std::vector<cv::Mat>& sd, const cv:
       result[size_t(c)].lines += p.line != lastLine[size_t(c)];
       lastLine[size_t(c)] = p.line;
     }
+  // Per channel, the units in the sign test's upper and lower tails.
+  std::vector<std::vector<bool>> inPlus(size_t(channels), std::vector<bool>(units, false)), inMinus = inPlus;
   for (int c = 0; c < channels; ++c) {
     LineEvidence& e = result[size_t(c)];
-    std::vector<bool> inPlus(units, false), inMinus(units, false);
     for (int m = 0; m < 2; ++m) {
       // Unit sums: on-line, the beside offsets' mean, and the unit's own one.
       std::vector<double> on(units, 0.0), beside(units, 0.0), one(units, 0.0);
@@ -343,11 +400,28 @@ std::vector<LineEvidence> lineEvidence(const std::vector<cv::Mat>& sd, const cv:
       double plus = 0.0, minus = 0.0;
       for (size_t u = 0; u < units; ++u) {
         if (!above(u, one[u]) || std::max(on[u], one[u]) <= median) continue;
-        if (on[u] > kTailFactor * one[u]) ++plus, inPlus[u] = true;
-        if (one[u] > kTailFactor * on[u]) ++minus, inMinus[u] = true;
+        if (on[u] > kTailFactor * one[u]) ++plus, inPlus[size_t(c)][u] = true;
+        if (one[u] > kTailFactor * on[u]) ++minus, inMinus[size_t(c)][u] = true;
       }
       if (plus + minus > 0.0) pc.sparseZ = (plus - minus) / std::sqrt(plus + minus);
     }
+  }
+  // The bentness on and beside the pieces of the tails' units, for the
+  // channels whose tails they are in.
+  std::vector<std::array<std::array<float, 2>, kMaxChannels>> bent(pieces.size());
+  cv::parallel_for_(cv::Range(0, int(pieces.size())), [&](const cv::Range& range) {
+    for (int k = range.start; k < range.end; ++k) {
+      const size_t u = unit[size_t(k)];
+      std::array<bool, kMaxChannels> wanted{};
+      bool any = false;
+      for (int c = 0; c < channels; ++c) any |= wanted[size_t(c)] = inPlus[size_t(c)][u] || inMinus[size_t(c)][u];
+      if (any)
+        sampler.bent(lines[pieces[size_t(k)].line], pieces[size_t(k)], options.minSamples, 1 + u % 4, wanted,
+                     bent[size_t(k)]);
+    }
+  });
+  for (int c = 0; c < channels; ++c) {
+    LineEvidence& e = result[size_t(c)];
     // |SD| explained: the non-linear |SD| in the 7 px band along each unit
     // where SD kinks or steps on its lines (either measure's upper tail) less
     // the same at its beside offset, per copy of the line in the unit; less
@@ -355,15 +429,16 @@ std::vector<LineEvidence> lineEvidence(const std::vector<cv::Mat>& sd, const cv:
     // choosing the units by their tail puts there by chance.
     std::vector<double> bentOn(units, 0.0), bentBeside(units, 0.0);
     for (size_t k = 0; k < pieces.size(); ++k) {
-      bentOn[unit[k]] += pieces[k].bent[size_t(c)][0];
-      bentBeside[unit[k]] += pieces[k].bent[size_t(c)][1 + unit[k] % 4];
+      bentOn[unit[k]] += bent[k][size_t(c)][0];
+      bentBeside[unit[k]] += bent[k][size_t(c)][1];
     }
+    const std::vector<bool> &plus = inPlus[size_t(c)], &minus = inMinus[size_t(c)];
     for (size_t u = 0; u < units; ++u) {
-      if (inPlus[u]) e.explained += (bentOn[u] - bentBeside[u]) / unitPieces[u];
-      if (inMinus[u]) e.explained -= (bentBeside[u] - bentOn[u]) / unitPieces[u];
+      if (plus[u]) e.explained += (bentOn[u] - bentBeside[u]) / unitPieces[u];
+      if (minus[u]) e.explained -= (bentBeside[u] - bentOn[u]) / unitPieces[u];
     }
     for (size_t k = 0; k < pieces.size(); ++k)
-      if (inPlus[unit[k]]) e.plus.push_back({pieces[k].first, pieces[k].last});
+      if (plus[unit[k]]) e.plus.push_back({pieces[k].first, pieces[k].last});
   }
   // Few lines (a coarse mesh, one iso-contour): the units cap the two tests
   // above at about sqrt(units), however clear the structure on each line. So

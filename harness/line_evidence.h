@@ -29,7 +29,9 @@ namespace vkvr::harness {
 // least-squares hinge coefficient of a fit of 1, t, t^2, hinge and step to
 // the seven reads.
 double kinkAcross(const float* f);  // f[-3..3] around the offset
+double kinkAcross(const double* f);
 double stepAcross(const float* f);
+double stepAcross(const double* f);
 
 // The offsets beside a line against which the line itself is compared.
 inline constexpr std::array<int, 4> kBesideOffsetsPx = {-4, -3, 3, 4};

@@ -147,9 +147,10 @@ RowColumnEvidence rowColumnEvidence(const cv::Mat& sd, const cv::Mat& readable, 
   const cv::Mat images[2][3] = {{sd, readable, counted}, {sd.t(), readable.t(), counted.t()}};
   const std::vector<bool>* skip[2] = {&dataRows, &dataColumns};
   double bestZ = 0.0;
+  FamilyStatistics axes[2];
   for (int axis = 0; axis < 2; ++axis) {
     const cv::Mat* im = images[axis];
-    const FamilyStatistics s = familyStatistics(lineProfile(im[0], im[1], im[2], floor, 0.0, *skip[axis]));
+    const FamilyStatistics& s = axes[axis] = familyStatistics(lineProfile(im[0], im[1], im[2], floor, 0.0, *skip[axis]));
     double z = zOfP(std::min(1.0, 2.0 * s.p()));  // corrected for rows and columns
     // Lines of the data (projected edges, say) within a few degrees of the
     // axis stand out as well as the rows they run along; a row artifact
@@ -167,8 +168,7 @@ RowColumnEvidence rowColumnEvidence(const cv::Mat& sd, const cv::Mat& readable, 
   // where the axis decided.
   if (e.z > 0.0)
     for (int axis = 0; axis < 2; ++axis) {
-      const FamilyStatistics s =
-          familyStatistics(lineProfile(images[axis][0], images[axis][1], images[axis][2], floor, 0.0, *skip[axis]));
+      const FamilyStatistics& s = axes[axis];
       std::vector<int>& list = axis == 0 ? e.rows : e.columns;
       for (const auto& [line, value] : s.z)
         if (2.0 * s.tests * pOfZ(value) <= pOfZ(5.0)) list.push_back(line);
