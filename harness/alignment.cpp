@@ -272,35 +272,46 @@ AlignmentGeometry alignmentGeometry(const Spec& spec, const std::vector<Volume>&
   CV_Assert(nonBackground.type() == CV_8U && nonBackground.cols == spec.image.width &&
             nonBackground.rows == spec.image.height);
   const Camera camera(spec.view, spec.image);
+  const cv::Size size(spec.image.width, spec.image.height);
   AlignmentGeometry g;
-  g.edges = projectedEdgeSegments(camera, volumes);
-  g.edgeLines = drawSegments(g.edges, spec.image.width, spec.image.height);
-  g.isoContours = isoContourSegments(camera, volumes, transferBreakpoints(spec.transfer_function));
-  g.checkerboard = checkerboardEdgeSegments(spec.background, spec.image.width, spec.image.height);
-  if (spec.background.type == BackgroundType::Checkerboard) {
-    g.squares = cv::Mat::zeros(spec.image.height, spec.image.width, CV_8U);
-    const glm::dvec3 first = backgroundColor(spec.background, 0, 0);
-    for (int j = 0; j < spec.image.height; ++j)
-      for (int i = 0; i < spec.image.width; ++i)
-        if (backgroundColor(spec.background, i, j) != first) g.squares.at<uint8_t>(j, i) = 255;
-  }
-  g.depth = boundaryDepth(camera, volumes);
   g.perspective = camera.perspective();
   g.region = nonBackground != 0;
-  g.silhouette = silhouetteLines(g.region);
-  // Distance to the background; the image border is not background.
-  cv::Mat padded;
-  cv::copyMakeBorder(g.region, padded, 1, 1, 1, 1, cv::BORDER_CONSTANT, cv::Scalar(255));
-  cv::distanceTransform(padded, padded, cv::DIST_L2, cv::DIST_MASK_PRECISE);
-  g.rimDistance = padded(cv::Rect(1, 1, g.region.cols, g.region.rows)).clone();
-  g.edgeRows = axisLines(g.edges, 1, g.region);
-  g.edgeColumns = axisLines(g.edges, 0, g.region);
-  const cv::Size size(spec.image.width, spec.image.height);
-  g.edgeIndex = segmentIndex(g.edges, size);
-  g.isoIndex = segmentIndex(g.isoContours, size);
-  g.checkerboardIndex = segmentIndex(g.checkerboard, size);
-  g.gridCoverage = localCoverage(g.edgeLines, g.region);
-  g.tfCoverage = localCoverage(drawSegments(g.isoContours, size.width, size.height), g.region);
+  // Four independent tasks, taken by the cores as they come free (nested
+  // parallel_for_ calls run serially in each): the edges, the iso-contours,
+  // the boundary depth, the background's and the silhouette's geometry.
+  cv::parallel_for_(cv::Range(0, 4), [&](const cv::Range& range) {
+    for (int task = range.start; task < range.end; ++task)
+      if (task == 0) {
+        g.edges = projectedEdgeSegments(camera, volumes);
+        g.edgeLines = drawSegments(g.edges, size.width, size.height);
+        g.edgeRows = axisLines(g.edges, 1, g.region);
+        g.edgeColumns = axisLines(g.edges, 0, g.region);
+        g.edgeIndex = segmentIndex(g.edges, size);
+        g.gridCoverage = localCoverage(g.edgeLines, g.region);
+      } else if (task == 1) {
+        g.isoContours = isoContourSegments(camera, volumes, transferBreakpoints(spec.transfer_function));
+        g.isoIndex = segmentIndex(g.isoContours, size);
+        g.tfCoverage = localCoverage(drawSegments(g.isoContours, size.width, size.height), g.region);
+      } else if (task == 2) {
+        g.depth = boundaryDepth(camera, volumes);
+      } else {
+        g.checkerboard = checkerboardEdgeSegments(spec.background, size.width, size.height);
+        g.checkerboardIndex = segmentIndex(g.checkerboard, size);
+        if (spec.background.type == BackgroundType::Checkerboard) {
+          g.squares = cv::Mat::zeros(size, CV_8U);
+          const glm::dvec3 first = backgroundColor(spec.background, 0, 0);
+          for (int j = 0; j < size.height; ++j)
+            for (int i = 0; i < size.width; ++i)
+              if (backgroundColor(spec.background, i, j) != first) g.squares.at<uint8_t>(j, i) = 255;
+        }
+        g.silhouette = silhouetteLines(g.region);
+        // Distance to the background; the image border is not background.
+        cv::Mat padded;
+        cv::copyMakeBorder(g.region, padded, 1, 1, 1, 1, cv::BORDER_CONSTANT, cv::Scalar(255));
+        cv::distanceTransform(padded, padded, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+        g.rimDistance = padded(cv::Rect(1, 1, g.region.cols, g.region.rows)).clone();
+      }
+  }, 4);
   return g;
 }
 
@@ -317,21 +328,24 @@ std::vector<Alignment> classifyAlignment(const std::vector<cv::Mat>& sd, const A
   const std::vector<LineEvidence> checker =
       g.checkerboard.empty() ? std::vector<LineEvidence>(sd.size())
                              : lineEvidence(sd, g.region, g.region, g.checkerboard, options.lines);
-  for (size_t c = 0; c < sd.size(); ++c) {
-    Alignment& a = out[c];
-    const double rms = cv::norm(sd[c], cv::NORM_L2, g.region) / std::sqrt(double(n));
-    a.relativeRms = benchmarkRms[c] > 0.0 ? rms / benchmarkRms[c] : (rms > 0.0 ? HUGE_VAL : 0.0);
-    a.gridLines = grid[c], a.tfLines = tf[c], a.checkerboardLines = checker[c];
-    const cv::Mat absSD = cv::abs(sd[c]);
-    const double total = sumOver(absSD, g.region);
-    a.gridCoverage = weightedCoverage(g.gridCoverage, absSD, g.region);
-    a.tfCoverage = weightedCoverage(g.tfCoverage, absSD, g.region);
-    a.grid = lineClass(AlignmentLabel::Grid, a.gridLines, lineShare(a.gridLines, total));
-    a.tf = lineClass(AlignmentLabel::Tf, a.tfLines, lineShare(a.tfLines, total));
-    a.rowsColumns = rowColumnEvidence(sd[c], g.region, g.region, whole.edgeRows, whole.edgeColumns);
-    otherClasses(a, sd[c], g.region, whole, g.perspective, total, options);
-    if (!(a.relativeRms >= options.noneRelativeRms)) a.label = AlignmentLabel::None, a.classes.clear();
-  }
+  // The channels in parallel: each fills its own result.
+  cv::parallel_for_(cv::Range(0, int(sd.size())), [&](const cv::Range& range) {
+    for (size_t c = size_t(range.start); c < size_t(range.end); ++c) {
+      Alignment& a = out[c];
+      const double rms = cv::norm(sd[c], cv::NORM_L2, g.region) / std::sqrt(double(n));
+      a.relativeRms = benchmarkRms[c] > 0.0 ? rms / benchmarkRms[c] : (rms > 0.0 ? HUGE_VAL : 0.0);
+      a.gridLines = grid[c], a.tfLines = tf[c], a.checkerboardLines = checker[c];
+      const cv::Mat absSD = cv::abs(sd[c]);
+      const double total = sumOver(absSD, g.region);
+      a.gridCoverage = weightedCoverage(g.gridCoverage, absSD, g.region);
+      a.tfCoverage = weightedCoverage(g.tfCoverage, absSD, g.region);
+      a.grid = lineClass(AlignmentLabel::Grid, a.gridLines, lineShare(a.gridLines, total));
+      a.tf = lineClass(AlignmentLabel::Tf, a.tfLines, lineShare(a.tfLines, total));
+      a.rowsColumns = rowColumnEvidence(sd[c], g.region, g.region, whole.edgeRows, whole.edgeColumns);
+      otherClasses(a, sd[c], g.region, whole, g.perspective, total, options);
+      if (!(a.relativeRms >= options.noneRelativeRms)) a.label = AlignmentLabel::None, a.classes.clear();
+    }
+  }, double(sd.size()));
   return out;
 }
 
@@ -397,7 +411,7 @@ std::vector<Alignment> classifyBlobs(const cv::Mat& sd, const cv::Mat& labels, i
       std::erase_if(a.rowsColumns.columns, [&](int c) { return c < 0 || c >= box.width; });
       otherClasses(a, blobSD, blob, frame(g, box), g.perspective, total, options);
     }
-  });
+  }, double(blobCount));
   return result;
 }
 

@@ -46,28 +46,47 @@ struct Profile {
   std::vector<int> n;
 };
 
-Profile lineProfile(const cv::Mat& sd, const cv::Mat& readable, const cv::Mat& counted, double floor, double slope,
-                    const std::vector<bool>& skip) {
-  Profile p;
-  for (int m = 0; m < 2; ++m) p.t[m].assign(size_t(sd.rows), 0.0);
-  p.n.assign(size_t(sd.rows), 0);
-  std::vector<int> shift(size_t(sd.cols));
-  for (int i = 0; i < sd.cols; ++i) shift[size_t(i)] = int(std::lround(slope * (i - 0.5 * sd.cols)));
+// Per pixel (y, i), the kink and step across row y there (reads (y-3..y+3,
+// i)), valid where the pixel counts and its reads are readable: the same for
+// every family of lines (rows and sheared rows read the same columns).
+struct AcrossRows {
+  cv::Mat kink, step, valid;  // CV_64F, CV_64F, CV_8U
+};
+
+AcrossRows acrossRows(const cv::Mat& sd, const cv::Mat& readable, const cv::Mat& counted) {
+  AcrossRows a{cv::Mat::zeros(sd.size(), CV_64F), cv::Mat::zeros(sd.size(), CV_64F), cv::Mat::zeros(sd.size(), CV_8U)};
   float f[7];
-  for (int r = 0; r < sd.rows; ++r) {
-    if (size_t(r) < skip.size() && skip[size_t(r)]) continue;
-    double sum[2] = {0.0, 0.0}, squares[2] = {0.0, 0.0};
-    int n = 0;
+  for (int y = 3; y + 3 < sd.rows; ++y)
     for (int i = 0; i < sd.cols; ++i) {
-      const int y = r + shift[size_t(i)];
-      if (y < 3 || y + 3 >= sd.rows || !counted.at<uint8_t>(y, i)) continue;
+      if (!counted.at<uint8_t>(y, i)) continue;
       bool ok = true;
       for (int t = -3; t <= 3 && ok; ++t) {
         ok = readable.at<uint8_t>(y + t, i) != 0;
         f[t + 3] = sd.at<float>(y + t, i);
       }
       if (!ok) continue;
-      const double v[2] = {kinkAcross(f + 3), stepAcross(f + 3)};
+      a.kink.at<double>(y, i) = kinkAcross(f + 3);
+      a.step.at<double>(y, i) = stepAcross(f + 3);
+      a.valid.at<uint8_t>(y, i) = 1;
+    }
+  return a;
+}
+
+Profile lineProfile(const AcrossRows& a, double floor, double slope, const std::vector<bool>& skip) {
+  const int rows = a.valid.rows, cols = a.valid.cols;
+  Profile p;
+  for (int m = 0; m < 2; ++m) p.t[m].assign(size_t(rows), 0.0);
+  p.n.assign(size_t(rows), 0);
+  std::vector<int> shift(static_cast<size_t>(cols));
+  for (int i = 0; i < cols; ++i) shift[size_t(i)] = int(std::lround(slope * (i - 0.5 * cols)));
+  for (int r = 0; r < rows; ++r) {
+    if (size_t(r) < skip.size() && skip[size_t(r)]) continue;
+    double sum[2] = {0.0, 0.0}, squares[2] = {0.0, 0.0};
+    int n = 0;
+    for (int i = 0; i < cols; ++i) {
+      const int y = r + shift[size_t(i)];
+      if (y < 0 || y >= rows || !a.valid.at<uint8_t>(y, i)) continue;
+      const double v[2] = {a.kink.at<double>(y, i), a.step.at<double>(y, i)};
       for (int m = 0; m < 2; ++m) sum[m] += v[m], squares[m] += v[m] * v[m];
       ++n;
     }
@@ -150,7 +169,8 @@ RowColumnEvidence rowColumnEvidence(const cv::Mat& sd, const cv::Mat& readable, 
   FamilyStatistics axes[2];
   for (int axis = 0; axis < 2; ++axis) {
     const cv::Mat* im = images[axis];
-    const FamilyStatistics& s = axes[axis] = familyStatistics(lineProfile(im[0], im[1], im[2], floor, 0.0, *skip[axis]));
+    const AcrossRows across = acrossRows(im[0], im[1], im[2]);
+    const FamilyStatistics& s = axes[axis] = familyStatistics(lineProfile(across, floor, 0.0, *skip[axis]));
     double z = zOfP(std::min(1.0, 2.0 * s.p()));  // corrected for rows and columns
     // Lines of the data (projected edges, say) within a few degrees of the
     // axis stand out as well as the rows they run along; a row artifact
@@ -159,7 +179,7 @@ RowColumnEvidence rowColumnEvidence(const cv::Mat& sd, const cv::Mat& readable, 
     if (z >= 3.0)
       for (double degrees : {-3.0, -2.0, -1.0, 1.0, 2.0, 3.0}) {
         const double slope = std::tan(degrees * std::numbers::pi / 180.0);
-        if (s.largest < 1.5 * familyStatistics(lineProfile(im[0], im[1], im[2], floor, slope, {})).largest) z = 0.0;
+        if (s.largest < 1.5 * familyStatistics(lineProfile(across, floor, slope, {})).largest) z = 0.0;
       }
     bestZ = std::max(bestZ, z);
   }
@@ -213,20 +233,35 @@ DepthBand depthBand(const cv::Mat& counted, const cv::Mat& depth) {
   return band;
 }
 
-// The Fourier transform (complex, 1 x bins) of `values` summed in the band's
-// depth bins over the counted pixels, with the sum of their squares.
-cv::Mat depthTransform(const cv::Mat& values, const cv::Mat& counted, const cv::Mat& depth, const DepthBand& band,
+// Each pixel's depth bin in the band, -1 where it is not counted or has no
+// depth: the same for every transform of one depth field.
+cv::Mat depthBins(const cv::Mat& counted, const cv::Mat& depth, const DepthBand& band) {
+  cv::Mat bins(depth.size(), CV_32S, cv::Scalar(-1));
+  for (int j = 0; j < depth.rows; ++j)
+    for (int i = 0; i < depth.cols; ++i) {
+      const float d = depth.at<float>(j, i);
+      if (counted.at<uint8_t>(j, i) && std::isfinite(d))
+        bins.at<int32_t>(j, i) = std::min(band.bins - 1, int((d - band.lo) / band.range * band.bins));
+    }
+  return bins;
+}
+
+// The Fourier transform (complex, 1 x bins) of `values` summed in their depth
+// bins, over the binned pixels with (i + j) % 2 == parity (all of them for
+// parity -1), with the sum of their squares.
+cv::Mat depthTransform(const cv::Mat& values, const cv::Mat& bins, const DepthBand& band, int parity,
                        double& squares) {
   std::vector<double> h(size_t(band.bins), 0.0);
   squares = 0.0;
-  for (int j = 0; j < values.rows; ++j)
+  for (int j = 0; j < values.rows; ++j) {
+    const int32_t* b = bins.ptr<int32_t>(j);
+    const float* v = values.ptr<float>(j);
     for (int i = 0; i < values.cols; ++i) {
-      const float d = depth.at<float>(j, i);
-      if (!counted.at<uint8_t>(j, i) || !std::isfinite(d)) continue;
-      const int b = std::min(band.bins - 1, int((d - band.lo) / band.range * band.bins));
-      h[size_t(b)] += values.at<float>(j, i);
-      squares += double(values.at<float>(j, i)) * values.at<float>(j, i);
+      if (b[i] < 0 || (parity >= 0 && (i + j) % 2 != parity)) continue;
+      h[size_t(b[i])] += v[i];
+      squares += double(v[i]) * v[i];
     }
+  }
   cv::Mat spectrum;
   cv::dft(cv::Mat(h).reshape(1, 1), spectrum, cv::DFT_COMPLEX_OUTPUT);
   return spectrum;
@@ -269,12 +304,10 @@ DepthShellEvidence depthShellEvidence(const cv::Mat& sd, const cv::Mat& counted,
   // each half's local background power (the median of the 16 frequencies
   // around, over ln 2), is the statistic; for independent halves it is
   // Laplace: P(> c) = e^{-2c} / 2.
-  cv::Mat halves[2] = {counted.clone(), counted.clone()};
-  for (int j = 0; j < counted.rows; ++j)
-    for (int i = 0; i < counted.cols; ++i) halves[(i + j) % 2].at<uint8_t>(j, i) = 0;
+  const cv::Mat bins = depthBins(counted, depth, band);
   double squares[2] = {0.0, 0.0};
-  const cv::Mat spectra[2] = {depthTransform(sd, halves[0], depth, band, squares[0]),
-                              depthTransform(sd, halves[1], depth, band, squares[1])};
+  const cv::Mat spectra[2] = {depthTransform(sd, bins, band, 1, squares[0]),
+                              depthTransform(sd, bins, band, 0, squares[1])};
   if (!(squares[0] > 0.0) || !(squares[1] > 0.0)) return e;
   double bestC = 0.0;
   int bestK = 0;
@@ -295,7 +328,7 @@ DepthShellEvidence depthShellEvidence(const cv::Mat& sd, const cv::Mat& counted,
     pattern.convertTo(values, CV_32F);
     values -= cv::mean(values, counted)[0];
     double patternSquares = 0.0;
-    const cv::Mat patternSpectrum = depthTransform(values, counted, depth, band, patternSquares);
+    const cv::Mat patternSpectrum = depthTransform(values, bins, band, -1, patternSquares);
     if (!(patternSquares > 0.0)) continue;
     double g = 0.0;
     int tried = 0;
