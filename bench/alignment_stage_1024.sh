@@ -5,9 +5,11 @@
 # cube lattice, make_gaussian_cube.py 36), vkvr PT integration=gouraud against
 # the exact integrator. Renders once into OUT_DIR (about a minute), then
 # prints alignment_bench's median wall and CPU time of RUNS runs. With
-# CALLGRIND=1 it also counts the stage's instructions on one thread
-# (OPENCV_FOR_THREADS_NUM=1; a few minutes): the figure to compare builds by
-# on a shared machine (docs/alignment.md, "Time").
+# CALLGRIND=1 it also counts the stage's instructions on one thread (pinned
+# to one core with taskset, so that OpenCV's TBB pool has one thread and
+# callgrind's --toggle-collect, which is per thread, sees all the work; a few
+# minutes): the figure to compare builds by on a shared machine
+# (docs/alignment.md, "Time").
 #
 #   [RUNS=5] [CALLGRIND=1] bash bench/alignment_stage_1024.sh [BUILD_DIR] [OUT_DIR]
 set -euo pipefail
@@ -33,7 +35,7 @@ cd "$out"
 [ -f gouraud.exr ] || "$vkvr" render gaussian_cube.json -o gouraud.exr --method pt --approx integration=gouraud
 "$bench" gouraud.exr exact.exr gaussian_cube.json --runs "$runs"
 if [ "${CALLGRIND:-0}" = 1 ]; then
-  OPENCV_FOR_THREADS_NUM=1 valgrind --tool=callgrind --toggle-collect='vkvr::harness::alignComparison*' \
+  taskset -c 0 valgrind --tool=callgrind --toggle-collect='vkvr::harness::alignComparison*' \
     --callgrind-out-file="$out/callgrind.out" "$bench" gouraud.exr exact.exr gaussian_cube.json --runs 1 2>&1 |
     sed -n 's/.*Collected : \([0-9]*\)/alignment stage (alignComparison), one thread: \1 instructions/p'
 fi
