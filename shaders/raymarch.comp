@@ -51,8 +51,9 @@ layout(std140, binding = 5) uniform Frame {
   vec4 march;        // x: step (along the ray, or between view planes); y: opacity unit u; z: early termination A; w: preint table's step length
   vec4 empty;        // x: the table is zero (no extinction, no glow) for s <= x, y: and for s >= y
   vec4 preint;       // sMin, sMax, N of the pre-integration table
+  ivec4 loopProbe;   // x: 2, a loop bound the compiler cannot know (main's end)
 } frame;
-layout(std430, binding = 6) buffer Counters { uint samples; uint cells; } counters;
+layout(std430, binding = 6) buffer Counters { uint samples; uint cells; uint cutShort; } counters;
 layout(binding = 7) uniform samplerBuffer preintTexels;    // N x N (emitted rgb, transmittance), front fastest
 layout(binding = 8) uniform samplerBuffer volumeTexels;    // the scalar, i fastest (lattice_storage.h)
 
@@ -302,5 +303,12 @@ void main() {
     }
     atomicAdd(counters.samples, taken);
   }
+  // llvmpipe (lavapipe) ends every loop of an invocation, silently, once the
+  // iterations of all its loops together reach 65535 (gallivm's
+  // LP_MAX_TGSI_LOOP_ITERATIONS): a ray that needs more comes out short. This
+  // loop of two iterations runs only one then; the renderer refuses the frame.
+  int probed = 0;
+  for (int i = 0; i < frame.loopProbe.x; ++i) ++probed;
+  if (probed < frame.loopProbe.x) atomicAdd(counters.cutShort, 1u);
   imageStore(framebuffer, pixel, vec4(C + T * texel.rgb, T));
 }

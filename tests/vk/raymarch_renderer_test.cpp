@@ -501,17 +501,40 @@ TEST_F(Approximations, CoarseTablesMissNarrowPeaks) {
   EXPECT_GT(coarse.rms, 10 * fine.rms);
 }
 
-// KNOWN BUG, not yet found: with step=cells a table this fine goes wrong
-// (this scene: tf_table=4096 rms 4.5e-5, 8192 2.3e-5, 16384 rms 0.035 and
-// max 1.55, light out of nowhere). Disabled so that the suite stays green;
-// it reproduces the bug for whoever takes it.
-TEST_F(Approximations, DISABLED_VeryFineTablesConvergeToTheExactTable) {
+bool deviceCutsLoops() { return test::raymarcher()->deviceName().find("llvmpipe") != std::string::npos; }
+
+// llvmpipe ends all loops of a shader invocation once their iterations reach
+// 65535 in total (gallivm's LP_MAX_TGSI_LOOP_ITERATIONS), and step=cells
+// spends several on every table point a ray crosses: on this scene the rays
+// of tf_table=16384 came out short there (rms 0.035, max 1.55) until the
+// shader checked. Every size converges to the exact table or, where the
+// device cuts the loops, is refused naming the limit; never a wrong image.
+TEST_F(Approximations, VeryFineTablesConvergeToTheExactTableOrAreRefused) {
   spec.transfer_function.points = {point(0.0, {0.2, 0.2, 0.8}, 0.3), point(0.595, {0.2, 0.2, 0.8}, 0.3),
                                    point(0.6, {1.0, 0.9, 0.1}, 20.0), point(0.605, {0.2, 0.2, 0.8}, 0.3),
                                    point(1.0, {0.2, 0.2, 0.8}, 0.3)};
   exact = march(spec, {volume}).image;
-  const Errors e = error({{"tf_table", "16384"}});
-  EXPECT_LT(e.max, 1e-3);
+  int refused = 0;
+  for (const char* n : {"4096", "8192", "16384", "32768"}) {
+    try {
+      const Errors e = error({{"tf_table", n}});
+      std::printf("tf_table=%s: rms %.3g, max %.3g\n", n, e.rms, e.max);
+      EXPECT_LT(e.max, 1e-3) << "tf_table=" << n;
+    } catch (const InputError& err) {
+      std::printf("tf_table=%s: refused\n", n);
+      ++refused;
+      EXPECT_TRUE(deviceCutsLoops()) << err.what();
+      EXPECT_EQ(err.where(), "/renderer/approximations");
+      EXPECT_NE(std::string(err.what()).find("LP_MAX_TGSI_LOOP_ITERATIONS"), std::string::npos) << err.what();
+      EXPECT_NE(std::string(err.what()).find("coarser tf_table"), std::string::npos) << err.what();
+    }
+  }
+  // 4096 and 8192 fit llvmpipe's budget; 32768 (about 2^15 points, each
+  // crossed by many rays) cannot.
+  if (deviceCutsLoops()) {
+    EXPECT_GE(refused, 1);
+  }
+  EXPECT_LE(refused, 2);
 }
 
 TEST(RaymarchRenderer, StagedFramebufferGivesTheSameImage) {
@@ -555,6 +578,23 @@ void expectRefusal(const Spec& s, const std::vector<Volume>& vols, const std::st
   } catch (const InputError& e) {
     EXPECT_EQ(e.where(), where) << e.what();
     EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+  }
+}
+
+// A fixed-step march longer than llvmpipe's 65535 loop iterations per
+// invocation (see VeryFineTablesConvergeToTheExactTableOrAreRefused) is
+// refused there, naming the limit; another device renders it.
+TEST(RaymarchRenderer, RefusesMarchesTheDeviceWouldCutShort) {
+  VKVR_REQUIRE_RAYMARCHER();
+  Spec s = cubeSpec(Projection::Orthographic, 6);
+  bentTransfer(s);
+  const Volume v = latticeVolume({9, 9, 9}, bentField);
+  const raymarch::Approximations a = approx({{"step", "0.0001vox"}});  // about 80000 samples per ray
+  if (deviceCutsLoops()) {
+    expectRefusal(s, {v}, "/renderer/approximations", "LP_MAX_TGSI_LOOP_ITERATIONS", a);
+    EXPECT_EQ(march(s, {v}, approx({{"step", "0.001vox"}})).image.rgba.size(), size_t(6 * 6 * 4));  // 8000 fit
+  } else {
+    EXPECT_GT(march(s, {v}, a).stats.samples, 65535);
   }
 }
 

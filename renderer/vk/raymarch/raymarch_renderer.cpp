@@ -34,6 +34,7 @@ struct FrameBlock {
   glm::vec4 eye, camU, camV, camW, window, viewport, depthRange, boxLo, boxHi;
   glm::ivec4 dims, coordStart;
   glm::vec4 decode, march, empty, preint;
+  glm::ivec4 loopProbe;
 };
 // raymarch.comp's specialization constants, in constant_id order (VkBool32 or int32).
 struct SpecConstants {
@@ -47,7 +48,7 @@ struct SpecConstants {
 };
 constexpr uint32_t kSpecConstants = sizeof(SpecConstants) / 4;
 struct Counters {
-  uint32_t samples, cells;
+  uint32_t samples, cells, cutShort;
 };
 
 constexpr vk::DescriptorType kBindingTypes[] = {
@@ -385,10 +386,11 @@ RaymarchResult RaymarchRenderer::render(const Spec& spec, const std::vector<Volu
   const glm::vec2 empty = emptyRange(tfSpec, spec.optical_model);
   fb.empty = glm::vec4(empty.x, empty.y, 0.0f, 0.0f);
   fb.preint = glm::vec4(float(sMin), float(pHi), float(a.preintSize), 0.0f);
+  fb.loopProbe = glm::ivec4(2, 0, 0, 0);
   Buffer frameBuf(ctx, sizeof(FrameBlock), vk::BufferUsageFlagBits::eUniformBuffer, true);
   std::memcpy(frameBuf.mapped, &fb, sizeof fb);
   Buffer counterBuf(ctx, sizeof(Counters), vk::BufferUsageFlagBits::eStorageBuffer, true);
-  *counterBuf.data<Counters>() = Counters{0, 0};
+  *counterBuf.data<Counters>() = Counters{0, 0, 0};
 
   const SpecConstants sc{a.step == Step::Cells,
                          a.origin == Origin::ViewPlanes,
@@ -484,6 +486,15 @@ RaymarchResult RaymarchRenderer::render(const Spec& spec, const std::vector<Volu
   st.readbackMs += msSince(readStart);
   st.samples = counterBuf.data<Counters>()->samples;
   st.cells = counterBuf.data<Counters>()->cells;
+  if (const uint32_t cut = counterBuf.data<Counters>()->cutShort)
+    throw InputError(src, "/renderer/approximations",
+                     std::to_string(cut) + " of the frame's " + std::to_string(st.rays) +
+                         " rays need more loop iterations than " + deviceName() +
+                         " runs in one shader invocation (llvmpipe ends them all after 65535 in total, gallivm's "
+                         "LP_MAX_TGSI_LOOP_ITERATIONS), so they would come out short; " +
+                         (a.step == Step::Cells ? "with step=cells each transfer-function point a ray crosses costs "
+                                                  "several: choose a coarser tf_table (or the exact table)"
+                                                : "choose a longer step or early_termination"));
   st.totalMs = msSince(start);
   return result;
 }
