@@ -3,9 +3,10 @@
 // of --runs warm frames after it (the 3-D image kept), with the march stage
 // alone, the samples (fixed steps) or cell segments (step=cells) taken, their
 // rate, and peak RSS. One JSON line per spec and size (bench/raymarch_vs_vtk.py
-// reads them).
+// reads them). --no-skip-empty: fixed steps fetch every sample, also in
+// bricks where the table is zero (the same image; for A/B runs).
 //
-//   raymarch_bench [--runs N] [--sizes 512,1024] [--approx k=v,...] [--device D] SPEC...
+//   raymarch_bench [--runs N] [--sizes 512,1024] [--approx k=v,...] [--device D] [--no-skip-empty] SPEC...
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -33,6 +34,7 @@ int main(int argc, char** argv) {
   int runs = 3;
   std::vector<int> sizes = {512, 1024};
   std::string approx, device;
+  bool skipEmpty = true;
   std::vector<std::string> specs;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -40,10 +42,11 @@ int main(int argc, char** argv) {
     else if (a == "--sizes" && i + 1 < argc) sizes = bench::parseSizes(argv[++i]);
     else if (a == "--approx" && i + 1 < argc) approx = argv[++i];
     else if (a == "--device" && i + 1 < argc) device = argv[++i];
+    else if (a == "--no-skip-empty") skipEmpty = false;
     else specs.push_back(a);
   }
   if (specs.empty()) {
-    std::fprintf(stderr, "usage: raymarch_bench [--runs N] [--sizes 512,1024] [--approx k=v,...] [--device D] SPEC...\n");
+    std::fprintf(stderr, "usage: raymarch_bench [--runs N] [--sizes 512,1024] [--approx k=v,...] [--device D] [--no-skip-empty] SPEC...\n");
     return 2;
   }
   try {
@@ -54,6 +57,7 @@ int main(int argc, char** argv) {
       for (int size : sizes) {
         spec.image.width = spec.image.height = size;
         raymarch::RaymarchRenderer renderer(device);  // fresh: the first frame compiles and uploads
+        renderer.setSkipEmptySpace(skipEmpty);
         const raymarch::RaymarchResult first = renderer.render(spec, volumes, settings);
         std::vector<double> total, marchMs;
         raymarch::RaymarchResult last;
@@ -67,6 +71,7 @@ int main(int argc, char** argv) {
         nlohmann::json j = {{"spec", file},
                             {"size", size},
                             {"approx", approx},
+                            {"skip_empty", skipEmpty},
                             {"device", renderer.deviceName()},
                             {"lattice", last.stats.lattice},
                             {"first_frame_ms", first.stats.totalMs},

@@ -29,6 +29,7 @@ layout(constant_id = 10) const int kGlow = 0;
 layout(constant_id = 11) const bool kUniformTable = false; // tf_table=N
 layout(constant_id = 12) const bool kEarlyTermination = false;
 layout(constant_id = 13) const bool kVolumeInBuffer = false;   // the scalar fetched from volumeTexels, not volume
+layout(constant_id = 14) const bool kSkipEmpty = false;        // fixed steps skip bricks where the table is zero
 
 const int kRiemann = 0, kTrapezoid = 1, kPreIntegrated = 2;
 const int kTrilinear = 0, kHardware = 1, kNearest = 2;
@@ -52,10 +53,12 @@ layout(std140, binding = 5) uniform Frame {
   vec4 empty;        // x: the table is zero (no extinction, no glow) for s <= x, y: and for s >= y
   vec4 preint;       // sMin, sMax, N of the pre-integration table
   ivec4 loopProbe;   // x: 2, a loop bound the compiler cannot know (main's end)
+  ivec4 bricks;      // kSkipEmpty: bricks per axis; w: cells per brick edge
 } frame;
-layout(std430, binding = 6) buffer Counters { uint samples; uint cells; uint cutShort; } counters;
+layout(std430, binding = 6) buffer Counters { uint samples; uint cells; uint cutShort; uint skipped; } counters;
 layout(binding = 7) uniform samplerBuffer preintTexels;    // N x N (emitted rgb, transmittance), front fastest
 layout(binding = 8) uniform samplerBuffer volumeTexels;    // the scalar, i fastest (lattice_storage.h)
+layout(binding = 9) uniform samplerBuffer brickTexels;     // each brick's (min, max) scalar, widened by the storage's rounding
 
 #include "optics.glsl"
 #include "raymarch_tf.glsl"
@@ -229,7 +232,7 @@ void main() {
   vec3 C = vec3(0.0);
   float T = 1.0;
   float A = frame.march.z;
-  uint taken = 0u;
+  uint taken = 0u, skipped = 0u;
   if (t1 > t0 && kCells) {
     ivec3 cell;
     vec3 tNext;
@@ -286,6 +289,26 @@ void main() {
     for (int k = 0;; ++k) {
       float t = tStart + float(k) * dRay;
       if (t > t1) break;
+      if (kSkipEmpty) {
+        // The sample's cell (as fieldAt takes it) lies in a brick whose every
+        // scalar the table maps to nothing: this sample and the ones surely
+        // inside the brick (a thousandth of a step short of where the ray
+        // leaves it) add no light; counted, not fetched.
+        vec3 p = clamp(origin + t * dir, frame.boxLo.xyz, frame.boxHi.xyz);
+        ivec3 brick = min(ivec3(floor(p)), frame.dims.xyz - 2) / frame.bricks.w;
+        vec2 range = texelFetch(brickTexels, brick.x + frame.bricks.x * (brick.y + frame.bricks.y * brick.z)).xy;
+        if (range.y <= frame.empty.x || range.x >= frame.empty.y) {
+          vec3 lo = vec3(brick * frame.bricks.w), hi = min(lo + float(frame.bricks.w), frame.boxHi.xyz);
+          float tExit = t1;
+          for (int a = 0; a < 3; ++a)
+            if (dir[a] != 0.0) tExit = min(tExit, ((dir[a] > 0.0 ? hi[a] : lo[a]) - origin[a]) / dir[a]);
+          int more = max(int(floor((tExit - tStart) / dRay - 1e-3)) - k, 0);
+          taken += 1u + uint(more);
+          skipped += 1u + uint(more);
+          k += more;
+          continue;
+        }
+      }
       float s = fieldAt(origin + t * dir);
       vec4 light;
       if (kIntegration == kPreIntegrated) {
@@ -302,6 +325,7 @@ void main() {
       if (kEarlyTermination && 1.0 - T > A) break;
     }
     atomicAdd(counters.samples, taken);
+    if (kSkipEmpty) atomicAdd(counters.skipped, skipped);
   }
   // llvmpipe (lavapipe) ends every loop of an invocation, silently, once the
   // iterations of all its loops together reach 65535 (gallivm's

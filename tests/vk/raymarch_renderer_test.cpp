@@ -369,6 +369,40 @@ TEST(RaymarchRenderer, CellsMatchTheExactIntegratorOnRealData) {
   }
 }
 
+// Fixed steps skip bricks where the table is zero: on the real data (most of
+// both lattices maps to nothing) every fixed-step setting gives the same
+// image, to the bit, and counts the same samples as a march that fetches
+// every one.
+TEST(RaymarchRenderer, SkippingEmptySpaceChangesNoImage) {
+  VKVR_REQUIRE_RAYMARCHER();
+  if (!std::filesystem::exists(std::filesystem::path(VKVR_SHARED_DATA) / "ironprot_pt_reference/ironProt.vtk"))
+    GTEST_SKIP() << "no ../shared/data/ironprot_pt_reference";
+  raymarch::RaymarchRenderer fetchingAll;
+  fetchingAll.setSkipEmptySpace(false);
+  const std::vector<std::map<std::string, std::string>> settings = {
+      {{"step", "0.5vox"}},
+      {{"step", "1vox"}, {"origin", "view_planes"}},
+      {{"step", "1vox"}, {"jitter", "blue"}},
+      {{"step", "0.5vox"}, {"filter", "nearest"}},
+      {{"step", "0.5vox"}, {"filter", "hardware"}},
+      {{"step", "0.5vox"}, {"volume", "r8"}, {"opacity", "linear"}},
+      {{"step", "0.5vox"}, {"volume", "r16"}, {"tf_table", "64"}, {"correction", "off"}},
+      {{"step", "0.5vox"}, {"early_termination", "0.9"}},
+      {{"preset", "vtk_gpu"}}};
+  for (const char* name : {"ironprot.json", "neghip.json"}) {
+    Spec s = loadSpec(std::filesystem::path(VKVR_SOURCE_DIR) / "specs" / name);
+    s.image.width = s.image.height = 40;
+    const std::vector<Volume> vols = loadVolumes(s);
+    for (const auto& kv : settings) {
+      const auto skipping = march(s, vols, approx(kv)), fetching = fetchingAll.render(s, vols, approx(kv));
+      EXPECT_GT(skipping.stats.samplesSkipped, skipping.stats.samples / 10) << name << " " << kv.begin()->second;
+      EXPECT_EQ(fetching.stats.samplesSkipped, 0);
+      EXPECT_EQ(skipping.stats.samples, fetching.stats.samples) << name;
+      EXPECT_EQ(skipping.image.rgba, fetching.image.rgba) << name << " " << kv.size() << " keys from " << kv.begin()->first;
+    }
+  }
+}
+
 TEST(RaymarchRenderer, CellsMatchABruteForceMarchInEveryOpticalModel) {
   VKVR_REQUIRE_RAYMARCHER();
   expectBruteForceMatch({Projection::Perspective, true, true});

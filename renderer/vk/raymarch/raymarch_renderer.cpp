@@ -34,7 +34,7 @@ struct FrameBlock {
   glm::vec4 eye, camU, camV, camW, window, viewport, depthRange, boxLo, boxHi;
   glm::ivec4 dims, coordStart;
   glm::vec4 decode, march, empty, preint;
-  glm::ivec4 loopProbe;
+  glm::ivec4 loopProbe, bricks;
 };
 // raymarch.comp's specialization constants, in constant_id order (VkBool32 or int32).
 struct SpecConstants {
@@ -44,11 +44,11 @@ struct SpecConstants {
   int32_t filter;
   uint32_t rectilinear, perspective;
   int32_t model, glow;
-  uint32_t uniformTable, earlyTermination, volumeInBuffer;
+  uint32_t uniformTable, earlyTermination, volumeInBuffer, skipEmpty;
 };
 constexpr uint32_t kSpecConstants = sizeof(SpecConstants) / 4;
 struct Counters {
-  uint32_t samples, cells, cutShort;
+  uint32_t samples, cells, cutShort, skipped;
 };
 
 constexpr vk::DescriptorType kBindingTypes[] = {
@@ -61,6 +61,7 @@ constexpr vk::DescriptorType kBindingTypes[] = {
     vk::DescriptorType::eStorageBuffer,         // 6: Counters
     vk::DescriptorType::eUniformTexelBuffer,    // 7: pre-integration table
     vk::DescriptorType::eUniformTexelBuffer,    // 8: the scalar as a texel buffer (LatticeStorage)
+    vk::DescriptorType::eUniformTexelBuffer,    // 9: each brick's scalar range (skipping empty space)
 };
 constexpr uint32_t kBindings = std::size(kBindingTypes);
 
@@ -174,6 +175,40 @@ glm::vec2 emptyRange(const TransferFunctionSpec& tf, const OpticalModelSpec& opt
   return r;
 }
 
+// Cells per brick edge for skipping empty space with fixed steps.
+constexpr int kBrickCells = 8;
+
+// Each brick's (min, max) scalar over its points (a brick of kBrickCells^3
+// cells and the points that bound them), widened by the rounding of the
+// volume's storage (r8, r16: up to a step of its range) and a little more
+// for the shader's float interpolation, so that a brick the shader finds
+// empty is: every sample in it interpolates corners within the range.
+std::vector<glm::vec2> brickRanges(const Volume& vol, glm::ivec3 count, VolumeFormat format, double sMin, double sMax) {
+  const auto& d = vol.lattice->dims;
+  const double range = sMax - sMin;
+  const double widen = (format == VolumeFormat::R8 ? range / 255.0 : format == VolumeFormat::R16 ? range / 65535.0 : 0.0) +
+                       1e-5 * (std::fabs(sMin) + std::fabs(sMax) + range);
+  std::vector<glm::vec2> out(size_t(count.x) * count.y * count.z);
+  parallelRanges(uint32_t(count.z), [&](uint32_t begin, uint32_t end) {
+    for (int bz = int(begin); bz < int(end); ++bz)
+      for (int by = 0; by < count.y; ++by)
+        for (int bx = 0; bx < count.x; ++bx) {
+          double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+          for (int k = bz * kBrickCells; k <= std::min((bz + 1) * kBrickCells, d[2] - 1); ++k)
+            for (int j = by * kBrickCells; j <= std::min((by + 1) * kBrickCells, d[1] - 1); ++j) {
+              const size_t row = size_t(d[0]) * (size_t(j) + size_t(d[1]) * size_t(k));
+              for (int i = bx * kBrickCells; i <= std::min((bx + 1) * kBrickCells, d[0] - 1); ++i) {
+                const double v = vol.scalar[row + size_t(i)];
+                lo = std::min(lo, v), hi = std::max(hi, v);
+              }
+            }
+          out[size_t(bx) + size_t(count.x) * (size_t(by) + size_t(count.y) * size_t(bz))] =
+              glm::vec2(float(lo - widen), float(hi + widen));
+        }
+  });
+  return out;
+}
+
 }  // namespace
 
 struct RaymarchRenderer::Pipeline {
@@ -187,7 +222,8 @@ struct RaymarchRenderer::Resources {
   explicit Resources(const Context& ctx) : lattice(ctx) {}
   vk::raii::Sampler linear{nullptr}, nearest{nullptr};
   LatticeStorage lattice;
-  Buffer pixels, transfer, jitter, coords, preint;
+  Buffer pixels, transfer, jitter, coords, preint, bricks;
+  glm::ivec3 brickCount{0};  // of the lattice in `bricks` (empty: none made yet)
   std::vector<float> jitterTile;  // the tile in `jitter`, for jitterKind/jitterN
   Jitter jitterKind = Jitter::None;
   int jitterN = 0;
@@ -362,6 +398,23 @@ RaymarchResult RaymarchRenderer::render(const Spec& spec, const std::vector<Volu
   }
   Buffer& preintBuf = texelBuffer(res.preint, preint.data(), preint.size(), sizeof(glm::vec4), "the pre-integration table");
 
+  // Fixed riemann steps through a regular lattice skip bricks where the table
+  // is zero (an image the same to the bit, every step counted); the ranges
+  // are made with the volume's upload.
+  const glm::vec2 empty = emptyRange(tfSpec, spec.optical_model);
+  const bool skipEmpty = skipEmptySpace_ && a.step == Step::Fixed && a.integration == Integration::Riemann && !grid.rectilinear &&
+                         (empty.x > -std::numeric_limits<float>::infinity() || empty.y < std::numeric_limits<float>::infinity());
+  const glm::ivec3 brickCount((grid.dims[0] - 2) / kBrickCells + 1, (grid.dims[1] - 2) / kBrickCells + 1,
+                              (grid.dims[2] - 2) / kBrickCells + 1);
+  if (skipEmpty && (st.volumeUploaded || res.brickCount != brickCount)) {
+    const std::vector<glm::vec2> ranges = brickRanges(vol, brickCount, st.volume, sMin, sMax);
+    texelBuffer(res.bricks, ranges.data(), ranges.size(), sizeof(glm::vec2), "the bricks' ranges");
+    res.brickCount = brickCount;
+  }
+  const glm::vec2 noBricks(0.0f);
+  Buffer& brickBuf = skipEmpty ? res.bricks : texelBuffer(res.bricks, &noBricks, 1, sizeof(glm::vec2), "the bricks' ranges");
+  if (!skipEmpty) res.brickCount = glm::ivec3(0);
+
   // The frame's parameters.
   FrameBlock fb{};
   fb.eye = glm::vec4(glm::vec3(sFromWorld * glm::dvec4(camera.eye(), 1.0)), 0.0f);
@@ -383,14 +436,14 @@ RaymarchResult RaymarchRenderer::render(const Spec& spec, const std::vector<Volu
   fb.decode = glm::vec4(decode.x, decode.y, float(tfSpec.points.front().s),
                         n > 1 ? float((tfSpec.points.back().s - tfSpec.points.front().s) / (n - 1)) : 1.0f);
   fb.march = glm::vec4(float(st.stepLength), float(st.opacityUnit), float(a.earlyTermination), float(preintLength));
-  const glm::vec2 empty = emptyRange(tfSpec, spec.optical_model);
   fb.empty = glm::vec4(empty.x, empty.y, 0.0f, 0.0f);
   fb.preint = glm::vec4(float(sMin), float(pHi), float(a.preintSize), 0.0f);
   fb.loopProbe = glm::ivec4(2, 0, 0, 0);
+  fb.bricks = glm::ivec4(brickCount, kBrickCells);
   Buffer frameBuf(ctx, sizeof(FrameBlock), vk::BufferUsageFlagBits::eUniformBuffer, true);
   std::memcpy(frameBuf.mapped, &fb, sizeof fb);
   Buffer counterBuf(ctx, sizeof(Counters), vk::BufferUsageFlagBits::eStorageBuffer, true);
-  *counterBuf.data<Counters>() = Counters{0, 0, 0};
+  *counterBuf.data<Counters>() = Counters{0, 0, 0, 0};
 
   const SpecConstants sc{a.step == Step::Cells,
                          a.origin == Origin::ViewPlanes,
@@ -405,7 +458,8 @@ RaymarchResult RaymarchRenderer::render(const Spec& spec, const std::vector<Volu
                          int32_t(spec.optical_model.glow),
                          a.tfTable > 0,
                          a.earlyTermination > 0,
-                         inBuffer};
+                         inBuffer,
+                         skipEmpty};
   const Pipeline& pipe = pipelineFor(&sc, sizeof sc);
 
   gpu::Framebuffer framebuffer(ctx, camera, vk::Format::eR32G32B32A32Sfloat, vk::ImageUsageFlagBits::eStorage,
@@ -426,14 +480,15 @@ RaymarchResult RaymarchRenderer::render(const Spec& spec, const std::vector<Volu
   const vk::raii::BufferView tfView = view(tfBuf, vk::Format::eR32G32B32A32Sfloat),
                              jitterView = view(jitterBuf, vk::Format::eR32Sfloat),
                              coordView = view(coordBuf, vk::Format::eR32Sfloat),
-                             preintView = view(preintBuf, vk::Format::eR32G32B32A32Sfloat);
+                             preintView = view(preintBuf, vk::Format::eR32G32B32A32Sfloat),
+                             brickView = view(brickBuf, vk::Format::eR32G32Sfloat);
   const vk::DescriptorImageInfo volumeInfo(hardware ? *res.linear : *res.nearest, *res.lattice.imageView(),
                                            vk::ImageLayout::eShaderReadOnlyOptimal);
   const vk::DescriptorImageInfo imageInfo({}, *framebuffer.view(), vk::ImageLayout::eGeneral);
   const vk::DescriptorBufferInfo frameInfo(*frameBuf.buffer, 0, VK_WHOLE_SIZE), counterInfo(*counterBuf.buffer, 0, VK_WHOLE_SIZE);
   const vk::BufferView latticeHandle = res.lattice.bufferView();
   const vk::BufferView tfViewHandle = *tfView, jitterViewHandle = *jitterView, coordViewHandle = *coordView,
-                       preintViewHandle = *preintView;
+                       preintViewHandle = *preintView, brickViewHandle = *brickView;
   const vk::DescriptorSet set = *sets[0];
   dev.updateDescriptorSets(
       {vk::WriteDescriptorSet(set, 0, 0, 1, kBindingTypes[0], &volumeInfo),
@@ -444,9 +499,10 @@ RaymarchResult RaymarchRenderer::render(const Spec& spec, const std::vector<Volu
        vk::WriteDescriptorSet(set, 5, 0, 1, kBindingTypes[5], nullptr, &frameInfo),
        vk::WriteDescriptorSet(set, 6, 0, 1, kBindingTypes[6], nullptr, &counterInfo),
        vk::WriteDescriptorSet(set, 7, 0, 1, kBindingTypes[7], nullptr, nullptr, &preintViewHandle),
-       vk::WriteDescriptorSet(set, 8, 0, 1, kBindingTypes[8], nullptr, nullptr, &latticeHandle)},
+       vk::WriteDescriptorSet(set, 8, 0, 1, kBindingTypes[8], nullptr, nullptr, &latticeHandle),
+       vk::WriteDescriptorSet(set, 9, 0, 1, kBindingTypes[9], nullptr, nullptr, &brickViewHandle)},
       {});
-  st.deviceBytes = res.lattice.bytes() + tfBuf.size + jitterBuf.size + coordBuf.size + preintBuf.size + frameBuf.size +
+  st.deviceBytes = res.lattice.bytes() + tfBuf.size + jitterBuf.size + coordBuf.size + preintBuf.size + brickBuf.size + frameBuf.size +
                    counterBuf.size + framebuffer.bytes();
 
   const bool timestamps = ctx.limits().timestampComputeAndGraphics;
@@ -486,6 +542,7 @@ RaymarchResult RaymarchRenderer::render(const Spec& spec, const std::vector<Volu
   st.readbackMs += msSince(readStart);
   st.samples = counterBuf.data<Counters>()->samples;
   st.cells = counterBuf.data<Counters>()->cells;
+  st.samplesSkipped = counterBuf.data<Counters>()->skipped;
   if (const uint32_t cut = counterBuf.data<Counters>()->cutShort)
     throw InputError(src, "/renderer/approximations",
                      std::to_string(cut) + " of the frame's " + std::to_string(st.rays) +

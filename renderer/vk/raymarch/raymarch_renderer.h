@@ -28,6 +28,7 @@ namespace vkvr::raymarch {
 
 struct RaymarchStats {
   int64_t samples = 0;         // fixed steps: samples taken, over all rays
+  int64_t samplesSkipped = 0;  // of those, in bricks where the table is zero: counted, not fetched
   int64_t cells = 0;           // step=cells: cell segments integrated
   int64_t rays = 0;            // pixels
   std::array<int, 3> lattice{0, 0, 0};
@@ -59,9 +60,15 @@ class RaymarchRenderer {
   std::string deviceName() const;
   const gpu::Context& context() const { return *context_; }
 
+  // Fixed riemann steps skip bricks of the lattice where the table is zero
+  // (on by default; the image and the samples counted are the same either
+  // way). Off: for the tests that prove that, and for benchmarks.
+  void setSkipEmptySpace(bool on) { skipEmptySpace_ = on; }
+
  private:
   std::unique_ptr<gpu::Context> context_;
   gpu::FramebufferAccess access_;
+  bool skipEmptySpace_ = true;
   struct Pipeline;  // compiled once per distinct setting
   std::vector<std::unique_ptr<Pipeline>> pipelines_;
   struct Resources;  // samplers, the 3-D image and buffers kept from frame to frame
