@@ -81,6 +81,7 @@ int main(int argc, char** argv) {
                             {"march_ms", march},
                             {"frames", total},
                             {"samples", last.stats.samples},
+                            {"samples_skipped", last.stats.samplesSkipped},
                             {"cells", last.stats.cells},
                             {"per_s", work / (frame * 1e-3)},
                             {"march_per_s", work / (march * 1e-3)},

@@ -16,7 +16,9 @@ termination (1 - 1/255). For every size it alternates --rounds times:
 for two vkvr settings: its defaults at that step (trilinear interpolation in float,
 the transfer function exactly) and VTK's choices of those two (filter=hardware,
 tf_table=1024). Samples/s is the samples vkvr counts (the same steps, the same
-termination) over each renderer's time. Then the step=cells frame beside the CPU
+termination) over each renderer's time; vkvr counts, but does not fetch, the
+samples in bricks where the table is zero (samples_in_empty_bricks; the image is
+the same to the bit). Then the step=cells frame beside the CPU
 exact integrator's (bench/exact_bench), where it integrates trilinear cells.
 Prints one JSON line per size and setting; medians over the rounds.
 """
@@ -59,6 +61,19 @@ def resampled_volume(folder):
     writer.SetFileTypeToBinary()
     writer.SetFileName(out)
     writer.Write()
+    # vtkStructuredPointsWriter stores a one-component unsigned char array as
+    # COLOR_SCALARS, which the legacy format defines as colours in [0, 1]
+    # (vkvr's reader divides by 255; VTK's own reader keeps 0..255): the two
+    # renderers would see different volumes, vkvr's all below the table's
+    # first point (an empty image). Declared as the plain scalars they are;
+    # the binary bytes are the same.
+    with open(out, "rb") as f:
+        data = f.read()
+    header = b"COLOR_SCALARS scalars 1\n"
+    if data.count(header) != 1:
+        sys.exit("%s: expected one %r line from vtkStructuredPointsWriter" % (out, header))
+    with open(out, "wb") as f:
+        f.write(data.replace(header, b"SCALARS scalars unsigned_char 1\nLOOKUP_TABLE default\n"))
     return out, spacing
 
 
@@ -104,7 +119,7 @@ def main(argv):
                 f.write(run([vkvr, "spec", "resolve", spec]))
             rows = {name: {"cold": [], "warm": [], "first": []} for name in settings}
             vtk_cold, vtk_warm = [], []
-            samples = {}
+            samples, skipped = {}, {}
             for r in range(args.rounds):
                 for name, approx in settings.items():
                     rows[name]["cold"].append(timed([vkvr, "render", spec, "-o", os.path.join(folder, "v.exr"),
@@ -113,6 +128,7 @@ def main(argv):
                     rows[name]["warm"].append(line["frame_ms"] * 1e-3)
                     rows[name]["first"].append(line["first_frame_ms"] * 1e-3)
                     samples[name] = line["samples"]
+                    skipped[name] = line["samples_skipped"]
                 v = json.loads(run(["/usr/bin/python3", os.path.join(HERE, "vtk_gpu_time.py"), resolved, "--step",
                                     repr(step), "--repeat", "3", "--image", os.path.join(folder, "vtk.png")]))
                 vtk_cold.append(v["cold_seconds"])
@@ -128,6 +144,7 @@ def main(argv):
                 print(json.dumps({
                     "size": size, "setting": name, "approx": settings[name], "rounds": args.rounds,
                     "lattice": [SAMPLES] * 3, "step_world": step, "samples": n,
+                    "samples_in_empty_bricks": skipped[name],
                     "vkvr_cold_s": med["cold"], "vkvr_first_frame_s": med["first"], "vkvr_warm_s": med["warm"],
                     "vtk_cold_s": vc, "vtk_warm_s": vw,
                     "vkvr_warm_samples_per_s": n / med["warm"], "vtk_warm_samples_per_s": n / vw,
