@@ -30,6 +30,11 @@ endforeach()
 # (docs/pt.md, "Start-up").
 vkvr_spirv(pt_simple.frag ${CMAKE_CURRENT_SOURCE_DIR}/pt.frag VKVR_SIMPLE_TETS)
 vkvr_spirv(tet_project_gouraud.comp ${CMAKE_CURRENT_SOURCE_DIR}/tet_project.comp VKVR_GOURAUD)
+# Lit specs: the shading code in its own variants, so that unlit frames run
+# the very shaders they ran before lighting existed.
+vkvr_spirv(pt_shaded.vert ${CMAKE_CURRENT_SOURCE_DIR}/pt.vert VKVR_SHADED)
+vkvr_spirv(pt_shaded.frag ${CMAKE_CURRENT_SOURCE_DIR}/pt.frag VKVR_SHADED)
+vkvr_spirv(pt_simple_shaded.frag ${CMAKE_CURRENT_SOURCE_DIR}/pt.frag VKVR_SIMPLE_TETS VKVR_SHADED)
 
 add_custom_command(OUTPUT ${gen}/spirv.h ${gen}/spirv.cpp
   COMMAND ${CMAKE_COMMAND} -DOUT_DIR=${gen} "-DSPV_FILES=${spv_files}"

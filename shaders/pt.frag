@@ -24,6 +24,9 @@ layout(location = 14) flat in vec4 rayC;
 layout(location = 15) flat in vec4 rayD;
 layout(location = 16) flat in vec4 rayE;
 layout(location = 17) flat in vec4 tetS;
+#ifdef VKVR_SHADED
+layout(location = 18) flat in vec4 tetNormal;  // the tet's unit normal -grad s/|grad s|; w = 0: unshaded
+#endif
 
 uint flags;
 float breakpoint;
@@ -32,6 +35,21 @@ float breakpoint;
 uvec4 notOurs() { return (uvec4(flags >> kFaceTieShift) >> uvec4(0u, 1u, 2u, 3u)) & 1u; }
 
 layout(location = 0) out vec4 outColor;
+
+// This pixel's ray, relative to the eye: origin o and unit direction d (the
+// CPU integrator's Camera rays).
+void pixelRay(out vec3 o, out vec3 d) {
+  vec2 px = gl_FragCoord.xy - cam.viewport.zw;
+  vec2 xy = vec2(cam.window.x + px.x * (cam.window.y - cam.window.x) / cam.viewport.x,
+                 cam.window.w - px.y * (cam.window.w - cam.window.z) / cam.viewport.y);
+  if (kPerspective != 0) {
+    o = vec3(0.0);
+    d = normalize(-cam.depthRange.z * cam.w.xyz + xy.x * cam.u.xyz + xy.y * cam.v.xyz);
+  } else {
+    o = xy.x * cam.u.xyz + xy.y * cam.v.xyz;
+    d = -cam.w.xyz;
+  }
+}
 
 // The exact front and back of the tet along this pixel's ray, clipped to
 // [near, far]: where the ray enters and leaves the tet through its four face
@@ -61,17 +79,8 @@ bool reconstruct(out float L, out vec4 vf, out vec4 vb) {
     vb = vec4(clamp(s + rayE.w * t1, tetMisc.x, tetMisc.y), 0.0, 0.0, 0.0);
     return true;
   }
-  vec2 px = gl_FragCoord.xy - cam.viewport.zw;
-  vec2 xy = vec2(cam.window.x + px.x * (cam.window.y - cam.window.x) / cam.viewport.x,
-                 cam.window.w - px.y * (cam.window.w - cam.window.z) / cam.viewport.y);
   vec3 o, d;
-  if (kPerspective != 0) {
-    o = vec3(0.0);
-    d = normalize(-cam.depthRange.z * cam.w.xyz + xy.x * cam.u.xyz + xy.y * cam.v.xyz);
-  } else {
-    o = xy.x * cam.u.xyz + xy.y * cam.v.xyz;
-    d = -cam.w.xyz;
-  }
+  pixelRay(o, d);
   float depthPerT = dot(d, -cam.w.xyz);
   float t0 = near / depthPerT, t1 = far / depthPerT;
   vec4 planes[4] = vec4[](rayA, rayB, rayC, rayD);
@@ -175,9 +184,21 @@ void main() {
   flags = floatBitsToUint(tetMisc.w);
   breakpoint = tetMisc.z;
   bool clipped = kSimpleTets == 0 && (flags & kFlagClipped) != 0u;
+#ifdef VKVR_SHADED
+  // Directional lights and the headlight: the factors depend on the normal
+  // and the view direction only, both constant along the segment.
+  if (tetNormal.w != 0.0) {
+    vec3 o, d;
+    pixelRay(o, d);
+    lightFactors(tetNormal.xyz, vec3(0.0), -d, shadeD, shadeS);
+  }
+#endif
   if (kIntegration == 4 && !clipped) {
     vec4 g = kInterpScreen != 0 ? frontN : frontS;  // rgb emitted, alpha
     outColor = vec4(g.rgb, 1.0 - g.a);
+#ifdef VKVR_SHADED
+    outColor = shadeIntegrated(outColor);
+#endif
     return;
   }
   float L;

@@ -33,6 +33,12 @@ layout(location = 14) flat out vec4 rayC;
 layout(location = 15) flat out vec4 rayD;
 layout(location = 16) flat out vec4 rayE;
 layout(location = 17) flat out vec4 tetS;  // corner scalars
+#ifdef VKVR_SHADED
+// The lit pipelines (VKVR_SHADED): per tet its unit normal -grad s/|grad s|
+// (w = 1), or 0 where it is unshaded (vk/pt/pt_renderer.cpp's tetNormals).
+layout(set = 0, binding = 8) uniform samplerBuffer normalTexels;
+layout(location = 18) flat out vec4 tetNormal;
+#endif
 
 // Per component, whether the first nonzero of x, y, z is positive (pt_common.glsl's tie rule).
 bvec4 firstPositive(vec4 x, vec4 y, vec4 z) {
@@ -49,7 +55,13 @@ void main() {
   thicknessN = kInterpolated ? v.misc.x : 0.0;
   // The flat values: only the provoking vertex's are used, so only it loads them.
   belowValue = belowSlope = aboveValue = aboveSlope = rayA = rayB = rayC = rayD = rayE = tetS = tetMisc = vec4(0.0);
+#ifdef VKVR_SHADED
+  tetNormal = vec4(0.0);
+#endif
   if (!isProvokingSlot(uint(gl_VertexIndex) % kSlots)) return;
+#ifdef VKVR_SHADED
+  tetNormal = texelFetch(normalTexels, int(floatBitsToUint(v.misc.y)));
+#endif
   int l = 4 * (gl_VertexIndex / int(kSlots));
   belowValue = texelFetch(lineTexels, l);
   belowSlope = texelFetch(lineTexels, l + 1);

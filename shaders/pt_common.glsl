@@ -181,9 +181,33 @@ float psiFromTable(float a, float b) {
   return mix(mix(p00, p01, f.y), mix(p10, p11, f.y), f.x);
 }
 
+#ifdef VKVR_SHADED
+// The lit pipelines (pt.frag and pt.vert compiled with VKVR_SHADED,
+// shaders/CMakeLists.txt; unlit specs keep the shaders without this code).
+#define VKVR_LIGHTING_BINDING 7
+#include "shading.glsl"
+// This fragment's lighting factors D and S (shading.glsl), set by pt.frag's
+// main: constant along its segment, since the tet's normal is constant and
+// every light shines from one direction (point lights are refused). Unlit
+// (gradient_floor): D = 1, S = 0, and the colours pass unchanged.
+vec3 shadeD = vec3(1.0), shadeS = vec3(0.0);
+// An integrated segment's light lit by constant factors: the glow
+// g D + tau S gives D times the unshaded emission plus S times the integral
+// of tau exp(-int tau), 1 - T (under absorption_emission; vk/pt/pt_renderer.cpp
+// refuses preint:N and gouraud, which use this, under the other models).
+vec4 shadeIntegrated(vec4 r) { return vec4(shadeD * r.rgb + shadeS * (1.0 - r.a), r.a); }
+#endif
+
 // One piece with the configured Psi (closed form or table) and opacity model.
 vec4 piece(float L, float tauF, float tauB, vec3 cF, vec3 cB) {
   vec4 r;
+#ifdef VKVR_SHADED
+  // The shaded glow folded into the colours at both ends, as the CPU
+  // integrator does (shadedColor): linear in colour and tau, so the piece
+  // stays linear and its integral exact.
+  cF = shadedColor(cF, tauF, shadeD, shadeS, kGlow);
+  cB = shadedColor(cB, tauB, shadeD, shadeS, kGlow);
+#endif
   if (kIntegration == 1 && kModel == kAbsorptionEmission && kGlow == kGlowWilliamsMax) {
     float a = tauB * L, b = tauF * L;
     float T = exp(-0.5 * (a + b));
@@ -239,7 +263,13 @@ void tfRegionLine(int k, float origin, out vec4 value, out vec4 slope) {
 // what the constants rule out, so each call would cost its compile time.
 vec4 integrateSegment(float L, vec4 vf, vec4 vb, bool splits, bool colours) {
   if (!(L > 0.0)) return vec4(0.0, 0.0, 0.0, 1.0);
-  if (kIntegration == 2) return preintLookup(vf.x, vb.x, L);  // tf=post only (pt_renderer.cpp)
+  if (kIntegration == 2) {  // tf=post only (pt_renderer.cpp)
+#ifdef VKVR_SHADED
+    return shadeIntegrated(preintLookup(vf.x, vb.x, L));
+#else
+    return preintLookup(vf.x, vb.x, L);
+#endif
+  }
   colours = colours || kTfPre != 0;
   bool average = kIntegration >= 3;  // average or gouraud: constant tau and colour, the front/back means
   float sf = vf.x, sb = vb.x;

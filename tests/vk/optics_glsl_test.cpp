@@ -5,7 +5,9 @@
 // renderer draws, plus Wilhelms-Van Gelder pieces at the GLSL regime boundaries;
 // the ray marcher's homogeneous steps and its exact per-cell integral
 // (shaders/trilinear_cell.glsl, through shaders/trilinear_probe.comp) against
-// optics/trilinear_cell.h.
+// optics/trilinear_cell.h; the illumination model (shaders/shading.glsl,
+// through shaders/shading_probe.comp) against optics/shading.h on random
+// normals, positions, views and lights.
 #include <array>
 #include <cmath>
 #include <cstring>
@@ -15,11 +17,13 @@
 #include <gtest/gtest.h>
 
 #include "optics/optics.h"
+#include "optics/shading.h"
 #include "optics/trilinear_cell.h"
 #include "transfer/transfer_function.h"
 #include "pt_test_scenes.h"
 #include "spirv.h"
 #include "vk/context.h"
+#include "vk/pt/pt_renderer.h"
 #include "vk/raymarch/raymarch_renderer.h"
 
 namespace vkvr {
@@ -294,6 +298,69 @@ TEST(OpticsGlsl, TrilinearCellAgreesWithTheCppCellIntegral) {
   }
   std::printf("trilinear_cell.glsl vs integrateTrilinearSegment over %zu cells: worst %.3g (relative to 1+|E|)\n",
               cells.size(), worst);
+}
+
+// shading.glsl's lightFactors and shadedColor against shading.cpp's on
+// random unit normals, positions and views (the same float inputs in both),
+// for every model, one- and two-sided, with directional lights, a headlight
+// and a point light (pt_renderer.cpp's lightingTexels packs the table). The
+// few inputs within 1e-4 of a discontinuity of the model (the two-sided
+// turn n.V = 0, and n.L = 0, where the specular term jumps) are left out:
+// there float and double may rightly take different sides.
+TEST(OpticsGlsl, LightingAgreesWithTheCppIlluminationModel) {
+  VKVR_REQUIRE_VULKAN();
+  std::mt19937 rng(20);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f), pos(0.1f, 1.0f);
+  const auto unit = [&] {
+    glm::vec3 v;
+    do v = glm::vec3(u(rng), u(rng), u(rng));
+    while (glm::length(v) < 0.2f);
+    return glm::normalize(v);
+  };
+  struct ShadingProbe {
+    glm::vec4 normal, position, toEye, color;
+  };
+  size_t compared = 0;
+  for (const char* model : {"lambert", "phong", "blinn_phong"})
+    for (bool twoSided : {true, false}) {
+      SCOPED_TRACE(std::string(model) + (twoSided ? " two-sided" : " one-sided"));
+      LightingSpec spec;
+      spec.model = model;
+      spec.ambient = {0.2, 0.3, 0.4};
+      spec.material = {0.5, 0.7, std::string(model) == "lambert" ? 0.0 : 0.6, 7.5};
+      spec.two_sided = twoSided;
+      spec.lights = {{"directional", glm::dvec3(unit()), {1.0, 0.9, 0.8}},
+                     {"directional", glm::dvec3(unit()), {0.3, 0.5, 0.2}},
+                     {"headlight", {}, {0.6, 0.6, 0.6}},
+                     {"point", {0.4, -0.3, 2.0}, {0.7, 0.2, 0.9}}};
+      const glm::dvec3 towardEye = glm::dvec3(unit());
+      const Illumination il = illuminationOf(spec, towardEye);
+      std::vector<ShadingProbe> in;
+      for (int k = 0; k < 400; ++k)
+        in.push_back({glm::vec4(unit(), float(k % 2)), glm::vec4(u(rng), u(rng), u(rng), 3.0f * pos(rng)),
+                      glm::vec4(unit(), 0.0f), glm::vec4(pos(rng), pos(rng), pos(rng), 0.0f)});
+      const auto gpu = runShader(test::renderer()->context(), spirv::kshading_probe_comp, in, 3,
+                                 pt::lightingTexels(il, glm::dvec3(0.0)));
+      for (size_t k = 0; k < in.size(); ++k) {
+        const ShadingProbe& p = in[k];
+        const glm::dvec3 n(p.normal), x(p.position), v(p.toEye);
+        const glm::dvec3 nv = twoSided && glm::dot(n, v) < 0 ? -n : n;
+        bool nearJump = twoSided && std::abs(glm::dot(n, v)) < 1e-4;
+        for (const ShadingLight& l : il.lights)
+          nearJump |= std::abs(glm::dot(nv, l.point ? glm::normalize(l.vector - x) : l.vector)) < 1e-4;
+        if (nearJump) continue;
+        const LightFactors f = lightFactors(il, n, x, v);
+        const Glow glow = p.normal.w == 0.0f ? Glow::WilliamsMax : Glow::WilhelmsVanGelder;
+        const glm::dvec3 shaded = shadedColor(glm::dvec3(p.color), p.position.w, f, glow);
+        for (int c = 0; c < 3; ++c) {
+          EXPECT_NEAR(gpu[3 * k][c], f.diffuse[c], 2e-6 * (1 + f.diffuse[c])) << "D, probe " << k;
+          EXPECT_NEAR(gpu[3 * k + 1][c], f.specular[c], 1e-5 * (1 + f.specular[c])) << "S, probe " << k;
+          EXPECT_NEAR(gpu[3 * k + 2][c], shaded[c], 1e-5 * (1 + shaded[c])) << "shaded colour, probe " << k;
+        }
+        ++compared;
+      }
+    }
+  EXPECT_GT(compared, 2300u);  // of 2400: the discontinuities take few
 }
 
 }  // namespace

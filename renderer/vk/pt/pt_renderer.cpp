@@ -17,6 +17,7 @@
 #include "camera/camera.h"
 #include "optics/optics.h"
 #include "optics/preintegration_table.h"
+#include "optics/shading.h"
 #include "spirv.h"
 #include "transfer/transfer_function.h"
 #include "util/error.h"
@@ -59,8 +60,9 @@ struct SpecConstants {
   int32_t integration, tfPre, interpScreen, opacityLinear, model, glow, psiSize, quantize;
   float tauMax;
   int32_t perspective, tfEntries;
+  int32_t shaded;  // no shader constant: picks the VKVR_SHADED modules (and keys their pipelines)
 };
-constexpr uint32_t kSpecConstants = 11;
+constexpr uint32_t kSpecConstants = 12;
 struct DrawCommand {  // VkDrawIndexedIndirectCommand
   uint32_t indexCount, instanceCount, firstIndex;
   int32_t vertexOffset;
@@ -116,6 +118,36 @@ MergedMesh merge(const std::vector<Volume>& volumes) {
   return m;
 }
 
+// Whether the spec's lighting shades any volume (as the CPU integrator
+// decides: a lit grid that absorbs and emits).
+bool isShaded(const Spec& spec, const std::vector<Volume>& volumes) {
+  if (spec.lighting.model == "none" || spec.optical_model.model == OpticalModel::AbsorptionOnly) return false;
+  for (const Volume& vol : volumes)
+    if (vol.grid >= 0 && spec.dataset.grids[size_t(vol.grid)].shaded) return true;
+  return false;
+}
+
+// Per tet of the merged mesh (merge's order) its unit normal -grad s/|grad s|
+// with w = 1, from the linear interpolant's constant gradient in double (the
+// CPU integrator's tetGradients and gradientNormal), or 0 where it is unshaded:
+// an unlit grid, a scalar per cell (no gradient within a tet) or
+// |grad s| <= gradient_floor.
+std::vector<glm::vec4> tetNormals(const Spec& spec, const std::vector<Volume>& volumes) {
+  std::vector<glm::vec4> normals;
+  for (const Volume& vol : volumes) {
+    const bool lit = vol.grid >= 0 && spec.dataset.grids[size_t(vol.grid)].shaded && vol.location == FieldLocation::Vertex;
+    if (!lit) {
+      normals.resize(normals.size() + vol.mesh.tets.size(), glm::vec4(0.0f));
+      continue;
+    }
+    for (const glm::dvec3& g : tetGradients(vol.mesh, vol.scalar)) {
+      const std::optional<glm::dvec3> n = gradientNormal(g, spec.lighting.gradient_floor);
+      normals.push_back(n ? glm::vec4(glm::vec3(*n), 1.0f) : glm::vec4(0.0f));
+    }
+  }
+  return normals;
+}
+
 void checkSupported(const Spec& spec, const Approximations& a, size_t maxPoints) {
   const std::string src = spec.source.string();
   if (spec.transfer_function.points.empty())
@@ -142,8 +174,18 @@ void checkSupported(const Spec& spec, const Approximations& a, size_t maxPoints)
                      "psi:N applies to absorption_emission with glow williams_max");
   if (!spec.objects.empty())
     throw InputError(src, "/objects", "method pt draws volumes only; remove the objects or use method exact");
-  if (spec.lighting.model != "none")
-    throw InputError(src, "/lighting/model", "method pt renders unshaded volumes (\"none\")");
+  if (spec.lighting.model != "none") {
+    for (size_t i = 0; i < spec.lighting.lights.size(); ++i)
+      if (spec.lighting.lights[i].type == "point")
+        throw InputError(src, "/lighting/lights/" + std::to_string(i) + "/type",
+                         "method pt shades exactly with directional lights and headlights only: a point light's "
+                         "direction varies along each segment; use method exact, or a directional light");
+    if ((a.integration == Integration::PreIntegrated || a.integration == Integration::Gouraud) &&
+        spec.optical_model.model != OpticalModel::AbsorptionEmission)
+      throw InputError(src, "/renderer/approximations/integration",
+                       "preint:N and gouraud shade a segment's integrated light (D E + S (1 - T)), which holds under "
+                       "absorption_emission only; use integration=exact, psi:N or average");
+  }
   if (spec.image.samples_per_pixel != 1)
     throw InputError(src, "/image/samples_per_pixel", "method pt renders one sample per pixel");
   for (size_t n = 0; n < spec.dataset.grids.size(); ++n)
@@ -370,6 +412,8 @@ constexpr vk::DescriptorType kBindingTypes[] = {
     vk::DescriptorType::eUniformBuffer,       // 4: transfer-function table
     vk::DescriptorType::eStorageBuffer,       // 5: Psi or pre-integrated table
     vk::DescriptorType::eUniformTexelBuffer,  // 6: lines (read)
+    vk::DescriptorType::eUniformTexelBuffer,  // 7: lighting (shaders/shading.glsl; lit pipelines only)
+    vk::DescriptorType::eUniformTexelBuffer,  // 8: tet normals (tetNormals; lit pipelines only)
 };
 constexpr uint32_t kBindings = std::size(kBindingTypes);
 constexpr uint32_t kTetTexels = sizeof(GpuTet) / sizeof(glm::vec4), kLineTexels = sizeof(GpuTetLines) / sizeof(glm::vec4);
@@ -419,12 +463,14 @@ const PtRenderer::Pipelines& PtRenderer::pipelinesFor(const void* specConstants,
   std::vector<vk::SpecializationMapEntry> entries;
   for (uint32_t i = 0; i < kSpecConstants; ++i) entries.emplace_back(i, 4 * i, 4);
   vk::SpecializationInfo specInfo(uint32_t(entries.size()), entries.data(), size, specConstants);
-  const bool gouraud = static_cast<const SpecConstants*>(specConstants)->integration == int32_t(Integration::Gouraud);
+  const auto* sc = static_cast<const SpecConstants*>(specConstants);
+  const bool gouraud = sc->integration == int32_t(Integration::Gouraud), shaded = sc->shaded != 0;
   vk::raii::ShaderModule compModule =
       shaderModule(*context_, gouraud ? spirv::ktet_project_gouraud_comp : spirv::ktet_project_comp);
-  vk::raii::ShaderModule vertModule = shaderModule(*context_, spirv::kpt_vert);
-  vk::raii::ShaderModule fragModule = shaderModule(*context_, spirv::kpt_frag);
-  vk::raii::ShaderModule simpleModule = shaderModule(*context_, spirv::kpt_simple_frag);
+  vk::raii::ShaderModule vertModule = shaderModule(*context_, shaded ? spirv::kpt_shaded_vert : spirv::kpt_vert);
+  vk::raii::ShaderModule fragModule = shaderModule(*context_, shaded ? spirv::kpt_shaded_frag : spirv::kpt_frag);
+  vk::raii::ShaderModule simpleModule =
+      shaderModule(*context_, shaded ? spirv::kpt_simple_shaded_frag : spirv::kpt_simple_frag);
   const vk::ComputePipelineCreateInfo computeInfo(
       {}, {{}, vk::ShaderStageFlagBits::eCompute, *compModule, "main", &specInfo}, *p->layout);
 
@@ -516,7 +562,7 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   const SpecConstants sc{int32_t(a.integration), a.tf == TransferOrder::Pre, a.interp == Interpolation::Screen,
                          a.opacity == OpacityModel::Linear, int32_t(spec.optical_model.model),
                          int32_t(spec.optical_model.glow), psiN, a.quantizeVertexColors, std::max(tauMax, 1e-30f),
-                         camera.perspective(), int32_t(tf.size())};
+                         camera.perspective(), int32_t(tf.size()), isShaded(spec, volumes)};
   std::future<const Pipelines*> pipelinesMade = std::async(std::launch::async, [this, sc, &a, simplePipeline, &st] {
     const auto made = Clock::now();
     const Pipelines* p = &pipelinesFor(&sc, sizeof(sc), int(a.framebuffer), simplePipeline);
@@ -613,6 +659,15 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   std::memcpy(tfBuf.mapped, tf.data(), sizeof(glm::vec4) * tf.size());
   Buffer psiBuf(ctx, 4 * psiValues.size(), storage, true);
   std::memcpy(psiBuf.mapped, psiValues.data(), 4 * psiValues.size());
+  // Lit: the lights and the tets' normals (a texel each where unlit, unread).
+  const auto texelUsage = vk::BufferUsageFlagBits::eUniformTexelBuffer;
+  const std::vector<glm::vec4> lighting = sc.shaded ? lightingTexels(illuminationOf(spec.lighting, camera.w()), camera.eye())
+                                                    : std::vector<glm::vec4>(1, glm::vec4(0.0f));
+  const std::vector<glm::vec4> normals = sc.shaded ? tetNormals(spec, volumes) : std::vector<glm::vec4>(1, glm::vec4(0.0f));
+  Buffer lightingBuf(ctx, sizeof(glm::vec4) * lighting.size(), texelUsage, true);
+  std::memcpy(lightingBuf.mapped, lighting.data(), sizeof(glm::vec4) * lighting.size());
+  Buffer normalBuf(ctx, sizeof(glm::vec4) * std::max<size_t>(normals.size(), 1), texelUsage, true);
+  if (!normals.empty()) std::memcpy(normalBuf.mapped, normals.data(), sizeof(glm::vec4) * normals.size());
   const uint32_t chunkTets = uint32_t(std::max<uint64_t>(1, std::min<uint64_t>({nDrawn, kChunkTets, maxTexels / kLineTexels})));
   const uint32_t chunks = (nDrawn + chunkTets - 1) / chunkTets;
   Buffer& vertBuf = ensureSize(buffers_->vertices, ctx, sizeof(GpuVertex) * kSlotsPerTet * chunkTets,
@@ -664,7 +719,7 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
                       vk::FormatFeatureFlagBits::eColorAttachmentBlend, access_, buffers_->pixels);
   fb.writeBackground(spec.background);
   st.deviceBytes = tetBuf.size + orderBuf.size + tfBuf.size + psiBuf.size + vertBuf.size + linesBuf.size +
-                   indirectBuf.size + indexBuf.size + fb.bytes();
+                   indirectBuf.size + indexBuf.size + lightingBuf.size + normalBuf.size + fb.bytes();
 
   const auto waitStart = Clock::now();
   const Pipelines& pipes = *pipelinesMade.get();
@@ -687,12 +742,14 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   vk::raii::DescriptorPool pool(dev, vk::DescriptorPoolCreateInfo(vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet, 1, poolSizes));
   vk::raii::DescriptorSets sets(dev, vk::DescriptorSetAllocateInfo(*pool, *pipes.setLayout));
   const vk::Buffer bufs[kBindings] = {*tetBuf.buffer, *orderBuf.buffer, *vertBuf.buffer, *linesBuf.buffer,
-                                      *tfBuf.buffer,  *psiBuf.buffer,   *linesBuf.buffer};
+                                      *tfBuf.buffer,  *psiBuf.buffer,   *linesBuf.buffer, *lightingBuf.buffer,
+                                      *normalBuf.buffer};
   auto texels = [&dev](const Buffer& b) {
     return vk::raii::BufferView(dev, vk::BufferViewCreateInfo({}, *b.buffer, vk::Format::eR32G32B32A32Sfloat, 0, VK_WHOLE_SIZE));
   };
-  const vk::raii::BufferView tetTexels = texels(tetBuf), lineTexels = texels(linesBuf);
-  const vk::BufferView views[kBindings] = {*tetTexels, {}, {}, {}, {}, {}, *lineTexels};
+  const vk::raii::BufferView tetTexels = texels(tetBuf), lineTexels = texels(linesBuf), lightingView = texels(lightingBuf),
+                             normalView = texels(normalBuf);
+  const vk::BufferView views[kBindings] = {*tetTexels, {}, {}, {}, {}, {}, *lineTexels, *lightingView, *normalView};
   std::vector<vk::DescriptorBufferInfo> infos;
   for (auto b : bufs) infos.emplace_back(b, 0, VK_WHOLE_SIZE);
   std::vector<vk::WriteDescriptorSet> writes;
@@ -780,6 +837,18 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   st.readbackMs += msSince(t2);
   st.totalMs = msSince(start);
   return result;
+}
+
+std::vector<glm::vec4> lightingTexels(const Illumination& il, const glm::dvec3& origin) {
+  const float model = il.model == IlluminationModel::Phong ? 1.0f : il.model == IlluminationModel::BlinnPhong ? 2.0f : 0.0f;
+  std::vector<glm::vec4> t = {glm::vec4(glm::vec3(il.ka * il.ambient), model),
+                              glm::vec4(float(il.kd), float(il.ks), float(il.power), il.twoSided ? 1.0f : 0.0f),
+                              glm::vec4(float(il.lights.size()), 0.0f, 0.0f, 0.0f)};
+  for (const ShadingLight& l : il.lights) {
+    t.push_back(glm::vec4(glm::vec3(l.point ? l.vector - origin : l.vector), l.point ? 1.0f : 0.0f));
+    t.push_back(glm::vec4(glm::vec3(l.color), 0.0f));
+  }
+  return t;
 }
 
 std::string rendererAttribute(const Approximations& settings, const std::string& device, const std::string& version,

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include <glm/glm.hpp>
 #include <nlohmann/json_fwd.hpp>
 
 #include "image/image.h"
@@ -19,6 +20,10 @@
 #include "spec/spec.h"
 #include "vk/framebuffer_access.h"
 #include "vk/pt/approximations.h"
+
+namespace vkvr {
+struct Illumination;  // optics/shading.h
+}
 
 namespace vkvr::gpu {
 class Context;
@@ -85,6 +90,11 @@ class PtRenderer {
   std::unique_ptr<Buffers> buffers_;
   const Pipelines& pipelinesFor(const void* specConstants, size_t size, int format, bool simple);
 };
+
+// The lighting table of shaders/shading.glsl (its layout is written there):
+// the illumination with point lights' positions relative to origin (the
+// frame the shaders work in: PT's is the eye's).
+std::vector<glm::vec4> lightingTexels(const Illumination& illumination, const glm::dvec3& origin);
 
 // The kRendererAttribute JSON: method pt, the resolved settings, device,
 // vkvr version, and the frame's statistics.
