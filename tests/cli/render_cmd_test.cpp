@@ -97,5 +97,22 @@ TEST_F(RenderCommand, VerbosePrintsTheStartUpPartsAndTheFirstFrameBesideTheStead
     EXPECT_TRUE(std::regex_search(r.out, std::regex(line))) << "no line matching '" << line << "' in:\n" << r.out;
 }
 
+// A lit spec renders with method pt (directional lights and headlights are
+// exact there: tests/vk/pt_shading_test.cpp); a point light is refused, exit
+// 2, naming the light, and nothing is written.
+TEST_F(RenderCommand, MethodPtShadesHeadlightsAndRefusesPointLights) {
+  if (!hasVulkan()) GTEST_SKIP() << "no Vulkan device";
+  nlohmann::json j = smallSpec();
+  j["lighting"] = {{"model", "phong"}, {"ambient", {0.2, 0.2, 0.2}}, {"lights", {{{"type", "headlight"}}}}};
+  const fs::path lit = writeSpec("lit.json", j), out = path("lit.exr");
+  const CliResult r = runVkvr("render " + lit.string() + " -o " + out.string() + " --method pt");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_TRUE(fs::exists(out));
+  j["lighting"]["lights"].push_back({{"type", "point"}, {"position", {0, 0, 5}}});
+  const fs::path point = writeSpec("point.json", j), pointOut = path("point.exr");
+  expectRefused(runVkvr("render " + point.string() + " -o " + pointOut.string() + " --method pt"), pointOut,
+                {"/lighting/lights/1/type", "point light", "use method exact"});
+}
+
 }  // namespace
 }  // namespace vkvr::test

@@ -519,7 +519,7 @@ const PtRenderer::Pipelines& PtRenderer::pipelinesFor(const void* specConstants,
 }
 
 struct PtRenderer::Buffers {
-  Buffer tets, order, vertices, lines, indirect, indices, pixels;
+  Buffer tets, order, vertices, lines, indirect, indices, pixels, lighting, normals;
   const uint32_t* indexPattern = nullptr;  // kFanIndices or kHullIndices, repeated in `indices`
   uint32_t indexedTets = 0;                // for this many tets
 };
@@ -664,9 +664,9 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   const std::vector<glm::vec4> lighting = sc.shaded ? lightingTexels(illuminationOf(spec.lighting, camera.w()), camera.eye())
                                                     : std::vector<glm::vec4>(1, glm::vec4(0.0f));
   const std::vector<glm::vec4> normals = sc.shaded ? tetNormals(spec, volumes) : std::vector<glm::vec4>(1, glm::vec4(0.0f));
-  Buffer lightingBuf(ctx, sizeof(glm::vec4) * lighting.size(), texelUsage, true);
+  Buffer& lightingBuf = ensureSize(buffers_->lighting, ctx, sizeof(glm::vec4) * lighting.size(), texelUsage, true);
   std::memcpy(lightingBuf.mapped, lighting.data(), sizeof(glm::vec4) * lighting.size());
-  Buffer normalBuf(ctx, sizeof(glm::vec4) * std::max<size_t>(normals.size(), 1), texelUsage, true);
+  Buffer& normalBuf = ensureSize(buffers_->normals, ctx, sizeof(glm::vec4) * std::max<size_t>(normals.size(), 1), texelUsage, true);
   if (!normals.empty()) std::memcpy(normalBuf.mapped, normals.data(), sizeof(glm::vec4) * normals.size());
   const uint32_t chunkTets = uint32_t(std::max<uint64_t>(1, std::min<uint64_t>({nDrawn, kChunkTets, maxTexels / kLineTexels})));
   const uint32_t chunks = (nDrawn + chunkTets - 1) / chunkTets;
