@@ -31,6 +31,7 @@ SCENES = {
     "torus": ("specs/torus.json", 128),
     "cube_ortho": ("tests/data/regression/cube_ortho.json", 128),
     "cube_persp": ("tests/data/regression/cube_persp.json", 128),
+    "spx_lit": ("tests/data/regression/spx_lit.json", 128),
     "blobs_raymarch": ("tests/data/regression/blobs_raymarch.json", 128),
     "ironprot_raymarch": ("specs/ironprot.json", 96),
 }
