@@ -26,6 +26,7 @@ layout(location = 16) flat in vec4 rayE;
 layout(location = 17) flat in vec4 tetS;
 #ifdef VKVR_SHADED
 layout(location = 18) flat in vec4 tetNormal;  // the tet's unit normal -grad s/|grad s|; w = 0: unshaded
+layout(location = 19) flat in vec4 tetCentroid;  // point_light=centroid: the tet is lit from there
 #endif
 
 uint flags;
@@ -186,11 +187,13 @@ void main() {
   bool clipped = kSimpleTets == 0 && (flags & kFlagClipped) != 0u;
 #ifdef VKVR_SHADED
   // Directional lights and the headlight: the factors depend on the normal
-  // and the view direction only, both constant along the segment.
+  // and the view direction only, both constant along the segment; a point
+  // light (point_light=centroid) shines from one direction per tet, from its
+  // centroid.
   if (tetNormal.w != 0.0) {
     vec3 o, d;
     pixelRay(o, d);
-    lightFactors(tetNormal.xyz, vec3(0.0), -d, shadeD, shadeS);
+    lightFactors(tetNormal.xyz, tetCentroid.xyz, -d, shadeD, shadeS);
   }
 #endif
   if (kIntegration == 4 && !clipped) {

@@ -38,6 +38,9 @@ layout(location = 17) flat out vec4 tetS;  // corner scalars
 // (w = 1), or 0 where it is unshaded (vk/pt/pt_renderer.cpp's tetNormals).
 layout(set = 0, binding = 8) uniform samplerBuffer normalTexels;
 layout(location = 18) flat out vec4 tetNormal;
+// point_light=centroid: where the tet is lit from (relative to the eye, as
+// the lighting table's point lights are).
+layout(location = 19) flat out vec4 tetCentroid;
 #endif
 
 // Per component, whether the first nonzero of x, y, z is positive (pt_common.glsl's tie rule).
@@ -56,7 +59,7 @@ void main() {
   // The flat values: only the provoking vertex's are used, so only it loads them.
   belowValue = belowSlope = aboveValue = aboveSlope = rayA = rayB = rayC = rayD = rayE = tetS = tetMisc = vec4(0.0);
 #ifdef VKVR_SHADED
-  tetNormal = vec4(0.0);
+  tetNormal = tetCentroid = vec4(0.0);
 #endif
   if (!isProvokingSlot(uint(gl_VertexIndex) % kSlots)) return;
 #ifdef VKVR_SHADED
@@ -74,6 +77,9 @@ void main() {
   rayD = t.ray[3];
   rayE = t.ray[4];
   tetS = vec4(t.p[0].w, t.p[1].w, t.p[2].w, t.p[3].w);
+#ifdef VKVR_SHADED
+  tetCentroid = vec4(0.25 * (t.p[0].xyz + t.p[1].xyz + t.p[2].xyz + t.p[3].xyz), 0.0);
+#endif
   uint flags = floatBitsToUint(v.misc.z);
   if (kOrthographicRays) {
     uvec4 kind = uvec4(t.ray[3]);

@@ -188,7 +188,8 @@ float psiFromTable(float a, float b) {
 #include "shading.glsl"
 // This fragment's lighting factors D and S (shading.glsl), set by pt.frag's
 // main: constant along its segment, since the tet's normal is constant and
-// every light shines from one direction (point lights are refused). Unlit
+// every light shines from one direction (point lights: from the tet's
+// centroid, point_light=centroid; otherwise refused). Unlit
 // (gradient_floor): D = 1, S = 0, and the colours pass unchanged.
 vec3 shadeD = vec3(1.0), shadeS = vec3(0.0);
 // An integrated segment's light lit by constant factors: the glow

@@ -239,6 +239,31 @@ TEST(PtShading, SpxUnderAHeadlightWithPhongAgreesWithTheCpuIntegrator) {
   }
 }
 
+// point_light=centroid: each tet lit from its centroid. The direction to
+// the light is then off by at most the tet's size over its distance to the
+// light, so against the exact integrator (which integrates the varying
+// factor) the error shrinks with the tets: halving their size about halves it.
+TEST(PtShading, CentroidPointLightErrorShrinksWithTheTets) {
+  VKVR_REQUIRE_VULKAN();
+  const pt::Approximations centroid = pt::parseApproximations({{"point_light", "centroid"}});
+  for (Projection p : {Projection::Orthographic, Projection::Perspective}) {
+    SCOPED_TRACE(p == Projection::Perspective ? "perspective" : "orthographic");
+    Spec spec = litSpec(p, 48, lighting("phong", {{"point", {0.5, 1.5, 2.0}, {1, 1, 1}}, kLights[2]}));
+    spec.transfer_function.points = {point(-10, kColor, kTau), point(10, kColor, kTau)};
+    double error[3];
+    for (int k = 0; k < 3; ++k) {
+      const int n = 2 << k;  // 2, 4, 8 cells a side
+      const std::vector<Volume> vols = {litVolume(cubeVolume(n, [](const glm::dvec3& q) { return 0.5 - 0.2 * q.z + 0.1 * q.x; }))};
+      const auto d = difference(renderPt(spec, vols, centroid), renderExactImage(spec, vols));
+      error[k] = d.maxAbs;
+      std::printf("point_light=centroid, %d^3 cells: max abs %.3g, mean abs %.3g\n", n, d.maxAbs, d.meanAbs);
+    }
+    EXPECT_GT(error[0], 1e-3);  // the approximation shows
+    EXPECT_LT(error[1], 0.7 * error[0]);
+    EXPECT_LT(error[2], 0.7 * error[1]);
+  }
+}
+
 // What PT cannot shade exactly is refused, naming the key.
 TEST(PtShading, RefusesPointLightsAndShadedIntegralsItCannotForm) {
   VKVR_REQUIRE_VULKAN();
@@ -254,6 +279,7 @@ TEST(PtShading, RefusesPointLightsAndShadedIntegralsItCannotForm) {
     return std::string("rendered");
   };
   EXPECT_NE(refusal(spec, {}).find("/lighting/lights/1/type"), std::string::npos) << refusal(spec, {});
+  EXPECT_EQ(refusal(spec, pt::parseApproximations({{"point_light", "centroid"}})), "rendered");
   spec.lighting.lights.pop_back();
   spec.optical_model.model = OpticalModel::EmissionOnly;
   for (const char* integration : {"preint:32", "gouraud"}) {

@@ -17,6 +17,9 @@ const std::vector<ApproximationKey>& approximationKeys() {
       {"framebuffer", "rgba32f|rgba16f|rgba8", "compositing framebuffer format"},
       {"opacity", "exp|linear", "segment opacity 1-exp(-tau l), or tau l clamped to 1"},
       {"sort", "mpvonc|centroid|none", "visibility order: Williams 1992 MPVONC, centroid depth, mesh order"},
+      {"point_light", "exact|centroid",
+       "lit specs: point lights refused (their direction varies along each segment; method exact integrates it), "
+       "or each tet lit from its centroid, the direction constant along its segments"},
       {"preset", "vtk", "VTK's vtkProjectedTetrahedraMapper choices (other keys override)"},
   };
   return keys;
@@ -24,7 +27,8 @@ const std::vector<ApproximationKey>& approximationKeys() {
 
 std::string approximationHelp() {
   return gpu::approximationHelp(approximationKeys(),
-                                "integration=exact,tf=post,interp=perspective,framebuffer=rgba32f,opacity=exp,sort=mpvonc");
+                                "integration=exact,tf=post,interp=perspective,framebuffer=rgba32f,opacity=exp,sort=mpvonc,"
+                                "point_light=exact");
 }
 
 namespace {
@@ -89,6 +93,10 @@ Approximations parseApproximations(const std::map<std::string, std::string>& set
       else if (value == "centroid") a.sort = VisibilitySort::Centroid;
       else if (value == "none") a.sort = VisibilitySort::None;
       else badValue(source, key, value);
+    } else if (key == "point_light") {
+      if (value == "exact") a.pointLight = PointLight::Exact;
+      else if (value == "centroid") a.pointLight = PointLight::Centroid;
+      else badValue(source, key, value);
     }
   }
   return a;
@@ -111,6 +119,7 @@ nlohmann::json toJson(const Approximations& a) {
   j["opacity"] = a.opacity == OpacityModel::Exp ? "exp" : "linear";
   const char* sort[] = {"mpvonc", "centroid", "none"};
   j["sort"] = sort[int(a.sort)];
+  j["point_light"] = a.pointLight == PointLight::Exact ? "exact" : "centroid";
   j["vertex_colors"] = a.quantizeVertexColors ? "uint8" : "float";
   return j;
 }

@@ -20,6 +20,10 @@ enum class Interpolation { Perspective, Screen };  // interp=perspective|screen
 enum class FramebufferFormat { Rgba32f, Rgba16f, Rgba8 };
 enum class OpacityModel { Exp, Linear };
 enum class VisibilitySort { Mpvonc, Centroid, None };
+// point_light=exact|centroid: exact refuses point lights (their direction
+// varies along a segment, which the fragments do not integrate); centroid
+// lights each tet from its centroid.
+enum class PointLight { Exact, Centroid };
 
 struct Approximations {
   Integration integration = Integration::Exact;
@@ -29,6 +33,7 @@ struct Approximations {
   FramebufferFormat framebuffer = FramebufferFormat::Rgba32f;
   OpacityModel opacity = OpacityModel::Exp;
   VisibilitySort sort = VisibilitySort::Mpvonc;
+  PointLight pointLight = PointLight::Exact;
   // VTK stores vertex colours and attenuations as 8-bit values; only
   // preset=vtk turns this on.
   bool quantizeVertexColors = false;

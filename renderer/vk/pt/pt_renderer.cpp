@@ -176,10 +176,11 @@ void checkSupported(const Spec& spec, const Approximations& a, size_t maxPoints)
     throw InputError(src, "/objects", "method pt draws volumes only; remove the objects or use method exact");
   if (spec.lighting.model != "none") {
     for (size_t i = 0; i < spec.lighting.lights.size(); ++i)
-      if (spec.lighting.lights[i].type == "point")
+      if (spec.lighting.lights[i].type == "point" && a.pointLight == PointLight::Exact)
         throw InputError(src, "/lighting/lights/" + std::to_string(i) + "/type",
                          "method pt shades exactly with directional lights and headlights only: a point light's "
-                         "direction varies along each segment; use method exact, or a directional light");
+                         "direction varies along each segment; use method exact, a directional light, or the "
+                         "approximation point_light=centroid");
     if ((a.integration == Integration::PreIntegrated || a.integration == Integration::Gouraud) &&
         spec.optical_model.model != OpticalModel::AbsorptionEmission)
       throw InputError(src, "/renderer/approximations/integration",
