@@ -80,16 +80,9 @@ INSTANTIATE_TEST_SUITE_P(Projections, HomogeneousCube,
                          ::testing::Combine(::testing::Values(Projection::Orthographic, Projection::Perspective),
                                             ::testing::Bool()));
 
-// A non-linear field and a transfer function with breakpoints (one of them a
-// discontinuity), so that the fragment stage must split segments as the CPU does.
-std::vector<Volume> bendingScene(int n = 4) {
-  return {cubeVolume(n, [](const glm::dvec3& p) { return 0.5 + 0.4 * std::sin(1.3 * p.x + 0.7 * p.y) * std::cos(0.9 * p.z); })};
-}
-void bendingTransfer(Spec& spec) {
-  spec.transfer_function.points = {point(0.2, {0.1, 0.2, 0.9}, 0.2), point(0.45, {0.9, 0.3, 0.1}, 2.5),
-                                   point(0.55, {0.2, 0.9, 0.3}, 0.4), point(0.55, {1.0, 1.0, 0.2}, 1.2),
-                                   point(0.8, {0.5, 0.1, 0.6}, 3.0)};
-}
+// test::bendingField on a cube of n^3 cells (with test::bendingTransfer).
+std::vector<Volume> bendingScene(int n = 4) { return {cubeVolume(n, test::bendingField)}; }
+using test::bendingTransfer;
 
 struct ExactCase {
   Projection projection;

@@ -101,17 +101,11 @@ TEST(PtShading, UniformlyLitSlabIsTheUnshadedImageOfTheShadedColour) {
     }
 }
 
-// A non-linear field: every tet has its own gradient, so the image is lit
-// piecewise (discontinuous across faces), with two directional lights and a
-// headlight.
-std::vector<Volume> bendingScene(int n = 4) {
-  return {litVolume(cubeVolume(n, [](const glm::dvec3& p) { return 0.5 + 0.4 * std::sin(1.3 * p.x + 0.7 * p.y) * std::cos(0.9 * p.z); }))};
-}
-void bendingTransfer(Spec& spec) {
-  spec.transfer_function.points = {point(0.2, {0.1, 0.2, 0.9}, 0.2), point(0.45, {0.9, 0.3, 0.1}, 2.5),
-                                   point(0.55, {0.2, 0.9, 0.3}, 0.4), point(0.55, {1.0, 1.0, 0.2}, 1.2),
-                                   point(0.8, {0.5, 0.1, 0.6}, 3.0)};
-}
+// A non-linear field (test::bendingField): every tet has its own gradient,
+// so the image is lit piecewise (discontinuous across faces), with two
+// directional lights and a headlight.
+std::vector<Volume> bendingScene(int n = 4) { return {litVolume(cubeVolume(n, test::bendingField))}; }
+using test::bendingTransfer;
 const std::vector<LightingSpec::Light> kLights = {{"directional", {0.3, -0.2, -1}, {1.0, 0.9, 0.8}},
                                                   {"directional", {-0.6, 0.5, 0.4}, {0.2, 0.3, 0.5}},
                                                   {"headlight", {}, {0.4, 0.4, 0.4}}};

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <functional>
 #include <random>
 
@@ -85,6 +86,16 @@ inline TransferPoint point(double s, glm::dvec3 c, double tau) {
   p.color = c;
   p.extinction = tau;
   return p;
+}
+
+// A non-linear field and a transfer function with breakpoints (one of them a
+// discontinuity), so that the fragment stage must split segments as the CPU
+// does (and, lit, every tet has its own gradient).
+inline double bendingField(const glm::dvec3& p) { return 0.5 + 0.4 * std::sin(1.3 * p.x + 0.7 * p.y) * std::cos(0.9 * p.z); }
+inline void bendingTransfer(Spec& spec) {
+  spec.transfer_function.points = {point(0.2, {0.1, 0.2, 0.9}, 0.2), point(0.45, {0.9, 0.3, 0.1}, 2.5),
+                                   point(0.55, {0.2, 0.9, 0.3}, 0.4), point(0.55, {1.0, 1.0, 0.2}, 1.2),
+                                   point(0.8, {0.5, 0.1, 0.6}, 3.0)};
 }
 
 // Lavapipe or a GPU, once per test program; tests skip visibly without one.
