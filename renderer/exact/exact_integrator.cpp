@@ -186,8 +186,7 @@ class RayIntegrator {
       : tf_(spec.transfer_function), model_(spec.optical_model.model), glow_(spec.optical_model.glow) {
     if (spec.lighting.model != "none") illumination_ = illuminationOf(spec.lighting, camera.w());
     for (size_t v = 0; v < volumes.size(); ++v) {
-      const bool shaded = illumination_ && volumes[v].grid >= 0 && spec.dataset.grids[size_t(volumes[v].grid)].shaded &&
-                          model_ != OpticalModel::AbsorptionOnly;
+      const bool shaded = gridShaded(spec, volumes[v].grid);
       walks_.push_back(makeWalk(volumes[v], camera, shaded,
                                 volumes[v].trilinear() ? clearCells(volumes[v], tf_, model_, glow_)
                                                        : std::vector<uint8_t>{}));

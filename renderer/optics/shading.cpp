@@ -25,6 +25,11 @@ glm::dvec3 Illumination::maxSpecular() const {
   return s;
 }
 
+bool gridShaded(const Spec& spec, int grid) {
+  return spec.lighting.model != "none" && spec.optical_model.model != OpticalModel::AbsorptionOnly && grid >= 0 &&
+         spec.dataset.grids[size_t(grid)].shaded;
+}
+
 Illumination illuminationOf(const LightingSpec& lighting, const glm::dvec3& towardEye) {
   Illumination il;
   il.model = lighting.model == "phong"         ? IlluminationModel::Phong

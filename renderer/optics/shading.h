@@ -59,6 +59,10 @@ struct Illumination {
 // w (unit, from the scene toward the eye), which a headlight shines along.
 Illumination illuminationOf(const LightingSpec& lighting, const glm::dvec3& towardEye);
 
+// Whether lighting shades the volume of dataset grid `grid` (-1: none): a lit
+// spec, a grid not marked unshaded, an optical model with a glow to shade.
+bool gridShaded(const Spec& spec, int grid);
+
 // D and S at position with unit normal n (as the gradient gives it, before
 // the two-sided turn), seen along toEye (unit, toward the eye).
 struct LightFactors {

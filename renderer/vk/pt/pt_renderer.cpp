@@ -118,13 +118,9 @@ MergedMesh merge(const std::vector<Volume>& volumes) {
   return m;
 }
 
-// Whether the spec's lighting shades any volume (as the CPU integrator
-// decides: a lit grid that absorbs and emits).
+// Whether the spec's lighting shades any volume (as the CPU integrator decides).
 bool isShaded(const Spec& spec, const std::vector<Volume>& volumes) {
-  if (spec.lighting.model == "none" || spec.optical_model.model == OpticalModel::AbsorptionOnly) return false;
-  for (const Volume& vol : volumes)
-    if (vol.grid >= 0 && spec.dataset.grids[size_t(vol.grid)].shaded) return true;
-  return false;
+  return std::any_of(volumes.begin(), volumes.end(), [&](const Volume& vol) { return gridShaded(spec, vol.grid); });
 }
 
 // Per tet of the merged mesh (merge's order) its unit normal -grad s/|grad s|
@@ -135,7 +131,7 @@ bool isShaded(const Spec& spec, const std::vector<Volume>& volumes) {
 std::vector<glm::vec4> tetNormals(const Spec& spec, const std::vector<Volume>& volumes) {
   std::vector<glm::vec4> normals;
   for (const Volume& vol : volumes) {
-    const bool lit = vol.grid >= 0 && spec.dataset.grids[size_t(vol.grid)].shaded && vol.location == FieldLocation::Vertex;
+    const bool lit = gridShaded(spec, vol.grid) && vol.location == FieldLocation::Vertex;
     if (!lit) {
       normals.resize(normals.size() + vol.mesh.tets.size(), glm::vec4(0.0f));
       continue;
