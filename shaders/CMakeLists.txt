@@ -35,6 +35,13 @@ vkvr_spirv(tet_project_gouraud.comp ${CMAKE_CURRENT_SOURCE_DIR}/tet_project.comp
 vkvr_spirv(pt_shaded.vert ${CMAKE_CURRENT_SOURCE_DIR}/pt.vert VKVR_SHADED)
 vkvr_spirv(pt_shaded.frag ${CMAKE_CURRENT_SOURCE_DIR}/pt.frag VKVR_SHADED)
 vkvr_spirv(pt_simple_shaded.frag ${CMAKE_CURRENT_SOURCE_DIR}/pt.frag VKVR_SIMPLE_TETS VKVR_SHADED)
+# Specs with objects (pt_objects.glsl): the same again with VKVR_OBJECTS.
+vkvr_spirv(pt_objects.vert ${CMAKE_CURRENT_SOURCE_DIR}/pt.vert VKVR_OBJECTS)
+vkvr_spirv(pt_objects_shaded.vert ${CMAKE_CURRENT_SOURCE_DIR}/pt.vert VKVR_OBJECTS VKVR_SHADED)
+vkvr_spirv(pt_objects.frag ${CMAKE_CURRENT_SOURCE_DIR}/pt.frag VKVR_OBJECTS)
+vkvr_spirv(pt_objects_shaded.frag ${CMAKE_CURRENT_SOURCE_DIR}/pt.frag VKVR_OBJECTS VKVR_SHADED)
+vkvr_spirv(pt_simple_objects.frag ${CMAKE_CURRENT_SOURCE_DIR}/pt.frag VKVR_SIMPLE_TETS VKVR_OBJECTS)
+vkvr_spirv(pt_simple_objects_shaded.frag ${CMAKE_CURRENT_SOURCE_DIR}/pt.frag VKVR_SIMPLE_TETS VKVR_OBJECTS VKVR_SHADED)
 
 add_custom_command(OUTPUT ${gen}/spirv.h ${gen}/spirv.cpp
   COMMAND ${CMAKE_COMMAND} -DOUT_DIR=${gen} "-DSPV_FILES=${spv_files}"

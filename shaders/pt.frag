@@ -4,9 +4,13 @@
 // (dst = src + src.a * dst; alpha holds the transmittance product). Compiled
 // twice (shaders/CMakeLists.txt): as is for the general pipeline, and with
 // VKVR_SIMPLE_TETS for the simple tets (pt_common.glsl's kSimpleTets), each
-// holding only its own path.
+// holding only its own path; with VKVR_OBJECTS (the spec has objects) it
+// also stops at the opaque hit and crosses the isosurfaces (pt_objects.glsl).
 #extension GL_GOOGLE_include_directive : require
 #include "pt_common.glsl"
+#ifdef VKVR_OBJECTS
+#include "pt_objects.glsl"
+#endif
 
 layout(location = 0) smooth in vec4 frontS;
 layout(location = 1) smooth in vec4 backS;
@@ -71,6 +75,9 @@ bool reconstruct(out float L, out vec4 vf, out vec4 vb) {
     vec4 exit = mix(vec4(3e38), crossing, equal(kind, uvec4(0u)));
     float t0 = max(near, max(max(entry.x, entry.y), max(entry.z, entry.w)));
     float t1 = min(far, min(min(exit.x, exit.y), min(exit.z, exit.w)));
+#ifdef VKVR_OBJECTS
+    if (!clipToOpaque(t0, t1)) return false;
+#endif
     if (!(t1 > t0)) return false;
     L = t1 - t0;
     // Clamped to the corner scalars, as a barycentric interpolation is: in a
@@ -96,6 +103,9 @@ bool reconstruct(out float L, out vec4 vf, out vec4 vb) {
     else if (beta[k] < 0.0) t1 = min(t1, -alpha[k] / beta[k]);
     else if (alpha[k] < 0.0 || (alpha[k] == 0.0 && theirs[k] != 0u)) return false;
   }
+#ifdef VKVR_OBJECTS
+  if (!clipToOpaque(t0, t1)) return false;
+#endif
   if (!(t1 > t0)) return false;
   L = t1 - t0;
   // Barycentric coordinates at both ends; in a sliver, rounding can leave
@@ -213,10 +223,28 @@ void main() {
     vf = frontN;
     vb = backN;
   }
-#ifdef VKVR_SIMPLE_TETS
+#ifdef VKVR_OBJECTS
+  outColor = isosurfaceSegment(L, vf, vb);
+#elif defined(VKVR_SIMPLE_TETS)
   outColor = simpleSegment(L, vf, vb);
 #else
   // Gouraud on a clipped tet: the average of its exact segment (integrateSegment).
   outColor = integrateSegment(L, vf, vb, (flags & kFlagSplits) != 0u, false);
 #endif
 }
+
+#ifdef VKVR_OBJECTS
+// pt_objects.glsl's: a whole segment, or a piece between isosurface
+// crossings. Simple tets integrate pieces with the general code: simpleSegment
+// on a piece that crosses the tet's breakpoint disagreed with the exact
+// integrator by up to 0.07 (tests/vk/pt_objects_test.cpp, Isosurfaces; the
+// cause is not yet found), integrateSegment agrees to 1e-6.
+vec4 tetSegment(float L, vec4 vf, vec4 vb, bool whole) {
+#ifdef VKVR_SIMPLE_TETS
+  if (whole) return simpleSegment(L, vf, vb);
+  return integrateSegment(L, vf, vb, (flags & kFlagSplits) != 0u, false);
+#else
+  return integrateSegment(L, vf, vb, (flags & kFlagSplits) != 0u, false);
+#endif
+}
+#endif

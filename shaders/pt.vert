@@ -42,6 +42,12 @@ layout(location = 18) flat out vec4 tetNormal;
 // the lighting table's point lights are).
 layout(location = 19) flat out vec4 tetCentroid;
 #endif
+#ifdef VKVR_OBJECTS
+// Specs with objects (pt_objects.glsl): per tet its isosurfaces' normal and
+// which cross it (vk/pt/object_pass.cpp's tetIsosurfaces).
+layout(set = 1, binding = 2) uniform samplerBuffer isoTexels;
+layout(location = 20) flat out vec4 tetIso;
+#endif
 
 // Per component, whether the first nonzero of x, y, z is positive (pt_common.glsl's tie rule).
 bvec4 firstPositive(vec4 x, vec4 y, vec4 z) {
@@ -61,7 +67,13 @@ void main() {
 #ifdef VKVR_SHADED
   tetNormal = tetCentroid = vec4(0.0);
 #endif
+#ifdef VKVR_OBJECTS
+  tetIso = vec4(0.0);
+#endif
   if (!isProvokingSlot(uint(gl_VertexIndex) % kSlots)) return;
+#ifdef VKVR_OBJECTS
+  tetIso = texelFetch(isoTexels, int(floatBitsToUint(v.misc.y)));
+#endif
 #ifdef VKVR_SHADED
   tetNormal = texelFetch(normalTexels, int(floatBitsToUint(v.misc.y)));
 #endif

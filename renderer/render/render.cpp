@@ -61,18 +61,18 @@ std::string ptStages(const pt::PtStats& s) {
                 s.totalMs, s.pipelineMs, s.pipelineWaitMs, s.sortMs, s.setupMs, s.classifyMs, s.rasterMs, s.readbackMs);
 }
 
-RenderResult renderPtMethod(const Spec& spec, const std::vector<Volume>& volumes, const SceneObjects&,
+RenderResult renderPtMethod(const Spec& spec, const std::vector<Volume>& volumes, const SceneObjects& objects,
                             const RenderRequest& request) {
   const pt::Approximations settings = pt::parseApproximations(spec.renderer.approximations, spec.source.string());
   pt::PtRenderer renderer(request.device);
-  const pt::PtResult result = renderer.render(spec, volumes, settings);
+  const pt::PtResult result = renderer.render(spec, volumes, objects, settings);
   const pt::PtStats& s = result.stats;
   RenderResult r;
   if (request.verbose) {
     // The same frame again shows the steady state: the driver compiles a
     // pipeline's shaders at its first dispatch and draw (lavapipe), inside the
     // first classify and rasterize.
-    const pt::PtStats warm = renderer.render(spec, volumes, settings).stats;
+    const pt::PtStats warm = renderer.render(spec, volumes, objects, settings).stats;
     const gpu::PipelineCache& cache = renderer.pipelineCache();
     r.details = vulkanStartUp(renderer.context(), renderer.deviceName()) + "pipeline cache: " +
                 (cache.file().empty() ? "none" : cache.file().string()) +

@@ -20,6 +20,9 @@ const std::vector<ApproximationKey>& approximationKeys() {
       {"point_light", "exact|centroid",
        "lit specs: point lights refused (their direction varies along each segment; method exact integrates it), "
        "or each tet lit from its centroid, the direction constant along its segments"},
+      {"objects", "exact|depth_test",
+       "opaque meshes: each segment ends at the surface, or (VTK's choice) a fragment whose segment starts behind the "
+       "surface is dropped and the others keep their whole segment"},
       {"preset", "vtk", "VTK's vtkProjectedTetrahedraMapper choices (other keys override)"},
   };
   return keys;
@@ -28,7 +31,7 @@ const std::vector<ApproximationKey>& approximationKeys() {
 std::string approximationHelp() {
   return gpu::approximationHelp(approximationKeys(),
                                 "integration=exact,tf=post,interp=perspective,framebuffer=rgba32f,opacity=exp,sort=mpvonc,"
-                                "point_light=exact");
+                                "point_light=exact,objects=exact");
 }
 
 namespace {
@@ -97,6 +100,10 @@ Approximations parseApproximations(const std::map<std::string, std::string>& set
       if (value == "exact") a.pointLight = PointLight::Exact;
       else if (value == "centroid") a.pointLight = PointLight::Centroid;
       else badValue(source, key, value);
+    } else if (key == "objects") {
+      if (value == "exact") a.objects = ObjectDepth::Exact;
+      else if (value == "depth_test") a.objects = ObjectDepth::DepthTest;
+      else badValue(source, key, value);
     }
   }
   return a;
@@ -120,6 +127,7 @@ nlohmann::json toJson(const Approximations& a) {
   const char* sort[] = {"mpvonc", "centroid", "none"};
   j["sort"] = sort[int(a.sort)];
   j["point_light"] = a.pointLight == PointLight::Exact ? "exact" : "centroid";
+  j["objects"] = a.objects == ObjectDepth::Exact ? "exact" : "depth_test";
   j["vertex_colors"] = a.quantizeVertexColors ? "uint8" : "float";
   return j;
 }

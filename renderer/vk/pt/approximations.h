@@ -24,6 +24,10 @@ enum class VisibilitySort { Mpvonc, Centroid, None };
 // varies along a segment, which the fragments do not integrate); centroid
 // lights each tet from its centroid.
 enum class PointLight { Exact, Centroid };
+// objects=exact|depth_test: each segment ends at the opaque hit, or (VTK's
+// choice) a fragment whose segment starts behind it is dropped and the
+// others keep their whole segment (vk/pt/object_pass.h).
+enum class ObjectDepth { Exact, DepthTest };
 
 struct Approximations {
   Integration integration = Integration::Exact;
@@ -34,6 +38,7 @@ struct Approximations {
   OpacityModel opacity = OpacityModel::Exp;
   VisibilitySort sort = VisibilitySort::Mpvonc;
   PointLight pointLight = PointLight::Exact;
+  ObjectDepth objects = ObjectDepth::Exact;
   // VTK stores vertex colours and attenuations as 8-bit values; only
   // preset=vtk turns this on.
   bool quantizeVertexColors = false;

@@ -9,12 +9,14 @@
 #include <cstdlib>
 #include <cstring>
 #include <future>
+#include <optional>
 #include <span>
 #include <tuple>
 
 #include <nlohmann/json.hpp>
 
 #include "camera/camera.h"
+#include "mesh/objects.h"
 #include "optics/optics.h"
 #include "optics/preintegration_table.h"
 #include "optics/shading.h"
@@ -25,6 +27,7 @@
 #include "vk/context.h"
 #include "vk/framebuffer.h"
 #include "vk/pipeline_cache.h"
+#include "vk/pt/object_pass.h"
 #include "vk/pt/visibility_sort.h"
 
 namespace vkvr::pt {
@@ -61,8 +64,10 @@ struct SpecConstants {
   float tauMax;
   int32_t perspective, tfEntries;
   int32_t shaded;  // no shader constant: picks the VKVR_SHADED modules (and keys their pipelines)
+  int32_t objectsDepthTest;  // pt_objects.glsl's, only in the VKVR_OBJECTS modules
+  int32_t objects;  // no shader constant: picks the VKVR_OBJECTS modules (and keys their pipelines)
 };
-constexpr uint32_t kSpecConstants = 12;
+constexpr uint32_t kSpecConstants = 12, kObjectSpecConstants = 13;
 struct DrawCommand {  // VkDrawIndexedIndirectCommand
   uint32_t indexCount, instanceCount, firstIndex;
   int32_t vertexOffset;
@@ -168,8 +173,6 @@ void checkSupported(const Spec& spec, const Approximations& a, size_t maxPoints)
       !(spec.optical_model.model == OpticalModel::AbsorptionEmission && spec.optical_model.glow == Glow::WilliamsMax))
     throw InputError(src, "/renderer/approximations/integration",
                      "psi:N applies to absorption_emission with glow williams_max");
-  if (!spec.objects.empty())
-    throw InputError(src, "/objects", "method pt draws volumes only; remove the objects or use method exact");
   if (spec.lighting.model != "none") {
     for (size_t i = 0; i < spec.lighting.lights.size(); ++i)
       if (spec.lighting.lights[i].type == "point" && a.pointLight == PointLight::Exact)
@@ -424,6 +427,7 @@ struct PtRenderer::Pipelines {
   vk::raii::PipelineLayout layout{nullptr};
   vk::raii::Pipeline compute{nullptr}, graphics{nullptr};
   vk::raii::Pipeline simple{nullptr};  // kSimpleTets = 1, where the settings have one
+  vk::raii::DescriptorSetLayout objectsSetLayout{nullptr};  // set 1, with objects (vk/pt/object_pass.h)
 };
 
 const PtRenderer::Pipelines& PtRenderer::pipelinesFor(const void* specConstants, size_t size, int fb, bool simple) {
@@ -454,20 +458,34 @@ const PtRenderer::Pipelines& PtRenderer::pipelinesFor(const void* specConstants,
   std::vector<vk::DescriptorSetLayoutBinding> bindings;
   for (uint32_t b = 0; b < kBindings; ++b) bindings.emplace_back(b, kBindingTypes[b], 1, kAllStages);
   p->setLayout = vk::raii::DescriptorSetLayout(dev, vk::DescriptorSetLayoutCreateInfo({}, bindings));
+  const auto* sc = static_cast<const SpecConstants*>(specConstants);
+  const bool gouraud = sc->integration == int32_t(Integration::Gouraud), shaded = sc->shaded != 0,
+             objects = sc->objects != 0;
+  std::vector<vk::DescriptorSetLayout> setLayouts = {*p->setLayout};
+  if (objects) {
+    p->objectsSetLayout = objectSetLayout(dev);
+    setLayouts.push_back(*p->objectsSetLayout);
+  }
   vk::PushConstantRange pushRange(kAllStages, 0, sizeof(PushConstants));
-  p->layout = vk::raii::PipelineLayout(dev, vk::PipelineLayoutCreateInfo({}, *p->setLayout, pushRange));
+  p->layout = vk::raii::PipelineLayout(dev, vk::PipelineLayoutCreateInfo({}, setLayouts, pushRange));
 
   std::vector<vk::SpecializationMapEntry> entries;
-  for (uint32_t i = 0; i < kSpecConstants; ++i) entries.emplace_back(i, 4 * i, 4);
+  for (uint32_t i = 0; i < (objects ? kObjectSpecConstants : kSpecConstants); ++i) entries.emplace_back(i, 4 * i, 4);
   vk::SpecializationInfo specInfo(uint32_t(entries.size()), entries.data(), size, specConstants);
-  const auto* sc = static_cast<const SpecConstants*>(specConstants);
-  const bool gouraud = sc->integration == int32_t(Integration::Gouraud), shaded = sc->shaded != 0;
+  // The variants (shaders/CMakeLists.txt): VKVR_SHADED where lit, VKVR_OBJECTS with objects.
+  using Spirv = std::span<const uint32_t>;
+  const auto pick = [shaded, objects](Spirv plain, Spirv lit, Spirv withObjects, Spirv litWithObjects) {
+    return objects ? (shaded ? litWithObjects : withObjects) : (shaded ? lit : plain);
+  };
   vk::raii::ShaderModule compModule =
       shaderModule(*context_, gouraud ? spirv::ktet_project_gouraud_comp : spirv::ktet_project_comp);
-  vk::raii::ShaderModule vertModule = shaderModule(*context_, shaded ? spirv::kpt_shaded_vert : spirv::kpt_vert);
-  vk::raii::ShaderModule fragModule = shaderModule(*context_, shaded ? spirv::kpt_shaded_frag : spirv::kpt_frag);
+  vk::raii::ShaderModule vertModule = shaderModule(
+      *context_, pick(spirv::kpt_vert, spirv::kpt_shaded_vert, spirv::kpt_objects_vert, spirv::kpt_objects_shaded_vert));
+  vk::raii::ShaderModule fragModule = shaderModule(
+      *context_, pick(spirv::kpt_frag, spirv::kpt_shaded_frag, spirv::kpt_objects_frag, spirv::kpt_objects_shaded_frag));
   vk::raii::ShaderModule simpleModule =
-      shaderModule(*context_, shaded ? spirv::kpt_simple_shaded_frag : spirv::kpt_simple_frag);
+      shaderModule(*context_, pick(spirv::kpt_simple_frag, spirv::kpt_simple_shaded_frag, spirv::kpt_simple_objects_frag,
+                                   spirv::kpt_simple_objects_shaded_frag));
   const vk::ComputePipelineCreateInfo computeInfo(
       {}, {{}, vk::ShaderStageFlagBits::eCompute, *compModule, "main", &specInfo}, *p->layout);
 
@@ -534,8 +552,14 @@ size_t PtRenderer::maxTransferFunctionPoints() const {
 }
 
 PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes, const Approximations& a) {
+  return render(spec, volumes, spec.objects.empty() ? SceneObjects{} : loadObjects(spec, volumes), a);
+}
+
+PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes, const SceneObjects& objects,
+                            const Approximations& a) {
   const Context& ctx = *context_;
   checkSupported(spec, a, maxTransferFunctionPoints());
+  checkObjects(spec, objects, volumes, a);
   const vk::raii::Device& dev = ctx.device();
   const auto start = Clock::now();
   PtResult result;
@@ -559,7 +583,8 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   const SpecConstants sc{int32_t(a.integration), a.tf == TransferOrder::Pre, a.interp == Interpolation::Screen,
                          a.opacity == OpacityModel::Linear, int32_t(spec.optical_model.model),
                          int32_t(spec.optical_model.glow), psiN, a.quantizeVertexColors, std::max(tauMax, 1e-30f),
-                         camera.perspective(), int32_t(tf.size()), isShaded(spec, volumes)};
+                         camera.perspective(), int32_t(tf.size()), isShaded(spec, volumes),
+                         a.objects == ObjectDepth::DepthTest, !objects.empty()};
   std::future<const Pipelines*> pipelinesMade = std::async(std::launch::async, [this, sc, &a, simplePipeline, &st] {
     const auto made = Clock::now();
     const Pipelines* p = &pipelinesFor(&sc, sizeof(sc), int(a.framebuffer), simplePipeline);
@@ -658,7 +683,7 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   std::memcpy(psiBuf.mapped, psiValues.data(), 4 * psiValues.size());
   // Lit: the lights and the tets' normals (a texel each where unlit, unread).
   const auto texelUsage = vk::BufferUsageFlagBits::eUniformTexelBuffer;
-  const std::vector<glm::vec4> lighting = sc.shaded ? lightingTexels(illuminationOf(spec.lighting, camera.w()), camera.eye())
+  const std::vector<glm::vec4> lighting = sc.shaded || objectsLit(objects) ? lightingTexels(illuminationOf(spec.lighting, camera.w()), camera.eye())
                                                     : std::vector<glm::vec4>(1, glm::vec4(0.0f));
   const std::vector<glm::vec4> normals = sc.shaded ? tetNormals(spec, volumes) : std::vector<glm::vec4>(1, glm::vec4(0.0f));
   Buffer& lightingBuf = ensureSize(buffers_->lighting, ctx, sizeof(glm::vec4) * lighting.size(), texelUsage, true);
@@ -715,6 +740,11 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   gpu::Framebuffer fb(ctx, camera, formatOf(a.framebuffer), vk::ImageUsageFlagBits::eColorAttachment,
                       vk::FormatFeatureFlagBits::eColorAttachmentBlend, access_, buffers_->pixels);
   fb.writeBackground(spec.background);
+  std::optional<ObjectPass> objectPass;  // the opaque meshes, drawn first; what the fragments read of the objects
+  if (sc.objects) {
+    if (!opaqueMesh_ || opaqueMesh_->format != formatOf(a.framebuffer))
+      opaqueMesh_ = std::make_unique<OpaqueMeshPipeline>(ctx, pipelineCache_->cache(), formatOf(a.framebuffer));
+  }
   st.deviceBytes = tetBuf.size + orderBuf.size + tfBuf.size + psiBuf.size + vertBuf.size + linesBuf.size +
                    indirectBuf.size + indexBuf.size + lightingBuf.size + normalBuf.size + fb.bytes();
 
@@ -725,6 +755,10 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   const auto& layout = pipes.layout;
   const auto& computePipeline = pipes.compute;
   const auto& graphicsPipeline = pipes.graphics;
+  if (sc.objects) {
+    objectPass.emplace(ctx, *opaqueMesh_, *pipes.objectsSetLayout, camera, objects, volumes, lightingBuf, fb.view());
+    st.deviceBytes += objectPass->bytes();
+  }
   const vk::ShaderStageFlags allStages = kAllStages;
   const vk::Rect2D scissor({0, 0}, {uint32_t(W), uint32_t(H)});
   vk::raii::Framebuffer framebuffer(dev, vk::FramebufferCreateInfo({}, *renderPass, *fb.view(), uint32_t(W), uint32_t(H), 1));
@@ -773,6 +807,7 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
     cb.resetQueryPool(*queryPool, 0, queries);
     fb.recordUpload(cb, vk::ImageLayout::eColorAttachmentOptimal, vk::PipelineStageFlagBits::eColorAttachmentOutput,
                     vk::AccessFlagBits::eColorAttachmentRead | vk::AccessFlagBits::eColorAttachmentWrite);
+    if (objectPass) objectPass->record(cb);
     for (uint32_t c = 0; c < chunks; ++c) {
       pc.counts.x = c * chunkTets;
       pc.counts.y = std::min(chunkTets, nDrawn - c * chunkTets);
@@ -790,6 +825,7 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
       cb.setViewport(0, vk::Viewport(0, 0, float(W), float(H), 0, 1));
       cb.setScissor(0, scissor);
       cb.bindDescriptorSets(vk::PipelineBindPoint::eGraphics, *layout, 0, {*sets[0]}, {});
+      if (objectPass) cb.bindDescriptorSets(vk::PipelineBindPoint::eGraphics, *layout, 1, {objectPass->ptSet()}, {});
       cb.bindIndexBuffer(*indexBuf.buffer, 0, vk::IndexType::eUint32);
       cb.bindVertexBuffers(0, {*vertBuf.buffer}, {vk::DeviceSize(0)});
       const uint32_t drawEnd = c + 1 < chunks ? chunkFirstDraw[c + 1] : uint32_t(draws.size());

@@ -23,6 +23,7 @@
 
 namespace vkvr {
 struct Illumination;  // optics/shading.h
+struct SceneObjects;  // mesh/objects.h
 }
 
 namespace vkvr::gpu {
@@ -32,6 +33,7 @@ std::filesystem::path defaultPipelineCacheFolder();  // vk/pipeline_cache.h
 }
 
 namespace vkvr::pt {
+struct OpaqueMeshPipeline;  // vk/pt/object_pass.h
 
 struct PtStats {
   int64_t tets = 0;             // tetrahedra submitted
@@ -66,8 +68,11 @@ class PtRenderer {
                       const std::filesystem::path& pipelineCacheFolder = gpu::defaultPipelineCacheFolder());
   ~PtRenderer();
 
-  // Renders the volumes as the spec says, with the given settings. Throws
-  // InputError for what this renderer cannot draw (naming the spec key).
+  // Renders the volumes and objects as the spec says, with the given
+  // settings. Throws InputError for what this renderer cannot draw (naming
+  // the spec key). Without objects: those of spec.objects (loadObjects).
+  PtResult render(const Spec& spec, const std::vector<Volume>& volumes, const SceneObjects& objects,
+                  const Approximations& settings);
   PtResult render(const Spec& spec, const std::vector<Volume>& volumes, const Approximations& settings);
 
   std::string deviceName() const;
@@ -89,6 +94,7 @@ class PtRenderer {
   struct Buffers;
   std::unique_ptr<Buffers> buffers_;
   const Pipelines& pipelinesFor(const void* specConstants, size_t size, int format, bool simple);
+  std::unique_ptr<OpaqueMeshPipeline> opaqueMesh_;  // vk/pt/object_pass.h, for specs with opaque meshes
 };
 
 // The lighting table of shaders/shading.glsl (its layout is written there):

@@ -1,0 +1,297 @@
+#include "vk/pt/object_pass.h"
+
+#include <algorithm>
+#include <array>
+#include <cstring>
+
+#include "optics/shading.h"
+#include "spirv.h"
+#include "util/error.h"
+
+namespace vkvr::pt {
+namespace {
+
+constexpr vk::Format kHitFormat = vk::Format::eR32Sfloat, kDepthFormat = vk::Format::eD32Sfloat;
+constexpr float kNoHit = 3e38f;  // pt_objects.glsl: no opaque surface on this pixel's ray
+
+// opaque_mesh.vert's inputs.
+struct MeshVertex {
+  glm::vec4 clip, eye, normal, color;
+};
+
+bool sameField(const Volume& a, const Volume& b) {
+  return a.location == b.location && a.scalar == b.scalar && a.mesh.points == b.mesh.points && a.mesh.tets == b.mesh.tets;
+}
+
+// Per projected volume, the isosurfaces (bits, by their index among the
+// non-empty ones) whose field is that volume's.
+std::vector<uint32_t> isosurfaceMasks(const SceneObjects& objects, const std::vector<Volume>& volumes) {
+  std::vector<uint32_t> masks(volumes.size(), 0);
+  uint32_t bit = 0;
+  for (const IsosurfaceField& f : objects.isosurfaces) {
+    if (f.empty) continue;
+    for (size_t v = 0; v < volumes.size(); ++v)
+      if (std::any_of(f.volumes.begin(), f.volumes.end(), [&](const Volume& w) { return sameField(w, volumes[v]); }))
+        masks[v] |= 1u << bit;
+    ++bit;
+  }
+  return masks;
+}
+
+// The clip position of a point relative to the eye, in double, as
+// tet_project.comp's screenOf and clipOf make it for the tets (w = depth in
+// perspective, so that the interpolation is perspective-correct; a point
+// behind the eye keeps its homogeneous coordinates and is clipped).
+glm::vec4 clipOf(const Camera& camera, const glm::dvec3& q) {
+  const ViewSpec& view = camera.view();
+  const double ox = camera.sampleOffset(), oy = camera.bottomLeftOrigin() ? 1.0 - ox : ox;
+  const double x = glm::dot(q, camera.u()), y = glm::dot(q, camera.v()), z = glm::dot(q, -camera.w());
+  const bool persp = camera.perspective();
+  const double w = persp ? z : 1.0, hx = persp ? x * view.view_plane_distance : x,
+               hy = persp ? y * view.view_plane_distance : y;
+  const double W = camera.width(), H = camera.height();
+  const double sx = (hx - view.left * w) / (view.right - view.left) * W + (0.5 - ox) * w;
+  const double sy = (view.top * w - hy) / (view.top - view.bottom) * H + (0.5 - oy) * w;
+  return glm::vec4(float(2.0 * sx / W - w), float(2.0 * sy / H - w), float(0.5 * w), float(w));
+}
+
+}  // namespace
+
+void checkObjects(const Spec& spec, const SceneObjects& objects, const std::vector<Volume>& volumes,
+                  const Approximations& a) {
+  if (objects.empty()) return;
+  const std::string src = spec.source.string();
+  if (a.interp == Interpolation::Screen)
+    throw InputError(src, "/renderer/approximations/interp",
+                     "method pt stops each fragment's segment at the objects, and interp=screen gives it none; use "
+                     "interp=perspective with objects, or method exact");
+  if (a.integration == Integration::Gouraud)
+    throw InputError(src, "/renderer/approximations/integration",
+                     "method pt stops each fragment's segment at the objects, and gouraud integrates per vertex; use "
+                     "another integration with objects, or method exact");
+  const std::vector<uint32_t> masks = isosurfaceMasks(objects, volumes);
+  size_t drawn = 0;
+  for (const IsosurfaceField& f : objects.isosurfaces) {
+    if (f.empty) continue;  // loadObjects warned: nothing to draw
+    const std::string at = "/objects/" + std::to_string(f.object);
+    if (a.tf == TransferOrder::Pre)
+      throw InputError(src, "/renderer/approximations/tf",
+                       "method pt crosses isosurfaces on the fragment's scalar, which tf=pre does not keep; use tf=post "
+                       "with isosurfaces, or method exact");
+    if (++drawn > kMaxIsosurfaces)
+      throw InputError(src, at, "method pt crosses at most " + std::to_string(kMaxIsosurfaces) +
+                                    " isosurfaces per frame; use method exact for more");
+    const uint32_t bit = 1u << (drawn - 1);
+    const size_t fieldVolumes = size_t(std::count_if(masks.begin(), masks.end(), [bit](uint32_t m) { return m & bit; }));
+    if (fieldVolumes < f.volumes.size())
+      throw InputError(src, at + "/grid",
+                       "method pt crosses isosurfaces of the field it projects (a dataset grid's own field), and this "
+                       "one's field is another (a second field, a derived one or a grid of its own); use method exact");
+  }
+}
+
+vk::raii::DescriptorSetLayout objectSetLayout(const vk::raii::Device& dev) {
+  const auto frag = vk::ShaderStageFlagBits::eFragment;
+  const std::array<vk::DescriptorSetLayoutBinding, 3> bindings = {
+      vk::DescriptorSetLayoutBinding(0, vk::DescriptorType::eStorageImage, 1, frag),
+      vk::DescriptorSetLayoutBinding(1, vk::DescriptorType::eUniformTexelBuffer, 1, frag),
+      vk::DescriptorSetLayoutBinding(2, vk::DescriptorType::eUniformTexelBuffer, 1, vk::ShaderStageFlagBits::eVertex)};
+  return vk::raii::DescriptorSetLayout(dev, vk::DescriptorSetLayoutCreateInfo({}, bindings));
+}
+
+bool objectsLit(const SceneObjects& objects) {
+  return std::any_of(objects.surfaces.begin(), objects.surfaces.end(), [](const auto& s) { return s.shaded; }) ||
+         std::any_of(objects.isosurfaces.begin(), objects.isosurfaces.end(),
+                     [](const auto& f) { return f.shaded && !f.empty; });
+}
+
+OpaqueMeshPipeline::OpaqueMeshPipeline(const gpu::Context& ctx, const vk::raii::PipelineCache& cache, vk::Format fmt)
+    : format(fmt) {
+  const vk::raii::Device& dev = ctx.device();
+  // Colour: load the background, keep it; hit: cleared to "none"; depth: cleared to the far plane.
+  const std::array<vk::AttachmentDescription, 3> attachments = {
+      vk::AttachmentDescription({}, fmt, vk::SampleCountFlagBits::e1, vk::AttachmentLoadOp::eLoad,
+                                vk::AttachmentStoreOp::eStore, vk::AttachmentLoadOp::eDontCare,
+                                vk::AttachmentStoreOp::eDontCare, vk::ImageLayout::eColorAttachmentOptimal,
+                                vk::ImageLayout::eColorAttachmentOptimal),
+      vk::AttachmentDescription({}, kHitFormat, vk::SampleCountFlagBits::e1, vk::AttachmentLoadOp::eClear,
+                                vk::AttachmentStoreOp::eStore, vk::AttachmentLoadOp::eDontCare,
+                                vk::AttachmentStoreOp::eDontCare, vk::ImageLayout::eUndefined, vk::ImageLayout::eGeneral),
+      vk::AttachmentDescription({}, kDepthFormat, vk::SampleCountFlagBits::e1, vk::AttachmentLoadOp::eClear,
+                                vk::AttachmentStoreOp::eDontCare, vk::AttachmentLoadOp::eDontCare,
+                                vk::AttachmentStoreOp::eDontCare, vk::ImageLayout::eUndefined,
+                                vk::ImageLayout::eDepthStencilAttachmentOptimal)};
+  const std::array<vk::AttachmentReference, 2> colorRefs = {
+      vk::AttachmentReference(0, vk::ImageLayout::eColorAttachmentOptimal),
+      vk::AttachmentReference(1, vk::ImageLayout::eColorAttachmentOptimal)};
+  const vk::AttachmentReference depthRef(2, vk::ImageLayout::eDepthStencilAttachmentOptimal);
+  const vk::SubpassDescription subpass({}, vk::PipelineBindPoint::eGraphics, {}, colorRefs, {}, &depthRef);
+  const std::array<vk::SubpassDependency, 2> dependencies = {
+      vk::SubpassDependency(VK_SUBPASS_EXTERNAL, 0,
+                            vk::PipelineStageFlagBits::eColorAttachmentOutput | vk::PipelineStageFlagBits::eTransfer,
+                            vk::PipelineStageFlagBits::eColorAttachmentOutput | vk::PipelineStageFlagBits::eEarlyFragmentTests,
+                            vk::AccessFlagBits::eColorAttachmentWrite | vk::AccessFlagBits::eTransferWrite,
+                            vk::AccessFlagBits::eColorAttachmentRead | vk::AccessFlagBits::eColorAttachmentWrite |
+                                vk::AccessFlagBits::eDepthStencilAttachmentWrite),
+      // The hit image, read by the tets' fragments; the colour, blended into by them.
+      vk::SubpassDependency(0, VK_SUBPASS_EXTERNAL, vk::PipelineStageFlagBits::eColorAttachmentOutput,
+                            vk::PipelineStageFlagBits::eFragmentShader | vk::PipelineStageFlagBits::eColorAttachmentOutput,
+                            vk::AccessFlagBits::eColorAttachmentWrite,
+                            vk::AccessFlagBits::eShaderRead | vk::AccessFlagBits::eColorAttachmentRead |
+                                vk::AccessFlagBits::eColorAttachmentWrite)};
+  renderPass = vk::raii::RenderPass(dev, vk::RenderPassCreateInfo({}, attachments, subpass, dependencies));
+
+  const vk::DescriptorSetLayoutBinding lighting(0, vk::DescriptorType::eUniformTexelBuffer, 1,
+                                                vk::ShaderStageFlagBits::eFragment);
+  setLayout = vk::raii::DescriptorSetLayout(dev, vk::DescriptorSetLayoutCreateInfo({}, lighting));
+  const vk::PushConstantRange push(vk::ShaderStageFlagBits::eFragment, 0, 2 * sizeof(glm::vec4));
+  layout = vk::raii::PipelineLayout(dev, vk::PipelineLayoutCreateInfo({}, *setLayout, push));
+
+  const vk::raii::ShaderModule vert = gpu::shaderModule(ctx, spirv::kopaque_mesh_vert);
+  const vk::raii::ShaderModule frag = gpu::shaderModule(ctx, spirv::kopaque_mesh_frag);
+  const std::array<vk::PipelineShaderStageCreateInfo, 2> stages = {
+      vk::PipelineShaderStageCreateInfo({}, vk::ShaderStageFlagBits::eVertex, *vert, "main"),
+      vk::PipelineShaderStageCreateInfo({}, vk::ShaderStageFlagBits::eFragment, *frag, "main")};
+  const vk::VertexInputBindingDescription binding(0, sizeof(MeshVertex), vk::VertexInputRate::eVertex);
+  std::array<vk::VertexInputAttributeDescription, 4> attributes;
+  for (uint32_t i = 0; i < 4; ++i)
+    attributes[i] = vk::VertexInputAttributeDescription(i, 0, vk::Format::eR32G32B32A32Sfloat, uint32_t(i * sizeof(glm::vec4)));
+  const vk::PipelineVertexInputStateCreateInfo vertexInput({}, binding, attributes);
+  const vk::PipelineInputAssemblyStateCreateInfo assembly({}, vk::PrimitiveTopology::eTriangleList);
+  const vk::PipelineViewportStateCreateInfo viewportState({}, 1, nullptr, 1, nullptr);
+  const std::array<vk::DynamicState, 2> dynamicStates = {vk::DynamicState::eViewport, vk::DynamicState::eScissor};
+  const vk::PipelineDynamicStateCreateInfo dynamic({}, dynamicStates);
+  const vk::PipelineRasterizationStateCreateInfo raster({}, false, false, vk::PolygonMode::eFill, vk::CullModeFlagBits::eNone,
+                                                        vk::FrontFace::eCounterClockwise, false, 0, 0, 0, 1.0f);
+  const vk::PipelineMultisampleStateCreateInfo multisample({}, vk::SampleCountFlagBits::e1);
+  // Less: at equal depth the surface drawn first (the earlier object, the lower triangle) stays.
+  const vk::PipelineDepthStencilStateCreateInfo depth({}, true, true, vk::CompareOp::eLess);
+  const auto all = vk::ColorComponentFlagBits::eR | vk::ColorComponentFlagBits::eG | vk::ColorComponentFlagBits::eB |
+                   vk::ColorComponentFlagBits::eA;
+  const std::array<vk::PipelineColorBlendAttachmentState, 2> blends = {
+      vk::PipelineColorBlendAttachmentState(false, {}, {}, {}, {}, {}, {}, all),
+      vk::PipelineColorBlendAttachmentState(false, {}, {}, {}, {}, {}, {}, vk::ColorComponentFlagBits::eR)};
+  const vk::PipelineColorBlendStateCreateInfo blendState({}, false, vk::LogicOp::eCopy, blends);
+  const vk::GraphicsPipelineCreateInfo info({}, stages, &vertexInput, &assembly, nullptr, &viewportState, &raster,
+                                            &multisample, &depth, &blendState, &dynamic, *layout, *renderPass, 0);
+  pipeline = vk::raii::Pipeline(dev, cache, info);
+}
+
+ObjectPass::Image ObjectPass::makeImage(const gpu::Context& ctx, vk::Format format, vk::ImageUsageFlags usage,
+                                        vk::ImageAspectFlags aspect) {
+  const vk::raii::Device& dev = ctx.device();
+  Image i;
+  i.image = vk::raii::Image(dev, vk::ImageCreateInfo({}, vk::ImageType::e2D, format, vk::Extent3D(width_, height_, 1), 1, 1,
+                                                     vk::SampleCountFlagBits::e1, vk::ImageTiling::eOptimal, usage));
+  const auto req = i.image.getMemoryRequirements();
+  i.memory = vk::raii::DeviceMemory(dev, {req.size, ctx.memoryType(req.memoryTypeBits, vk::MemoryPropertyFlagBits::eDeviceLocal)});
+  i.image.bindMemory(*i.memory, 0);
+  i.view = vk::raii::ImageView(dev, vk::ImageViewCreateInfo({}, *i.image, vk::ImageViewType::e2D, format, {}, {aspect, 0, 1, 0, 1}));
+  bytes_ += req.size;
+  return i;
+}
+
+ObjectPass::ObjectPass(const gpu::Context& ctx, const OpaqueMeshPipeline& pipeline, vk::DescriptorSetLayout ptSetLayout,
+                       const Camera& camera, const SceneObjects& objects, const std::vector<Volume>& volumes,
+                       const gpu::Buffer& lighting, const vk::raii::ImageView& colour)
+    : pipeline_(pipeline), width_(uint32_t(camera.width())), height_(uint32_t(camera.height())) {
+  const vk::raii::Device& dev = ctx.device();
+  const glm::dvec3 eye = camera.eye();
+  push_[0] = glm::vec4(glm::vec3(camera.w()), 0.0f);
+  push_[1] = glm::vec4(float(camera.view().near), float(camera.view().far), camera.perspective() ? 1.0f : 0.0f, 0.0f);
+
+  // The meshes' corners, triangle by triangle (vertex normals are per corner).
+  std::vector<MeshVertex> vertices;
+  for (const OpaqueSurface& s : objects.surfaces) {
+    const glm::vec4 color(glm::vec3(s.color), s.shaded ? 1.0f : 0.0f);
+    for (size_t t = 0; t < s.mesh.triangles.size(); ++t) {
+      const glm::dvec3 face = faceNormal(s.mesh, t);
+      for (int k = 0; k < 3; ++k) {
+        const glm::dvec3 q = s.mesh.points[size_t(s.mesh.triangles[t][size_t(k)])] - eye;
+        const glm::dvec3 n = s.vertexNormals ? s.mesh.cornerNormals[t][size_t(k)] : face;
+        const double len = glm::length(n);
+        vertices.push_back({clipOf(camera, q), glm::vec4(glm::vec3(q), 1.0f),
+                            glm::vec4(len > 0 ? glm::vec3(n / len) : glm::vec3(0.0f), 0.0f), color});
+      }
+    }
+  }
+  vertices_ = uint32_t(vertices.size());
+  vertexBuf_ = gpu::Buffer(ctx, sizeof(MeshVertex) * std::max<size_t>(vertices.size(), 1),
+                           vk::BufferUsageFlagBits::eVertexBuffer, true);
+  if (!vertices.empty()) std::memcpy(vertexBuf_.mapped, vertices.data(), sizeof(MeshVertex) * vertices.size());
+
+  // The isosurfaces' table and, per tet of the merged mesh, -grad s/|grad s|
+  // (the exact integrator's gradientNormal with floor 0) and its isosurfaces.
+  std::vector<glm::vec4> table = {glm::vec4(0.0f)};
+  for (const IsosurfaceField& f : objects.isosurfaces) {
+    if (f.empty) continue;
+    table.push_back(glm::vec4(float(f.value), float(f.opacity), f.shaded ? 1.0f : 0.0f, 0.0f));
+    table.push_back(glm::vec4(glm::vec3(f.color), 0.0f));
+    table[0].x += 1.0f;
+  }
+  const std::vector<uint32_t> masks = isosurfaceMasks(objects, volumes);
+  std::vector<glm::vec4> tetIso;
+  for (size_t v = 0; v < volumes.size(); ++v) {
+    if (!masks[v]) {
+      tetIso.resize(tetIso.size() + volumes[v].mesh.tets.size(), glm::vec4(0.0f));
+      continue;
+    }
+    for (const glm::dvec3& g : tetGradients(volumes[v].mesh, volumes[v].scalar)) {
+      const std::optional<glm::dvec3> n = gradientNormal(g, 0.0);
+      tetIso.push_back(glm::vec4(n ? glm::vec3(*n) : glm::vec3(0.0f), float(masks[v])));
+    }
+  }
+  if (tetIso.empty()) tetIso.push_back(glm::vec4(0.0f));
+  const auto texel = vk::BufferUsageFlagBits::eUniformTexelBuffer;
+  isoTableBuf_ = gpu::Buffer(ctx, sizeof(glm::vec4) * table.size(), texel, true);
+  std::memcpy(isoTableBuf_.mapped, table.data(), sizeof(glm::vec4) * table.size());
+  tetIsoBuf_ = gpu::Buffer(ctx, sizeof(glm::vec4) * tetIso.size(), texel, true);
+  std::memcpy(tetIsoBuf_.mapped, tetIso.data(), sizeof(glm::vec4) * tetIso.size());
+  auto texels = [&dev](const gpu::Buffer& b) {
+    return vk::raii::BufferView(dev, vk::BufferViewCreateInfo({}, *b.buffer, vk::Format::eR32G32B32A32Sfloat, 0, VK_WHOLE_SIZE));
+  };
+  isoTableView_ = texels(isoTableBuf_);
+  tetIsoView_ = texels(tetIsoBuf_);
+  lightingView_ = texels(lighting);
+
+  hit_ = makeImage(ctx, kHitFormat, vk::ImageUsageFlagBits::eColorAttachment | vk::ImageUsageFlagBits::eStorage,
+                   vk::ImageAspectFlagBits::eColor);
+  depth_ = makeImage(ctx, kDepthFormat, vk::ImageUsageFlagBits::eDepthStencilAttachment, vk::ImageAspectFlagBits::eDepth);
+  bytes_ += vertexBuf_.size + isoTableBuf_.size + tetIsoBuf_.size;
+  const std::array<vk::ImageView, 3> views = {*colour, *hit_.view, *depth_.view};
+  framebuffer_ = vk::raii::Framebuffer(dev, vk::FramebufferCreateInfo({}, *pipeline.renderPass, views, width_, height_, 1));
+
+  const std::array<vk::DescriptorPoolSize, 2> sizes = {vk::DescriptorPoolSize(vk::DescriptorType::eUniformTexelBuffer, 3),
+                                                       vk::DescriptorPoolSize(vk::DescriptorType::eStorageImage, 1)};
+  pool_ = vk::raii::DescriptorPool(dev, vk::DescriptorPoolCreateInfo(vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet, 2, sizes));
+  const std::array<vk::DescriptorSetLayout, 2> layouts = {*pipeline.setLayout, ptSetLayout};
+  sets_ = vk::raii::DescriptorSets(dev, vk::DescriptorSetAllocateInfo(*pool_, layouts));
+  const vk::DescriptorImageInfo hitInfo({}, *hit_.view, vk::ImageLayout::eGeneral);
+  const std::array<vk::BufferView, 3> bufferViews = {*lightingView_, *isoTableView_, *tetIsoView_};
+  const auto texelType = vk::DescriptorType::eUniformTexelBuffer;
+  const std::array<vk::WriteDescriptorSet, 4> writes = {
+      vk::WriteDescriptorSet(*sets_[0], 0, 0, 1, texelType, nullptr, nullptr, &bufferViews[0]),
+      vk::WriteDescriptorSet(*sets_[1], 0, 0, 1, vk::DescriptorType::eStorageImage, &hitInfo),
+      vk::WriteDescriptorSet(*sets_[1], 1, 0, 1, texelType, nullptr, nullptr, &bufferViews[1]),
+      vk::WriteDescriptorSet(*sets_[1], 2, 0, 1, texelType, nullptr, nullptr, &bufferViews[2])};
+  dev.updateDescriptorSets(writes, {});
+}
+
+void ObjectPass::record(const vk::raii::CommandBuffer& cb) const {
+  const std::array<vk::ClearValue, 3> clears = {vk::ClearValue{}, vk::ClearColorValue(std::array<float, 4>{kNoHit, 0, 0, 0}),
+                                                vk::ClearDepthStencilValue(1.0f, 0)};
+  const vk::Rect2D area({0, 0}, {width_, height_});
+  cb.beginRenderPass(vk::RenderPassBeginInfo(*pipeline_.renderPass, *framebuffer_, area, clears), vk::SubpassContents::eInline);
+  if (vertices_) {
+    cb.bindPipeline(vk::PipelineBindPoint::eGraphics, *pipeline_.pipeline);
+    cb.setViewport(0, vk::Viewport(0, 0, float(width_), float(height_), 0, 1));
+    cb.setScissor(0, area);
+    cb.bindDescriptorSets(vk::PipelineBindPoint::eGraphics, *pipeline_.layout, 0, {*sets_[0]}, {});
+    cb.pushConstants<glm::vec4>(*pipeline_.layout, vk::ShaderStageFlagBits::eFragment, 0, push_);
+    cb.bindVertexBuffers(0, {*vertexBuf_.buffer}, {vk::DeviceSize(0)});
+    cb.draw(vertices_, 1, 0, 0);
+  }
+  cb.endRenderPass();
+}
+
+}  // namespace vkvr::pt
