@@ -152,6 +152,10 @@ TEST_P(DepthTest, AddsTheStraddlingTetsLightAndNothingElse) {
       brighter += a > e + 1e-3;
     }
   EXPECT_GT(brighter, 100);
+  const auto d = difference(approx, exact);
+  std::printf("%s: depth_test vs exact max abs %.3g, mean abs %.3g over %lld pixels, %d channels brighter by > 1e-3\n",
+              GetParam() == Projection::Perspective ? "perspective" : "orthographic", d.maxAbs, d.meanAbs,
+              (long long)d.pixels, brighter);
   EXPECT_LE(difference(exact, renderExactImage(spec, vols, inside)).maxAbs, kExactBound);
 
   SceneObjects behind;
