@@ -8,7 +8,8 @@ std::span<const RenderMethod> renderMethods() {
   static constexpr RenderMethod kMethods[] = {
       {"exact", "the exact CPU integrator (benchmark images)", false, false, true},
       {"pt",
-       "Vulkan projected tetrahedra, lit by directional lights and headlights (no point lights, no objects), "
+       "Vulkan projected tetrahedra, lit by directional lights and headlights (no point lights), with opaque meshes and "
+       "isosurfaces of the projected field, "
        "every approximation switched by --approx",
        true, true, false},
       {"raymarch", "Vulkan ray marcher for trilinear regular and rectilinear grids, every approximation switched by --approx",
