@@ -87,8 +87,14 @@ n = len(table["variants"])
 print("study: %d variants, wall %.2f s; sum of warm frames %.3f s, of first frames %.3f s (%.2fx the warm); "
       "exact benchmark %.2f s; wall / sum of warm frames %.1f" % (n, wall, warm, first, first / warm,
       table["benchmark_seconds"], wall / warm))
+parts = {k: sum(v[k] for v in table["variants"]) / 1e3 for k in ("render_ms", "compare_ms", "output_ms")}
+print("  wall split: exact benchmark %.2f s, variants' frames %.2f s, comparisons %.2f s, writing %.2f s, "
+      "rest %.2f s" % (table["benchmark_seconds"], parts["render_ms"], parts["compare_ms"], parts["output_ms"],
+                       wall - table["benchmark_seconds"] - sum(parts.values())))
 for v in table["variants"]:
-    print("  %-24s first %8.1f ms  warm %7.1f ms" % (v["key"] + "=" + v["value"], v["first_frame_ms"], v["frame_ms"]))
+    print("  %-24s first %8.1f ms  warm %7.1f ms  all frames %7.1f ms  compare %6.1f ms  write %6.1f ms" % (
+        v["key"] + "=" + v["value"], v["first_frame_ms"], v["frame_ms"], v["render_ms"], v["compare_ms"],
+        v["output_ms"]))
 PY
 fi
 echo "== load at the end: $(cut -d' ' -f1-3 /proc/loadavg)"

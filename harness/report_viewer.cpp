@@ -46,11 +46,13 @@ class PlanePacker {
 
   const json& planes() const { return planes_; }
 
+  // Level 1: a study writes one report per variant, and on SPX's 512² planes
+  // the default level 6 took 0.24 s against 0.04 s for a 7% smaller file.
   std::string compressed() const {
     uLongf length = compressBound(uLong(bytes_.size()));
     std::string out(length, '\0');
     if (compress2(reinterpret_cast<Bytef*>(out.data()), &length, reinterpret_cast<const Bytef*>(bytes_.data()),
-                  uLong(bytes_.size()), Z_DEFAULT_COMPRESSION) != Z_OK)
+                  uLong(bytes_.size()), Z_BEST_SPEED) != Z_OK)
       throw InputError("", "report", "cannot compress the viewer's images");
     out.resize(length);
     return out;

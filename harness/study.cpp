@@ -1,6 +1,7 @@
 #include "study.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <optional>
 #include <sstream>
@@ -28,6 +29,11 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
 
 // A bar chart of one metric over the variants of one sweep (log scale when
 // the values span more than two decades, since approximations differ by
@@ -176,6 +182,7 @@ std::vector<StudyRow> runStudy(const fs::path& specFile, const StudyOptions& opt
       variant.renderer.approximations[sweep.key] = value;
       note(row.label);
       // Warm: the first frame (pipeline creation, shader compilation) apart, then the median of the others.
+      const auto renderStart = Clock::now();
       const VariantRenderer::Frame result = renderer.render(variant, volumes, row.label);
       row.firstFrameMs = result.ms;
       if (options.onFrame) options.onFrame({row.label, false, row.firstFrameMs});
@@ -186,14 +193,21 @@ std::vector<StudyRow> runStudy(const fs::path& specFile, const StudyOptions& opt
       }
       std::nth_element(timed.begin(), timed.begin() + timed.size() / 2, timed.end());
       row.frameMs = timed[timed.size() / 2];
+      row.renderMs = msSince(renderStart);
       const std::string name = slug(sweep.key) + "_" + slug(value);
       const fs::path dir = outDir / "variants" / name;
       fs::create_directories(dir);
+      auto outputStart = Clock::now();
       writeExr(dir / "image.exr", result.image, {{kSpecAttribute, toJsonString(variant)}, {kRendererAttribute, result.header}});
       writePngPreview(dir / "image.png", result.image);
+      row.outputMs = msSince(outputStart);
+      const auto compareStart = Clock::now();
       const ComparisonRun run = runComparison(loadImage(dir / "image.exr"), loadedBenchmark, {}, &scene);
+      row.compareMs = msSince(compareStart);
+      outputStart = Clock::now();
       writeRunReport(dir / "report", run);
       writeText(dir / "compare.json", run.json.dump(2) + "\n");
+      row.outputMs += msSince(outputStart);
       row.combined = run.json["channels"]["combined"];
       row.dominant = row.combined.value("dominant", "");
       const json& label = row.combined["structured"]["alignment"];
@@ -216,6 +230,7 @@ std::vector<StudyRow> runStudy(const fs::path& specFile, const StudyOptions& opt
                   r.dominant.c_str(), r.alignment.c_str());
     csv += buf;
     table.push_back({{"key", r.key}, {"value", r.value}, {"first_frame_ms", r.firstFrameMs}, {"frame_ms", r.frameMs},
+                     {"render_ms", r.renderMs}, {"compare_ms", r.compareMs}, {"output_ms", r.outputMs},
                      {"rms", rms}, {"max", mx},
                      {"M_noise", noise}, {"M_bias", bias}, {"M_bias_overall", biasAll}, {"M_struc", struc},
                      {"dominant", r.dominant}, {"alignment", r.alignment}, {"report", r.report}});
@@ -228,6 +243,9 @@ std::vector<StudyRow> runStudy(const fs::path& specFile, const StudyOptions& opt
                  {"frame_ms", "median of the timed frames, each the whole frame, after one untimed first frame"},
                  {"first_frame_ms", "the first frame, which includes creating the variant's pipelines and the "
                                     "driver's shader compilation at their first draw"},
+                 {"render_ms", "wall time of all the variant's frames, the first included"},
+                 {"compare_ms", "the harness's comparison of the variant with the benchmark, alignment stage included"},
+                 {"output_ms", "writing the variant's image, its preview, report and compare.json"},
                  {"variants", table}}
                     .dump(2) + "\n");
 

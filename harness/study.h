@@ -51,6 +51,9 @@ struct StudyRow {
   std::string key, value, label;  // label: key=value
   double firstFrameMs = 0;        // the first frame: pipeline creation and shader compilation included
   double frameMs = 0;             // warm: the median of the timed frames
+  double renderMs = 0;            // every frame of the variant, wall, the first included
+  double compareMs = 0;           // the harness's comparison with the benchmark, alignment stage included
+  double outputMs = 0;            // writing the variant's image, preview, report and JSON
   nlohmann::json combined;        // the harness's combined-channel results
   std::string dominant, alignment;
   std::string report;             // the variant's report folder, relative to the study folder

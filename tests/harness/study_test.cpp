@@ -94,6 +94,12 @@ TEST(Study, RendersEachVariantOnceUntimedThenItsTimedFrames) {
     }
     std::sort(timed.begin(), timed.end());
     EXPECT_EQ(rows[v].frameMs, timed[2]);  // the median (the upper one of an even count)
+    // The study's wall per variant, split: its frames' wall holds every frame.
+    double framesMs = f[0].ms;
+    for (double ms : timed) framesMs += ms;
+    EXPECT_GE(rows[v].renderMs, framesMs);
+    EXPECT_GT(rows[v].compareMs, 0.0);
+    EXPECT_GT(rows[v].outputMs, 0.0);
   }
   EXPECT_EQ(rows[2].label, "sort=centroid");
   // The table says which time is which.
