@@ -36,7 +36,9 @@ DEFAULTS = {
     "transfer_function": {"color_model": "rgb", "points": REQUIRED},
     "background": {"type": "solid", "color": [0.0, 0.0, 0.0], "color2": [1.0, 1.0, 1.0],
                    "square_size": 16},
-    "lighting": {"model": "none", "ambient": [0.0, 0.0, 0.0], "lights": []},
+    "lighting": {"model": "none", "ambient": [0.0, 0.0, 0.0], "lights": [],
+                 "material": {"ambient": 1.0, "diffuse": 1.0, "specular": 1.0, "specular_power": 32.0},
+                 "two_sided": True, "normal": "gradient", "gradient_floor": 0.0},
     "objects": [],
     "view": {"projection": "orthographic", "eye": [0.0, 0.0, 5.0], "look_at": [0.0, 0.0, 0.0],
              "up": [0.0, 1.0, 0.0],
@@ -50,10 +52,23 @@ DEFAULTS = {
 }
 GRID_DEFAULTS = {"path": REQUIRED, "solution": None, "format": None, "field": None, "location": "vertex",
                  "time_step": 0, "transform": IDENTITY, "symmetry": [], "derived": None,
-                 "interpolation": "linear", "reader_options": {}, "nonfinite": "error"}
+                 "interpolation": "linear", "reader_options": {}, "nonfinite": "error", "shaded": True}
+# An isosurface's grid of its own: a grid without symmetry or shaded.
+OBJECT_GRID_DEFAULTS = {k: v for k, v in GRID_DEFAULTS.items() if k not in ("symmetry", "shaded")}
+OBJECT_DEFAULTS = {
+    "opaque_mesh": {"type": REQUIRED, "color": [1.0, 1.0, 1.0], "shaded": True, "path": REQUIRED,
+                    "format": REQUIRED, "transform": IDENTITY, "normals": "face"},
+    "isosurface": {"type": REQUIRED, "color": [1.0, 1.0, 1.0], "shaded": True, "grid": REQUIRED, "field": None,
+                   "value": REQUIRED, "opacity": 1.0},
+}
+LIGHT_DEFAULTS = {
+    "directional": {"type": REQUIRED, "direction": REQUIRED, "color": [1.0, 1.0, 1.0]},
+    "point": {"type": REQUIRED, "position": REQUIRED, "color": [1.0, 1.0, 1.0]},
+    "headlight": {"type": REQUIRED, "color": [1.0, 1.0, 1.0]},
+}
 POINT_KEYS = {"s", "color", "extinction"}
 FORMAT_BY_EXTENSION = {".vtk": "vtk", ".vtu": "vtu", ".off": "off", ".inp": "ucd", ".x": "plot3d",
-                       ".xyz": "plot3d", ".bin": "plot3d"}
+                       ".xyz": "plot3d", ".bin": "plot3d", ".slc": "slc"}
 
 
 def _merge(doc, defaults, path):
@@ -113,6 +128,8 @@ def load(spec_file):
         raise Refusal("/spec_version", "expected 1, got %s" % json.dumps(spec["spec_version"]))
     base = os.path.dirname(os.path.abspath(spec_file))
     _resolve_dataset(spec, base)
+    _resolve_lighting(spec)
+    _resolve_objects(spec, base)
     _resolve_transfer_function(spec)
     _resolve_view_and_image(spec)
     return spec
@@ -123,39 +140,93 @@ def _resolve_dataset(spec, base):
     if not isinstance(grids, list) or not grids:
         raise Refusal("/dataset/grids", "expected a non-empty array of grids")
     for i, grid in enumerate(grids):
-        path = "/dataset/grids/%d" % i
-        grid = _merge(grid, GRID_DEFAULTS, path)
-        grids[i] = grid
-        for key in ("path", "solution"):
-            if grid[key] is not None:
-                if not isinstance(grid[key], str) or not grid[key]:
-                    raise Refusal("%s/%s" % (path, key), "expected a file path")
-                grid[key] = os.path.normpath(os.path.join(base, grid[key]))
-                if not os.path.isfile(grid[key]):
-                    raise Refusal("%s/%s" % (path, key), "file not found: %s" % grid[key])
-        if grid["format"] is None:
-            ext = os.path.splitext(grid["path"])[1].lower()
-            if ext not in FORMAT_BY_EXTENSION:
-                raise Refusal(path + "/format", "missing, and the extension '%s' does not imply one" % ext)
-            grid["format"] = FORMAT_BY_EXTENSION[ext]
-        _choice(grid["format"], path + "/format", ["vtk", "vtu", "off", "ucd", "plot3d"])
-        _choice(grid["location"], path + "/location", ["vertex", "cell"])
-        _choice(grid["nonfinite"], path + "/nonfinite", ["error", "zero"])
-        _choice(grid["interpolation"], path + "/interpolation", ["linear", "trilinear"])
-        t = grid["transform"]
-        if not isinstance(t, list) or len(t) != 16:
-            raise Refusal(path + "/transform", "expected 16 numbers (row-major 4x4)")
-        grid["transform"] = [_number(v, "%s/transform/%d" % (path, k)) for k, v in enumerate(t)]
-        if not isinstance(grid["symmetry"], list):
-            raise Refusal(path + "/symmetry", "expected an array")
-        for k, m in enumerate(grid["symmetry"]):
-            mp = "%s/symmetry/%d" % (path, k)
-            m = _merge(m, {"mirror": REQUIRED, "offset": 0.0}, mp)
-            _choice(m["mirror"], mp + "/mirror", ["x", "y", "z"])
-            m["offset"] = _number(m["offset"], mp + "/offset")
-            grid["symmetry"][k] = m
-        if grid["field"] is None and grid["derived"] is None:
-            raise Refusal(path + "/field", "required key missing")
+        grids[i] = _resolve_grid(grid, GRID_DEFAULTS, "/dataset/grids/%d" % i, base)
+
+
+def _resolve_grid(grid, defaults, path, base):
+    grid = _merge(grid, defaults, path)
+    for key in ("path", "solution"):
+        if grid[key] is not None:
+            if not isinstance(grid[key], str) or not grid[key]:
+                raise Refusal("%s/%s" % (path, key), "expected a file path")
+            grid[key] = os.path.normpath(os.path.join(base, grid[key]))
+            if not os.path.isfile(grid[key]):
+                raise Refusal("%s/%s" % (path, key), "file not found: %s" % grid[key])
+    if grid["format"] is None:
+        ext = os.path.splitext(grid["path"])[1].lower()
+        if ext not in FORMAT_BY_EXTENSION:
+            raise Refusal(path + "/format", "missing, and the extension '%s' does not imply one" % ext)
+        grid["format"] = FORMAT_BY_EXTENSION[ext]
+    _choice(grid["format"], path + "/format", ["vtk", "vtu", "off", "ucd", "plot3d", "slc"])
+    _choice(grid["location"], path + "/location", ["vertex", "cell"])
+    _choice(grid["nonfinite"], path + "/nonfinite", ["error", "zero"])
+    _choice(grid["interpolation"], path + "/interpolation", ["linear", "trilinear"])
+    grid["transform"] = _matrix(grid["transform"], path + "/transform")
+    if not isinstance(grid.get("symmetry", []), list):
+        raise Refusal(path + "/symmetry", "expected an array")
+    for k, m in enumerate(grid.get("symmetry", [])):
+        mp = "%s/symmetry/%d" % (path, k)
+        m = _merge(m, {"mirror": REQUIRED, "offset": 0.0}, mp)
+        _choice(m["mirror"], mp + "/mirror", ["x", "y", "z"])
+        m["offset"] = _number(m["offset"], mp + "/offset")
+        grid["symmetry"][k] = m
+    if grid["field"] is None and grid["derived"] is None:
+        raise Refusal(path + "/field", "required key missing")
+    return grid
+
+
+def _matrix(value, path):
+    if not isinstance(value, list) or len(value) != 16:
+        raise Refusal(path, "expected 16 numbers (row-major 4x4)")
+    return [_number(v, "%s/%d" % (path, k)) for k, v in enumerate(value)]
+
+
+def _resolve_lighting(spec):
+    light = spec["lighting"]
+    _choice(light["model"], "/lighting/model", ["none", "lambert", "phong", "blinn_phong"])
+    light["ambient"] = _vec3(light["ambient"], "/lighting/ambient")
+    if not isinstance(light["lights"], list):
+        raise Refusal("/lighting/lights", "expected an array")
+    for i, l in enumerate(light["lights"]):
+        path = "/lighting/lights/%d" % i
+        if not isinstance(l, dict) or l.get("type") not in LIGHT_DEFAULTS:
+            raise Refusal(path + "/type", "expected one of %s" % ", ".join(LIGHT_DEFAULTS))
+        l = _merge(l, LIGHT_DEFAULTS[l["type"]], path)
+        for key in ("direction", "position", "color"):
+            if key in l:
+                l[key] = _vec3(l[key], "%s/%s" % (path, key))
+        light["lights"][i] = l
+    for key, value in light["material"].items():
+        light["material"][key] = _number(value, "/lighting/material/" + key, nonnegative=True)
+    light["gradient_floor"] = _number(light["gradient_floor"], "/lighting/gradient_floor", nonnegative=True)
+
+
+def _resolve_objects(spec, base):
+    objects = spec["objects"]
+    if not isinstance(objects, list):
+        raise Refusal("/objects", "expected an array")
+    for i, o in enumerate(objects):
+        path = "/objects/%d" % i
+        if not isinstance(o, dict) or o.get("type") not in OBJECT_DEFAULTS:
+            raise Refusal(path + "/type", "expected one of %s" % ", ".join(OBJECT_DEFAULTS))
+        o = _merge(o, OBJECT_DEFAULTS[o["type"]], path)
+        o["color"] = _vec3(o["color"], path + "/color")
+        if o["type"] == "opaque_mesh":
+            o["path"] = os.path.normpath(os.path.join(base, o["path"]))
+            if not os.path.isfile(o["path"]):
+                raise Refusal(path + "/path", "file not found: %s" % o["path"])
+            _choice(o["format"], path + "/format", ["off", "ply", "obj", "stl"])
+            _choice(o["normals"], path + "/normals", ["face", "vertex"])
+            o["transform"] = _matrix(o["transform"], path + "/transform")
+        else:
+            if isinstance(o["grid"], dict):
+                o["grid"] = _resolve_grid(o["grid"], OBJECT_GRID_DEFAULTS, path + "/grid", base)
+            elif isinstance(o["grid"], bool) or not isinstance(o["grid"], int) or \
+                    not 0 <= o["grid"] < len(spec["dataset"]["grids"]):
+                raise Refusal(path + "/grid", "expected a grid object or an index into /dataset/grids")
+            o["value"] = _number(o["value"], path + "/value")
+            o["opacity"] = _number(o["opacity"], path + "/opacity", positive=True)
+        objects[i] = o
 
 
 def _resolve_transfer_function(spec):
@@ -256,11 +327,27 @@ def check_vtk_representable(spec):
             raise Refusal("/background/color/%d" % c, "%g outside [0, 1]: VTK's framebuffer is 8-bit" % v)
 
     light = spec["lighting"]
-    if light["model"] != "none" or light["lights"]:
-        raise Refusal("/lighting", "only unshaded volumes (model none, no lights) are mapped")
-    if spec["objects"]:
-        raise Refusal("/objects", "embedded objects are not mapped (VTK's unstructured-grid mappers "
-                      "cannot intermix translucent geometry)")
+    if light["model"] != "none":
+        a = light["ambient"]
+        if not a[0] == a[1] == a[2]:
+            raise Refusal("/lighting/ambient", "only a grey ambient light is mapped (VTK's polydata shader "
+                          "takes ambient = k_a x the surface colour, with no light colour)")
+        for i, grid in enumerate(spec["dataset"]["grids"]):
+            if grid["shaded"]:
+                raise Refusal("/dataset/grids/%d/shaded" % i, "shaded volumes are not mapped (VTK's "
+                              "unstructured-grid mappers do not shade; give \"shaded\": false to light the "
+                              "objects only)")
+    for i, o in enumerate(spec["objects"]):
+        path = "/objects/%d" % i
+        if o["type"] == "isosurface":
+            if o["opacity"] < 1.0:
+                raise Refusal(path + "/opacity", "translucent surfaces are not mapped: VTK's volume mappers "
+                              "composite opaque geometry only (through the depth buffer)")
+            g = o["grid"] if isinstance(o["grid"], dict) else spec["dataset"]["grids"][o["grid"]]
+            if g["location"] != "vertex":
+                raise Refusal(path + "/grid", "an isosurface needs vertex data")
+            if g["format"] == "plot3d" or g.get("symmetry"):
+                raise Refusal(path + "/grid", "isosurfaces of PLOT3D grids or mirrored grids are not mapped")
 
     ds = spec["dataset"]
     if ds["coordinate_system"] != "cartesian":

@@ -10,6 +10,9 @@ vtkFixedPointVolumeRayCastMapper on image data (STRUCTURED_POINTS,
 interpolation "trilinear"), linear interpolation set explicitly, adaptive
 sample distances off, sample distance half the smallest spacing.
 
+Objects (opaque meshes, isosurfaces) become VTK polydata actors lit by the
+spec's lights and material; volumes are drawn unshaded.
+
 Writes an RGBA float EXR carrying the resolved spec ("vkvr.spec") and VTK's
 settings ("vkvr.renderer"). Specs VTK cannot represent are refused with the
 parameter named, exit status 2. Needs Debian's python3-vtk9 (run with

@@ -61,6 +61,15 @@ def _read_grid(grid, path):
         reader.SetFileName(grid["path"])
     elif fmt == "off":
         return _read_off(grid["path"], path)
+    elif fmt == "slc":
+        reader = vtk.vtkSLCReader()
+        reader.SetFileName(grid["path"])
+        reader.Update()
+        data = reader.GetOutput()
+        if data is None or data.GetNumberOfPoints() == 0:
+            raise Refusal(path + "/path", "VTK read no points from %s" % grid["path"])
+        data.GetPointData().GetScalars().SetName(field)  # vkvr calls an SLC's one field "scalar"
+        return data, field
     else:  # plot3d
         if field not in PLOT3D_FIELDS:
             raise Refusal(path + ("/derived" if grid["derived"] else "/field"),
@@ -151,6 +160,11 @@ def _cells_by_type(data, path):
 def _grid_pieces(grid, path):
     """(points, {type: (ids, source rows)}, field values, field location) per copy of the grid."""
     data, name = _read_grid(grid, path)
+    if not hasattr(data, "GetPoints"):  # image data: as an unstructured grid of voxels, ids kept
+        append = vtk.vtkAppendFilter()
+        append.AddInputData(data)
+        append.Update()
+        data = append.GetOutput()
     attrs = data.GetPointData() if grid["location"] == "vertex" else data.GetCellData()
     array = attrs.GetArray(name)
     if array is None:
@@ -171,7 +185,7 @@ def _grid_pieces(grid, path):
     points = points @ m[:3, :3].T + m[:3, 3]
     cells = _cells_by_type(data, path)
     pieces = [points]
-    for mirror in grid["symmetry"]:
+    for mirror in grid.get("symmetry", []):
         axis = "xyz".index(mirror["mirror"])
         for p in list(pieces):
             q = p.copy()
@@ -474,6 +488,165 @@ def make_camera(spec, mapper):
     return cam
 
 
+# ------------------------------------------------------ lighting and objects
+
+def make_lights(spec):
+    """The spec's lights as vtkLights: headlight, directional (scene light at infinity), point."""
+    lights = []
+    for l in spec["lighting"]["lights"] if spec["lighting"]["model"] != "none" else []:
+        light = vtk.vtkLight()
+        light.SetColor(*l["color"])
+        light.SetIntensity(1.0)
+        if l["type"] == "headlight":
+            light.SetLightTypeToHeadlight()
+        else:
+            light.SetLightTypeToSceneLight()
+            if l["type"] == "directional":  # travels along direction: from -direction towards the origin
+                light.SetPositional(False)
+                light.SetPosition(*[-d for d in l["direction"]])
+                light.SetFocalPoint(0.0, 0.0, 0.0)
+            else:
+                light.SetPositional(True)
+                light.SetPosition(*l["position"])
+                light.SetConeAngle(180.0)  # no spot cone: a point light
+                light.SetAttenuationValues(1.0, 0.0, 0.0)
+        lights.append(light)
+    return lights
+
+
+def _user_matrix(row_major):
+    m = vtk.vtkMatrix4x4()
+    for k, v in enumerate(row_major):
+        m.SetElement(k // 4, k % 4, v)
+    return m
+
+
+def _read_surface_off(file, path):
+    """Geomview OFF / NOFF: counts, vertices (with normals for NOFF), polygons fanned from their first corner."""
+    try:
+        with open(file, encoding="ascii") as f:
+            words = [w for line in f for w in line.split("#", 1)[0].split()]
+        header, words = words[0], words[1:]
+        if header not in ("OFF", "NOFF"):
+            raise ValueError("header %r, expected OFF or NOFF" % header)
+        nv, nf = int(words[0]), int(words[1])
+        per = 6 if header == "NOFF" else 3
+        verts = np.array(words[3:3 + per * nv], dtype=float).reshape(nv, per)
+        rest, tris = words[3 + per * nv:], []
+        for _ in range(nf):
+            n = int(rest[0])
+            ids = [int(w) for w in rest[1:1 + n]]
+            rest = rest[1 + n:]
+            tris += [(ids[0], ids[k], ids[k + 1]) for k in range(1, n - 1)]
+    except (ValueError, IndexError, UnicodeDecodeError) as e:
+        raise Refusal(path + "/path", "malformed OFF file %s: %s" % (file, e))
+    poly = vtk.vtkPolyData()
+    points = vtk.vtkPoints()
+    points.SetData(numpy_support.numpy_to_vtk(verts[:, :3].copy(), deep=True))
+    poly.SetPoints(points)
+    cells = vtk.vtkCellArray()
+    for t in tris:
+        cells.InsertNextCell(3, t)
+    poly.SetPolys(cells)
+    if header == "NOFF":
+        normals = numpy_support.numpy_to_vtk(verts[:, 3:].copy(), deep=True)
+        normals.SetName("Normals")
+        poly.GetPointData().SetNormals(normals)
+    return poly
+
+
+def _mesh_polydata(obj, path):
+    fmt = obj["format"]
+    if fmt == "off":
+        return _read_surface_off(obj["path"], path)
+    reader = {"ply": vtk.vtkPLYReader, "obj": vtk.vtkOBJReader, "stl": vtk.vtkSTLReader}[fmt]()
+    reader.SetFileName(obj["path"])
+    reader.Update()
+    poly = reader.GetOutput()
+    if poly is None or poly.GetNumberOfPolys() == 0:
+        raise Refusal(path + "/path", "VTK read no triangles from %s" % obj["path"])
+    return poly
+
+
+def _isosurface_polydata(spec, obj, path):
+    """VTK's contour of the isosurface's grid: on the tet split (linear; planar in each tet, as vkvr's) or,
+    for a trilinear lattice, on the image data itself (VTK's marching cubes, which approximates the
+    trilinear interpolant's surface); placed by the grid's transform."""
+    grid = obj["grid"] if isinstance(obj["grid"], dict) else dict(spec["dataset"]["grids"][obj["grid"]])
+    gpath = path + "/grid" if isinstance(obj["grid"], dict) else "/dataset/grids/%d" % obj["grid"]
+    if obj["field"]:
+        grid["field"] = obj["field"]
+    data, name = _read_grid(grid, gpath)
+    if grid["interpolation"] == "trilinear":
+        if not data.IsA("vtkImageData"):
+            raise Refusal(gpath + "/interpolation", "trilinear isosurfaces are mapped for image data only")
+        data.GetPointData().SetActiveScalars(name)
+        source = data
+    else:
+        points, cells, values = _grid_pieces(grid, gpath)[0]
+        tets = np.concatenate([tet_split.split_cells(points, t, ids)[0] for t, (ids, _) in cells.items()])
+        source = vtk.vtkUnstructuredGrid()
+        vtk_points = vtk.vtkPoints()
+        vtk_points.SetData(numpy_support.numpy_to_vtk(points, deep=True))
+        source.SetPoints(vtk_points)
+        ca = vtk.vtkCellArray()
+        ca.SetData(numpy_support.numpy_to_vtkIdTypeArray(np.arange(0, 4 * len(tets) + 1, 4, dtype=np.int64), deep=True),
+                   numpy_support.numpy_to_vtkIdTypeArray(tets.ravel().astype(np.int64), deep=True))
+        source.SetCells(vtk.VTK_TETRA, ca)
+        scalars = numpy_support.numpy_to_vtk(values, deep=True)
+        scalars.SetName("vkvr_scalar")
+        source.GetPointData().SetScalars(scalars)
+    contour = vtk.vtkContourFilter()
+    contour.SetInputData(source)
+    contour.SetValue(0, obj["value"])
+    contour.Update()
+    poly = contour.GetOutput()
+    if grid["interpolation"] == "trilinear":  # the image's points are in grid coordinates
+        transform = vtk.vtkTransform()
+        transform.SetMatrix(_user_matrix(grid["transform"]))
+        moved = vtk.vtkTransformPolyDataFilter()
+        moved.SetInputData(poly)
+        moved.SetTransform(transform)
+        moved.Update()
+        poly = moved.GetOutput()
+    return poly
+
+
+def make_object_actors(spec):
+    """One vtkActor per object: VTK's polydata mapper, the spec's material and colour."""
+    light, actors = spec["lighting"], []
+    for i, obj in enumerate(spec["objects"]):
+        path = "/objects/%d" % i
+        poly = _mesh_polydata(obj, path) if obj["type"] == "opaque_mesh" else _isosurface_polydata(spec, obj, path)
+        mapper = vtk.vtkPolyDataMapper()
+        mapper.SetInputData(poly)
+        mapper.ScalarVisibilityOff()
+        actor = vtk.vtkActor()
+        actor.SetMapper(mapper)
+        prop = actor.GetProperty()
+        prop.SetColor(*obj["color"])
+        if obj["type"] == "opaque_mesh":
+            actor.SetUserMatrix(_user_matrix(obj["transform"]))
+            if obj["normals"] == "face":  # VTK then takes each triangle's own normal
+                poly.GetPointData().SetNormals(None)
+                prop.SetInterpolationToFlat()
+        if light["model"] == "none" or not obj["shaded"]:
+            prop.LightingOff()  # VTK draws ambient + diffuse colour: c
+            prop.SetAmbient(0.0)
+            prop.SetDiffuse(1.0)
+        else:
+            m = light["material"]
+            prop.LightingOn()
+            prop.SetAmbient(m["ambient"] * light["ambient"][0])
+            prop.SetDiffuse(m["diffuse"])
+            specular = light["model"] != "lambert"
+            prop.SetSpecular(m["specular"] if specular else 0.0)
+            prop.SetSpecularPower(m["specular_power"] if specular else 1.0)
+            prop.SetSpecularColor(1.0, 1.0, 1.0)
+        actors.append(actor)
+    return actors
+
+
 # ----------------------------------------------------------------- scene
 
 class Scene:
@@ -512,8 +685,14 @@ class Scene:
         self.renderer.SetBackground(*spec["background"]["color"])
         self.renderer.SetBackgroundAlpha(0.0)
         self.renderer.AddVolume(self.volume)
+        self.actors = make_object_actors(spec)
+        for actor in self.actors:
+            self.renderer.AddActor(actor)
         self.renderer.SetActiveCamera(make_camera(spec, mapper_name))
         self.renderer.AutomaticLightCreationOff()
+        for light in make_lights(spec):
+            self.renderer.AddLight(light)
+        self.renderer.SetTwoSidedLighting(spec["lighting"]["two_sided"])
         self.renderer.SetUseFXAA(False)
         if not xvfb.start():  # after loading, so a refused spec leaves no server behind
             raise RuntimeError("no X display and no Xvfb (install xvfb: scripts/setup.sh)")
@@ -576,6 +755,13 @@ class Scene:
             "sample_offset_corrected_px": list(SAMPLE_OFFSET[self.mapper_name]),
             "opengl_renderer": gl[0] if gl else "unknown",
         }
+        if self.actors:
+            s["objects"] = ["%s: vtkPolyDataMapper, %d triangles, %s" % (
+                o["type"], a.GetMapper().GetInput().GetNumberOfPolys(),
+                "VTK's contour filter" if o["type"] == "isosurface" else "read by VTK")
+                for o, a in zip(self.spec["objects"], self.actors)]
+            s["lights"] = [l["type"] for l in self.spec["lighting"]["lights"]]
+            s["two_sided_lighting"] = bool(self.renderer.GetTwoSidedLighting())
         mapper = self.volume.GetMapper()
         if self.image_data:
             s.update({"interpolation": "trilinear (vtkVolumeProperty linear)",

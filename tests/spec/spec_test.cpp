@@ -854,7 +854,8 @@ TEST(SpecExamples, EveryExampleParsesAndItsDataExist) {
     SCOPED_TRACE(entry.path().string());
     std::ifstream in(entry.path());
     const Spec s = parseSpec(json::parse(in), specs, entry.path().string());
-    EXPECT_EQ(s.image.width, 256);
+    // 256² throughout, but for a peer's scene kept at its own size (its baselines are 300²).
+    EXPECT_EQ(s.image.width, entry.path().filename() == "vtk_projected_tetrahedra.json" ? 300 : 256);
     EXPECT_FALSE(s.description.empty());
     bool present = true;
     for (const auto& g : s.dataset.grids) present = present && fs::exists(g.path);

@@ -463,6 +463,106 @@ class ImageMapperTest(unittest.TestCase):
                         self.assertLess(abs(cy - ys.mean()), 0.75, "y centroid %.2f, spec %.2f" % (cy, ys.mean()))
 
 
+def write_quad_off(path, z, tilt_degrees=0.0, half=2.0):
+    """A square of half-width `half` centred on the z axis at depth z, tilted about the x axis, as OFF."""
+    c, s = math.cos(math.radians(tilt_degrees)), math.sin(math.radians(tilt_degrees))
+    corners = [(x, y * c, z + y * s) for x, y in ((-half, -half), (half, -half), (half, half), (-half, half))]
+    with open(path, "w") as f:
+        f.write("OFF\n4 1 0\n" + "".join("%.17g %.17g %.17g\n" % p for p in corners) + "4 0 1 2 3\n")
+
+
+def write_linear_box_vtk(path, lo, hi):
+    """The box [lo, hi] as five tets with the field s = z (linear, so exact in every tet)."""
+    slab.write_box_vtk(path, lo, hi)
+    with open(path) as f:
+        lines = f.read().splitlines()
+    at = lines.index("LOOKUP_TABLE default") + 1
+    zs = [lo[2] if corner[2] == 0 else hi[2] for corner in slab._CORNERS]
+    lines[at:at + 8] = ["%.17g" % z for z in zs]
+    with open(path, "w") as f:
+        f.write("\n".join(lines) + "\n")
+
+
+def write_linear_image_vtk(path, lo, hi, dims=(4, 4, 5)):
+    """STRUCTURED_POINTS over the box [lo, hi] with the field s = z."""
+    slab.write_box_image_vtk(path, lo, hi, dims)
+    with open(path) as f:
+        lines = f.read().splitlines()
+    at = lines.index("LOOKUP_TABLE default") + 1
+    dz = (hi[2] - lo[2]) / (dims[2] - 1)
+    values = ["%.17g" % (lo[2] + k * dz) for k in range(dims[2]) for _ in range(dims[0] * dims[1])]
+    lines[at:] = values
+    with open(path, "w") as f:
+        f.write("\n".join(lines) + "\n")
+
+
+@unittest.skipIf(RENDER_SKIP, RENDER_SKIP)
+class ObjectMappingTest(unittest.TestCase):
+    """Objects and lighting as VTK actors, against closed forms on the face-on slab (z in [-L/2, L/2],
+    the eye on +z): an opaque surface in front of the slab is seen alone, one behind it takes the
+    background's place, c (1 - T) + q T; lit by lambert, q k_d max(0, n.L)."""
+
+    COLOR, TAU, LENGTH, Q = (0.9, 0.5, 0.2), 0.8, 1.5, (0.3, 0.7, 0.95)
+
+    def scene(self, tmp, objects, lighting=None):
+        mesh = os.path.join(tmp, "slab.vtk")
+        slab.write_slab_vtk(mesh, 1.0, -0.5 * self.LENGTH, self.LENGTH)
+        spec = slab.slab_spec(mesh, self.COLOR, self.TAU, (0.1, 0.2, 0.3))
+        spec["objects"] = objects
+        if lighting:
+            spec["lighting"] = lighting
+            spec["dataset"]["grids"][0]["shaded"] = False
+        return spec
+
+    def check(self, spec, tmp, expected, mappers=("projected",)):
+        for mapper in mappers:
+            with self.subTest(mapper=mapper, objects=[o["type"] for o in spec["objects"]]):
+                image, _ = render(spec, tmp, mapper)
+                tol = 1.5 * BYTE + pt_opacity_tolerance(self.LENGTH, self.TAU, self.TAU, self.COLOR, self.Q)
+                err = np.abs(image[:, :, :3] - np.array(expected)).max()
+                self.assertLessEqual(err, tol, "max error %.2f/255" % (err * 255))
+
+    def test_opaque_mesh_in_front_of_and_behind_the_slab(self):
+        T = math.exp(-self.TAU * self.LENGTH)
+        with tempfile.TemporaryDirectory() as tmp:
+            quad = os.path.join(tmp, "quad.off")
+            for z, expected in ((1.0, self.Q), (-1.0, np.array(self.COLOR) * (1 - T) + np.array(self.Q) * T)):
+                write_quad_off(quad, z)
+                spec = self.scene(tmp, [{"type": "opaque_mesh", "path": quad, "format": "off",
+                                         "color": list(self.Q)}])
+                self.check(spec, tmp, expected, MAPPERS)
+
+    def test_lambert_under_a_headlight_and_a_directional_light(self):
+        kd, tilt = 0.8, 40.0
+        with tempfile.TemporaryDirectory() as tmp:
+            quad = os.path.join(tmp, "quad.off")
+            write_quad_off(quad, 2.0, tilt)  # in front of the slab over the whole window
+            objects = [{"type": "opaque_mesh", "path": quad, "format": "off", "color": list(self.Q)}]
+            head = {"model": "lambert", "lights": [{"type": "headlight"}], "material": {"ambient": 0, "diffuse": kd}}
+            self.check(self.scene(tmp, objects, head), tmp, np.array(self.Q) * kd * math.cos(math.radians(tilt)))
+            # The light travels along -z turned by phi about x; the quad's normal (0, -sin tilt, cos tilt)
+            # meets the direction towards the light (0, -sin phi, cos phi) at tilt - phi.
+            phi = 25.0
+            direction = [0.0, math.sin(math.radians(phi)), -math.cos(math.radians(phi))]
+            lit = {"model": "lambert", "lights": [{"type": "directional", "direction": direction}],
+                   "material": {"ambient": 0, "diffuse": kd}}
+            self.check(self.scene(tmp, objects, lit), tmp,
+                       np.array(self.Q) * kd * math.cos(math.radians(tilt - phi)))
+
+    def test_isosurface_of_a_linear_and_a_trilinear_grid(self):
+        kd = 0.9
+        with tempfile.TemporaryDirectory() as tmp:
+            tets, image = os.path.join(tmp, "iso.vtk"), os.path.join(tmp, "iso_image.vtk")
+            write_linear_box_vtk(tets, (-2.0, -2.0, 0.8), (2.0, 2.0, 2.0))
+            write_linear_image_vtk(image, (-2.0, -2.0, 0.8), (2.0, 2.0, 2.0))
+            head = {"model": "lambert", "lights": [{"type": "headlight"}], "material": {"ambient": 0, "diffuse": kd}}
+            for path, interpolation in ((tets, "linear"), (image, "trilinear")):
+                grid = {"path": path, "format": "vtk", "field": "s", "interpolation": interpolation}
+                spec = self.scene(tmp, [{"type": "isosurface", "grid": grid, "value": 1.2, "color": list(self.Q)}],
+                                  head)
+                self.check(spec, tmp, np.array(self.Q) * kd)
+
+
 class RefusalTest(unittest.TestCase):
     """Specs VTK cannot represent: exit 2 and a message naming the parameter (no display needed)."""
 
@@ -503,8 +603,20 @@ class RefusalTest(unittest.TestCase):
         self.refuse(lambda s: s["transfer_function"]["points"][0].update(color=[1.5, 0, 0]),
                     "/transfer_function/points/0/color/0")
 
-    def test_lighting(self):
-        self.refuse(lambda s: s.update(lighting={"model": "phong"}), "/lighting")
+    def test_shaded_volume(self):
+        self.refuse(lambda s: s.update(lighting={"model": "lambert", "lights": [{"type": "headlight"}]}),
+                    "/dataset/grids/0/shaded")
+
+    def test_coloured_ambient_light(self):
+        def change(s):
+            s["lighting"] = {"model": "lambert", "ambient": [0.2, 0.1, 0.1], "lights": []}
+            s["dataset"]["grids"][0]["shaded"] = False
+        self.refuse(change, "/lighting/ambient")
+
+    def test_translucent_isosurface(self):
+        def change(s):
+            s["objects"] = [{"type": "isosurface", "grid": 0, "value": 0.5, "opacity": 0.5}]
+        self.refuse(change, "/objects/0/opacity")
 
     def test_unknown_key(self):
         self.refuse(lambda s: s["view"].update(fov=30), "/view/fov")
