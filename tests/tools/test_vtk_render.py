@@ -563,6 +563,57 @@ class ObjectMappingTest(unittest.TestCase):
                 self.check(spec, tmp, np.array(self.Q) * kd)
 
 
+@unittest.skipIf(RENDER_SKIP, RENDER_SKIP)
+class VtkVolumeShadingFactsTest(unittest.TestCase):
+    """What VTK's image-data mappers do with a shaded volume, for docs/peers.md and specs/README.md
+    (which say whether the specular term takes the sample's colour): a red, homogeneous-extinction
+    volume with s = z, seen face-on under a white headlight, so n.L = 1 and R.V = 1, with one
+    material term at a time. The tools do not map volume shading; this drives VTK directly."""
+
+    def pixel(self, mapper, ambient, diffuse, specular):
+        import vkvr_spec
+        import vtk
+        import vtk_scene
+        with tempfile.TemporaryDirectory() as tmp:
+            image = os.path.join(tmp, "z.vtk")
+            write_linear_image_vtk(image, (-1.0, -1.0, -0.5), (1.0, 1.0, 0.5), (5, 5, 5))
+            spec = slab.slab_spec(image, (1.0, 0.0, 0.0), 0.8, (0.0, 0.0, 0.0))
+            spec["dataset"]["grids"][0]["interpolation"] = "trilinear"
+            spec["transfer_function"]["points"][0]["s"], spec["transfer_function"]["points"][1]["s"] = -0.5, 0.5
+            spec_file = os.path.join(tmp, "spec.json")
+            slab.write_spec(spec_file, spec)
+            scene = vtk_scene.Scene(vkvr_spec.load(spec_file), mapper, None)
+            prop = scene.volume.GetProperty()
+            prop.ShadeOn()
+            prop.SetAmbient(ambient)
+            prop.SetDiffuse(diffuse)
+            prop.SetSpecular(specular)
+            prop.SetSpecularPower(1.0)
+            light = vtk.vtkLight()
+            light.SetLightTypeToHeadlight()
+            scene.renderer.AddLight(light)
+            scene.render()
+            return scene.pixels()[8, 8, :3]
+
+    def test_specular_is_the_lights_colour_in_both_mappers(self):
+        for mapper in ("gpu", "fixed"):
+            with self.subTest(mapper=mapper):
+                rgb = self.pixel(mapper, 0.0, 0.0, 1.0)
+                self.assertGreater(rgb[1], 0.25, rgb)  # grey, not red: the sample colour is not applied
+                self.assertLessEqual(np.ptp(rgb), BYTE, rgb)
+                rgb = self.pixel(mapper, 0.0, 1.0, 0.0)
+                self.assertGreater(rgb[0], 0.25, rgb)  # diffuse takes the sample colour
+                self.assertLessEqual(max(rgb[1], rgb[2]), BYTE, rgb)
+
+    def test_ambient_differs_between_the_mappers(self):
+        # GPU ray caster: k_a x the sample colour; fixed point: k_a x the lights' ambient colour
+        # (vtkLight's default is black), so nothing.
+        gpu, fixed = self.pixel("gpu", 1.0, 0.0, 0.0), self.pixel("fixed", 1.0, 0.0, 0.0)
+        self.assertGreater(gpu[0], 0.25, gpu)
+        self.assertLessEqual(max(gpu[1], gpu[2]), BYTE, gpu)
+        self.assertLessEqual(fixed.max(), BYTE, fixed)
+
+
 class RefusalTest(unittest.TestCase):
     """Specs VTK cannot represent: exit 2 and a message naming the parameter (no display needed)."""
 
