@@ -253,13 +253,19 @@ TEST_F(RealRenders, NoiseOrSmoothBlobsAddedToABenchmarkHaveNoClass) {
   // The null check: SPX's exact image with i.i.d. Gaussian noise (sigma 0.01)
   // or with 3 to 6 smooth Gaussian blobs (sigma 8 to 30 px, amplitude -0.05
   // to 0.05) added on its non-background pixels, 100 seeded trials each, at
-  // the spec's 256 x 256 (the CI's budget; docs/alignment.md has 512 x 512):
-  // no class present, in any channel, in at least 99 of 100. Under the
-  // sanitizers (about 6x slower) 5 trials check the code paths, all clean.
+  // the spec's 256 x 256 (the CI's budget; VKVR_NULL_CHECK_SIZE=512 runs it at
+  // 512 x 512, bench/alignment_null.sh): no class present, in any channel, in
+  // at least 99 of 100. Under the sanitizers (about 6x slower) 5 trials check
+  // the code paths, all clean.
   Spec spec = loadSpec(spx());
+  const char* sizeVar = std::getenv("VKVR_NULL_CHECK_SIZE");
+  const int size = sizeVar ? std::atoi(sizeVar) : spec.image.width;
+  ASSERT_GT(size, 0) << "VKVR_NULL_CHECK_SIZE=" << sizeVar;
+  spec.image.width = spec.image.height = size;  // SPX's window is square
   std::string log;
-  const fs::path exact = dir / "spx_null_exact.exr";
-  if (!run(std::string(VKVR_CLI) + " render " + spx().string() + " -o " + exact.string() + " --method exact",
+  const fs::path exact = dir / ("spx_null_exact_" + std::to_string(size) + ".exr");
+  if (!run(std::string(VKVR_CLI) + " render " + spx().string() + " -o " + exact.string() + " --method exact --width " +
+               std::to_string(size) + " --height " + std::to_string(size),
            "spx_null_exact", log))
     GTEST_SKIP() << "vkvr render cannot run here: " << log;
   const LoadedImage b = loadImage(exact);
