@@ -28,7 +28,10 @@ add_library(vkvr_warnings INTERFACE)
 target_compile_options(vkvr_warnings INTERFACE -Wall -Wextra -Wpedantic)
 
 if(VKVR_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # Line tables are all a sanitizer report's stack needs, and compile in about
+  # two thirds of full debug info's time (the CI builds this configuration).
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
+                      $<$<CXX_COMPILER_ID:Clang>:-gline-tables-only>)
   add_link_options(-fsanitize=address,undefined)
   # Statistical tests run fewer seeded trials here: the sanitizers check the
   # code paths, the Release suite checks the statistics.
