@@ -207,6 +207,30 @@ INSTANTIATE_TEST_SUITE_P(PtObjects, Isosurfaces,
                                            IsoCase{Projection::Perspective, 0.4, false},
                                            IsoCase{Projection::Perspective, 0.4, true}));
 
+// An opaque isosurface of a field PT does not project (a grid of its own):
+// marching-tetrahedra triangles, exact in its linear tets, drawn as an
+// opaque mesh with each tet's -grad s as the face normal.
+TEST(PtObjects, AnOpaqueIsosurfaceOfAnotherFieldIsItsMarchingTetrahedra) {
+  VKVR_REQUIRE_VULKAN();
+  for (bool lit : {false, true})
+    for (Projection projection : {Projection::Orthographic, Projection::Perspective}) {
+      const Spec spec = sceneSpec(projection, lit);
+      const auto vols = bendingScene();
+      SceneObjects objects;
+      objects.isosurfaces.push_back(
+          {0, {cubeVolume(5, [](const glm::dvec3& p) { return glm::dot(p, p); }, 0.9)}, 0.4, 1.0, {0.9, 0.2, 0.4}, lit, false});
+      const ImageRGBA pt = renderPt(spec, vols, objects), exact = renderExactImage(spec, vols, objects);
+      const auto d = difference(pt, exact);
+      // As for face-normal meshes: a sample within the rasterizer's precision of a crease may take the neighbour's normal.
+      EXPECT_LE(differing(pt, exact, kExactBound), lit ? 3 : 0) << "max " << d.maxAbs;
+      EXPECT_LE(d.meanAbs, lit ? 1e-4 : 1e-6);
+      EXPECT_GT(differing(pt, renderPt(spec, vols, {}), 0.05), 100);
+      std::printf("marching tetrahedra, %s %s: pt vs exact max abs %.3g, mean abs %.3g over %lld pixels\n",
+                  projection == Projection::Perspective ? "perspective" : "orthographic", lit ? "lit" : "unlit", d.maxAbs,
+                  d.meanAbs, (long long)d.pixels);
+    }
+}
+
 // Two isosurfaces and a sphere together: the crossings sorted within each
 // segment, the sphere ending the rays.
 TEST(PtObjects, IsosurfacesAndAMeshTogether) {
@@ -256,10 +280,10 @@ TEST(PtObjects, WhatItCannotDrawExactlyIsRefusedNamingTheKey) {
   pt::Approximations gouraud;
   gouraud.integration = pt::Integration::Gouraud;
   expectRefused(spec, vols, mesh, gouraud, "/renderer/approximations/integration");
-  // An isosurface of another field than the one projected.
+  // A semi-transparent isosurface of another field than the one projected.
   SceneObjects other;
-  other.isosurfaces.push_back({0, {cubeVolume(4, [](const glm::dvec3& p) { return p.x; })}, 0.1, 1.0, {1, 1, 1}, false, false});
-  expectRefused(spec, vols, other, {}, "/objects/0/grid");
+  other.isosurfaces.push_back({0, {cubeVolume(4, [](const glm::dvec3& p) { return p.x; })}, 0.1, 0.5, {1, 1, 1}, false, false});
+  expectRefused(spec, vols, other, {}, "/objects/0/opacity");
   SceneObjects iso;
   iso.isosurfaces.push_back({0, vols, 0.5, 1.0, {1, 1, 1}, false, false});
   pt::Approximations pre;

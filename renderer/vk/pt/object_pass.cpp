@@ -23,19 +23,70 @@ bool sameField(const Volume& a, const Volume& b) {
   return a.location == b.location && a.scalar == b.scalar && a.mesh.points == b.mesh.points && a.mesh.tets == b.mesh.tets;
 }
 
-// Per projected volume, the isosurfaces (bits, by their index among the
-// non-empty ones) whose field is that volume's.
+// Whether the fragments cross the isosurface: its field is one PT projects.
+bool crossedInFragments(const IsosurfaceField& f, const std::vector<Volume>& volumes) {
+  return !f.empty && std::all_of(f.volumes.begin(), f.volumes.end(), [&](const Volume& w) {
+    return std::any_of(volumes.begin(), volumes.end(), [&](const Volume& v) { return sameField(w, v); });
+  });
+}
+
+// Per projected volume, the isosurfaces crossed in the fragments (bits, by
+// their index among those) whose field is that volume's.
 std::vector<uint32_t> isosurfaceMasks(const SceneObjects& objects, const std::vector<Volume>& volumes) {
   std::vector<uint32_t> masks(volumes.size(), 0);
   uint32_t bit = 0;
   for (const IsosurfaceField& f : objects.isosurfaces) {
-    if (f.empty) continue;
+    if (!crossedInFragments(f, volumes)) continue;
     for (size_t v = 0; v < volumes.size(); ++v)
       if (std::any_of(f.volumes.begin(), f.volumes.end(), [&](const Volume& w) { return sameField(w, volumes[v]); }))
         masks[v] |= 1u << bit;
     ++bit;
   }
   return masks;
+}
+
+// Marching tetrahedra (Doi & Koide 1991) of an opaque isosurface of linear
+// tets PT does not project: in a linear tet the level set is planar, so the
+// triangles are the exact surface. Each crossing point is interpolated along
+// its edge from the lower vertex id, so neighbours make bitwise the same
+// points (no cracks); each triangle is wound so that its geometric normal is
+// -grad s, the exact integrator's normal.
+TriangleMesh marchingTetrahedra(const IsosurfaceField& f) {
+  TriangleMesh m;
+  for (const Volume& vol : f.volumes) {
+    const std::vector<glm::dvec3> gradients = tetGradients(vol.mesh, vol.scalar);
+    for (size_t t = 0; t < vol.mesh.tets.size(); ++t) {
+      const auto& ids = vol.mesh.tets[t];
+      std::array<int, 4> above{}, below{};
+      int na = 0, nb = 0;
+      for (int k = 0; k < 4; ++k) (vol.scalar[size_t(ids[size_t(k)])] > f.value ? above[size_t(na++)] : below[size_t(nb++)]) = k;
+      if (na == 0 || nb == 0) continue;
+      auto crossing = [&](int i, int j) {
+        int32_t a = ids[size_t(i)], b = ids[size_t(j)];
+        if (b < a) std::swap(a, b);
+        const double da = vol.scalar[size_t(a)] - f.value, db = vol.scalar[size_t(b)] - f.value;
+        const glm::dvec3 &pa = vol.mesh.points[size_t(a)], &pb = vol.mesh.points[size_t(b)];
+        return pa + (pb - pa) * (da / (da - db));
+      };
+      std::vector<glm::dvec3> ring;  // the crossing points in cyclic order
+      if (na == 1 || nb == 1) {
+        const int apex = na == 1 ? above[0] : below[0];
+        for (int k = 0; k < 4; ++k)
+          if (k != apex) ring.push_back(crossing(apex, k));
+      } else {
+        ring = {crossing(above[0], below[0]), crossing(above[0], below[1]), crossing(above[1], below[1]),
+                crossing(above[1], below[0])};
+      }
+      for (size_t k = 1; k + 1 < ring.size(); ++k) {
+        std::array<glm::dvec3, 3> tri = {ring[0], ring[k], ring[k + 1]};
+        if (glm::dot(glm::cross(tri[1] - tri[0], tri[2] - tri[0]), -gradients[t]) < 0) std::swap(tri[1], tri[2]);
+        const int32_t first = int32_t(m.points.size());
+        m.points.insert(m.points.end(), tri.begin(), tri.end());
+        m.triangles.push_back({first, first + 1, first + 2});
+      }
+    }
+  }
+  return m;
 }
 
 // The clip position of a point relative to the eye, in double, as
@@ -69,24 +120,30 @@ void checkObjects(const Spec& spec, const SceneObjects& objects, const std::vect
     throw InputError(src, "/renderer/approximations/integration",
                      "method pt stops each fragment's segment at the objects, and gouraud integrates per vertex; use "
                      "another integration with objects, or method exact");
-  const std::vector<uint32_t> masks = isosurfaceMasks(objects, volumes);
   size_t drawn = 0;
   for (const IsosurfaceField& f : objects.isosurfaces) {
     if (f.empty) continue;  // loadObjects warned: nothing to draw
     const std::string at = "/objects/" + std::to_string(f.object);
+    if (!crossedInFragments(f, volumes)) {  // drawn as an opaque mesh (marchingTetrahedra)
+      if (std::any_of(f.volumes.begin(), f.volumes.end(), [](const Volume& v) { return v.trilinear(); }))
+        throw InputError(src, at + "/grid",
+                         "method pt draws the isosurface of a field it does not project as marching-tetrahedra "
+                         "triangles, exact in linear tets only; give that grid \"interpolation\": \"linear\" (its "
+                         "conforming tet split) or use method exact");
+      if (f.opacity < 1)
+        throw InputError(src, at + "/opacity",
+                         "method pt composites semi-transparent isosurfaces in the fragments of the field it projects, "
+                         "and this one's field is another (a second field, a derived one or a grid of its own); use "
+                         "opacity 1 or method exact");
+      continue;
+    }
     if (a.tf == TransferOrder::Pre)
       throw InputError(src, "/renderer/approximations/tf",
                        "method pt crosses isosurfaces on the fragment's scalar, which tf=pre does not keep; use tf=post "
                        "with isosurfaces, or method exact");
     if (++drawn > kMaxIsosurfaces)
       throw InputError(src, at, "method pt crosses at most " + std::to_string(kMaxIsosurfaces) +
-                                    " isosurfaces per frame; use method exact for more");
-    const uint32_t bit = 1u << (drawn - 1);
-    const size_t fieldVolumes = size_t(std::count_if(masks.begin(), masks.end(), [bit](uint32_t m) { return m & bit; }));
-    if (fieldVolumes < f.volumes.size())
-      throw InputError(src, at + "/grid",
-                       "method pt crosses isosurfaces of the field it projects (a dataset grid's own field), and this "
-                       "one's field is another (a second field, a derived one or a grid of its own); use method exact");
+                                    " isosurfaces of the field it projects per frame; use method exact for more");
   }
 }
 
@@ -200,18 +257,30 @@ ObjectPass::ObjectPass(const gpu::Context& ctx, const OpaqueMeshPipeline& pipeli
   push_[0] = glm::vec4(glm::vec3(camera.w()), 0.0f);
   push_[1] = glm::vec4(float(camera.view().near), float(camera.view().far), camera.perspective() ? 1.0f : 0.0f, 0.0f);
 
-  // The meshes' corners, triangle by triangle (vertex normals are per corner).
+  // The meshes' corners, triangle by triangle (vertex normals are per corner),
+  // then the opaque isosurfaces of fields PT does not project.
+  std::vector<OpaqueSurface> meshed;
+  for (const IsosurfaceField& f : objects.isosurfaces)
+    if (!f.empty && !crossedInFragments(f, volumes)) {
+      meshed.emplace_back();
+      meshed.back().mesh = marchingTetrahedra(f);
+      meshed.back().color = f.color;
+      meshed.back().shaded = f.shaded;
+    }
   std::vector<MeshVertex> vertices;
-  for (const OpaqueSurface& s : objects.surfaces) {
-    const glm::vec4 color(glm::vec3(s.color), s.shaded ? 1.0f : 0.0f);
-    for (size_t t = 0; t < s.mesh.triangles.size(); ++t) {
-      const glm::dvec3 face = faceNormal(s.mesh, t);
-      for (int k = 0; k < 3; ++k) {
-        const glm::dvec3 q = s.mesh.points[size_t(s.mesh.triangles[t][size_t(k)])] - eye;
-        const glm::dvec3 n = s.vertexNormals ? s.mesh.cornerNormals[t][size_t(k)] : face;
-        const double len = glm::length(n);
-        vertices.push_back({clipOf(camera, q), glm::vec4(glm::vec3(q), 1.0f),
-                            glm::vec4(len > 0 ? glm::vec3(n / len) : glm::vec3(0.0f), 0.0f), color});
+  const std::vector<OpaqueSurface>* lists[] = {&objects.surfaces, &meshed};
+  for (const std::vector<OpaqueSurface>* list : lists) {
+    for (const OpaqueSurface& s : *list) {
+      const glm::vec4 color(glm::vec3(s.color), s.shaded ? 1.0f : 0.0f);
+      for (size_t t = 0; t < s.mesh.triangles.size(); ++t) {
+        const glm::dvec3 face = faceNormal(s.mesh, t);
+        for (int k = 0; k < 3; ++k) {
+          const glm::dvec3 q = s.mesh.points[size_t(s.mesh.triangles[t][size_t(k)])] - eye;
+          const glm::dvec3 n = s.vertexNormals ? s.mesh.cornerNormals[t][size_t(k)] : face;
+          const double len = glm::length(n);
+          vertices.push_back({clipOf(camera, q), glm::vec4(glm::vec3(q), 1.0f),
+                              glm::vec4(len > 0 ? glm::vec3(n / len) : glm::vec3(0.0f), 0.0f), color});
+        }
       }
     }
   }
