@@ -150,6 +150,16 @@ uint32_t Context::memoryType(uint32_t typeBits, vk::MemoryPropertyFlags props) c
   throw std::runtime_error("no Vulkan memory type with the required properties");
 }
 
+Image::Image(const Context& ctx, const vk::ImageCreateInfo& info, vk::ImageViewType viewType, vk::ImageAspectFlags aspect) {
+  const vk::raii::Device& dev = ctx.device();
+  image = vk::raii::Image(dev, info);
+  const auto req = image.getMemoryRequirements();
+  memory = vk::raii::DeviceMemory(dev, {req.size, ctx.memoryType(req.memoryTypeBits, vk::MemoryPropertyFlagBits::eDeviceLocal)});
+  image.bindMemory(*memory, 0);
+  view = vk::raii::ImageView(dev, vk::ImageViewCreateInfo({}, *image, viewType, info.format, {}, {aspect, 0, 1, 0, 1}));
+  size = req.size;
+}
+
 Buffer::Buffer(const Context& ctx, vk::DeviceSize sz, vk::BufferUsageFlags usage, bool hostVisible) : size(sz) {
   buffer = vk::raii::Buffer(ctx.device(), {{}, std::max<vk::DeviceSize>(sz, 16), usage});
   const auto req = buffer.getMemoryRequirements();

@@ -97,6 +97,18 @@ struct Buffer {
   T* data() const { return static_cast<T*>(mapped); }
 };
 
+// An image with its own device-local memory and a view of all of it (one
+// mip level, one layer) as viewType and aspect.
+struct Image {
+  vk::raii::Image image{nullptr};
+  vk::raii::DeviceMemory memory{nullptr};
+  vk::raii::ImageView view{nullptr};
+  vk::DeviceSize size = 0;  // of the memory
+
+  Image() = default;
+  Image(const Context& ctx, const vk::ImageCreateInfo& info, vk::ImageViewType viewType, vk::ImageAspectFlags aspect);
+};
+
 // b, replaced by a new buffer when smaller than size: renderers keep their
 // buffers from frame to frame, so a frame writes into pages already mapped
 // (fresh ones cost a fault and zeroing each). A buffer serves one role, so

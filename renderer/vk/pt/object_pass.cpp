@@ -234,17 +234,13 @@ OpaqueMeshPipeline::OpaqueMeshPipeline(const gpu::Context& ctx, const vk::raii::
   pipeline = vk::raii::Pipeline(dev, cache, info);
 }
 
-ObjectPass::Image ObjectPass::makeImage(const gpu::Context& ctx, vk::Format format, vk::ImageUsageFlags usage,
-                                        vk::ImageAspectFlags aspect) {
-  const vk::raii::Device& dev = ctx.device();
-  Image i;
-  i.image = vk::raii::Image(dev, vk::ImageCreateInfo({}, vk::ImageType::e2D, format, vk::Extent3D(width_, height_, 1), 1, 1,
-                                                     vk::SampleCountFlagBits::e1, vk::ImageTiling::eOptimal, usage));
-  const auto req = i.image.getMemoryRequirements();
-  i.memory = vk::raii::DeviceMemory(dev, {req.size, ctx.memoryType(req.memoryTypeBits, vk::MemoryPropertyFlagBits::eDeviceLocal)});
-  i.image.bindMemory(*i.memory, 0);
-  i.view = vk::raii::ImageView(dev, vk::ImageViewCreateInfo({}, *i.image, vk::ImageViewType::e2D, format, {}, {aspect, 0, 1, 0, 1}));
-  bytes_ += req.size;
+gpu::Image ObjectPass::makeImage(const gpu::Context& ctx, vk::Format format, vk::ImageUsageFlags usage,
+                                 vk::ImageAspectFlags aspect) {
+  gpu::Image i(ctx,
+               vk::ImageCreateInfo({}, vk::ImageType::e2D, format, vk::Extent3D(width_, height_, 1), 1, 1,
+                                   vk::SampleCountFlagBits::e1, vk::ImageTiling::eOptimal, usage),
+               vk::ImageViewType::e2D, aspect);
+  bytes_ += i.size;
   return i;
 }
 

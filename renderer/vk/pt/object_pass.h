@@ -65,18 +65,13 @@ class ObjectPass {
   vk::DeviceSize bytes() const { return bytes_; }
 
  private:
-  struct Image {
-    vk::raii::Image image{nullptr};
-    vk::raii::DeviceMemory memory{nullptr};
-    vk::raii::ImageView view{nullptr};
-  };
-  Image makeImage(const gpu::Context& ctx, vk::Format format, vk::ImageUsageFlags usage, vk::ImageAspectFlags aspect);
+  gpu::Image makeImage(const gpu::Context& ctx, vk::Format format, vk::ImageUsageFlags usage, vk::ImageAspectFlags aspect);
 
   const OpaqueMeshPipeline& pipeline_;
   uint32_t width_, height_, vertices_ = 0;
   glm::vec4 push_[2];  // opaque_mesh.frag's OpaqueCamera
   gpu::Buffer vertexBuf_, isoTableBuf_, tetIsoBuf_;
-  Image hit_, depth_;
+  gpu::Image hit_, depth_;
   vk::raii::BufferView isoTableView_{nullptr}, tetIsoView_{nullptr}, lightingView_{nullptr};
   vk::raii::Framebuffer framebuffer_{nullptr};
   vk::raii::DescriptorPool pool_{nullptr};

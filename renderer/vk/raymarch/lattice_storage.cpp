@@ -49,17 +49,12 @@ LatticeStorage::LatticeStorage(const gpu::Context& ctx) : ctx_(ctx) {
 }
 
 LatticeStorage::Image LatticeStorage::makeImage(vk::Format format, const std::array<int, 3>& dims) const {
-  const vk::raii::Device& dev = ctx_.device();
-  Image i;
-  i.image = vk::raii::Image(dev, vk::ImageCreateInfo({}, vk::ImageType::e3D, format,
-                                                     vk::Extent3D(uint32_t(dims[0]), uint32_t(dims[1]), uint32_t(dims[2])), 1,
-                                                     1, vk::SampleCountFlagBits::e1, vk::ImageTiling::eOptimal,
-                                                     vk::ImageUsageFlagBits::eSampled | vk::ImageUsageFlagBits::eTransferDst));
-  const auto req = i.image.getMemoryRequirements();
-  i.memory = vk::raii::DeviceMemory(dev, {req.size, ctx_.memoryType(req.memoryTypeBits, vk::MemoryPropertyFlagBits::eDeviceLocal)});
-  i.image.bindMemory(*i.memory, 0);
-  i.view = vk::raii::ImageView(dev, vk::ImageViewCreateInfo({}, *i.image, vk::ImageViewType::e3D, format, {}, kWhole));
-  return i;
+  return Image(ctx_,
+               vk::ImageCreateInfo({}, vk::ImageType::e3D, format,
+                                   vk::Extent3D(uint32_t(dims[0]), uint32_t(dims[1]), uint32_t(dims[2])), 1, 1,
+                                   vk::SampleCountFlagBits::e1, vk::ImageTiling::eOptimal,
+                                   vk::ImageUsageFlagBits::eSampled | vk::ImageUsageFlagBits::eTransferDst),
+               vk::ImageViewType::e3D, vk::ImageAspectFlagBits::eColor);
 }
 
 bool LatticeStorage::fitsBuffer(const Volume& volume, VolumeFormat format) const {

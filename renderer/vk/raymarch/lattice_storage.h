@@ -41,11 +41,7 @@ class LatticeStorage {
   vk::DeviceSize bytes() const { return bytes_; }
 
  private:
-  struct Image {
-    vk::raii::Image image{nullptr};
-    vk::raii::DeviceMemory memory{nullptr};
-    vk::raii::ImageView view{nullptr};
-  };
+  using Image = gpu::Image;
   Image makeImage(vk::Format format, const std::array<int, 3>& dims) const;
 
   const gpu::Context& ctx_;
