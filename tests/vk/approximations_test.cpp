@@ -28,7 +28,7 @@ TEST(Approximations, EachKeyChangesOnlyItself) {
       {{"integration", "psi:64"}}, {{"integration", "preint:32"}}, {{"integration", "average"}},
       {{"integration", "gouraud"}}, {{"tf", "pre"}}, {{"interp", "screen"}}, {{"framebuffer", "rgba16f"}},
       {{"framebuffer", "rgba8"}}, {{"opacity", "linear"}}, {{"sort", "centroid"}}, {{"sort", "none"}}, {{"point_light", "centroid"}},
-      {{"objects", "depth_test"}}};
+      {{"objects", "depth_test"}}, {{"isosurface", "split"}}};
   for (const auto& kv : single) {
     const nlohmann::json j = toJson(parseApproximations(kv));
     const auto& [key, value] = *kv.begin();
@@ -60,7 +60,7 @@ TEST(Approximations, UnknownKeysAndValuesNameTheValidOnes) {
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("integraton"), std::string::npos);
-    EXPECT_NE(std::string(e.what()).find("integration, tf, interp, framebuffer, opacity, sort, point_light, objects, preset"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("integration, tf, interp, framebuffer, opacity, sort, point_light, objects, isosurface, preset"), std::string::npos);
   }
   try {
     parseApproximations({{"framebuffer", "rgb10"}});

@@ -16,6 +16,7 @@
 #include "exact/exact_integrator.h"
 #include "mesh/objects.h"
 #include "pt_test_scenes.h"
+#include "raymarch_test_scenes.h"
 #include "util/error.h"
 #include "vk/pt/approximations.h"
 
@@ -229,6 +230,52 @@ TEST(PtObjects, AnOpaqueIsosurfaceOfAnotherFieldIsItsMarchingTetrahedra) {
                   projection == Projection::Perspective ? "perspective" : "orthographic", lit ? "lit" : "unlit", d.maxAbs,
                   d.meanAbs, (long long)d.pixels);
     }
+}
+
+// An opaque isosurface of a trilinear grid: refused by default (its surface
+// is the trilinear interpolant's cubic level set), and under isosurface=split
+// drawn as the marching-tetrahedra surface of the lattice's tet split. Where
+// the field is linear the split's interpolant is the field, so that surface is
+// exact; where it is curved it converges to the trilinear one as the lattice
+// is refined.
+TEST(PtObjects, ATrilinearGridsIsosurfaceIsRefusedOrDrawnAsItsSplits) {
+  VKVR_REQUIRE_VULKAN();
+  const Spec spec = sceneSpec(Projection::Perspective, true);
+  const auto vols = bendingScene();
+  pt::Approximations split;
+  split.isosurface = pt::IsosurfaceMesh::Split;
+  const auto iso = [](Volume field, double value) {
+    SceneObjects o;
+    o.isosurfaces.push_back({0, {std::move(field)}, value, 1.0, {0.9, 0.2, 0.4}, true, false});
+    return o;
+  };
+  const SceneObjects planar =
+      iso(test::latticeVolume({5, 5, 5}, [](const glm::dvec3& p) { return p.x + 0.5 * p.y - 0.3 * p.z; }), 0.1);
+  try {
+    renderPt(spec, vols, planar);
+    FAIL() << "a trilinear grid's isosurface drawn by default";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/objects/0/grid"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("isosurface=split"), std::string::npos) << e.what();
+  }
+  const auto flat = difference(renderPt(spec, vols, planar, split), renderExactImage(spec, vols, planar));
+  EXPECT_GT(flat.pixels, 600);
+  EXPECT_LE(flat.maxAbs, kExactBound) << "mean " << flat.meanAbs;
+  double mean[2];
+  for (int k = 0; k < 2; ++k) {
+    const int n = k == 0 ? 5 : 17;
+    // Not |p|^2: a sum of one-variable terms is linear in each cell once
+    // interpolated, so its split would be exact; xy and yz make it bilinear.
+    const SceneObjects ball = iso(test::latticeVolume({n, n, n}, [](const glm::dvec3& p) {
+      return glm::dot(p, p) + 0.8 * p.x * p.y + 0.6 * p.y * p.z;
+    }), 0.5);
+    mean[k] = difference(renderPt(spec, vols, ball, split), renderExactImage(spec, vols, ball)).meanAbs;
+    std::printf("isosurface=split, |p|^2 + 0.8 xy + 0.6 yz = 0.5 on %d^3 samples: pt vs exact mean abs %.3g\n", n,
+                mean[k]);
+  }
+  EXPECT_GT(mean[0], 10 * kExactBound) << "the split's surface is not the trilinear one";
+  // The faces' normals err as h, the positions as h^2: a quarter of h, at most 0.4 of the error.
+  EXPECT_LT(mean[1], 0.4 * mean[0]) << "and approaches it as the lattice is refined";
 }
 
 // Two isosurfaces and a sphere together: the crossings sorted within each

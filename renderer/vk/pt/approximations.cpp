@@ -23,6 +23,9 @@ const std::vector<ApproximationKey>& approximationKeys() {
       {"objects", "exact|depth_test",
        "opaque meshes: each segment ends at the surface, or (VTK's choice) a fragment whose segment starts behind the "
        "surface is dropped and the others keep their whole segment"},
+      {"isosurface", "exact|split",
+       "opaque isosurfaces of a trilinear grid PT does not project: refused, or drawn as the marching-tetrahedra "
+       "surface of the lattice's tet split (the trilinear surface approximated)"},
       {"preset", "vtk", "VTK's vtkProjectedTetrahedraMapper choices (other keys override)"},
   };
   return keys;
@@ -31,7 +34,7 @@ const std::vector<ApproximationKey>& approximationKeys() {
 std::string approximationHelp() {
   return gpu::approximationHelp(approximationKeys(),
                                 "integration=exact,tf=post,interp=perspective,framebuffer=rgba32f,opacity=exp,sort=mpvonc,"
-                                "point_light=exact,objects=exact");
+                                "point_light=exact,objects=exact,isosurface=exact");
 }
 
 namespace {
@@ -100,6 +103,10 @@ Approximations parseApproximations(const std::map<std::string, std::string>& set
       if (value == "exact") a.pointLight = PointLight::Exact;
       else if (value == "centroid") a.pointLight = PointLight::Centroid;
       else badValue(source, key, value);
+    } else if (key == "isosurface") {
+      if (value == "exact") a.isosurface = IsosurfaceMesh::Exact;
+      else if (value == "split") a.isosurface = IsosurfaceMesh::Split;
+      else badValue(source, key, value);
     } else if (key == "objects") {
       if (value == "exact") a.objects = ObjectDepth::Exact;
       else if (value == "depth_test") a.objects = ObjectDepth::DepthTest;
@@ -128,6 +135,7 @@ nlohmann::json toJson(const Approximations& a) {
   j["sort"] = sort[int(a.sort)];
   j["point_light"] = a.pointLight == PointLight::Exact ? "exact" : "centroid";
   j["objects"] = a.objects == ObjectDepth::Exact ? "exact" : "depth_test";
+  j["isosurface"] = a.isosurface == IsosurfaceMesh::Exact ? "exact" : "split";
   j["vertex_colors"] = a.quantizeVertexColors ? "uint8" : "float";
   return j;
 }

@@ -28,6 +28,11 @@ enum class PointLight { Exact, Centroid };
 // choice) a fragment whose segment starts behind it is dropped and the
 // others keep their whole segment (vk/pt/object_pass.h).
 enum class ObjectDepth { Exact, DepthTest };
+// isosurface=exact|split: an opaque isosurface of a trilinear grid PT does not
+// project is refused (its surface is the trilinear interpolant's cubic level
+// set), or drawn as the marching-tetrahedra surface of the lattice's
+// conforming tet split (the linear interpolant's on the split).
+enum class IsosurfaceMesh { Exact, Split };
 
 struct Approximations {
   Integration integration = Integration::Exact;
@@ -39,6 +44,7 @@ struct Approximations {
   VisibilitySort sort = VisibilitySort::Mpvonc;
   PointLight pointLight = PointLight::Exact;
   ObjectDepth objects = ObjectDepth::Exact;
+  IsosurfaceMesh isosurface = IsosurfaceMesh::Exact;
   // VTK stores vertex colours and attenuations as 8-bit values; only
   // preset=vtk turns this on.
   bool quantizeVertexColors = false;

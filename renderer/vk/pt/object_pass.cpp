@@ -4,6 +4,7 @@
 #include <array>
 #include <cstring>
 
+#include "mesh/marching_tetrahedra.h"
 #include "optics/shading.h"
 #include "spirv.h"
 #include "util/error.h"
@@ -45,46 +46,16 @@ std::vector<uint32_t> isosurfaceMasks(const SceneObjects& objects, const std::ve
   return masks;
 }
 
-// Marching tetrahedra (Doi & Koide 1991) of an opaque isosurface of linear
-// tets PT does not project: in a linear tet the level set is planar, so the
-// triangles are the exact surface. Each crossing point is interpolated along
-// its edge from the lower vertex id, so neighbours make bitwise the same
-// points (no cracks); each triangle is wound so that its geometric normal is
-// -grad s, the exact integrator's normal.
-TriangleMesh marchingTetrahedra(const IsosurfaceField& f) {
+// An opaque isosurface of a field PT does not project, as triangles: exact in
+// linear tets, the lattice's tet split's surface for a trilinear grid
+// (isosurface=split; mesh/marching_tetrahedra.h).
+TriangleMesh isosurfaceMesh(const IsosurfaceField& f) {
   TriangleMesh m;
   for (const Volume& vol : f.volumes) {
-    const std::vector<glm::dvec3> gradients = tetGradients(vol.mesh, vol.scalar);
-    for (size_t t = 0; t < vol.mesh.tets.size(); ++t) {
-      const auto& ids = vol.mesh.tets[t];
-      std::array<int, 4> above{}, below{};
-      int na = 0, nb = 0;
-      for (int k = 0; k < 4; ++k) (vol.scalar[size_t(ids[size_t(k)])] > f.value ? above[size_t(na++)] : below[size_t(nb++)]) = k;
-      if (na == 0 || nb == 0) continue;
-      auto crossing = [&](int i, int j) {
-        int32_t a = ids[size_t(i)], b = ids[size_t(j)];
-        if (b < a) std::swap(a, b);
-        const double da = vol.scalar[size_t(a)] - f.value, db = vol.scalar[size_t(b)] - f.value;
-        const glm::dvec3 &pa = vol.mesh.points[size_t(a)], &pb = vol.mesh.points[size_t(b)];
-        return pa + (pb - pa) * (da / (da - db));
-      };
-      std::vector<glm::dvec3> ring;  // the crossing points in cyclic order
-      if (na == 1 || nb == 1) {
-        const int apex = na == 1 ? above[0] : below[0];
-        for (int k = 0; k < 4; ++k)
-          if (k != apex) ring.push_back(crossing(apex, k));
-      } else {
-        ring = {crossing(above[0], below[0]), crossing(above[0], below[1]), crossing(above[1], below[1]),
-                crossing(above[1], below[0])};
-      }
-      for (size_t k = 1; k + 1 < ring.size(); ++k) {
-        std::array<glm::dvec3, 3> tri = {ring[0], ring[k], ring[k + 1]};
-        if (glm::dot(glm::cross(tri[1] - tri[0], tri[2] - tri[0]), -gradients[t]) < 0) std::swap(tri[1], tri[2]);
-        const int32_t first = int32_t(m.points.size());
-        m.points.insert(m.points.end(), tri.begin(), tri.end());
-        m.triangles.push_back({first, first + 1, first + 2});
-      }
-    }
+    const TriangleMesh part = marchingTetrahedra(vol, f.value);
+    const auto base = int32_t(m.points.size());
+    m.points.insert(m.points.end(), part.points.begin(), part.points.end());
+    for (const auto& t : part.triangles) m.triangles.push_back({base + t[0], base + t[1], base + t[2]});
   }
   return m;
 }
@@ -124,12 +95,14 @@ void checkObjects(const Spec& spec, const SceneObjects& objects, const std::vect
   for (const IsosurfaceField& f : objects.isosurfaces) {
     if (f.empty) continue;  // loadObjects warned: nothing to draw
     const std::string at = "/objects/" + std::to_string(f.object);
-    if (!crossedInFragments(f, volumes)) {  // drawn as an opaque mesh (marchingTetrahedra)
-      if (std::any_of(f.volumes.begin(), f.volumes.end(), [](const Volume& v) { return v.trilinear(); }))
+    if (!crossedInFragments(f, volumes)) {  // drawn as an opaque mesh (isosurfaceMesh)
+      if (a.isosurface == IsosurfaceMesh::Exact &&
+          std::any_of(f.volumes.begin(), f.volumes.end(), [](const Volume& v) { return v.trilinear(); }))
         throw InputError(src, at + "/grid",
                          "method pt draws the isosurface of a field it does not project as marching-tetrahedra "
                          "triangles, exact in linear tets only; give that grid \"interpolation\": \"linear\" (its "
-                         "conforming tet split) or use method exact");
+                         "conforming tet split), approximate the trilinear surface by the split's "
+                         "(--approx isosurface=split) or use method exact");
       if (f.opacity < 1)
         throw InputError(src, at + "/opacity",
                          "method pt composites semi-transparent isosurfaces in the fragments of the field it projects, "
@@ -263,7 +236,7 @@ ObjectPass::ObjectPass(const gpu::Context& ctx, const OpaqueMeshPipeline& pipeli
   for (const IsosurfaceField& f : objects.isosurfaces)
     if (!f.empty && !crossedInFragments(f, volumes)) {
       meshed.emplace_back();
-      meshed.back().mesh = marchingTetrahedra(f);
+      meshed.back().mesh = isosurfaceMesh(f);
       meshed.back().color = f.color;
       meshed.back().shaded = f.shaded;
     }
