@@ -35,6 +35,7 @@ vkvr_spirv(tet_project_gouraud.comp ${CMAKE_CURRENT_SOURCE_DIR}/tet_project.comp
 vkvr_spirv(pt_shaded.vert ${CMAKE_CURRENT_SOURCE_DIR}/pt.vert VKVR_SHADED)
 vkvr_spirv(pt_shaded.frag ${CMAKE_CURRENT_SOURCE_DIR}/pt.frag VKVR_SHADED)
 vkvr_spirv(pt_simple_shaded.frag ${CMAKE_CURRENT_SOURCE_DIR}/pt.frag VKVR_SIMPLE_TETS VKVR_SHADED)
+vkvr_spirv(raymarch_shaded.comp ${CMAKE_CURRENT_SOURCE_DIR}/raymarch.comp VKVR_SHADED)
 
 add_custom_command(OUTPUT ${gen}/spirv.h ${gen}/spirv.cpp
   COMMAND ${CMAKE_COMMAND} -DOUT_DIR=${gen} "-DSPV_FILES=${spv_files}"

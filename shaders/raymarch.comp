@@ -10,6 +10,9 @@
 //   step=cells: the cells along the ray (3-D DDA), each integrated exactly
 //   (trilinear_cell.glsl). step=D: fixed steps, each a homogeneous piece
 //   (riemann, trapezoid) or a pre-integrated one (preint:N).
+// Lit specs compile it with VKVR_SHADED (raymarch_shaded.comp): the glow
+// shaded as raymarch_shading.glsl says, at every Gauss node of a cell or at
+// every fixed step's sample.
 // The framebuffer texel is (light reaching the eye, transmittance).
 #extension GL_GOOGLE_include_directive : require
 
@@ -30,6 +33,8 @@ layout(constant_id = 11) const bool kUniformTable = false; // tf_table=N
 layout(constant_id = 12) const bool kEarlyTermination = false;
 layout(constant_id = 13) const bool kVolumeInBuffer = false;   // the scalar fetched from volumeTexels, not volume
 layout(constant_id = 14) const bool kSkipEmpty = false;        // fixed steps skip bricks where the table is zero
+layout(constant_id = 15) const int kGradient = 0;              // VKVR_SHADED: 0 analytic, 1 central, 2 sobel
+layout(constant_id = 16) const bool kPerVoxel = false;         // VKVR_SHADED: shading=per_voxel
 
 const int kRiemann = 0, kTrapezoid = 1, kPreIntegrated = 2;
 const int kTrilinear = 0, kHardware = 1, kNearest = 2;
@@ -54,6 +59,9 @@ layout(std140, binding = 5) uniform Frame {
   vec4 preint;       // sMin, sMax, N of the pre-integration table
   ivec4 loopProbe;   // x: 2, a loop bound the compiler cannot know (main's end)
   ivec4 bricks;      // kSkipEmpty: bricks per axis; w: cells per brick edge
+  vec4 gradX, gradY, gradZ;  // VKVR_SHADED: a gradient in S to the world (the columns of (dS/dworld)^T)
+  vec4 posX, posY, posZ;     // VKVR_SHADED: an offset in S to the world (the columns of dworld/dS)
+  vec4 shade;                // VKVR_SHADED: x: gradient_floor (world units)
 } frame;
 layout(std430, binding = 6) buffer Counters { uint samples; uint cells; uint cutShort; uint skipped; } counters;
 layout(binding = 7) uniform samplerBuffer preintTexels;    // N x N (emitted rgb, transmittance), front fastest
@@ -62,7 +70,6 @@ layout(binding = 9) uniform samplerBuffer brickTexels;     // each brick's (min,
 
 #include "optics.glsl"
 #include "raymarch_tf.glsl"
-#include "trilinear_cell.glsl"
 
 // --- the lattice -----------------------------------------------------------
 
@@ -133,6 +140,13 @@ float fieldAt(vec3 p) {
   float c00 = mix(v[0], v[1], w.x), c10 = mix(v[2], v[3], w.x), c01 = mix(v[4], v[5], w.x), c11 = mix(v[6], v[7], w.x);
   return decoded(mix(mix(c00, c10, w.y), mix(c01, c11, w.y), w.z));
 }
+
+#ifdef VKVR_SHADED
+#define VKVR_LIGHTING_BINDING 10
+#include "shading.glsl"
+#include "raymarch_shading.glsl"
+#endif
+#include "trilinear_cell.glsl"
 
 // --- fixed steps -----------------------------------------------------------
 
@@ -217,6 +231,10 @@ void main() {
     dir = -frame.camW.xyz;
     depthPerT = 1.0;
   }
+#ifdef VKVR_SHADED
+  gToEye = normalize(-(dir.x * frame.posX.xyz + dir.y * frame.posY.xyz + dir.z * frame.posZ.xyz));
+  gShade.cell = ivec3(-1);
+#endif
   float t0 = frame.depthRange.x / depthPerT, t1 = frame.depthRange.y / depthPerT;
   for (int a = 0; a < 3; ++a) {  // the lattice's box (slabs)
     if (dir[a] != 0.0) {
@@ -260,7 +278,15 @@ void main() {
           vMax = max(vMax, v[k]);
         }
         // Empty space: the table gives nothing anywhere in the cell's range.
-        if (!(vMax <= frame.empty.x || vMin >= frame.empty.y)) integrateCell(v, a, b, te - t, kModel, kGlow, C, T);
+        if (!(vMax <= frame.empty.x || vMin >= frame.empty.y)) {
+#ifdef VKVR_SHADED
+          if (cell != gShade.cell) loadShadeCell(cell);
+          gSegU0 = a;
+          gSegU1 = b;
+          segmentCuts();
+#endif
+          integrateCell(v, a, b, te - t, kModel, kGlow, C, T);
+        }
         ++taken;
         if (kEarlyTermination && 1.0 - T > A) break;
       }
@@ -286,6 +312,9 @@ void main() {
     float sFront = kIntegration == kRiemann ? 0.0 : fieldAt(origin + max(tStart - dRay, t0) * dir);
     TfCursor cursor = tfCursor();
     vec4 front = kIntegration == kTrapezoid ? tfAt(cursor, sFront) : vec4(0.0);
+#ifdef VKVR_SHADED
+    if (kIntegration == kTrapezoid) front = shadedEntry(origin + max(tStart - dRay, t0) * dir, front);
+#endif
     for (int k = 0;; ++k) {
       float t = tStart + float(k) * dRay;
       if (t > t1) break;
@@ -313,8 +342,18 @@ void main() {
       vec4 light;
       if (kIntegration == kPreIntegrated) {
         light = preintegratedStep(sFront, s, dRay);
+#ifdef VKVR_SHADED
+        // The step's factors those of its sample: its light D E + S (1 - T)
+        // (absorption_emission: both glows' tau S integrates to S (1 - T)).
+        vec3 D, S;
+        factorsAtPoint(origin + t * dir, D, S);
+        light.rgb = D * light.rgb + S * (1.0 - light.w);
+#endif
       } else {
         vec4 back = tfAt(cursor, s);
+#ifdef VKVR_SHADED
+        back = shadedEntry(origin + t * dir, back);
+#endif
         light = homogeneousStep(front, back, dRay);
         front = back;
       }

@@ -18,7 +18,9 @@
 //                    (exact to float precision there, optics.glsl), composited
 //                    front to back.
 // tests/vk/optics_glsl_test.cpp proves it agrees with the C++ on random cells.
-// Needs optics.glsl and raymarch_tf.glsl included first.
+// Needs optics.glsl and raymarch_tf.glsl included first; with VKVR_SHADED
+// also raymarch_shading.glsl, whose shadedGlow lights each Gauss node and
+// whose gCuts end pieces where the lighting kinks (cellPieceCut).
 
 // s(x) and s'(x) by de Casteljau (the last two intermediate values give the slope).
 void evaluateWithSlope(vec4 b, float x, out float value, out float slope) {
@@ -149,6 +151,9 @@ void cellPiece(vec4 b, float x0, float x1, float L, int model, int glow, inout v
   }
   float depth = model == kEmissionOnly ? 0.0 : len * max(P4, 0.0);
   int parts = clamp(int(ceil(depth / kSmallDepth)), 1, 64);
+#ifdef VKVR_SHADED
+  parts = max(parts, kShadedParts);
+#endif
   float h = 1.0 / float(parts);
   for (int p = 0; p < parts; ++p) {
     float a = float(p) * h;
@@ -158,11 +163,26 @@ void cellPiece(vec4 b, float x0, float x1, float L, int model, int glow, inout v
       float y = a + h * kGaussX[i];
       vec4 value = line.at + line.slope * (cubicAt(sp, y) - line.base);
       vec3 g = glow == kGlowWilliamsMax ? value.rgb * max(value.w, 0.0) : value.rgb;
+#ifdef VKVR_SHADED
+      g = shadedGlow(g, value.w, x0 + (x1 - x0) * y);
+#endif
       e += kGaussW[i] * g * (model == kEmissionOnly ? 1.0 : exp(-len * (quarticAt(P, P4, y) - d0)));
     }
     C += T * (len * h) * e;
     if (model != kEmissionOnly) T *= exp(-len * max(quarticAt(P, P4, a + h) - d0, 0.0));
   }
+}
+
+// cellPiece on [x0, x1], cut where the lighting kinks (VKVR_SHADED).
+void cellPieceCut(vec4 b, float x0, float x1, float L, int model, int glow, inout vec3 C, inout float T) {
+#ifdef VKVR_SHADED
+  for (int i = 0; i < gCutCount; ++i)
+    if (gCuts[i] > x0 && gCuts[i] < x1) {
+      cellPiece(b, x0, gCuts[i], L, model, glow, C, T);
+      x0 = gCuts[i];
+    }
+#endif
+  cellPiece(b, x0, x1, L, model, glow, C, T);
 }
 
 // The cell's segment from u0 (front) to u1 (cell coordinates in [0, 1]^3), of
@@ -174,7 +194,7 @@ void integrateCell(float f[8], vec3 u0, vec3 u1, float L, int model, int glow, i
   float lo = min(min(b.x, b.y), min(b.z, b.w)), hi = max(max(b.x, b.y), max(b.z, b.w));
   int first = tfPieceAbove(lo) + 1, last = tfCountBelow(hi) - 1;
   if (first > last) {
-    cellPiece(b, 0.0, 1.0, L, model, glow, C, T);
+    cellPieceCut(b, 0.0, 1.0, L, model, glow, C, T);
     return;
   }
   vec2 crit;
@@ -192,10 +212,10 @@ void integrateCell(float f[8], vec3 u0, vec3 u1, float L, int model, int glow, i
       if (j > 0 && tfScalar(rising ? k - 1 : k + 1) == c) continue;  // a discontinuity is one point
       if (!((sa < c && c < sb) || (sb < c && c < sa))) continue;
       float x = bracketedRoot(b, c, max(xa, x0), xb, sa);
-      cellPiece(b, x0, x, L, model, glow, C, T);
+      cellPieceCut(b, x0, x, L, model, glow, C, T);
       x0 = x;
     }
-    cellPiece(b, x0, xb, L, model, glow, C, T);
+    cellPieceCut(b, x0, xb, L, model, glow, C, T);
     x0 = xb;
     sa = sb;
   }

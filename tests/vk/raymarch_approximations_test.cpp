@@ -125,6 +125,36 @@ TEST(RaymarchApproximations, UnknownKeysAndValuesNameTheValidOnes) {
   EXPECT_THROW(parseApproximations({{"step", "1"}, {"integration", "preint:1025"}}), InputError);
 }
 
+// The lighting keys (lit specs): analytic per_sample by default, each value
+// parsed, in step=cells and fixed steps alike; per_voxel needs voxel
+// gradients; preset=vtk_gpu takes VTK's central differences.
+TEST(RaymarchApproximations, GradientAndShadingKeys) {
+  const Approximations d = parseApproximations({});
+  EXPECT_EQ(d.gradient, Gradient::Analytic);
+  EXPECT_EQ(d.shading, ShadingRate::PerSample);
+  EXPECT_EQ(toJson(d)["gradient"], "analytic");
+  EXPECT_EQ(toJson(d)["shading"], "per_sample");
+  for (const char* step : {"cells", "0.5vox"}) {
+    EXPECT_EQ(parseApproximations({{"step", step}, {"gradient", "central"}}).gradient, Gradient::Central);
+    const Approximations s = parseApproximations({{"step", step}, {"gradient", "sobel"}, {"shading", "per_voxel"}});
+    EXPECT_EQ(s.gradient, Gradient::Sobel);
+    EXPECT_EQ(s.shading, ShadingRate::PerVoxel);
+    EXPECT_EQ(toJson(s)["gradient"], "sobel");
+    EXPECT_EQ(toJson(s)["shading"], "per_voxel");
+  }
+  EXPECT_EQ(parseApproximations({{"preset", "vtk_gpu"}}).gradient, Gradient::Central);
+  EXPECT_EQ(parseApproximations({{"preset", "vtk_gpu"}, {"gradient", "analytic"}}).gradient, Gradient::Analytic);
+  try {
+    parseApproximations({{"shading", "per_voxel"}});
+    FAIL() << "per_voxel accepted with the analytic gradient";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), "shading");
+    EXPECT_NE(std::string(e.what()).find("gradient=central"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(parseApproximations({{"gradient", "sobel5"}}), InputError);
+  EXPECT_THROW(parseApproximations({{"shading", "per_fragment"}}), InputError);
+}
+
 TEST(RaymarchApproximations, SplitsTheCommandLineList) {
   const auto m = splitApproximationList("step=0.5vox,jitter=blue");
   EXPECT_EQ(m.at("step"), "0.5vox");

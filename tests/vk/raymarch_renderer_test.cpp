@@ -648,9 +648,6 @@ TEST(RaymarchRenderer, RefusesWhatItCannotDraw) {
   Spec noTf = s;
   noTf.transfer_function.points.clear();
   expectRefusal(noTf, {v}, "/transfer_function/points", "at least one point");
-  Spec lit = s;
-  lit.lighting.model = "lambert";
-  expectRefusal(lit, {v}, "/lighting/model", "unshaded");
   Spec withObject = s;
   withObject.objects.push_back(ObjectSpec{});
   expectRefusal(withObject, {v}, "/objects", "volumes only");

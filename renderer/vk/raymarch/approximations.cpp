@@ -30,17 +30,25 @@ const std::vector<gpu::ApproximationKey>& approximationKeys() {
        "nearest sample"},
       {"volume", "r32f|r16|r8", "storage of the 3-D image: float, or 16/8-bit normalised over the data range"},
       {"early_termination", "off|A", "stop a ray once its accumulated opacity exceeds A (VTK: 1-1/255)"},
+      {"gradient", "analytic|central|sobel",
+       "lit specs: the normal from the trilinear interpolant's own gradient at the sample (exact), from central "
+       "differences of the interpolant one voxel either side of the sample (VTK's GPU mapper), or from the 3x3x3 "
+       "Sobel operator at the voxels, trilinearly interpolated"},
+      {"shading", "per_sample|per_voxel",
+       "lit specs: the lighting evaluated at every sample, or at the voxels (their gradients: central or sobel) and "
+       "its diffuse and specular factors trilinearly interpolated"},
       {"preset", "vtk_gpu",
        "vtkGPUVolumeRayCastMapper's defaults: step=1vox, origin=entry, jitter=none, integration=riemann, "
        "opacity=linear, correction=on, tf_table=1024, filter=hardware, volume as stored, "
-       "early_termination=1-1/255 (other keys override)"},
+       "early_termination=1-1/255, gradient=central (other keys override)"},
   };
   return keys;
 }
 
 std::string approximationHelp() {
   return gpu::approximationHelp(approximationKeys(),
-                                "step=cells,tf_table=exact,volume=r32f,early_termination=off; with step=D: "
+                                "step=cells,tf_table=exact,volume=r32f,early_termination=off,gradient=analytic,shading=per_sample; with "
+                                "step=D: "
                                 "origin=entry,jitter=none,integration=riemann,opacity=exp,correction=on,"
                                 "filter=trilinear");
 }
@@ -85,6 +93,7 @@ Approximations parseApproximations(const std::map<std::string, std::string>& set
     a.filter = Filter::Hardware;
     a.volumeAsStored = true;
     a.earlyTermination = kVtkEarlyTermination;
+    a.gradient = Gradient::Central;  // vtkVolumeShaderComposer's ComputeGradient: the texture one voxel either side
   }
   for (const auto& [key, value] : settings) {
     if (key == "step") {
@@ -147,6 +156,15 @@ Approximations parseApproximations(const std::map<std::string, std::string>& set
       else if (positiveNumber(value, t) && t < 1) a.earlyTermination = t;
       else
         throw InputError(source, key, "unknown value '" + value + "'; expected off or an opacity A with 0 < A < 1");
+    } else if (key == "gradient") {
+      if (value == "analytic") a.gradient = Gradient::Analytic;
+      else if (value == "central") a.gradient = Gradient::Central;
+      else if (value == "sobel") a.gradient = Gradient::Sobel;
+      else badValue(source, key, value);
+    } else if (key == "shading") {
+      if (value == "per_sample") a.shading = ShadingRate::PerSample;
+      else if (value == "per_voxel") a.shading = ShadingRate::PerVoxel;
+      else badValue(source, key, value);
     }
   }
   // Nothing asked for is silently ignored.
@@ -157,6 +175,10 @@ Approximations parseApproximations(const std::map<std::string, std::string>& set
     if (key == "jitter_tile" && a.jitter == Jitter::None)
       throw InputError(source, key, "sizes the jitter pattern; give jitter=white or jitter=blue with it");
   }
+  if (a.shading == ShadingRate::PerVoxel && a.gradient == Gradient::Analytic)
+    throw InputError(source, settings.count("gradient") ? "gradient" : "shading",
+                     "shading=per_voxel lights the voxels, where the trilinear interpolant has no gradient (it kinks "
+                     "there); give gradient=central or gradient=sobel with it");
   if (a.integration == Integration::PreIntegrated && a.opacity == OpacityModel::Linear)
     throw InputError(source, settings.count("opacity") ? "opacity" : "integration",
                      "preint:N tabulates exact segment integrals, the exp opacity model; use opacity=exp with it");
@@ -194,6 +216,9 @@ nlohmann::json toJson(const Approximations& a) {
   const char* volume[] = {"r32f", "r16", "r8"};
   j["volume"] = a.volumeAsStored ? "as_stored" : volume[int(a.volume)];
   j["early_termination"] = a.earlyTermination > 0 ? json(a.earlyTermination) : json("off");
+  const char* gradient[] = {"analytic", "central", "sobel"};
+  j["gradient"] = gradient[int(a.gradient)];
+  j["shading"] = a.shading == ShadingRate::PerSample ? "per_sample" : "per_voxel";
   j["preset"] = a.vtkPreset ? json("vtk_gpu") : json();
   return j;
 }

@@ -23,6 +23,8 @@ enum class Integration { Riemann, Trapezoid, PreIntegrated };  // integration=ri
 enum class OpacityModel { Exp, Linear };                   // opacity=exp|linear
 enum class Filter { Trilinear, Hardware, Nearest };        // filter=trilinear|hardware|nearest
 enum class VolumeFormat { R32f, R16, R8 };                 // volume=r32f|r16|r8
+enum class Gradient { Analytic, Central, Sobel };          // gradient=analytic|central|sobel
+enum class ShadingRate { PerSample, PerVoxel };            // shading=per_sample|per_voxel
 
 struct Approximations {
   Step step = Step::Cells;
@@ -45,6 +47,10 @@ struct Approximations {
   bool volumeAsStored = false;
   double earlyTermination = 0;  // 0: off; else stop once the accumulated opacity exceeds it
   bool vtkPreset = false;
+  // Lit specs: the normal's gradient and where the lighting is evaluated
+  // (docs/raymarch.md, "Shading"); analytic per_sample is the exact one.
+  Gradient gradient = Gradient::Analytic;
+  ShadingRate shading = ShadingRate::PerSample;
 };
 
 const std::vector<gpu::ApproximationKey>& approximationKeys();
@@ -53,7 +59,8 @@ std::string approximationHelp();  // one line per key
 // Parses key -> value settings. "preset=vtk_gpu" is applied first, explicit
 // keys override it. Throws InputError (file = source, where = the key) for an
 // unknown key or value, naming the valid ones, and for a fixed-step key given
-// with step=cells or jitter_tile without jitter (nothing asked for is ignored).
+// with step=cells, jitter_tile without jitter or shading=per_voxel with
+// gradient=analytic (nothing asked for is ignored).
 Approximations parseApproximations(const std::map<std::string, std::string>& settings,
                                    const std::string& source = "--approx");
 

@@ -10,12 +10,14 @@
 
 #include "camera/camera.h"
 #include "optics/preintegration_table.h"
+#include "optics/shading.h"
 #include "spirv.h"
 #include "transfer/transfer_function.h"
 #include "util/error.h"
 #include "util/parallel.h"
 #include "vk/context.h"
 #include "vk/framebuffer.h"
+#include "vk/pt/pt_renderer.h"
 #include "vk/raymarch/jitter_pattern.h"
 #include "vk/raymarch/lattice_storage.h"
 
@@ -35,6 +37,7 @@ struct FrameBlock {
   glm::ivec4 dims, coordStart;
   glm::vec4 decode, march, empty, preint;
   glm::ivec4 loopProbe, bricks;
+  glm::vec4 gradX, gradY, gradZ, posX, posY, posZ, shade;
 };
 // raymarch.comp's specialization constants, in constant_id order (VkBool32 or int32).
 struct SpecConstants {
@@ -45,8 +48,11 @@ struct SpecConstants {
   uint32_t rectilinear, perspective;
   int32_t model, glow;
   uint32_t uniformTable, earlyTermination, volumeInBuffer, skipEmpty;
+  int32_t gradient;
+  uint32_t perVoxel;
+  uint32_t shaded;  // no shader constant: picks raymarch_shaded.comp (and keys its pipelines)
 };
-constexpr uint32_t kSpecConstants = sizeof(SpecConstants) / 4;
+constexpr uint32_t kSpecConstants = sizeof(SpecConstants) / 4 - 1;
 struct Counters {
   uint32_t samples, cells, cutShort, skipped;
 };
@@ -62,6 +68,7 @@ constexpr vk::DescriptorType kBindingTypes[] = {
     vk::DescriptorType::eUniformTexelBuffer,    // 7: pre-integration table
     vk::DescriptorType::eUniformTexelBuffer,    // 8: the scalar as a texel buffer (LatticeStorage)
     vk::DescriptorType::eUniformTexelBuffer,    // 9: each brick's scalar range (skipping empty space)
+    vk::DescriptorType::eUniformTexelBuffer,    // 10: lighting (shaders/shading.glsl; lit frames only)
 };
 constexpr uint32_t kBindings = std::size(kBindingTypes);
 
@@ -78,8 +85,6 @@ void checkSupported(const Spec& spec, const std::vector<Volume>& volumes, const 
     throw InputError(src, "/transfer_function/points", "the ray marcher needs at least one point");
   if (!spec.objects.empty())
     throw InputError(src, "/objects", "method raymarch draws volumes only; remove the objects or use method exact");
-  if (spec.lighting.model != "none")
-    throw InputError(src, "/lighting/model", "method raymarch renders unshaded volumes (\"none\"); use method exact");
   if (spec.image.samples_per_pixel != 1)
     throw InputError(src, "/image/samples_per_pixel", "method raymarch casts one ray per pixel");
   for (size_t n = 0; n < spec.dataset.grids.size(); ++n)
@@ -92,6 +97,11 @@ void checkSupported(const Spec& spec, const std::vector<Volume>& volumes, const 
                      "method raymarch renders one lattice; this spec makes " + std::to_string(volumes.size()) +
                          " volumes (grids and their mirror images); use method exact");
   const Volume& v = volumes.front();
+  if (gridShaded(spec, v.grid) && a.step == Step::Fixed && a.integration == Integration::PreIntegrated &&
+      spec.optical_model.model != OpticalModel::AbsorptionEmission)
+    throw InputError(src, "/renderer/approximations/integration",
+                     "preint:N shades a step's integrated light (D E + S (1 - T)), which holds under "
+                     "absorption_emission only; use integration=riemann or trapezoid, or step=cells");
   if (!v.trilinear())
     throw InputError(src, "/dataset/grids/0/interpolation",
                      "method raymarch marches a regular or rectilinear lattice under trilinear interpolation; this "
@@ -222,7 +232,7 @@ struct RaymarchRenderer::Resources {
   explicit Resources(const Context& ctx) : lattice(ctx) {}
   vk::raii::Sampler linear{nullptr}, nearest{nullptr};
   LatticeStorage lattice;
-  Buffer pixels, transfer, jitter, coords, preint, bricks;
+  Buffer pixels, transfer, jitter, coords, preint, bricks, lighting;
   glm::ivec3 brickCount{0};  // of the lattice in `bricks` (empty: none made yet)
   std::vector<float> jitterTile;  // the tile in `jitter`, for jitterKind/jitterN
   Jitter jitterKind = Jitter::None;
@@ -256,7 +266,8 @@ const RaymarchRenderer::Pipeline& RaymarchRenderer::pipelineFor(const void* spec
   std::vector<vk::SpecializationMapEntry> entries;
   for (uint32_t i = 0; i < kSpecConstants; ++i) entries.emplace_back(i, 4 * i, 4);
   const vk::SpecializationInfo specInfo(uint32_t(entries.size()), entries.data(), size, specConstants);
-  const vk::raii::ShaderModule module = gpu::shaderModule(*context_, spirv::kraymarch_comp);
+  const bool shaded = static_cast<const SpecConstants*>(specConstants)->shaded != 0;
+  const vk::raii::ShaderModule module = gpu::shaderModule(*context_, shaded ? spirv::kraymarch_shaded_comp : spirv::kraymarch_comp);
   p->pipeline = vk::raii::Pipeline(
       dev, nullptr,
       vk::ComputePipelineCreateInfo({}, {{}, vk::ShaderStageFlagBits::eCompute, *module, "main", &specInfo}, *p->layout));
@@ -440,6 +451,20 @@ RaymarchResult RaymarchRenderer::render(const Spec& spec, const std::vector<Volu
   fb.preint = glm::vec4(float(sMin), float(pHi), float(a.preintSize), 0.0f);
   fb.loopProbe = glm::ivec4(2, 0, 0, 0);
   fb.bricks = glm::ivec4(brickCount, kBrickCells);
+  // Lighting works in the world: a gradient in S goes there by the
+  // transpose of dS/dworld, an offset in S by its inverse.
+  const bool shaded = gridShaded(spec, vol.grid);
+  const glm::dmat3 gradToWorld = glm::transpose(sLinear), worldFromS = glm::inverse(sLinear);
+  fb.gradX = glm::vec4(glm::vec3(gradToWorld[0]), 0.0f);
+  fb.gradY = glm::vec4(glm::vec3(gradToWorld[1]), 0.0f);
+  fb.gradZ = glm::vec4(glm::vec3(gradToWorld[2]), 0.0f);
+  fb.posX = glm::vec4(glm::vec3(worldFromS[0]), 0.0f);
+  fb.posY = glm::vec4(glm::vec3(worldFromS[1]), 0.0f);
+  fb.posZ = glm::vec4(glm::vec3(worldFromS[2]), 0.0f);
+  fb.shade = glm::vec4(float(spec.lighting.gradient_floor), 0.0f, 0.0f, 0.0f);
+  const std::vector<glm::vec4> lighting =
+      shaded ? pt::lightingTexels(illuminationOf(spec.lighting, camera.w()), camera.eye()) : std::vector<glm::vec4>(1, glm::vec4(0.0f));
+  Buffer& lightingBuf = texelBuffer(res.lighting, lighting.data(), lighting.size(), sizeof(glm::vec4), "the lighting");
   Buffer frameBuf(ctx, sizeof(FrameBlock), vk::BufferUsageFlagBits::eUniformBuffer, true);
   std::memcpy(frameBuf.mapped, &fb, sizeof fb);
   Buffer counterBuf(ctx, sizeof(Counters), vk::BufferUsageFlagBits::eStorageBuffer, true);
@@ -459,7 +484,10 @@ RaymarchResult RaymarchRenderer::render(const Spec& spec, const std::vector<Volu
                          a.tfTable > 0,
                          a.earlyTermination > 0,
                          inBuffer,
-                         skipEmpty};
+                         skipEmpty,
+                         int32_t(a.gradient),
+                         shaded && a.shading == ShadingRate::PerVoxel,
+                         shaded};
   const Pipeline& pipe = pipelineFor(&sc, sizeof sc);
 
   gpu::Framebuffer framebuffer(ctx, camera, vk::Format::eR32G32B32A32Sfloat, vk::ImageUsageFlagBits::eStorage,
@@ -481,14 +509,15 @@ RaymarchResult RaymarchRenderer::render(const Spec& spec, const std::vector<Volu
                              jitterView = view(jitterBuf, vk::Format::eR32Sfloat),
                              coordView = view(coordBuf, vk::Format::eR32Sfloat),
                              preintView = view(preintBuf, vk::Format::eR32G32B32A32Sfloat),
-                             brickView = view(brickBuf, vk::Format::eR32G32Sfloat);
+                             brickView = view(brickBuf, vk::Format::eR32G32Sfloat),
+                             lightingView = view(lightingBuf, vk::Format::eR32G32B32A32Sfloat);
   const vk::DescriptorImageInfo volumeInfo(hardware ? *res.linear : *res.nearest, *res.lattice.imageView(),
                                            vk::ImageLayout::eShaderReadOnlyOptimal);
   const vk::DescriptorImageInfo imageInfo({}, *framebuffer.view(), vk::ImageLayout::eGeneral);
   const vk::DescriptorBufferInfo frameInfo(*frameBuf.buffer, 0, VK_WHOLE_SIZE), counterInfo(*counterBuf.buffer, 0, VK_WHOLE_SIZE);
   const vk::BufferView latticeHandle = res.lattice.bufferView();
   const vk::BufferView tfViewHandle = *tfView, jitterViewHandle = *jitterView, coordViewHandle = *coordView,
-                       preintViewHandle = *preintView, brickViewHandle = *brickView;
+                       preintViewHandle = *preintView, brickViewHandle = *brickView, lightingViewHandle = *lightingView;
   const vk::DescriptorSet set = *sets[0];
   dev.updateDescriptorSets(
       {vk::WriteDescriptorSet(set, 0, 0, 1, kBindingTypes[0], &volumeInfo),
@@ -500,9 +529,11 @@ RaymarchResult RaymarchRenderer::render(const Spec& spec, const std::vector<Volu
        vk::WriteDescriptorSet(set, 6, 0, 1, kBindingTypes[6], nullptr, &counterInfo),
        vk::WriteDescriptorSet(set, 7, 0, 1, kBindingTypes[7], nullptr, nullptr, &preintViewHandle),
        vk::WriteDescriptorSet(set, 8, 0, 1, kBindingTypes[8], nullptr, nullptr, &latticeHandle),
-       vk::WriteDescriptorSet(set, 9, 0, 1, kBindingTypes[9], nullptr, nullptr, &brickViewHandle)},
+       vk::WriteDescriptorSet(set, 9, 0, 1, kBindingTypes[9], nullptr, nullptr, &brickViewHandle),
+       vk::WriteDescriptorSet(set, 10, 0, 1, kBindingTypes[10], nullptr, nullptr, &lightingViewHandle)},
       {});
-  st.deviceBytes = res.lattice.bytes() + tfBuf.size + jitterBuf.size + coordBuf.size + preintBuf.size + brickBuf.size + frameBuf.size +
+  st.deviceBytes = res.lattice.bytes() + tfBuf.size + jitterBuf.size + coordBuf.size + preintBuf.size + brickBuf.size +
+                   lightingBuf.size + frameBuf.size +
                    counterBuf.size + framebuffer.bytes();
 
   const bool timestamps = ctx.limits().timestampComputeAndGraphics;
