@@ -160,7 +160,7 @@ vec3 gSegU0, gSegU1;
 const int kMaxCuts = 24;
 float gCuts[kMaxCuts];
 int gCutCount;
-const int kShadedParts = 8;  // a shaded piece's Gauss parts at least (trilinear_cell.glsl): max 5e-6 from exact (tests)
+const int kShadedParts = 8;  // Gauss parts per shaded cell segment at least (trilinear_cell.glsl)
 const int kScan = 8;
 const int kMaxKinks = 2 + 2 * 8;  // the kinks of at most 8 lights are cut
 
@@ -196,27 +196,48 @@ void addCut(float x) {
 void segmentCuts() {
   gCutCount = 0;
   if (kGradient != kAnalytic || kPerVoxel) return;
-  int model = int(texelFetch(lightingTexels, 0).w);
-  int kinks = 2 + 2 * min(int(texelFetch(lightingTexels, 2).x), 8);
-  float prev[kMaxKinks];
-  for (int i = 0; i < kinks; ++i) prev[i] = kinkAt(i, 0.0);
-  for (int k = 1; k <= kScan; ++k) {
-    float xa = float(k - 1) / float(kScan), xb = float(k) / float(kScan);
-    for (int i = 0; i < kinks; ++i) {
-      float fb = kinkAt(i, xb);
-      bool used = (i != 0 || texelFetch(lightingTexels, 1).w != 0.0) && (i != 1 || frame.shade.x > 0.0) &&
-                  (i < 2 || i % 2 == 0 || model != kLambert);
-      if (used && (prev[i] < 0.0) != (fb < 0.0) && prev[i] != 0.0 && fb != 0.0) {
-        float lo = xa, hi = xb;
-        bool negLo = prev[i] < 0.0;
-        for (int it = 0; it < 24 && hi - lo > 1e-7; ++it) {
-          float mid = 0.5 * (lo + hi);
-          if ((kinkAt(i, mid) < 0.0) == negLo) lo = mid;
-          else hi = mid;
+  // The kinks the lighting has: the turn only two-sided, the floor only
+  // above 0, a specular kink only under phong and blinn_phong.
+  bool twoSided = texelFetch(lightingTexels, 1).w != 0.0, specular = int(texelFetch(lightingTexels, 0).w) != kLambert;
+  int lights = min(int(texelFetch(lightingTexels, 2).x), 8);
+  int used[kMaxKinks];
+  int kinks = 0;
+  if (twoSided) used[kinks++] = 0;
+  if (frame.shade.x > 0.0) used[kinks++] = 1;
+  for (int l = 0; l < lights; ++l) {
+    used[kinks++] = 2 + 2 * l;
+    if (specular) used[kinks++] = 3 + 2 * l;
+  }
+  for (int j = 0; j < kinks; ++j) {
+    int i = used[j];
+    float xa = 0.0, fa = kinkAt(i, 0.0);
+    for (int k = 1; k <= kScan; ++k) {
+      float xb = float(k) / float(kScan), fb = kinkAt(i, xb);
+      if ((fa < 0.0) != (fb < 0.0) && fa != 0.0 && fb != 0.0) {
+        // Regula falsi, Illinois: superlinear on these smooth functions.
+        float lo = xa, hi = xb, flo = fa, fhi = fb, x = xa;
+        int side = 0;
+        for (int it = 0; it < 16 && hi - lo > 2e-7; ++it) {
+          x = (lo * fhi - hi * flo) / (fhi - flo);
+          if (!(x > lo && x < hi)) x = 0.5 * (lo + hi);
+          float fx = kinkAt(i, x);
+          if (fx == 0.0) break;
+          if ((fx < 0.0) == (flo < 0.0)) {
+            lo = x;
+            flo = fx;
+            if (side == -1) fhi *= 0.5;
+            side = -1;
+          } else {
+            hi = x;
+            fhi = fx;
+            if (side == 1) flo *= 0.5;
+            side = 1;
+          }
         }
-        addCut(0.5 * (lo + hi));
+        addCut(x);
       }
-      prev[i] = fb;
+      xa = xb;
+      fa = fb;
     }
   }
 }

@@ -152,7 +152,7 @@ void cellPiece(vec4 b, float x0, float x1, float L, int model, int glow, inout v
   float depth = model == kEmissionOnly ? 0.0 : len * max(P4, 0.0);
   int parts = clamp(int(ceil(depth / kSmallDepth)), 1, 64);
 #ifdef VKVR_SHADED
-  parts = max(parts, kShadedParts);
+  parts = max(parts, int(ceil(float(kShadedParts) * (x1 - x0))));  // kShadedParts per cell segment
 #endif
   float h = 1.0 / float(parts);
   for (int p = 0; p < parts; ++p) {
