@@ -121,11 +121,13 @@ Sweep parseSweep(const std::string& text, const std::string& method) {
   for (std::string v; std::getline(values, v, ',');)
     if (!v.empty()) s.values.push_back(v);
   // Every value must be a valid setting before anything renders. Fixed-step
-  // keys of the ray marcher are checked with a fixed step (the spec gives it).
+  // keys of the ray marcher are checked with a fixed step (the spec gives it),
+  // and shading with a voxel gradient.
   for (const std::string& v : s.values) {
     std::map<std::string, std::string> setting = {{s.key, v}};
     if (method == "raymarch" && s.key != "step") setting.emplace("step", "1vox");
     if (method == "raymarch" && s.key == "jitter_tile") setting.emplace("jitter", "blue");
+    if (method == "raymarch" && s.key == "shading") setting.emplace("gradient", "central");  // per_voxel needs one
     VariantRenderer::check(method, setting, "--sweep");
   }
   return s;
