@@ -90,10 +90,10 @@ int main(int argc, char** argv) {
         if (last.stats.cyclesBroken) std::printf("  (%lld visibility cycles broken)\n", (long long)last.stats.cyclesBroken);
         // The fastest frame and rasterization: on a shared machine the least disturbed.
         std::printf("  fastest frame %.1f ms, raster %.1f ms; setup %.1f ms (per-tet pass, buffers); %lld tets cover no "
-                    "sample point; %lld drawn by the simple-tet pipeline; %lld draws\n",
+                    "sample point; %lld drawn by the simple-tet pipeline; %lld runs of one pipeline in %lld draws\n",
                     *std::min_element(total.begin(), total.end()), *std::min_element(raster.begin(), raster.end()),
                     median(setup), (long long)last.stats.culledTets, (long long)last.stats.simpleTets,
-                    (long long)last.stats.draws);
+                    (long long)last.stats.pipelineRuns, (long long)last.stats.draws);
         if (compare && si == 0) {
           const ImageRGBA exact = renderExact(spec, volumes, ExactOptions{});
           double maxAbs = 0, sum = 0;

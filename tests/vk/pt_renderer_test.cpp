@@ -198,6 +198,36 @@ TEST_P(ThickTets, AreIntegratedInPartsAndMatchTheCpuIntegrator) {
 }
 INSTANTIATE_TEST_SUITE_P(Projections, ThickTets, ::testing::Values(Projection::Orthographic, Projection::Perspective));
 
+// A ten-point table over a field that spans several of its points in most
+// tets: those go to the general pipeline, the rest to the simple-tet one,
+// scattered through the visibility order. The draws group tets that share no
+// tile (DrawGroups in vk/pt/pt_renderer.cpp), fewer than half the runs of one
+// pipeline in that order, and the image is still the CPU integrator's.
+class ManyBreakpoints : public ::testing::TestWithParam<Projection> {};
+TEST_P(ManyBreakpoints, GroupedDrawsKeepEveryPixelsOrder) {
+  VKVR_REQUIRE_VULKAN();
+  Spec spec = cubeSpec(GetParam(), 128);
+  const glm::dvec3 colours[3] = {{0.9, 0.2, 0.1}, {0.1, 0.8, 0.3}, {0.2, 0.3, 1.0}};
+  for (int i = 0; i < 9; ++i)
+    spec.transfer_function.points.push_back(point(0.1 + 0.09 * i, colours[i % 3], i % 2 ? 2.2 : 0.3));
+  spec.transfer_function.points.insert(spec.transfer_function.points.begin() + 5, point(0.46, {1.0, 1.0, 0.2}, 1.4));
+  const std::vector<Volume> vols = {cubeVolume(5, [](const glm::dvec3& p) {
+    return 0.5 + 0.35 * std::sin(1.4 * p.x - 0.8 * p.y) * std::cos(0.7 * p.z);
+  })};
+  const pt::PtResult pt = test::renderer()->render(spec, vols, {});
+  const int64_t drawn = pt.stats.tets - pt.stats.culledTets, general = drawn - pt.stats.simpleTets;
+  EXPECT_GT(pt.stats.simpleTets, drawn / 4);
+  EXPECT_GT(general, drawn / 4);
+  EXPECT_LT(pt.stats.draws, pt.stats.pipelineRuns / 2);
+  const auto d = difference(pt.image, renderExact(spec, vols, ExactOptions{}));
+  EXPECT_GT(d.pixels, 6000);
+  EXPECT_LE(d.maxAbs, 1e-4) << "mean " << d.meanAbs;
+  std::printf("%lld drawn tets, %lld general, %lld runs of one pipeline in %lld draws; pt vs exact max abs %.3g, mean abs "
+              "%.3g\n", (long long)drawn, (long long)general, (long long)pt.stats.pipelineRuns, (long long)pt.stats.draws,
+              d.maxAbs, d.meanAbs);
+}
+INSTANTIATE_TEST_SUITE_P(Projections, ManyBreakpoints, ::testing::Values(Projection::Orthographic, Projection::Perspective));
+
 TEST(PtApproximations, Rgba8IsBoundedByTheEightBitStepPerComposite) {
   VKVR_REQUIRE_VULKAN();
   Spec spec = cubeSpec(Projection::Orthographic, 48);

@@ -358,6 +358,49 @@ class SimpleTetTest {
   std::vector<double> tau_;
 };
 
+// The pixels a tet may shade: columns x0..x1, rows y0..y1 (inclusive; rows
+// counted as Camera::project does).
+struct TileBox {
+  int x0 = 0, y0 = 0, x1 = -1, y1 = -1;
+};
+
+// The draws of a chunk with two pipelines, fewer than one per run of tets
+// that share one: a tet may be drawn before tets that come earlier in the
+// visibility order wherever none of them may shade a pixel it shades, since
+// blending then meets every pixel's tets in the same order. Going through
+// the tets in visibility order, each joins the earliest group of its
+// pipeline (groups alternate between the two) that is not before any group
+// already holding a tet on one of its tiles; the draws are then the groups
+// in turn, each in visibility order (images bit-identical to one draw per
+// run). SPX with the 8-point table (bench/specs/spx_tf8.json) at 512^2: 2043
+// runs in 509 draws.
+class DrawGroups {
+ public:
+  static constexpr int kTile = 16;  // pixels
+  DrawGroups(int width, int height)
+      : columns_((width + kTile - 1) / kTile), latest_(size_t(columns_) * ((height + kTile - 1) / kTile), -1) {}
+  // The group of the next tet (in visibility order): even groups draw with
+  // the simple-tet pipeline, odd with the other.
+  int add(const TileBox& b, bool simple) {
+    int after = -1;
+    forTiles(b, [&](int& latest) { after = std::max(after, latest); });
+    int group = std::max(after, 0);
+    if ((group % 2 == 0) != simple) ++group;
+    forTiles(b, [group](int& latest) { latest = std::max(latest, group); });
+    return group;
+  }
+  void clear() { std::fill(latest_.begin(), latest_.end(), -1); }
+
+ private:
+  template <class F>
+  void forTiles(const TileBox& b, F f) {
+    for (int y = b.y0 / kTile; y <= b.y1 / kTile; ++y)
+      for (int x = b.x0 / kTile; x <= b.x1 / kTile; ++x) f(latest_[size_t(y) * columns_ + x]);
+  }
+  int columns_;
+  std::vector<int> latest_;  // per tile, the latest group holding a tet there
+};
+
 // Whether a tet may make a fragment: false when it lies wholly before the near
 // or beyond the far plane, or when the bounding box of its projected corners,
 // grown by more than the hull dilation of tet_project.comp (at most 1/8
@@ -370,10 +413,13 @@ class SampleCover {
       : camera_(camera),
         ox_(camera.sampleOffset()),
         oy_(camera.bottomLeftOrigin() ? 1.0 - camera.sampleOffset() : camera.sampleOffset()) {}
-  bool operator()(const glm::dvec3 p[4], const double z[4]) const {
+  // box: the pixels the tet may shade (DrawGroups), the whole viewport for
+  // one crossing the near plane.
+  bool operator()(const glm::dvec3 p[4], const double z[4], TileBox& box) const {
     const double near = camera_.view().near, far = camera_.view().far;
     const auto all = [z](auto beyond) { return beyond(z[0]) && beyond(z[1]) && beyond(z[2]) && beyond(z[3]); };
     if (all([near](double d) { return d < near; }) || all([far](double d) { return d > far; })) return false;
+    box = {0, 0, camera_.width() - 1, camera_.height() - 1};
     if (z[0] < near || z[1] < near || z[2] < near || z[3] < near) return true;
     glm::dvec2 lo(1e300), hi(-1e300);
     for (int k = 0; k < 4; ++k) {
@@ -381,16 +427,15 @@ class SampleCover {
       lo = glm::min(lo, glm::dvec2(q));
       hi = glm::max(hi, glm::dvec2(q));
     }
-    return holdsSample(lo.x, hi.x, ox_, camera_.width()) && holdsSample(lo.y, hi.y, oy_, camera_.height());
+    // A pixel whose sample point lies within kMargin of the box (clamped to the viewport).
+    const auto first = [](double v, double offset) { return int(std::max(0.0, std::ceil(v - kMargin - offset))); };
+    const auto last = [](double v, double offset, int n) { return int(std::min(n - 1.0, std::floor(v + kMargin - offset))); };
+    box = {first(lo.x, ox_), first(lo.y, oy_), last(hi.x, ox_, camera_.width()), last(hi.y, oy_, camera_.height())};
+    return box.x0 <= box.x1 && box.y0 <= box.y1;
   }
 
  private:
-  // Whether [lo, hi], grown by kMargin pixels, holds a sample i + offset, 0 <= i < n.
-  static bool holdsSample(double lo, double hi, double offset, int n) {
-    constexpr double kMargin = 0.25;
-    const double first = std::max(0.0, std::ceil(lo - kMargin - offset)), last = std::min(n - 1.0, std::floor(hi + kMargin - offset));
-    return first <= last;
-  }
+  static constexpr double kMargin = 0.25;
   const Camera& camera_;
   double ox_, oy_;
 };
@@ -595,6 +640,7 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   GpuTet* const gpuTets = tetBuf.data<GpuTet>();
   if (nTets == 0) *gpuTets = GpuTet{};
   std::vector<uint8_t> simpleTet(nTets, 0), drawn(nTets, 0);
+  std::vector<TileBox> boxes(nTets);
   const SimpleTetTest isSimple(spec, a);
   const SampleCover covers(camera);
   const bool orthographicRays = !camera.perspective() && a.tf != TransferOrder::Pre;  // kOrthographicRays
@@ -634,7 +680,7 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
         }
       }
       simpleTet[t] = simplePipeline && isSimple(p, z, s);
-      drawn[t] = covers(p, z);
+      drawn[t] = covers(p, z, boxes[t]);
     }
     clippedTets += clippedHere;
   });
@@ -651,7 +697,6 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
                                                                                    : psiTable(psiN);
 
   Buffer& orderBuf = ensureSize(buffers_->order, ctx, 4 * std::max<size_t>(nDrawn, 1), storage, true);
-  if (nDrawn) std::memcpy(orderBuf.mapped, drawOrder.data(), 4 * size_t(nDrawn));
   Buffer tfBuf(ctx, sizeof(glm::vec4) * tf.size(), vk::BufferUsageFlagBits::eUniformBuffer, true);
   std::memcpy(tfBuf.mapped, tf.data(), sizeof(glm::vec4) * tf.size());
   Buffer psiBuf(ctx, 4 * psiValues.size(), storage, true);
@@ -671,27 +716,53 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
                             storage | vk::BufferUsageFlagBits::eVertexBuffer, false);
   Buffer& linesBuf = ensureSize(buffers_->lines, ctx, sizeof(GpuTetLines) * chunkTets,
                              storage | vk::BufferUsageFlagBits::eUniformTexelBuffer, false);
-  // The draws: per chunk, one per run of tets (in visibility order) that share a pipeline.
+  // The draws: per chunk, one per group of tets (DrawGroups) where both
+  // pipelines draw, the chunk's tets reordered group by group.
   std::vector<DrawCommand> draws;
   std::vector<uint32_t> chunkFirstDraw;
   std::vector<bool> drawSimple;
   const std::span<const uint32_t> tetIndices = interpolatesVertices(a) ? std::span<const uint32_t>(kFanIndices)
                                                                        : std::span<const uint32_t>(kHullIndices);
   const uint32_t indicesPerTet = uint32_t(tetIndices.size());
+  DrawGroups groups(W, H);
+  std::vector<int> groupOf;
+  std::vector<uint32_t> grouped;
   for (uint32_t c = 0; c < chunks; ++c) {
     const uint32_t first = c * chunkTets, end = std::min(nDrawn, first + chunkTets);
     chunkFirstDraw.push_back(uint32_t(draws.size()));
-    for (uint32_t i = first; i < end;) {
-      const bool simple = simpleTet[drawOrder[i]];
-      uint32_t j = i + 1;
-      while (j < end && bool(simpleTet[drawOrder[j]]) == simple) ++j;
-      draws.push_back({indicesPerTet * (j - i), 1, indicesPerTet * (i - first), 0, 0});
-      drawSimple.push_back(simple);
-      st.simpleTets += simple ? j - i : 0;
-      i = j;
+    uint32_t simpleHere = 0;
+    for (uint32_t i = first; i < end; ++i) {
+      simpleHere += simpleTet[drawOrder[i]];
+      st.pipelineRuns += i == first || simpleTet[drawOrder[i]] != simpleTet[drawOrder[i - 1]];
     }
+    st.simpleTets += simpleHere;
+    if (simpleHere == 0 || simpleHere == end - first) {
+      draws.push_back({indicesPerTet * (end - first), 1, 0, 0, 0});
+      drawSimple.push_back(simpleHere != 0);
+      continue;
+    }
+    groups.clear();
+    groupOf.resize(end - first);
+    int nGroups = 0;
+    for (uint32_t i = first; i < end; ++i) {
+      groupOf[i - first] = groups.add(boxes[drawOrder[i]], simpleTet[drawOrder[i]]);
+      nGroups = std::max(nGroups, groupOf[i - first] + 1);
+    }
+    // Group by group (a counting sort, stable: each group in visibility order).
+    std::vector<uint32_t> groupStart(size_t(nGroups) + 1, 0);
+    for (int g : groupOf) ++groupStart[size_t(g) + 1];
+    for (int g = 0; g < nGroups; ++g) groupStart[size_t(g) + 1] += groupStart[size_t(g)];
+    for (int g = 0; g < nGroups; ++g)
+      if (groupStart[size_t(g) + 1] > groupStart[size_t(g)])
+        draws.push_back({indicesPerTet * (groupStart[size_t(g) + 1] - groupStart[size_t(g)]), 1,
+                         indicesPerTet * groupStart[size_t(g)], 0, 0}),
+            drawSimple.push_back(g % 2 == 0);
+    grouped.resize(end - first);
+    for (uint32_t i = first; i < end; ++i) grouped[groupStart[size_t(groupOf[i - first])]++] = drawOrder[i];
+    std::copy(grouped.begin(), grouped.end(), drawOrder.begin() + first);
   }
   st.draws = int64_t(draws.size());
+  if (nDrawn) std::memcpy(orderBuf.mapped, drawOrder.data(), 4 * size_t(nDrawn));
   Buffer& indirectBuf = ensureSize(buffers_->indirect, ctx, sizeof(DrawCommand) * std::max<size_t>(draws.size(), 1),
                                 vk::BufferUsageFlagBits::eIndirectBuffer, true);
   if (!draws.empty()) std::memcpy(indirectBuf.mapped, draws.data(), sizeof(DrawCommand) * draws.size());

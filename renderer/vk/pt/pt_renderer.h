@@ -39,7 +39,8 @@ struct PtStats {
   int64_t clippedTets = 0;      // tets crossing the near plane, drawn clipped
   int64_t culledTets = 0;       // tets whose projection holds no sample point: not drawn
   int64_t simpleTets = 0;       // tets drawn by the simple-tet pipeline (pt_common.glsl's kSimpleTets)
-  int64_t draws = 0;            // indirect draws: one per run of tets that share a pipeline
+  int64_t pipelineRuns = 0;     // runs of tets in visibility order that share a pipeline
+  int64_t draws = 0;            // indirect draws: one per group of tets that share a pipeline (fewer than the runs)
   double sortMs = 0, classifyMs = 0, rasterMs = 0, readbackMs = 0, setupMs = 0, totalMs = 0;
   // Creating this frame's pipelines (about 0 where an earlier frame made
   // them), on a thread of its own while the sort and setup run, and how long
