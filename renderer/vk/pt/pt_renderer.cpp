@@ -373,12 +373,16 @@ struct TileBox {
 // already holding a tet on one of its tiles; the draws are then the groups
 // in turn, each in visibility order (images bit-identical to one draw per
 // run). SPX with the 8-point table (bench/specs/spx_tf8.json) at 512^2: 2043
-// runs in 509 draws.
+// runs in 405 draws.
 class DrawGroups {
  public:
-  static constexpr int kTile = 16;  // pixels
+  // Tiles of 64 x 64 per image (8 pixels at 512^2): at 512^2 smaller
+  // tiles than 16 pixels cut SPX's and LOx post's 8-point draws by a fifth
+  // and two fifths, while the tiles a large tet covers cost set-up time.
   DrawGroups(int width, int height)
-      : columns_((width + kTile - 1) / kTile), latest_(size_t(columns_) * ((height + kTile - 1) / kTile), -1) {}
+      : tile_(std::max(4, (std::max(width, height) + 63) / 64)),
+        columns_((width + tile_ - 1) / tile_),
+        latest_(size_t(columns_) * ((height + tile_ - 1) / tile_), -1) {}
   // The group of the next tet (in visibility order): even groups draw with
   // the simple-tet pipeline, odd with the other.
   int add(const TileBox& b, bool simple) {
@@ -394,10 +398,10 @@ class DrawGroups {
  private:
   template <class F>
   void forTiles(const TileBox& b, F f) {
-    for (int y = b.y0 / kTile; y <= b.y1 / kTile; ++y)
-      for (int x = b.x0 / kTile; x <= b.x1 / kTile; ++x) f(latest_[size_t(y) * columns_ + x]);
+    for (int y = b.y0 / tile_; y <= b.y1 / tile_; ++y)
+      for (int x = b.x0 / tile_; x <= b.x1 / tile_; ++x) f(latest_[size_t(y) * columns_ + x]);
   }
-  int columns_;
+  int tile_, columns_;  // tile size in pixels
   std::vector<int> latest_;  // per tile, the latest group holding a tet there
 };
 
