@@ -101,9 +101,9 @@ def vkvr_frame(method, bench, spec, size):
     header = next(line.split() for line in lines if line.split()[:2] == ["spec", "size"])
     rows = [line.split() for line in lines if line and not line[0].isspace() and len(line.split()) == len(header)]
     row = dict(zip(header, rows[-1]))
-    draws = re.search(r"; (\d+) draws$", run.stdout, re.M)
+    draws = re.search(r"; (\d+) runs of one pipeline in (\d+) draws$", run.stdout, re.M)
     return {"seconds": float(row["frame_ms"]) * 1e-3, "tets": int(row["tets"]), "peak_rss_mb": float(row["rss_MiB"]),
-            "draws": int(draws.group(1)) if draws else None}
+            "runs": int(draws.group(1)) if draws else None, "draws": int(draws.group(2)) if draws else None}
 
 
 def timed_process(cmd):
@@ -177,7 +177,7 @@ def main(argv):
                 else:
                     out["vkvr_tets_per_s"] = vkvr[0]["tets"] / med(vkvr, "seconds")
                     out["vtk_tets_per_s"] = vtk[0]["tets"] / med(vtk, "seconds")
-                    out["vkvr_draws"] = vkvr[0]["draws"]
+                    out["vkvr_runs"], out["vkvr_draws"] = vkvr[0]["runs"], vkvr[0]["draws"]
                 print(json.dumps(out), flush=True)
     xvfb.stop()
     return 0

@@ -8,7 +8,7 @@
 // repeats its first corner), which
 // vk/pt_renderer.cpp's index buffer fans into four triangles (or, where the
 // fragments interpolate nothing, draws as the hull alone), with one indexed
-// indirect draw per run of tets that share a pipeline.
+// indirect draw per group of tets that share a pipeline (DrawGroups).
 #extension GL_GOOGLE_include_directive : require
 #include "pt_common.glsl"
 
