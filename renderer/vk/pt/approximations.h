@@ -24,6 +24,15 @@ enum class VisibilitySort { Mpvonc, Centroid, None };
 // varies along a segment, which the fragments do not integrate); centroid
 // lights each tet from its centroid.
 enum class PointLight { Exact, Centroid };
+// objects=exact|depth_test: each segment ends at the opaque hit, or (VTK's
+// choice) a fragment whose segment starts behind it is dropped and the
+// others keep their whole segment (vk/pt/object_pass.h).
+enum class ObjectDepth { Exact, DepthTest };
+// isosurface=exact|split: an opaque isosurface of a trilinear grid PT does not
+// project is refused (its surface is the trilinear interpolant's cubic level
+// set), or drawn as the marching-tetrahedra surface of the lattice's
+// conforming tet split (the linear interpolant's on the split).
+enum class IsosurfaceMesh { Exact, Split };
 
 struct Approximations {
   Integration integration = Integration::Exact;
@@ -34,6 +43,8 @@ struct Approximations {
   OpacityModel opacity = OpacityModel::Exp;
   VisibilitySort sort = VisibilitySort::Mpvonc;
   PointLight pointLight = PointLight::Exact;
+  ObjectDepth objects = ObjectDepth::Exact;
+  IsosurfaceMesh isosurface = IsosurfaceMesh::Exact;
   // VTK stores vertex colours and attenuations as 8-bit values; only
   // preset=vtk turns this on.
   bool quantizeVertexColors = false;
