@@ -26,6 +26,7 @@ namespace {
 using test::cubeSpec;
 using test::cubeVolume;
 using test::difference;
+using test::lighting;
 using test::point;
 
 constexpr double kExactBound = 1e-4;  // pt_renderer_test.cpp's MatchesExact, unshaded
@@ -51,16 +52,6 @@ Spec litSpec(Projection projection, int size, const LightingSpec& lighting) {
   s.dataset.grids.resize(1);
   s.lighting = lighting;
   return s;
-}
-
-LightingSpec lighting(const std::string& model, std::vector<LightingSpec::Light> lights, bool twoSided = true) {
-  LightingSpec l;
-  l.model = model;
-  l.ambient = {0.2, 0.3, 0.4};
-  l.material = {0.5, 0.7, model == "lambert" ? 0.0 : 0.4, 10};
-  l.lights = std::move(lights);
-  l.two_sided = twoSided;
-  return l;
 }
 
 const char* kModels[] = {"lambert", "phong", "blinn_phong"};

@@ -91,6 +91,18 @@ inline TransferPoint point(double s, glm::dvec3 c, double tau) {
 // A non-linear field and a transfer function with breakpoints (one of them a
 // discontinuity), so that the fragment stage must split segments as the CPU
 // does (and, lit, every tet has its own gradient).
+// The shading tests' lighting: the given model and lights, a coloured
+// ambient light and a material with every term.
+inline LightingSpec lighting(const std::string& model, std::vector<LightingSpec::Light> lights, bool twoSided = true) {
+  LightingSpec l;
+  l.model = model;
+  l.ambient = {0.2, 0.3, 0.4};
+  l.material = {0.5, 0.7, model == "lambert" ? 0.0 : 0.4, 10};
+  l.lights = std::move(lights);
+  l.two_sided = twoSided;
+  return l;
+}
+
 inline double bendingField(const glm::dvec3& p) { return 0.5 + 0.4 * std::sin(1.3 * p.x + 0.7 * p.y) * std::cos(0.9 * p.z); }
 inline void bendingTransfer(Spec& spec) {
   spec.transfer_function.points = {point(0.2, {0.1, 0.2, 0.9}, 0.2), point(0.45, {0.9, 0.3, 0.1}, 2.5),

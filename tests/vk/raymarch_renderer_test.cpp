@@ -27,7 +27,10 @@ namespace {
 using test::cubeSpec;
 using test::difference;
 using test::latticeVolume;
+using test::bentField;
+using test::bentTransfer;
 using test::point;
+using test::tilted;
 
 raymarch::Approximations approx(const std::map<std::string, std::string>& kv) { return raymarch::parseApproximations(kv); }
 
@@ -65,18 +68,6 @@ std::pair<double, int> worstPixel(const ImageRGBA& img, const Spec& spec, const 
 // colour c (1 - T) + background T, alpha 1 - T.
 glm::dvec4 homogeneousPixel(const glm::dvec3& c, double T, const glm::dvec3& bg) {
   return glm::dvec4(c * (1.0 - T) + bg * T, 1.0 - T);
-}
-
-// A placement that is not the identity: scaled per axis, rotated, moved.
-glm::dmat4 tilted() {
-  glm::dmat4 m(1.0);
-  const double a = 0.4, b = 0.25;
-  const glm::dmat3 rz(std::cos(a), std::sin(a), 0, -std::sin(a), std::cos(a), 0, 0, 0, 1);
-  const glm::dmat3 rx(1, 0, 0, 0, std::cos(b), std::sin(b), 0, -std::sin(b), std::cos(b));
-  const glm::dmat3 l = rx * rz * glm::dmat3(0.9, 0, 0, 0, 0.7, 0, 0, 0, 0.8);
-  for (int c = 0; c < 3; ++c) m[c] = glm::dvec4(l[c], 0.0);
-  m[3] = glm::dvec4(0.1, -0.05, 0.08, 1.0);
-  return m;
 }
 
 struct SceneCase {
@@ -278,18 +269,6 @@ TEST_P(LinearField, CellsMatchTheSinglePieceClosedForm) {
   }
 }
 INSTANTIATE_TEST_SUITE_P(Scenes, LinearField, ::testing::ValuesIn(kSceneCases), caseName);
-
-// A genuinely trilinear field (xy, yz, xz and xyz terms) and a transfer
-// function with kinks and a discontinuity, so that the cubic crosses table
-// points inside cells, against the brute-force march.
-double bentField(const glm::dvec3& p) {
-  return 0.5 + 0.3 * std::sin(1.7 * p.x + 0.4) * std::cos(1.3 * p.y) + 0.25 * p.x * p.y * p.z + 0.1 * p.z;
-}
-void bentTransfer(Spec& s) {
-  s.transfer_function.points = {point(0.2, {0.1, 0.2, 0.9}, 0.2), point(0.45, {0.9, 0.3, 0.1}, 2.5),
-                                point(0.55, {0.2, 0.9, 0.3}, 0.4), point(0.55, {1.0, 1.0, 0.2}, 1.2),
-                                point(0.8, {0.5, 0.1, 0.6}, 3.0)};
-}
 
 // Every optical model and glow the renderers draw.
 const std::vector<OpticalModelSpec> kEveryModel = {{OpticalModel::AbsorptionEmission, Glow::WilliamsMax},

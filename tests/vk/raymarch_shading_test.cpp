@@ -29,6 +29,10 @@ namespace {
 
 using test::cubeSpec;
 using test::difference;
+using test::lighting;
+using test::tilted;
+using test::bentField;
+using test::bentTransfer;
 using test::point;
 
 constexpr double kExactBound = 1e-4;
@@ -51,16 +55,6 @@ Volume litLattice(std::array<int, 3> n, const std::function<double(const glm::dv
   return v;
 }
 
-LightingSpec lighting(const std::string& model, std::vector<LightingSpec::Light> lights, bool twoSided = true) {
-  LightingSpec l;
-  l.model = model;
-  l.ambient = {0.2, 0.3, 0.4};
-  l.material = {0.5, 0.7, model == "lambert" ? 0.0 : 0.4, 10};
-  l.lights = std::move(lights);
-  l.two_sided = twoSided;
-  return l;
-}
-
 Spec litSpec(Projection projection, int size, const LightingSpec& l) {
   Spec s = cubeSpec(projection, size);
   s.renderer.method = "raymarch";
@@ -70,32 +64,9 @@ Spec litSpec(Projection projection, int size, const LightingSpec& l) {
   return s;
 }
 
-// A genuinely trilinear field and a table with kinks and a discontinuity
-// (raymarch_renderer_test.cpp's bentField and bentTransfer).
-double bentField(const glm::dvec3& p) {
-  return 0.5 + 0.3 * std::sin(1.7 * p.x + 0.4) * std::cos(1.3 * p.y) + 0.25 * p.x * p.y * p.z + 0.1 * p.z;
-}
-void bentTransfer(Spec& s) {
-  s.transfer_function.points = {point(0.2, {0.1, 0.2, 0.9}, 0.2), point(0.45, {0.9, 0.3, 0.1}, 2.5),
-                                point(0.55, {0.2, 0.9, 0.3}, 0.4), point(0.55, {1.0, 1.0, 0.2}, 1.2),
-                                point(0.8, {0.5, 0.1, 0.6}, 3.0)};
-}
-
 const std::vector<LightingSpec::Light> kDirectional = {{"directional", {0.3, -0.2, -1}, {1.0, 0.9, 0.8}},
                                                        {"directional", {-0.6, 0.5, 0.4}, {0.2, 0.3, 0.5}}};
 const std::vector<LightingSpec::Light> kHeadlight = {{"headlight", {}, {1.0, 1.0, 1.0}}};
-
-// A placement that is not the identity (raymarch_renderer_test.cpp's tilted()).
-glm::dmat4 tilted() {
-  glm::dmat4 m(1.0);
-  const double a = 0.4, b = 0.25;
-  const glm::dmat3 rz(std::cos(a), std::sin(a), 0, -std::sin(a), std::cos(a), 0, 0, 0, 1);
-  const glm::dmat3 rx(1, 0, 0, 0, std::cos(b), std::sin(b), 0, -std::sin(b), std::cos(b));
-  const glm::dmat3 l = rx * rz * glm::dmat3(0.9, 0, 0, 0, 0.7, 0, 0, 0, 0.8);
-  for (int c = 0; c < 3; ++c) m[c] = glm::dvec4(l[c], 0.0);
-  m[3] = glm::dvec4(0.1, -0.05, 0.08, 1.0);
-  return m;
-}
 
 // Per-channel differences over every pixel the volume covers in either image:
 // alpha > 0 or, emission only (alpha 0), a colour that is not the background.
