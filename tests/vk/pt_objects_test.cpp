@@ -293,6 +293,20 @@ TEST(PtObjects, IsosurfacesAndAMeshTogether) {
   EXPECT_LE(d.maxAbs, kExactBound) << "mean " << d.meanAbs;
 }
 
+// A meshed isosurface (a grid of its own) listed before a crossed one: the
+// crossed one's value, opacity and colour are its own, not the earlier one's.
+TEST(PtObjects, AMeshedIsosurfaceBeforeACrossedOneLeavesItItsOwnEntry) {
+  VKVR_REQUIRE_VULKAN();
+  const Spec spec = sceneSpec(Projection::Orthographic, false);
+  const auto vols = bendingScene();
+  SceneObjects objects;
+  objects.isosurfaces.push_back(
+      {0, {cubeVolume(5, [](const glm::dvec3& p) { return glm::dot(p, p); }, 0.9)}, 0.2, 1.0, {0.9, 0.2, 0.4}, false, false});
+  objects.isosurfaces.push_back({1, vols, 0.45, 0.3, {0.2, 0.4, 0.9}, false, false});
+  const ImageRGBA pt = renderPt(spec, vols, objects), exact = renderExactImage(spec, vols, objects);
+  EXPECT_EQ(differing(pt, exact, kExactBound), 0) << "max " << difference(pt, exact).maxAbs;
+}
+
 // An isovalue outside the field's range: loadObjects warns and leaves the
 // surface empty (tests/exact/shaded_scenes_test.cpp), and PT draws the
 // volume alone, as the exact integrator does.

@@ -31,19 +31,25 @@ bool crossedInFragments(const IsosurfaceField& f, const std::vector<Volume>& vol
   });
 }
 
-// Per projected volume, the isosurfaces crossed in the fragments (bits, by
-// their index among those) whose field is that volume's.
-std::vector<uint32_t> isosurfaceMasks(const SceneObjects& objects, const std::vector<Volume>& volumes) {
-  std::vector<uint32_t> masks(volumes.size(), 0);
+// Which isosurfaces the fragments cross (the others are meshed), and per
+// projected volume the crossed ones whose field is that volume's, as bits
+// numbered among the crossed ones: bit i is entry i of the shader's table.
+struct IsosurfaceRoutes {
+  std::vector<bool> crossed;    // per objects.isosurfaces
+  std::vector<uint32_t> masks;  // per volume
+};
+IsosurfaceRoutes routeIsosurfaces(const SceneObjects& objects, const std::vector<Volume>& volumes) {
+  IsosurfaceRoutes r{{}, std::vector<uint32_t>(volumes.size(), 0)};
   uint32_t bit = 0;
   for (const IsosurfaceField& f : objects.isosurfaces) {
-    if (!crossedInFragments(f, volumes)) continue;
+    r.crossed.push_back(crossedInFragments(f, volumes));
+    if (!r.crossed.back()) continue;
     for (size_t v = 0; v < volumes.size(); ++v)
       if (std::any_of(f.volumes.begin(), f.volumes.end(), [&](const Volume& w) { return sameField(w, volumes[v]); }))
-        masks[v] |= 1u << bit;
+        r.masks[v] |= 1u << bit;
     ++bit;
   }
-  return masks;
+  return r;
 }
 
 // An opaque isosurface of a field PT does not project, as triangles: exact in
@@ -228,14 +234,17 @@ ObjectPass::ObjectPass(const gpu::Context& ctx, const OpaqueMeshPipeline& pipeli
 
   // The meshes' corners, triangle by triangle (vertex normals are per corner),
   // then the opaque isosurfaces of fields PT does not project.
+  const IsosurfaceRoutes routes = routeIsosurfaces(objects, volumes);
   std::vector<OpaqueSurface> meshed;
-  for (const IsosurfaceField& f : objects.isosurfaces)
-    if (!f.empty && !crossedInFragments(f, volumes)) {
+  for (size_t i = 0; i < objects.isosurfaces.size(); ++i) {
+    const IsosurfaceField& f = objects.isosurfaces[i];
+    if (!f.empty && !routes.crossed[i]) {
       meshed.emplace_back();
       meshed.back().mesh = isosurfaceMesh(f);
       meshed.back().color = f.color;
       meshed.back().shaded = f.shaded;
     }
+  }
   std::vector<MeshVertex> vertices;
   const std::vector<OpaqueSurface>* lists[] = {&objects.surfaces, &meshed};
   for (const std::vector<OpaqueSurface>* list : lists) {
@@ -261,13 +270,14 @@ ObjectPass::ObjectPass(const gpu::Context& ctx, const OpaqueMeshPipeline& pipeli
   // The isosurfaces' table and, per tet of the merged mesh, -grad s/|grad s|
   // (the exact integrator's gradientNormal with floor 0) and its isosurfaces.
   std::vector<glm::vec4> table = {glm::vec4(0.0f)};
-  for (const IsosurfaceField& f : objects.isosurfaces) {
-    if (f.empty) continue;
+  for (size_t i = 0; i < objects.isosurfaces.size(); ++i) {
+    const IsosurfaceField& f = objects.isosurfaces[i];
+    if (!routes.crossed[i]) continue;  // empty or meshed: no bit, so no entry
     table.push_back(glm::vec4(float(f.value), float(f.opacity), f.shaded ? 1.0f : 0.0f, 0.0f));
     table.push_back(glm::vec4(glm::vec3(f.color), 0.0f));
     table[0].x += 1.0f;
   }
-  const std::vector<uint32_t> masks = isosurfaceMasks(objects, volumes);
+  const std::vector<uint32_t>& masks = routes.masks;
   std::vector<glm::vec4> tetIso;
   for (size_t v = 0; v < volumes.size(); ++v) {
     if (!masks[v]) {
