@@ -23,7 +23,7 @@
 #include "pt_test_scenes.h"
 #include "spirv.h"
 #include "vk/context.h"
-#include "vk/pt/pt_renderer.h"
+#include "vk/lighting_texels.h"
 #include "vk/raymarch/raymarch_renderer.h"
 
 namespace vkvr {
@@ -303,7 +303,7 @@ TEST(OpticsGlsl, TrilinearCellAgreesWithTheCppCellIntegral) {
 // shading.glsl's lightFactors and shadedColor against shading.cpp's on
 // random unit normals, positions and views (the same float inputs in both),
 // for every model, one- and two-sided, with directional lights, a headlight
-// and a point light (pt_renderer.cpp's lightingTexels packs the table). The
+// and a point light (vk/lighting_texels.h packs the table). The
 // few inputs within 1e-4 of a discontinuity of the model (the two-sided
 // turn n.V = 0, and n.L = 0, where the specular term jumps) are left out:
 // there float and double may rightly take different sides.
@@ -340,7 +340,7 @@ TEST(OpticsGlsl, LightingAgreesWithTheCppIlluminationModel) {
         in.push_back({glm::vec4(unit(), float(k % 2)), glm::vec4(u(rng), u(rng), u(rng), 3.0f * pos(rng)),
                       glm::vec4(unit(), 0.0f), glm::vec4(pos(rng), pos(rng), pos(rng), 0.0f)});
       const auto gpu = runShader(test::renderer()->context(), spirv::kshading_probe_comp, in, 3,
-                                 pt::lightingTexels(il, glm::dvec3(0.0)));
+                                 gpu::lightingTexels(il, glm::dvec3(0.0)));
       for (size_t k = 0; k < in.size(); ++k) {
         const ShadingProbe& p = in[k];
         const glm::dvec3 n(p.normal), x(p.position), v(p.toEye);

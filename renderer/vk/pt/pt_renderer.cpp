@@ -26,6 +26,7 @@
 #include "util/parallel.h"
 #include "vk/context.h"
 #include "vk/framebuffer.h"
+#include "vk/lighting_texels.h"
 #include "vk/pipeline_cache.h"
 #include "vk/pt/object_pass.h"
 #include "vk/pt/visibility_sort.h"
@@ -732,7 +733,7 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   std::memcpy(psiBuf.mapped, psiValues.data(), 4 * psiValues.size());
   // Lit: the lights and the tets' normals (a texel each where unlit, unread).
   const auto texelUsage = vk::BufferUsageFlagBits::eUniformTexelBuffer;
-  const std::vector<glm::vec4> lighting = sc.shaded || objectsLit(objects) ? lightingTexels(illuminationOf(spec.lighting, camera.w()), camera.eye())
+  const std::vector<glm::vec4> lighting = sc.shaded || objectsLit(objects) ? gpu::lightingTexels(illuminationOf(spec.lighting, camera.w()), camera.eye())
                                                     : std::vector<glm::vec4>(1, glm::vec4(0.0f));
   const std::vector<glm::vec4> normals = sc.shaded ? tetNormals(spec, volumes) : std::vector<glm::vec4>(1, glm::vec4(0.0f));
   Buffer& lightingBuf = ensureSize(buffers_->lighting, ctx, sizeof(glm::vec4) * lighting.size(), texelUsage, true);
@@ -945,18 +946,6 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   st.readbackMs += msSince(t2);
   st.totalMs = msSince(start);
   return result;
-}
-
-std::vector<glm::vec4> lightingTexels(const Illumination& il, const glm::dvec3& origin) {
-  const float model = il.model == IlluminationModel::Phong ? 1.0f : il.model == IlluminationModel::BlinnPhong ? 2.0f : 0.0f;
-  std::vector<glm::vec4> t = {glm::vec4(glm::vec3(il.ka * il.ambient), model),
-                              glm::vec4(float(il.kd), float(il.ks), float(il.power), il.twoSided ? 1.0f : 0.0f),
-                              glm::vec4(float(il.lights.size()), 0.0f, 0.0f, 0.0f)};
-  for (const ShadingLight& l : il.lights) {
-    t.push_back(glm::vec4(glm::vec3(l.point ? l.vector - origin : l.vector), l.point ? 1.0f : 0.0f));
-    t.push_back(glm::vec4(glm::vec3(l.color), 0.0f));
-  }
-  return t;
 }
 
 std::string rendererAttribute(const Approximations& settings, const std::string& device, const std::string& version,

@@ -22,7 +22,6 @@
 #include "vk/pt/approximations.h"
 
 namespace vkvr {
-struct Illumination;  // optics/shading.h
 struct SceneObjects;  // mesh/objects.h
 }
 
@@ -97,11 +96,6 @@ class PtRenderer {
   const Pipelines& pipelinesFor(const void* specConstants, size_t size, int format, bool simple);
   std::unique_ptr<OpaqueMeshPipeline> opaqueMesh_;  // vk/pt/object_pass.h, for specs with opaque meshes
 };
-
-// The lighting table of shaders/shading.glsl (its layout is written there):
-// the illumination with point lights' positions relative to origin (the
-// frame the shaders work in: PT's is the eye's).
-std::vector<glm::vec4> lightingTexels(const Illumination& illumination, const glm::dvec3& origin);
 
 // The kRendererAttribute JSON: method pt, the resolved settings, device,
 // vkvr version, and the frame's statistics.

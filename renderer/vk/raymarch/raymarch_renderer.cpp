@@ -17,7 +17,7 @@
 #include "util/parallel.h"
 #include "vk/context.h"
 #include "vk/framebuffer.h"
-#include "vk/pt/pt_renderer.h"
+#include "vk/lighting_texels.h"
 #include "vk/raymarch/jitter_pattern.h"
 #include "vk/raymarch/lattice_storage.h"
 
@@ -463,7 +463,7 @@ RaymarchResult RaymarchRenderer::render(const Spec& spec, const std::vector<Volu
   fb.posZ = glm::vec4(glm::vec3(worldFromS[2]), 0.0f);
   fb.shade = glm::vec4(float(spec.lighting.gradient_floor), 0.0f, 0.0f, 0.0f);
   const std::vector<glm::vec4> lighting =
-      shaded ? pt::lightingTexels(illuminationOf(spec.lighting, camera.w()), camera.eye()) : std::vector<glm::vec4>(1, glm::vec4(0.0f));
+      shaded ? gpu::lightingTexels(illuminationOf(spec.lighting, camera.w()), camera.eye()) : std::vector<glm::vec4>(1, glm::vec4(0.0f));
   Buffer& lightingBuf = texelBuffer(res.lighting, lighting.data(), lighting.size(), sizeof(glm::vec4), "the lighting");
   Buffer frameBuf(ctx, sizeof(FrameBlock), vk::BufferUsageFlagBits::eUniformBuffer, true);
   std::memcpy(frameBuf.mapped, &fb, sizeof fb);
