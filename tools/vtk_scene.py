@@ -222,18 +222,23 @@ def load_mesh(spec):
     if len(tets) > spec["limits"]["max_cells"]:
         raise Refusal("/limits/max_cells", "%d tets exceed the limit" % len(tets))
 
+    return tet_grid(np.concatenate(all_points), tets, np.concatenate(all_values), location), location, dropped
+
+
+def tet_grid(points, tets, values, location="vertex"):
+    """A vtkUnstructuredGrid of tets (m x 4 point ids) with values as its active point or cell scalars."""
     mesh = vtk.vtkUnstructuredGrid()
     vtk_points = vtk.vtkPoints()
-    vtk_points.SetData(numpy_support.numpy_to_vtk(np.concatenate(all_points), deep=True))
+    vtk_points.SetData(numpy_support.numpy_to_vtk(points, deep=True))
     mesh.SetPoints(vtk_points)
     cells = vtk.vtkCellArray()
     cells.SetData(numpy_support.numpy_to_vtkIdTypeArray(np.arange(0, 4 * len(tets) + 1, 4, dtype=np.int64), deep=True),
                   numpy_support.numpy_to_vtkIdTypeArray(tets.ravel().astype(np.int64), deep=True))
     mesh.SetCells(vtk.VTK_TETRA, cells)
-    scalars = numpy_support.numpy_to_vtk(np.concatenate(all_values), deep=True)
+    scalars = numpy_support.numpy_to_vtk(values, deep=True)
     scalars.SetName("vkvr_scalar")
     (mesh.GetPointData() if location == "vertex" else mesh.GetCellData()).SetScalars(scalars)
-    return mesh, location, dropped
+    return mesh
 
 
 def load_image(spec):
@@ -585,17 +590,7 @@ def _isosurface_polydata(spec, obj, path):
     else:
         points, cells, values = _grid_pieces(grid, gpath)[0]
         tets = np.concatenate([tet_split.split_cells(points, t, ids)[0] for t, (ids, _) in cells.items()])
-        source = vtk.vtkUnstructuredGrid()
-        vtk_points = vtk.vtkPoints()
-        vtk_points.SetData(numpy_support.numpy_to_vtk(points, deep=True))
-        source.SetPoints(vtk_points)
-        ca = vtk.vtkCellArray()
-        ca.SetData(numpy_support.numpy_to_vtkIdTypeArray(np.arange(0, 4 * len(tets) + 1, 4, dtype=np.int64), deep=True),
-                   numpy_support.numpy_to_vtkIdTypeArray(tets.ravel().astype(np.int64), deep=True))
-        source.SetCells(vtk.VTK_TETRA, ca)
-        scalars = numpy_support.numpy_to_vtk(values, deep=True)
-        scalars.SetName("vkvr_scalar")
-        source.GetPointData().SetScalars(scalars)
+        source = tet_grid(points, tets, values)
     contour = vtk.vtkContourFilter()
     contour.SetInputData(source)
     contour.SetValue(0, obj["value"])
