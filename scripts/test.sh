@@ -29,5 +29,9 @@ lvp=$(ls /usr/lib/*/libvulkan_lvp.so 2>/dev/null | head -n 1 || true)
 export ASAN_OPTIONS=detect_leaks=1:halt_on_error=1:detect_stack_use_after_return=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 export LSAN_OPTIONS=suppressions=$PWD/tests/reliability/lsan_suppressions.txt:print_suppressions=0
-LD_PRELOAD=$lvp ctest --test-dir build-asan --output-on-failure -j"$jobs" -L unit -LE unit_tools
+# The real-render acceptance cases (512² renders classified end to end, 20-40 s
+# each under the sanitizers) run in stage 1 only: the unit tests here run the
+# same renderers, harness compare and alignment stage at small sizes.
+LD_PRELOAD=$lvp ctest --test-dir build-asan --output-on-failure -j"$jobs" -L unit -LE unit_tools \
+  -E '^(RealRenders|RaymarchClassification)\.'
 ctest --test-dir build-asan --output-on-failure -j"$jobs" -L '^fuzz$'

@@ -17,9 +17,26 @@ set(VKVR_TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
 set(VKVR_TEST_PYTHON ${CMAKE_SOURCE_DIR}/.venv/bin/python3 CACHE FILEPATH
     "python of the test venv (scripts/setup.sh) with pynrrd, nibabel and VTK")
 
+# Build time (CI runs two full builds; test code is most of it): every test
+# parses the same system headers, so they share one precompiled header, and
+# test code is compiled at -O1 (the libraries under test keep the build type's
+# optimisation). The first test made owns the header; the others reuse it.
+set(vkvr_test_pch_headers
+    <gtest/gtest.h> <nlohmann/json.hpp> <opencv2/core.hpp> <glm/glm.hpp>
+    <algorithm> <cmath> <cstdio> <cstring> <filesystem> <fstream> <functional>
+    <limits> <map> <random> <set> <sstream> <string> <vector>)
+
 function(vkvr_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
+  target_compile_options(${name} PRIVATE -O1)
+  get_property(pch_owner GLOBAL PROPERTY vkvr_test_pch_owner)
+  if(pch_owner)
+    target_precompile_headers(${name} REUSE_FROM ${pch_owner})
+  else()
+    target_precompile_headers(${name} PRIVATE ${vkvr_test_pch_headers})
+    set_property(GLOBAL PROPERTY vkvr_test_pch_owner ${name})
+  endif()
   target_link_libraries(${name} PRIVATE ${T_LIBS} vkvr_harness vkvr_renderer vkvr_warnings GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE

@@ -21,7 +21,9 @@ namespace fs = std::filesystem;
 constexpr const char* kPython = "/usr/bin/python3";
 
 bool haveVtkPython() {
-  return std::system((std::string(kPython) + " -c 'import vtkmodules.vtkIOXML' >/dev/null 2>&1").c_str()) == 0;
+  std::string command = kPython;
+  command.append(" -c 'import vtkmodules.vtkIOXML' >/dev/null 2>&1");
+  return std::system(command.c_str()) == 0;
 }
 
 std::string run(const std::string& command) {

@@ -253,7 +253,9 @@ TEST(RaymarchShading, OnAQuadraticFieldCentralAndSobelAgreeAndAnalyticIsTheStair
     std::printf("quadratic field, %d^3: central vs sobel %.3g, central vs analytic %.3g\n", n, centralSobel, staircase);
     EXPECT_LE(centralSobel, 2e-6) << n;
     EXPECT_GT(staircase, 1e-3) << n;
-    if (previous > 0) EXPECT_LT(staircase, 0.65 * previous) << n;
+    if (previous > 0) {
+      EXPECT_LT(staircase, 0.65 * previous) << n;
+    }
     previous = staircase;
   }
 }
@@ -274,7 +276,9 @@ TEST(RaymarchShading, FixedStepsAndPerVoxelShadingConverge) {
     for (const char* step : {"0.4vox", "0.1vox", "0.025vox"}) {
       const double d = difference(march(spec, vols, approx({{"step", step}, {"integration", integration}})), cells).maxAbs;
       std::printf("step=%s integration=%s: max abs %.3g from step=cells\n", step, integration, d);
-      if (previous > 0) EXPECT_LT(d, 0.7 * previous) << integration << " " << step;
+      if (previous > 0) {
+        EXPECT_LT(d, 0.7 * previous) << integration << " " << step;
+      }
       previous = d;
     }
     EXPECT_LT(previous, 0.02) << integration;
@@ -289,7 +293,9 @@ TEST(RaymarchShading, FixedStepsAndPerVoxelShadingConverge) {
       const double d = diff.meanAbs;
       std::printf("gradient=%s %d^3: per_voxel vs per_sample mean abs %.3g, max abs %.3g\n", gradient, n, d, diff.maxAbs);
       EXPECT_GT(d, 0.0);
-      if (previous > 0) EXPECT_LT(d, 0.7 * previous) << gradient << " " << n;
+      if (previous > 0) {
+        EXPECT_LT(d, 0.7 * previous) << gradient << " " << n;
+      }
       previous = d;
     }
   }
