@@ -147,6 +147,12 @@ std::vector<StudyRow> runStudy(const fs::path& specFile, const StudyOptions& opt
                                          std::to_string(options.frames));
   // The variants start from the spec's settings (all exact when it gives none).
   VariantRenderer::check(spec.renderer.method, spec.renderer.approximations, specFile.string());
+  // surface_step says where a ray stops in front of an opaque object: its variants need one.
+  for (const Sweep& s : options.sweeps)
+    if (s.key == "surface_step" && spec.objects.empty())
+      throw InputError(specFile.string(), "/objects",
+                       "--sweep surface_step varies where the ray marcher stops in front of opaque objects, and this "
+                       "spec has none");
   fs::create_directories(outDir / "variants");
   checkWritable(outDir / "index.html");
   const BenchmarkScene scene = loadBenchmarkScene(spec);

@@ -43,6 +43,8 @@ vkvr_spirv(pt_objects_shaded.frag ${CMAKE_CURRENT_SOURCE_DIR}/pt.frag VKVR_OBJEC
 vkvr_spirv(pt_simple_objects.frag ${CMAKE_CURRENT_SOURCE_DIR}/pt.frag VKVR_SIMPLE_TETS VKVR_OBJECTS)
 vkvr_spirv(pt_simple_objects_shaded.frag ${CMAKE_CURRENT_SOURCE_DIR}/pt.frag VKVR_SIMPLE_TETS VKVR_OBJECTS VKVR_SHADED)
 vkvr_spirv(raymarch_shaded.comp ${CMAKE_CURRENT_SOURCE_DIR}/raymarch.comp VKVR_SHADED)
+vkvr_spirv(raymarch_objects.comp ${CMAKE_CURRENT_SOURCE_DIR}/raymarch.comp VKVR_OBJECTS)
+vkvr_spirv(raymarch_objects_shaded.comp ${CMAKE_CURRENT_SOURCE_DIR}/raymarch.comp VKVR_OBJECTS VKVR_SHADED)
 
 add_custom_command(OUTPUT ${gen}/spirv.h ${gen}/spirv.cpp
   COMMAND ${CMAKE_COMMAND} -DOUT_DIR=${gen} "-DSPV_FILES=${spv_files}"

@@ -67,6 +67,16 @@ layout(std430, binding = 6) buffer Counters { uint samples; uint cells; uint cut
 layout(binding = 7) uniform samplerBuffer preintTexels;    // N x N (emitted rgb, transmittance), front fastest
 layout(binding = 8) uniform samplerBuffer volumeTexels;    // the scalar, i fastest (lattice_storage.h)
 layout(binding = 9) uniform samplerBuffer brickTexels;     // each brick's (min, max) scalar, widened by the storage's rounding
+#ifdef VKVR_OBJECTS
+// Specs with objects (raymarch_objects.comp): the opaque meshes are in the
+// framebuffer already (vk/object_pass.h, transmittance 0), and each pixel's
+// nearest hit's ray parameter in hitImage (3e38: none); the ray ends there.
+layout(constant_id = 17) const bool kLastSample = false;  // surface_step=last_sample
+layout(set = 1, binding = 0, r32f) uniform readonly image2D hitImage;
+// The hit's t is the rasterizer's float interpolation: a sample or cell
+// boundary within this fraction of t past it lies on the surface.
+const float kOnSurface = 1e-5;
+#endif
 
 #include "optics.glsl"
 #include "raymarch_tf.glsl"
@@ -170,6 +180,16 @@ float stepDepth(float tau, float dRay) {
   return tau * (kCorrection ? dRay : u);
 }
 
+// A step's (emitted, transmittance) for r times its length, the step taken
+// as homogeneous: the transmittance to the power r, the emission in
+// proportion to the opacity.
+vec4 scaledStep(vec4 e, float r) {
+  float t = pow(max(e.w, 0.0), r);
+  e.rgb *= 1.0 - e.w > 1e-6 ? (1.0 - t) / (1.0 - e.w) : r;
+  e.w = t;
+  return e;
+}
+
 // A pre-integrated step's (emitted, transmittance): the table's entry for
 // its front and back scalars.
 vec4 preintegratedStep(float sFront, float sBack, float dRay) {
@@ -183,11 +203,7 @@ vec4 preintegratedStep(float sFront, float sBack, float dRay) {
   // The table holds steps of length march.w; another length scales the
   // transmittance by the power and the emission in proportion to the opacity.
   float r = kCorrection ? dRay / frame.march.w : 1.0;
-  if (r != 1.0) {
-    float t = pow(max(e.w, 0.0), r);
-    e.rgb *= 1.0 - e.w > 1e-6 ? (1.0 - t) / (1.0 - e.w) : r;
-    e.w = t;
-  }
+  if (r != 1.0) e = scaledStep(e, r);
   return e;
 }
 
@@ -245,6 +261,11 @@ void main() {
       t1 = -1.0;
     }
   }
+#ifdef VKVR_OBJECTS
+  float tHit = imageLoad(hitImage, pixel).r;
+  bool cut = tHit < t1;  // an opaque surface ends the ray inside the volume
+  t1 = min(t1, tHit);
+#endif
 
   vec4 texel = imageLoad(framebuffer, pixel);  // the background, transmittance 1
   vec3 C = vec3(0.0);
@@ -264,6 +285,11 @@ void main() {
     float t = t0;
     while (t < t1) {
       float tn = min(tNext.x, min(tNext.y, tNext.z));
+#ifdef VKVR_OBJECTS
+      // surface_step=last_sample: the cell piece the surface cuts is dropped
+      // (exact: it is integrated to the hit, te = t1).
+      if (kLastSample && cut && tn > t1 * (1.0 + kOnSurface)) break;
+#endif
       float te = min(tn, t1);
       if (te > t) {
         vec3 lo = vec3(boundary(0, cell.x), boundary(1, cell.y), boundary(2, cell.z));
@@ -317,7 +343,19 @@ void main() {
 #endif
     for (int k = 0;; ++k) {
       float t = tStart + float(k) * dRay;
+#ifdef VKVR_OBJECTS
+      // surface_step=exact: a last, partial step from the previous sample to
+      // the hit, part of a step long; last_sample: none (VTK's), but for a
+      // sample on the surface.
+      float part = 1.0;
+      if (t > t1) {
+        if (!cut || t - dRay >= t1 || (kLastSample && t > t1 * (1.0 + kOnSurface))) break;
+        part = (t1 - (t - dRay)) / dRay;
+        t = t1;
+      }
+#else
       if (t > t1) break;
+#endif
       if (kSkipEmpty) {
         // The sample's cell (as fieldAt takes it) lies in a brick whose every
         // scalar the table maps to nothing: this sample and the ones surely
@@ -357,6 +395,9 @@ void main() {
         light = homogeneousStep(front, back, dRay);
         front = back;
       }
+#ifdef VKVR_OBJECTS
+      if (part < 1.0) light = scaledStep(light, part);
+#endif
       C += T * light.rgb;
       T *= light.w;
       sFront = s;
@@ -373,5 +414,9 @@ void main() {
   int probed = 0;
   for (int i = 0; i < frame.loopProbe.x; ++i) ++probed;
   if (probed < frame.loopProbe.x) atomicAdd(counters.cutShort, 1u);
+#ifdef VKVR_OBJECTS
+  imageStore(framebuffer, pixel, vec4(C + T * texel.rgb, T * texel.a));  // a surface's texel: transmittance 0
+#else
   imageStore(framebuffer, pixel, vec4(C + T * texel.rgb, T));
+#endif
 }

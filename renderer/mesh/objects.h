@@ -2,7 +2,7 @@
 // (specs/README.md, "objects"): opaque triangle meshes placed in world space,
 // and the fields whose level sets are isosurfaces (the renderers find the
 // surface themselves: the exact integrator per ray, the projected-tetrahedra
-// renderer per fragment in each linear tet, vk/pt/object_pass.h). Loading
+// renderer per fragment in each linear tet, vk/object_pass.h). Loading
 // also looks for what is surely a mistake but not an error, and says so in
 // warnings: an isovalue outside the field's range (the surface is empty) and
 // a mesh that neither meets the volume nor overlaps it in the image.

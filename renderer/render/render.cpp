@@ -98,16 +98,16 @@ std::string raymarchStages(const raymarch::RaymarchStats& s) {
                 s.volumeUploaded ? "" : " (the 3-D image kept)", s.marchMs, s.readbackMs);
 }
 
-RenderResult renderRaymarchMethod(const Spec& spec, const std::vector<Volume>& volumes, const SceneObjects&,
+RenderResult renderRaymarchMethod(const Spec& spec, const std::vector<Volume>& volumes, const SceneObjects& objects,
                                   const RenderRequest& request) {
   const raymarch::Approximations settings = raymarch::parseApproximations(spec.renderer.approximations, spec.source.string());
   raymarch::RaymarchRenderer renderer(request.device);
-  const raymarch::RaymarchResult result = renderer.render(spec, volumes, settings);
+  const raymarch::RaymarchResult result = renderer.render(spec, volumes, objects, settings);
   const raymarch::RaymarchStats& s = result.stats;
   RenderResult r;
   if (request.verbose) {
     // The same frame again: the 3-D image and the pipeline are kept, as in an interactive session.
-    const raymarch::RaymarchStats warm = renderer.render(spec, volumes, settings).stats;
+    const raymarch::RaymarchStats warm = renderer.render(spec, volumes, objects, settings).stats;
     r.details = vulkanStartUp(renderer.context(), renderer.deviceName()) + "first frame " + raymarchStages(s) +
                 "\nsteady frame (the same frame again) " + raymarchStages(warm) + "\n";
   }

@@ -12,7 +12,9 @@ std::span<const RenderMethod> renderMethods() {
        "isosurfaces of the projected field, "
        "every approximation switched by --approx",
        true, true, false},
-      {"raymarch", "Vulkan ray marcher for trilinear regular and rectilinear grids, every approximation switched by --approx",
+      {"raymarch",
+       "Vulkan ray marcher for trilinear regular and rectilinear grids, with opaque meshes, every approximation "
+       "switched by --approx",
        true, true, false},
   };
   return kMethods;

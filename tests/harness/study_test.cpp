@@ -150,6 +150,7 @@ TEST(Study, SweepsTheRayMarchersSettingsFromTheSpecs) {
   EXPECT_THROW(parseSweep("step=1vox"), InputError);  // not a PT setting
   EXPECT_NO_THROW(parseSweep("jitter=none,blue", "raymarch"));
   EXPECT_THROW(parseSweep("jitter=pink", "raymarch"), InputError);
+  EXPECT_NO_THROW(parseSweep("surface_step=exact,last_sample", "raymarch"));
   const fs::path out = scratch("study-raymarch");
   fs::create_directories(out);
   nlohmann::json doc = nlohmann::json::parse(std::ifstream(fs::path(VKVR_TEST_DATA) / "regression/blobs_raymarch.json"));
@@ -158,6 +159,8 @@ TEST(Study, SweepsTheRayMarchersSettingsFromTheSpecs) {
   doc["image"]["width"] = doc["image"]["height"] = 96;
   std::ofstream(out / "spec.json") << doc.dump();
   StudyOptions options;
+  options.sweeps = {parseSweep("surface_step=last_sample", "raymarch")};  // no objects to stop at: refused first
+  EXPECT_THROW(runStudy(out / "spec.json", options, out / "study"), InputError);
   options.sweeps = {parseSweep("jitter=none,blue", "raymarch"), parseSweep("step=cells", "raymarch")};
   const auto rows = runStudy(out / "spec.json", options, out / "study");
   ASSERT_EQ(rows.size(), 3u);

@@ -627,9 +627,6 @@ TEST(RaymarchRenderer, RefusesWhatItCannotDraw) {
   Spec noTf = s;
   noTf.transfer_function.points.clear();
   expectRefusal(noTf, {v}, "/transfer_function/points", "at least one point");
-  Spec withObject = s;
-  withObject.objects.push_back(ObjectSpec{});
-  expectRefusal(withObject, {v}, "/objects", "volumes only");
   Spec linear = s;
   linear.dataset.grids.push_back(GridSpec{});
   expectRefusal(linear, {v}, "/dataset/grids/0/interpolation", "trilinear");

@@ -26,7 +26,7 @@ enum class VisibilitySort { Mpvonc, Centroid, None };
 enum class PointLight { Exact, Centroid };
 // objects=exact|depth_test: each segment ends at the opaque hit, or (VTK's
 // choice) a fragment whose segment starts behind it is dropped and the
-// others keep their whole segment (vk/pt/object_pass.h).
+// others keep their whole segment (vk/object_pass.h).
 enum class ObjectDepth { Exact, DepthTest };
 // isosurface=exact|split: an opaque isosurface of a trilinear grid PT does not
 // project is refused (its surface is the trilinear interpolant's cubic level

@@ -27,8 +27,8 @@
 #include "vk/context.h"
 #include "vk/framebuffer.h"
 #include "vk/lighting_texels.h"
+#include "vk/object_pass.h"
 #include "vk/pipeline_cache.h"
-#include "vk/pt/object_pass.h"
 #include "vk/pt/visibility_sort.h"
 
 namespace vkvr::pt {
@@ -468,6 +468,43 @@ constexpr vk::DescriptorType kBindingTypes[] = {
 constexpr uint32_t kBindings = std::size(kBindingTypes);
 constexpr uint32_t kTetTexels = sizeof(GpuTet) / sizeof(glm::vec4), kLineTexels = sizeof(GpuTetLines) / sizeof(glm::vec4);
 
+// InputError, naming the key, for objects the renderer cannot draw exactly
+// (vk/object_pass.h): objects under interp=screen or integration=gouraud (no
+// per-fragment segment), isosurfaces under tf=pre, more than kMaxIsosurfaces
+// crossed in the fragments, and those the pass cannot mesh.
+constexpr size_t kMaxIsosurfaces = 4;  // pt_objects.glsl's
+void checkObjects(const Spec& spec, const SceneObjects& objects, const std::vector<Volume>& volumes,
+                  const Approximations& a) {
+  if (objects.empty()) return;
+  const std::string src = spec.source.string();
+  if (a.interp == Interpolation::Screen)
+    throw InputError(src, "/renderer/approximations/interp",
+                     "method pt stops each fragment's segment at the objects, and interp=screen gives it none; use "
+                     "interp=perspective with objects, or method exact");
+  if (a.integration == Integration::Gouraud)
+    throw InputError(src, "/renderer/approximations/integration",
+                     "method pt stops each fragment's segment at the objects, and gouraud integrates per vertex; use "
+                     "another integration with objects, or method exact");
+  size_t drawn = 0;
+  for (const IsosurfaceField& f : objects.isosurfaces) {
+    if (f.empty) continue;  // loadObjects warned: nothing to draw
+    if (!gpu::crossedInVolume(f, volumes)) {  // drawn as an opaque mesh
+      gpu::checkMeshedIsosurface(src, f, "method pt", "project", a.isosurface == IsosurfaceMesh::Split,
+                                 "approximate the trilinear surface by the split's (--approx isosurface=split) ",
+                                 "in the fragments of the field it projects");
+      continue;
+    }
+    if (a.tf == TransferOrder::Pre)
+      throw InputError(src, "/renderer/approximations/tf",
+                       "method pt crosses isosurfaces on the fragment's scalar, which tf=pre does not keep; use tf=post "
+                       "with isosurfaces, or method exact");
+    if (++drawn > kMaxIsosurfaces)
+      throw InputError(src, "/objects/" + std::to_string(f.object),
+                       "method pt crosses at most " + std::to_string(kMaxIsosurfaces) +
+                           " isosurfaces of the field it projects per frame; use method exact for more");
+  }
+}
+
 }  // namespace
 
 struct PtRenderer::Pipelines {
@@ -477,7 +514,7 @@ struct PtRenderer::Pipelines {
   vk::raii::PipelineLayout layout{nullptr};
   vk::raii::Pipeline compute{nullptr}, graphics{nullptr};
   vk::raii::Pipeline simple{nullptr};  // kSimpleTets = 1, where the settings have one
-  vk::raii::DescriptorSetLayout objectsSetLayout{nullptr};  // set 1, with objects (vk/pt/object_pass.h)
+  vk::raii::DescriptorSetLayout objectsSetLayout{nullptr};  // set 1, with objects (vk/object_pass.h)
 };
 
 const PtRenderer::Pipelines& PtRenderer::pipelinesFor(const void* specConstants, size_t size, int fb, bool simple) {
@@ -513,7 +550,7 @@ const PtRenderer::Pipelines& PtRenderer::pipelinesFor(const void* specConstants,
              objects = sc->objects != 0;
   std::vector<vk::DescriptorSetLayout> setLayouts = {*p->setLayout};
   if (objects) {
-    p->objectsSetLayout = objectSetLayout(dev);
+    p->objectsSetLayout = gpu::objectSetLayout(dev, vk::ShaderStageFlagBits::eFragment, vk::ShaderStageFlagBits::eVertex);
     setLayouts.push_back(*p->objectsSetLayout);
   }
   vk::PushConstantRange pushRange(kAllStages, 0, sizeof(PushConstants));
@@ -733,7 +770,7 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   std::memcpy(psiBuf.mapped, psiValues.data(), 4 * psiValues.size());
   // Lit: the lights and the tets' normals (a texel each where unlit, unread).
   const auto texelUsage = vk::BufferUsageFlagBits::eUniformTexelBuffer;
-  const std::vector<glm::vec4> lighting = sc.shaded || objectsLit(objects) ? gpu::lightingTexels(illuminationOf(spec.lighting, camera.w()), camera.eye())
+  const std::vector<glm::vec4> lighting = sc.shaded || gpu::objectsLit(objects) ? gpu::lightingTexels(illuminationOf(spec.lighting, camera.w()), camera.eye())
                                                     : std::vector<glm::vec4>(1, glm::vec4(0.0f));
   const std::vector<glm::vec4> normals = sc.shaded ? tetNormals(spec, volumes) : std::vector<glm::vec4>(1, glm::vec4(0.0f));
   Buffer& lightingBuf = ensureSize(buffers_->lighting, ctx, sizeof(glm::vec4) * lighting.size(), texelUsage, true);
@@ -816,10 +853,10 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   gpu::Framebuffer fb(ctx, camera, formatOf(a.framebuffer), vk::ImageUsageFlagBits::eColorAttachment,
                       vk::FormatFeatureFlagBits::eColorAttachmentBlend, access_, buffers_->pixels);
   fb.writeBackground(spec.background);
-  std::optional<ObjectPass> objectPass;  // the opaque meshes, drawn first; what the fragments read of the objects
+  std::optional<gpu::ObjectPass> objectPass;  // the opaque meshes, drawn first; what the fragments read of the objects
   if (sc.objects) {
     if (!opaqueMesh_ || opaqueMesh_->format != formatOf(a.framebuffer))
-      opaqueMesh_ = std::make_unique<OpaqueMeshPipeline>(ctx, pipelineCache_->cache(), formatOf(a.framebuffer));
+      opaqueMesh_ = std::make_unique<gpu::OpaqueMeshPipeline>(ctx, pipelineCache_->cache(), formatOf(a.framebuffer));
   }
   st.deviceBytes = tetBuf.size + orderBuf.size + tfBuf.size + psiBuf.size + vertBuf.size + linesBuf.size +
                    indirectBuf.size + indexBuf.size + lightingBuf.size + normalBuf.size + fb.bytes();
@@ -901,7 +938,7 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
       cb.setViewport(0, vk::Viewport(0, 0, float(W), float(H), 0, 1));
       cb.setScissor(0, scissor);
       cb.bindDescriptorSets(vk::PipelineBindPoint::eGraphics, *layout, 0, {*sets[0]}, {});
-      if (objectPass) cb.bindDescriptorSets(vk::PipelineBindPoint::eGraphics, *layout, 1, {objectPass->ptSet()}, {});
+      if (objectPass) cb.bindDescriptorSets(vk::PipelineBindPoint::eGraphics, *layout, 1, {objectPass->rendererSet()}, {});
       cb.bindIndexBuffer(*indexBuf.buffer, 0, vk::IndexType::eUint32);
       cb.bindVertexBuffers(0, {*vertBuf.buffer}, {vk::DeviceSize(0)});
       const uint32_t drawEnd = c + 1 < chunks ? chunkFirstDraw[c + 1] : uint32_t(draws.size());

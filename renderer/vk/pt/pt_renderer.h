@@ -29,10 +29,10 @@ namespace vkvr::gpu {
 class Context;
 class PipelineCache;
 std::filesystem::path defaultPipelineCacheFolder();  // vk/pipeline_cache.h
+struct OpaqueMeshPipeline;  // vk/object_pass.h
 }
 
 namespace vkvr::pt {
-struct OpaqueMeshPipeline;  // vk/pt/object_pass.h
 
 struct PtStats {
   int64_t tets = 0;             // tetrahedra submitted
@@ -94,7 +94,7 @@ class PtRenderer {
   struct Buffers;
   std::unique_ptr<Buffers> buffers_;
   const Pipelines& pipelinesFor(const void* specConstants, size_t size, int format, bool simple);
-  std::unique_ptr<OpaqueMeshPipeline> opaqueMesh_;  // vk/pt/object_pass.h, for specs with opaque meshes
+  std::unique_ptr<gpu::OpaqueMeshPipeline> opaqueMesh_;  // vk/object_pass.h, for specs with opaque meshes
 };
 
 // The kRendererAttribute JSON: method pt, the resolved settings, device,

@@ -37,6 +37,10 @@ const std::vector<gpu::ApproximationKey>& approximationKeys() {
       {"shading", "per_sample|per_voxel",
        "lit specs: the lighting evaluated at every sample, or at the voxels (their gradients: central or sobel) and "
        "its diffuse and specular factors trilinearly interpolated"},
+      {"surface_step", "exact|last_sample",
+       "specs with opaque objects: the volume in front of a surface integrated up to the hit exactly (step=cells: "
+       "the cell piece cut at the hit; fixed steps: a last, partial step to the hit), or only to the last sample "
+       "before it (step=cells: the last cell boundary), as VTK's GPU ray caster, losing up to one step of volume"},
       {"preset", "vtk_gpu",
        "vtkGPUVolumeRayCastMapper's defaults: step=1vox, origin=entry, jitter=none, integration=riemann, "
        "opacity=linear, correction=on, tf_table=1024, filter=hardware, volume as stored, "
@@ -47,7 +51,8 @@ const std::vector<gpu::ApproximationKey>& approximationKeys() {
 
 std::string approximationHelp() {
   return gpu::approximationHelp(approximationKeys(),
-                                "step=cells,tf_table=exact,volume=r32f,early_termination=off,gradient=analytic,shading=per_sample; with "
+                                "step=cells,tf_table=exact,volume=r32f,early_termination=off,gradient=analytic,shading=per_sample,"
+                                "surface_step=exact; with "
                                 "step=D: "
                                 "origin=entry,jitter=none,integration=riemann,opacity=exp,correction=on,"
                                 "filter=trilinear");
@@ -165,6 +170,10 @@ Approximations parseApproximations(const std::map<std::string, std::string>& set
       if (value == "per_sample") a.shading = ShadingRate::PerSample;
       else if (value == "per_voxel") a.shading = ShadingRate::PerVoxel;
       else badValue(source, key, value);
+    } else if (key == "surface_step") {
+      if (value == "exact") a.surfaceStep = SurfaceStep::Exact;
+      else if (value == "last_sample") a.surfaceStep = SurfaceStep::LastSample;
+      else badValue(source, key, value);
     }
   }
   // Nothing asked for is silently ignored.
@@ -219,6 +228,7 @@ nlohmann::json toJson(const Approximations& a) {
   const char* gradient[] = {"analytic", "central", "sobel"};
   j["gradient"] = gradient[int(a.gradient)];
   j["shading"] = a.shading == ShadingRate::PerSample ? "per_sample" : "per_voxel";
+  j["surface_step"] = a.surfaceStep == SurfaceStep::Exact ? "exact" : "last_sample";
   j["preset"] = a.vtkPreset ? json("vtk_gpu") : json();
   return j;
 }

@@ -25,6 +25,7 @@ enum class Filter { Trilinear, Hardware, Nearest };        // filter=trilinear|h
 enum class VolumeFormat { R32f, R16, R8 };                 // volume=r32f|r16|r8
 enum class Gradient { Analytic, Central, Sobel };          // gradient=analytic|central|sobel
 enum class ShadingRate { PerSample, PerVoxel };            // shading=per_sample|per_voxel
+enum class SurfaceStep { Exact, LastSample };              // surface_step=exact|last_sample
 
 struct Approximations {
   Step step = Step::Cells;
@@ -51,6 +52,9 @@ struct Approximations {
   // (docs/raymarch.md, "Shading"); analytic per_sample is the exact one.
   Gradient gradient = Gradient::Analytic;
   ShadingRate shading = ShadingRate::PerSample;
+  // Specs with opaque objects: the volume integrated up to the hit, or to
+  // the last sample (cell boundary under step=cells) before it (VTK's).
+  SurfaceStep surfaceStep = SurfaceStep::Exact;
 };
 
 const std::vector<gpu::ApproximationKey>& approximationKeys();

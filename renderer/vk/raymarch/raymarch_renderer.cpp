@@ -5,10 +5,12 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
 #include "camera/camera.h"
+#include "mesh/objects.h"
 #include "optics/preintegration_table.h"
 #include "optics/shading.h"
 #include "spirv.h"
@@ -18,6 +20,7 @@
 #include "vk/context.h"
 #include "vk/framebuffer.h"
 #include "vk/lighting_texels.h"
+#include "vk/object_pass.h"
 #include "vk/raymarch/jitter_pattern.h"
 #include "vk/raymarch/lattice_storage.h"
 
@@ -50,9 +53,11 @@ struct SpecConstants {
   uint32_t uniformTable, earlyTermination, volumeInBuffer, skipEmpty;
   int32_t gradient;
   uint32_t perVoxel;
-  uint32_t shaded;  // no shader constant: picks raymarch_shaded.comp (and keys its pipelines)
+  uint32_t lastSample;  // VKVR_OBJECTS only
+  // No shader constants: pick raymarch{_objects}{_shaded}.comp (and key their pipelines).
+  uint32_t objects, shaded;
 };
-constexpr uint32_t kSpecConstants = sizeof(SpecConstants) / 4 - 1;
+constexpr uint32_t kSpecConstants = sizeof(SpecConstants) / 4 - 2;
 struct Counters {
   uint32_t samples, cells, cutShort, skipped;
 };
@@ -83,8 +88,6 @@ void checkSupported(const Spec& spec, const std::vector<Volume>& volumes, const 
   const std::string src = spec.source.string();
   if (spec.transfer_function.points.empty())
     throw InputError(src, "/transfer_function/points", "the ray marcher needs at least one point");
-  if (!spec.objects.empty())
-    throw InputError(src, "/objects", "method raymarch draws volumes only; remove the objects or use method exact");
   if (spec.image.samples_per_pixel != 1)
     throw InputError(src, "/image/samples_per_pixel", "method raymarch casts one ray per pixel");
   for (size_t n = 0; n < spec.dataset.grids.size(); ++n)
@@ -122,6 +125,30 @@ void checkSupported(const Spec& spec, const std::vector<Volume>& volumes, const 
     throw InputError(src, "/renderer/approximations/filter",
                      std::string("this device has no linear filter for ") + nameOf(format) +
                          " images; use filter=trilinear or another volume=");
+}
+
+// InputError, naming the key, for objects the ray marcher cannot draw: an
+// isosurface of the field it marches (not crossed yet), one the object pass
+// cannot mesh exactly (vk/object_pass.h), and surface_step=last_sample
+// without a surface to stop at.
+void checkObjects(const Spec& spec, const SceneObjects& objects, const std::vector<Volume>& volumes,
+                  const Approximations& a) {
+  const std::string src = spec.source.string();
+  if (objects.empty() && a.surfaceStep == SurfaceStep::LastSample)
+    throw InputError(src, "/renderer/approximations/surface_step",
+                     "says where a ray stops in front of an opaque object, and this spec has none; leave it out");
+  for (const IsosurfaceField& f : objects.isosurfaces) {
+    if (f.empty) continue;  // loadObjects warned: nothing to draw
+    if (gpu::crossedInVolume(f, volumes))
+      throw InputError(src, "/objects/" + std::to_string(f.object),
+                       "method raymarch does not cross isosurfaces of the field it marches; use method exact (or "
+                       "method pt with the grid's tet split)");
+    if (f.opacity < 1)
+      throw InputError(src, "/objects/" + std::to_string(f.object) + "/opacity",
+                       "method raymarch draws the isosurface of a field it does not march as an opaque mesh; use "
+                       "opacity 1 or method exact");
+    gpu::checkMeshedIsosurface(src, f, "method raymarch", "march", false, "", "");
+  }
 }
 
 // The lattice's smallest cell edge in world units (the unit of "vox").
@@ -224,6 +251,7 @@ std::vector<glm::vec2> brickRanges(const Volume& vol, glm::ivec3 count, VolumeFo
 struct RaymarchRenderer::Pipeline {
   std::vector<char> key;
   vk::raii::DescriptorSetLayout setLayout{nullptr};
+  vk::raii::DescriptorSetLayout objectsSetLayout{nullptr};  // set 1, with objects (vk/object_pass.h)
   vk::raii::PipelineLayout layout{nullptr};
   vk::raii::Pipeline pipeline{nullptr};
 };
@@ -262,12 +290,21 @@ const RaymarchRenderer::Pipeline& RaymarchRenderer::pipelineFor(const void* spec
   std::vector<vk::DescriptorSetLayoutBinding> bindings;
   for (uint32_t b = 0; b < kBindings; ++b) bindings.emplace_back(b, kBindingTypes[b], 1, vk::ShaderStageFlagBits::eCompute);
   p->setLayout = vk::raii::DescriptorSetLayout(dev, vk::DescriptorSetLayoutCreateInfo({}, bindings));
-  p->layout = vk::raii::PipelineLayout(dev, vk::PipelineLayoutCreateInfo({}, *p->setLayout));
+  const auto* sc = static_cast<const SpecConstants*>(specConstants);
+  const bool shaded = sc->shaded != 0, objects = sc->objects != 0;
+  std::vector<vk::DescriptorSetLayout> setLayouts = {*p->setLayout};
+  if (objects) {
+    p->objectsSetLayout = gpu::objectSetLayout(dev, vk::ShaderStageFlagBits::eCompute, vk::ShaderStageFlagBits::eCompute);
+    setLayouts.push_back(*p->objectsSetLayout);
+  }
+  p->layout = vk::raii::PipelineLayout(dev, vk::PipelineLayoutCreateInfo({}, setLayouts));
   std::vector<vk::SpecializationMapEntry> entries;
-  for (uint32_t i = 0; i < kSpecConstants; ++i) entries.emplace_back(i, 4 * i, 4);
+  for (uint32_t i = 0; i < (objects ? kSpecConstants : kSpecConstants - 1); ++i) entries.emplace_back(i, 4 * i, 4);
   const vk::SpecializationInfo specInfo(uint32_t(entries.size()), entries.data(), size, specConstants);
-  const bool shaded = static_cast<const SpecConstants*>(specConstants)->shaded != 0;
-  const vk::raii::ShaderModule module = gpu::shaderModule(*context_, shaded ? spirv::kraymarch_shaded_comp : spirv::kraymarch_comp);
+  // The variants (shaders/CMakeLists.txt): VKVR_SHADED where lit, VKVR_OBJECTS with objects.
+  const vk::raii::ShaderModule module = gpu::shaderModule(
+      *context_, objects ? (shaded ? spirv::kraymarch_objects_shaded_comp : spirv::kraymarch_objects_comp)
+                         : (shaded ? spirv::kraymarch_shaded_comp : spirv::kraymarch_comp));
   p->pipeline = vk::raii::Pipeline(
       dev, nullptr,
       vk::ComputePipelineCreateInfo({}, {{}, vk::ShaderStageFlagBits::eCompute, *module, "main", &specInfo}, *p->layout));
@@ -276,8 +313,14 @@ const RaymarchRenderer::Pipeline& RaymarchRenderer::pipelineFor(const void* spec
 }
 
 RaymarchResult RaymarchRenderer::render(const Spec& spec, const std::vector<Volume>& volumes, const Approximations& a) {
+  return render(spec, volumes, spec.objects.empty() ? SceneObjects{} : loadObjects(spec, volumes), a);
+}
+
+RaymarchResult RaymarchRenderer::render(const Spec& spec, const std::vector<Volume>& volumes, const SceneObjects& objects,
+                                        const Approximations& a) {
   const Context& ctx = *context_;
   checkSupported(spec, volumes, a, ctx);
+  checkObjects(spec, objects, volumes, a);
   const auto start = Clock::now();
   const vk::raii::Device& dev = ctx.device();
   const std::string src = spec.source.string();
@@ -463,7 +506,7 @@ RaymarchResult RaymarchRenderer::render(const Spec& spec, const std::vector<Volu
   fb.posZ = glm::vec4(glm::vec3(worldFromS[2]), 0.0f);
   fb.shade = glm::vec4(float(spec.lighting.gradient_floor), 0.0f, 0.0f, 0.0f);
   const std::vector<glm::vec4> lighting =
-      shaded ? gpu::lightingTexels(illuminationOf(spec.lighting, camera.w()), camera.eye()) : std::vector<glm::vec4>(1, glm::vec4(0.0f));
+      shaded || gpu::objectsLit(objects) ? gpu::lightingTexels(illuminationOf(spec.lighting, camera.w()), camera.eye()) : std::vector<glm::vec4>(1, glm::vec4(0.0f));
   Buffer& lightingBuf = texelBuffer(res.lighting, lighting.data(), lighting.size(), sizeof(glm::vec4), "the lighting");
   Buffer frameBuf(ctx, sizeof(FrameBlock), vk::BufferUsageFlagBits::eUniformBuffer, true);
   std::memcpy(frameBuf.mapped, &fb, sizeof fb);
@@ -487,11 +530,20 @@ RaymarchResult RaymarchRenderer::render(const Spec& spec, const std::vector<Volu
                          skipEmpty,
                          int32_t(a.gradient),
                          shaded && a.shading == ShadingRate::PerVoxel,
+                         !objects.empty() && a.surfaceStep == SurfaceStep::LastSample,
+                         !objects.empty(),
                          shaded};
   const Pipeline& pipe = pipelineFor(&sc, sizeof sc);
 
-  gpu::Framebuffer framebuffer(ctx, camera, vk::Format::eR32G32B32A32Sfloat, vk::ImageUsageFlagBits::eStorage,
-                               vk::FormatFeatureFlagBits::eStorageImage, access_, res.pixels);
+  // With objects the meshes are rasterized into the framebuffer first.
+  const bool withObjects = sc.objects;
+  const vk::Format fbFormat = vk::Format::eR32G32B32A32Sfloat;
+  gpu::Framebuffer framebuffer(ctx, camera, fbFormat,
+                               withObjects ? vk::ImageUsageFlagBits::eStorage | vk::ImageUsageFlagBits::eColorAttachment
+                                           : vk::ImageUsageFlagBits::eStorage,
+                               withObjects ? vk::FormatFeatureFlagBits::eStorageImage | vk::FormatFeatureFlagBits::eColorAttachment
+                                           : vk::FormatFeatureFlagBits::eStorageImage,
+                               access_, res.pixels);
   framebuffer.writeBackground(spec.background);
 
   std::vector<vk::DescriptorPoolSize> poolSizes;
@@ -532,7 +584,15 @@ RaymarchResult RaymarchRenderer::render(const Spec& spec, const std::vector<Volu
        vk::WriteDescriptorSet(set, 9, 0, 1, kBindingTypes[9], nullptr, nullptr, &brickViewHandle),
        vk::WriteDescriptorSet(set, 10, 0, 1, kBindingTypes[10], nullptr, nullptr, &lightingViewHandle)},
       {});
-  st.deviceBytes = res.lattice.bytes() + tfBuf.size + jitterBuf.size + coordBuf.size + preintBuf.size + brickBuf.size +
+  std::optional<gpu::ObjectPass> objectPass;
+  if (withObjects) {
+    if (!opaqueMesh_) {
+      const vk::raii::PipelineCache cache(dev, vk::PipelineCacheCreateInfo());
+      opaqueMesh_ = std::make_unique<gpu::OpaqueMeshPipeline>(ctx, cache, fbFormat);
+    }
+    objectPass.emplace(ctx, *opaqueMesh_, *pipe.objectsSetLayout, camera, objects, volumes, lightingBuf, framebuffer.view());
+  }
+  st.deviceBytes = (objectPass ? objectPass->bytes() : 0) + res.lattice.bytes() + tfBuf.size + jitterBuf.size + coordBuf.size + preintBuf.size + brickBuf.size +
                    lightingBuf.size + frameBuf.size +
                    counterBuf.size + framebuffer.bytes();
 
@@ -543,11 +603,27 @@ RaymarchResult RaymarchRenderer::render(const Spec& spec, const std::vector<Volu
   const auto marchStart = Clock::now();
   ctx.submitAndWait([&](const vk::raii::CommandBuffer& cb) {
     cb.resetQueryPool(*queryPool, 0, 4);
-    framebuffer.recordUpload(cb, vk::ImageLayout::eGeneral, vk::PipelineStageFlagBits::eComputeShader,
-                             vk::AccessFlagBits::eShaderRead | vk::AccessFlagBits::eShaderWrite);
+    if (objectPass) {
+      // The meshes, then the framebuffer and the hit image to the march.
+      framebuffer.recordUpload(cb, vk::ImageLayout::eColorAttachmentOptimal, vk::PipelineStageFlagBits::eColorAttachmentOutput,
+                               vk::AccessFlagBits::eColorAttachmentRead | vk::AccessFlagBits::eColorAttachmentWrite);
+      objectPass->record(cb);
+      const vk::MemoryBarrier hits(vk::AccessFlagBits::eColorAttachmentWrite, vk::AccessFlagBits::eShaderRead);
+      const vk::ImageMemoryBarrier colour(vk::AccessFlagBits::eColorAttachmentWrite,
+                                          vk::AccessFlagBits::eShaderRead | vk::AccessFlagBits::eShaderWrite,
+                                          vk::ImageLayout::eColorAttachmentOptimal, vk::ImageLayout::eGeneral,
+                                          VK_QUEUE_FAMILY_IGNORED, VK_QUEUE_FAMILY_IGNORED, *framebuffer.image(),
+                                          vk::ImageSubresourceRange(vk::ImageAspectFlagBits::eColor, 0, 1, 0, 1));
+      cb.pipelineBarrier(vk::PipelineStageFlagBits::eColorAttachmentOutput, vk::PipelineStageFlagBits::eComputeShader, {},
+                         hits, {}, colour);
+    } else {
+      framebuffer.recordUpload(cb, vk::ImageLayout::eGeneral, vk::PipelineStageFlagBits::eComputeShader,
+                               vk::AccessFlagBits::eShaderRead | vk::AccessFlagBits::eShaderWrite);
+    }
     cb.writeTimestamp(vk::PipelineStageFlagBits::eTopOfPipe, *queryPool, 0);
     cb.bindPipeline(vk::PipelineBindPoint::eCompute, *pipe.pipeline);
     cb.bindDescriptorSets(vk::PipelineBindPoint::eCompute, *pipe.layout, 0, {set}, {});
+    if (objectPass) cb.bindDescriptorSets(vk::PipelineBindPoint::eCompute, *pipe.layout, 1, {objectPass->rendererSet()}, {});
     cb.dispatch((uint32_t(W) + 7) / 8, (uint32_t(H) + 7) / 8, 1);
     cb.writeTimestamp(vk::PipelineStageFlagBits::eComputeShader, *queryPool, 1);
     cb.writeTimestamp(vk::PipelineStageFlagBits::eTopOfPipe, *queryPool, 2);

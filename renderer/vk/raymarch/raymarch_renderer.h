@@ -5,7 +5,9 @@
 // the pre-integration table), march (one invocation per pixel, front to back
 // over the background), read-back (vk/framebuffer.h, as the PT renderer).
 // step=cells integrates every cell exactly; the other settings are the
-// sampling approximations of fixed-step marchers (docs/raymarch.md).
+// sampling approximations of fixed-step marchers (docs/raymarch.md). With
+// objects, the opaque meshes are drawn first (vk/object_pass.h) and each ray
+// ends at its pixel's hit (surface_step).
 #pragma once
 
 #include <array>
@@ -20,8 +22,12 @@
 #include "vk/framebuffer_access.h"
 #include "vk/raymarch/approximations.h"
 
+namespace vkvr {
+struct SceneObjects;  // mesh/objects.h
+}
 namespace vkvr::gpu {
 class Context;
+struct OpaqueMeshPipeline;  // vk/object_pass.h
 }
 
 namespace vkvr::raymarch {
@@ -53,8 +59,12 @@ class RaymarchRenderer {
   explicit RaymarchRenderer(const std::string& device = "", gpu::FramebufferAccess access = gpu::FramebufferAccess::Auto);
   ~RaymarchRenderer();
 
-  // Renders the spec's one trilinear volume with the given settings. Throws
-  // InputError for what this renderer cannot draw, naming the spec key.
+  // Renders the spec's one trilinear volume and its objects (loaded:
+  // mesh/objects.h) with the given settings. Throws InputError for what this
+  // renderer cannot draw, naming the spec key. Without objects: those of
+  // spec.objects (loadObjects).
+  RaymarchResult render(const Spec& spec, const std::vector<Volume>& volumes, const SceneObjects& objects,
+                        const Approximations& settings);
   RaymarchResult render(const Spec& spec, const std::vector<Volume>& volumes, const Approximations& settings);
 
   std::string deviceName() const;
@@ -73,6 +83,7 @@ class RaymarchRenderer {
   std::vector<std::unique_ptr<Pipeline>> pipelines_;
   struct Resources;  // samplers, the 3-D image and buffers kept from frame to frame
   std::unique_ptr<Resources> resources_;
+  std::unique_ptr<gpu::OpaqueMeshPipeline> opaqueMesh_;  // for specs with objects
   const Pipeline& pipelineFor(const void* specConstants, size_t size);
 };
 

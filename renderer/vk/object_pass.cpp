@@ -1,4 +1,4 @@
-#include "vk/pt/object_pass.h"
+#include "vk/object_pass.h"
 
 #include <algorithm>
 #include <array>
@@ -9,7 +9,7 @@
 #include "spirv.h"
 #include "util/error.h"
 
-namespace vkvr::pt {
+namespace vkvr::gpu {
 namespace {
 
 constexpr vk::Format kHitFormat = vk::Format::eR32Sfloat, kDepthFormat = vk::Format::eD32Sfloat;
@@ -24,15 +24,8 @@ bool sameField(const Volume& a, const Volume& b) {
   return a.location == b.location && a.scalar == b.scalar && a.mesh.points == b.mesh.points && a.mesh.tets == b.mesh.tets;
 }
 
-// Whether the fragments cross the isosurface: its field is one PT projects.
-bool crossedInFragments(const IsosurfaceField& f, const std::vector<Volume>& volumes) {
-  return !f.empty && std::all_of(f.volumes.begin(), f.volumes.end(), [&](const Volume& w) {
-    return std::any_of(volumes.begin(), volumes.end(), [&](const Volume& v) { return sameField(w, v); });
-  });
-}
-
-// Which isosurfaces the fragments cross (the others are meshed), and per
-// projected volume the crossed ones whose field is that volume's, as bits
+// Which isosurfaces the renderer crosses (the others are meshed), and per
+// drawn volume the crossed ones whose field is that volume's, as bits
 // numbered among the crossed ones: bit i is entry i of the shader's table.
 struct IsosurfaceRoutes {
   std::vector<bool> crossed;    // per objects.isosurfaces
@@ -42,7 +35,7 @@ IsosurfaceRoutes routeIsosurfaces(const SceneObjects& objects, const std::vector
   IsosurfaceRoutes r{{}, std::vector<uint32_t>(volumes.size(), 0)};
   uint32_t bit = 0;
   for (const IsosurfaceField& f : objects.isosurfaces) {
-    r.crossed.push_back(crossedInFragments(f, volumes));
+    r.crossed.push_back(crossedInVolume(f, volumes));
     if (!r.crossed.back()) continue;
     for (size_t v = 0; v < volumes.size(); ++v)
       if (std::any_of(f.volumes.begin(), f.volumes.end(), [&](const Volume& w) { return sameField(w, volumes[v]); }))
@@ -52,7 +45,7 @@ IsosurfaceRoutes routeIsosurfaces(const SceneObjects& objects, const std::vector
   return r;
 }
 
-// An opaque isosurface of a field PT does not project, as triangles: exact in
+// An opaque isosurface of a field the renderer does not draw, as triangles: exact in
 // linear tets, the lattice's tet split's surface for a trilinear grid
 // (isosurface=split; mesh/marching_tetrahedra.h).
 TriangleMesh isosurfaceMesh(const IsosurfaceField& f) {
@@ -85,53 +78,35 @@ glm::vec4 clipOf(const Camera& camera, const glm::dvec3& q) {
 
 }  // namespace
 
-void checkObjects(const Spec& spec, const SceneObjects& objects, const std::vector<Volume>& volumes,
-                  const Approximations& a) {
-  if (objects.empty()) return;
-  const std::string src = spec.source.string();
-  if (a.interp == Interpolation::Screen)
-    throw InputError(src, "/renderer/approximations/interp",
-                     "method pt stops each fragment's segment at the objects, and interp=screen gives it none; use "
-                     "interp=perspective with objects, or method exact");
-  if (a.integration == Integration::Gouraud)
-    throw InputError(src, "/renderer/approximations/integration",
-                     "method pt stops each fragment's segment at the objects, and gouraud integrates per vertex; use "
-                     "another integration with objects, or method exact");
-  size_t drawn = 0;
-  for (const IsosurfaceField& f : objects.isosurfaces) {
-    if (f.empty) continue;  // loadObjects warned: nothing to draw
-    const std::string at = "/objects/" + std::to_string(f.object);
-    if (!crossedInFragments(f, volumes)) {  // drawn as an opaque mesh (isosurfaceMesh)
-      if (a.isosurface == IsosurfaceMesh::Exact &&
-          std::any_of(f.volumes.begin(), f.volumes.end(), [](const Volume& v) { return v.trilinear(); }))
-        throw InputError(src, at + "/grid",
-                         "method pt draws the isosurface of a field it does not project as marching-tetrahedra "
-                         "triangles, exact in linear tets only; give that grid \"interpolation\": \"linear\" (its "
-                         "conforming tet split), approximate the trilinear surface by the split's "
-                         "(--approx isosurface=split) or use method exact");
-      if (f.opacity < 1)
-        throw InputError(src, at + "/opacity",
-                         "method pt composites semi-transparent isosurfaces in the fragments of the field it projects, "
-                         "and this one's field is another (a second field, a derived one or a grid of its own); use "
-                         "opacity 1 or method exact");
-      continue;
-    }
-    if (a.tf == TransferOrder::Pre)
-      throw InputError(src, "/renderer/approximations/tf",
-                       "method pt crosses isosurfaces on the fragment's scalar, which tf=pre does not keep; use tf=post "
-                       "with isosurfaces, or method exact");
-    if (++drawn > kMaxIsosurfaces)
-      throw InputError(src, at, "method pt crosses at most " + std::to_string(kMaxIsosurfaces) +
-                                    " isosurfaces of the field it projects per frame; use method exact for more");
-  }
+bool crossedInVolume(const IsosurfaceField& f, const std::vector<Volume>& volumes) {
+  return !f.empty && std::all_of(f.volumes.begin(), f.volumes.end(), [&](const Volume& w) {
+    return std::any_of(volumes.begin(), volumes.end(), [&](const Volume& v) { return sameField(w, v); });
+  });
 }
 
-vk::raii::DescriptorSetLayout objectSetLayout(const vk::raii::Device& dev) {
-  const auto frag = vk::ShaderStageFlagBits::eFragment;
+void checkMeshedIsosurface(const std::string& source, const IsosurfaceField& f, const std::string& method,
+                           const std::string& drawn, bool split, const std::string& splitAdvice,
+                           const std::string& crossing) {
+  const std::string at = "/objects/" + std::to_string(f.object);
+  if (!split && std::any_of(f.volumes.begin(), f.volumes.end(), [](const Volume& v) { return v.trilinear(); }))
+    throw InputError(source, at + "/grid",
+                     method + " draws the isosurface of a field it does not " + drawn +
+                         " as marching-tetrahedra triangles, exact in linear tets only; give that grid "
+                         "\"interpolation\": \"linear\" (its conforming tet split), " + splitAdvice +
+                         "or use method exact");
+  if (f.opacity < 1)
+    throw InputError(source, at + "/opacity",
+                     method + " composites semi-transparent isosurfaces " + crossing +
+                         ", and this one's field is another (a second field, a derived one or a grid of its own); use "
+                         "opacity 1 or method exact");
+}
+
+vk::raii::DescriptorSetLayout objectSetLayout(const vk::raii::Device& dev, vk::ShaderStageFlags hitStages,
+                                              vk::ShaderStageFlags tetStages) {
   const std::array<vk::DescriptorSetLayoutBinding, 3> bindings = {
-      vk::DescriptorSetLayoutBinding(0, vk::DescriptorType::eStorageImage, 1, frag),
-      vk::DescriptorSetLayoutBinding(1, vk::DescriptorType::eUniformTexelBuffer, 1, frag),
-      vk::DescriptorSetLayoutBinding(2, vk::DescriptorType::eUniformTexelBuffer, 1, vk::ShaderStageFlagBits::eVertex)};
+      vk::DescriptorSetLayoutBinding(0, vk::DescriptorType::eStorageImage, 1, hitStages),
+      vk::DescriptorSetLayoutBinding(1, vk::DescriptorType::eUniformTexelBuffer, 1, hitStages),
+      vk::DescriptorSetLayoutBinding(2, vk::DescriptorType::eUniformTexelBuffer, 1, tetStages)};
   return vk::raii::DescriptorSetLayout(dev, vk::DescriptorSetLayoutCreateInfo({}, bindings));
 }
 
@@ -141,7 +116,7 @@ bool objectsLit(const SceneObjects& objects) {
                      [](const auto& f) { return f.shaded && !f.empty; });
 }
 
-OpaqueMeshPipeline::OpaqueMeshPipeline(const gpu::Context& ctx, const vk::raii::PipelineCache& cache, vk::Format fmt)
+OpaqueMeshPipeline::OpaqueMeshPipeline(const Context& ctx, const vk::raii::PipelineCache& cache, vk::Format fmt)
     : format(fmt) {
   const vk::raii::Device& dev = ctx.device();
   // Colour: load the background, keep it; hit: cleared to "none"; depth: cleared to the far plane.
@@ -183,8 +158,8 @@ OpaqueMeshPipeline::OpaqueMeshPipeline(const gpu::Context& ctx, const vk::raii::
   const vk::PushConstantRange push(vk::ShaderStageFlagBits::eFragment, 0, 2 * sizeof(glm::vec4));
   layout = vk::raii::PipelineLayout(dev, vk::PipelineLayoutCreateInfo({}, *setLayout, push));
 
-  const vk::raii::ShaderModule vert = gpu::shaderModule(ctx, spirv::kopaque_mesh_vert);
-  const vk::raii::ShaderModule frag = gpu::shaderModule(ctx, spirv::kopaque_mesh_frag);
+  const vk::raii::ShaderModule vert = shaderModule(ctx, spirv::kopaque_mesh_vert);
+  const vk::raii::ShaderModule frag = shaderModule(ctx, spirv::kopaque_mesh_frag);
   const std::array<vk::PipelineShaderStageCreateInfo, 2> stages = {
       vk::PipelineShaderStageCreateInfo({}, vk::ShaderStageFlagBits::eVertex, *vert, "main"),
       vk::PipelineShaderStageCreateInfo({}, vk::ShaderStageFlagBits::eFragment, *frag, "main")};
@@ -213,9 +188,9 @@ OpaqueMeshPipeline::OpaqueMeshPipeline(const gpu::Context& ctx, const vk::raii::
   pipeline = vk::raii::Pipeline(dev, cache, info);
 }
 
-gpu::Image ObjectPass::makeImage(const gpu::Context& ctx, vk::Format format, vk::ImageUsageFlags usage,
+Image ObjectPass::makeImage(const Context& ctx, vk::Format format, vk::ImageUsageFlags usage,
                                  vk::ImageAspectFlags aspect) {
-  gpu::Image i(ctx,
+  Image i(ctx,
                vk::ImageCreateInfo({}, vk::ImageType::e2D, format, vk::Extent3D(width_, height_, 1), 1, 1,
                                    vk::SampleCountFlagBits::e1, vk::ImageTiling::eOptimal, usage),
                vk::ImageViewType::e2D, aspect);
@@ -223,9 +198,9 @@ gpu::Image ObjectPass::makeImage(const gpu::Context& ctx, vk::Format format, vk:
   return i;
 }
 
-ObjectPass::ObjectPass(const gpu::Context& ctx, const OpaqueMeshPipeline& pipeline, vk::DescriptorSetLayout ptSetLayout,
+ObjectPass::ObjectPass(const Context& ctx, const OpaqueMeshPipeline& pipeline, vk::DescriptorSetLayout rendererSetLayout,
                        const Camera& camera, const SceneObjects& objects, const std::vector<Volume>& volumes,
-                       const gpu::Buffer& lighting, const vk::raii::ImageView& colour)
+                       const Buffer& lighting, const vk::raii::ImageView& colour)
     : pipeline_(pipeline), width_(uint32_t(camera.width())), height_(uint32_t(camera.height())) {
   const vk::raii::Device& dev = ctx.device();
   const glm::dvec3 eye = camera.eye();
@@ -233,7 +208,7 @@ ObjectPass::ObjectPass(const gpu::Context& ctx, const OpaqueMeshPipeline& pipeli
   push_[1] = glm::vec4(float(camera.view().near), float(camera.view().far), camera.perspective() ? 1.0f : 0.0f, 0.0f);
 
   // The meshes' corners, triangle by triangle (vertex normals are per corner),
-  // then the opaque isosurfaces of fields PT does not project.
+  // then the opaque isosurfaces of fields the renderer does not draw.
   const IsosurfaceRoutes routes = routeIsosurfaces(objects, volumes);
   std::vector<OpaqueSurface> meshed;
   for (size_t i = 0; i < objects.isosurfaces.size(); ++i) {
@@ -263,7 +238,7 @@ ObjectPass::ObjectPass(const gpu::Context& ctx, const OpaqueMeshPipeline& pipeli
     }
   }
   vertices_ = uint32_t(vertices.size());
-  vertexBuf_ = gpu::Buffer(ctx, sizeof(MeshVertex) * std::max<size_t>(vertices.size(), 1),
+  vertexBuf_ = Buffer(ctx, sizeof(MeshVertex) * std::max<size_t>(vertices.size(), 1),
                            vk::BufferUsageFlagBits::eVertexBuffer, true);
   if (!vertices.empty()) std::memcpy(vertexBuf_.mapped, vertices.data(), sizeof(MeshVertex) * vertices.size());
 
@@ -291,11 +266,11 @@ ObjectPass::ObjectPass(const gpu::Context& ctx, const OpaqueMeshPipeline& pipeli
   }
   if (tetIso.empty()) tetIso.push_back(glm::vec4(0.0f));
   const auto texel = vk::BufferUsageFlagBits::eUniformTexelBuffer;
-  isoTableBuf_ = gpu::Buffer(ctx, sizeof(glm::vec4) * table.size(), texel, true);
+  isoTableBuf_ = Buffer(ctx, sizeof(glm::vec4) * table.size(), texel, true);
   std::memcpy(isoTableBuf_.mapped, table.data(), sizeof(glm::vec4) * table.size());
-  tetIsoBuf_ = gpu::Buffer(ctx, sizeof(glm::vec4) * tetIso.size(), texel, true);
+  tetIsoBuf_ = Buffer(ctx, sizeof(glm::vec4) * tetIso.size(), texel, true);
   std::memcpy(tetIsoBuf_.mapped, tetIso.data(), sizeof(glm::vec4) * tetIso.size());
-  auto texels = [&dev](const gpu::Buffer& b) {
+  auto texels = [&dev](const Buffer& b) {
     return vk::raii::BufferView(dev, vk::BufferViewCreateInfo({}, *b.buffer, vk::Format::eR32G32B32A32Sfloat, 0, VK_WHOLE_SIZE));
   };
   isoTableView_ = texels(isoTableBuf_);
@@ -312,7 +287,7 @@ ObjectPass::ObjectPass(const gpu::Context& ctx, const OpaqueMeshPipeline& pipeli
   const std::array<vk::DescriptorPoolSize, 2> sizes = {vk::DescriptorPoolSize(vk::DescriptorType::eUniformTexelBuffer, 3),
                                                        vk::DescriptorPoolSize(vk::DescriptorType::eStorageImage, 1)};
   pool_ = vk::raii::DescriptorPool(dev, vk::DescriptorPoolCreateInfo(vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet, 2, sizes));
-  const std::array<vk::DescriptorSetLayout, 2> layouts = {*pipeline.setLayout, ptSetLayout};
+  const std::array<vk::DescriptorSetLayout, 2> layouts = {*pipeline.setLayout, rendererSetLayout};
   sets_ = vk::raii::DescriptorSets(dev, vk::DescriptorSetAllocateInfo(*pool_, layouts));
   const vk::DescriptorImageInfo hitInfo({}, *hit_.view, vk::ImageLayout::eGeneral);
   const std::array<vk::BufferView, 3> bufferViews = {*lightingView_, *isoTableView_, *tetIsoView_};
@@ -342,4 +317,4 @@ void ObjectPass::record(const vk::raii::CommandBuffer& cb) const {
   cb.endRenderPass();
 }
 
-}  // namespace vkvr::pt
+}  // namespace vkvr::gpu
