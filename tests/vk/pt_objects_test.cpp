@@ -15,6 +15,7 @@
 
 #include "exact/exact_integrator.h"
 #include "mesh/objects.h"
+#include "object_test_scenes.h"
 #include "pt_test_scenes.h"
 #include "raymarch_test_scenes.h"
 #include "util/error.h"
@@ -28,6 +29,7 @@ using test::bendingTransfer;
 using test::cubeSpec;
 using test::cubeVolume;
 using test::difference;
+using test::sphere;
 
 constexpr double kExactBound = 1e-4;  // pt_renderer_test.cpp's MatchesExact
 
@@ -46,34 +48,14 @@ std::vector<Volume> bendingScene() {
   v.grid = 0;
   return {v};
 }
-LightingSpec lighting() {
-  LightingSpec l;
-  l.model = "phong";
-  l.ambient = {0.2, 0.3, 0.4};
-  l.material = {0.5, 0.7, 0.4, 10};
-  l.lights = {{"directional", {0.3, -0.2, -1}, {1.0, 0.9, 0.8}}, {"headlight", {}, {0.4, 0.4, 0.4}}};
-  return l;
-}
 Spec sceneSpec(Projection projection, bool lit, int size = 40) {
   Spec s = cubeSpec(projection, size);
   s.dataset.grids.resize(1);
   bendingTransfer(s);
-  if (lit) s.lighting = lighting();
+  if (lit) s.lighting = test::objectLighting();
   return s;
 }
 
-// The unit sphere (tests/data/surface: 80 triangles, with vertex normals)
-// scaled by r about c.
-OpaqueSurface sphere(double r, glm::dvec3 c, bool vertexNormals, bool shaded, glm::dvec3 color = {0.2, 0.9, 0.6}) {
-  OpaqueSurface s;
-  s.mesh = readSurface(std::string(VKVR_TEST_DATA) + "/surface/sphere_normals.off", "off");
-  s.vertexNormals = vertexNormals;
-  if (!vertexNormals) s.mesh.cornerNormals.clear();
-  transformSurface(s.mesh, glm::scale(glm::translate(glm::dmat4(1.0), c), glm::dvec3(r)));
-  s.color = color;
-  s.shaded = shaded;
-  return s;
-}
 
 // Pixels where a and b differ by more than tol, and the largest difference.
 int differing(const ImageRGBA& a, const ImageRGBA& b, double tol) {

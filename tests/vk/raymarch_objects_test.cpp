@@ -9,11 +9,11 @@
 #include <cstdio>
 #include <string>
 
-#include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
 
 #include "exact/exact_integrator.h"
 #include "mesh/objects.h"
+#include "object_test_scenes.h"
 #include "raymarch_test_scenes.h"
 #include "util/error.h"
 
@@ -25,6 +25,7 @@ using test::bentTransfer;
 using test::cubeSpec;
 using test::difference;
 using test::point;
+using test::sphere;
 
 constexpr double kExactBound = 1e-4;  // raymarch_renderer_test.cpp's step=cells bound
 
@@ -38,26 +39,6 @@ Spec latticeSpec(Projection projection, int size) {
   s.renderer.method = "raymarch";
   s.dataset.grids.resize(1);
   s.dataset.grids[0].interpolation = "trilinear";
-  return s;
-}
-LightingSpec lighting() {
-  LightingSpec l;
-  l.model = "phong";
-  l.ambient = {0.2, 0.3, 0.4};
-  l.material = {0.5, 0.7, 0.4, 10};
-  l.lights = {{"directional", {0.3, -0.2, -1}, {1.0, 0.9, 0.8}}, {"headlight", {}, {0.4, 0.4, 0.4}}};
-  return l;
-}
-
-// The unit sphere (tests/data/surface: 80 triangles, with vertex normals)
-// scaled by r about c.
-OpaqueSurface sphere(double r, glm::dvec3 c, bool shaded, glm::dvec3 color) {
-  OpaqueSurface s;
-  s.mesh = readSurface(std::string(VKVR_TEST_DATA) + "/surface/sphere_normals.off", "off");
-  s.vertexNormals = true;
-  transformSurface(s.mesh, glm::scale(glm::translate(glm::dmat4(1.0), c), glm::dvec3(r)));
-  s.color = color;
-  s.shaded = shaded;
   return s;
 }
 
@@ -74,13 +55,12 @@ TEST_P(RaymarchOpaqueMeshes, AgreeWithTheCpuIntegrator) {
   const MeshCase c = GetParam();
   Spec spec = latticeSpec(c.projection, 32);
   bentTransfer(spec);
-  if (c.lit) spec.lighting = lighting();
+  if (c.lit) spec.lighting = test::objectLighting();
   Volume v = test::latticeVolume({6, 7, 5}, bentField);
   v.grid = 0;
   SceneObjects objects;
-  objects.surfaces = {sphere(0.45, {0.1, -0.05, 0.2}, c.lit, {0.2, 0.9, 0.6}),
-                      sphere(0.3, {-0.5, 0.4, 1.3}, c.lit, {0.9, 0.3, 0.2}),
-                      sphere(0.12, {1.3, -1.2, 0.0}, c.lit, {0.3, 0.3, 0.9})};
+  objects.surfaces = {sphere(0.45, {0.1, -0.05, 0.2}, true, c.lit), sphere(0.3, {-0.5, 0.4, 1.3}, true, c.lit, {0.9, 0.3, 0.2}),
+                      sphere(0.12, {1.3, -1.2, 0.0}, true, c.lit, {0.3, 0.3, 0.9})};
   ExactOptions o;
   o.threads = 2;
   const ImageRGBA rm = march(spec, {v}, objects), exact = renderExact(spec, {v}, objects, o);
