@@ -71,6 +71,8 @@ layout(binding = 9) uniform samplerBuffer brickTexels;     // each brick's (min,
 // Specs with objects (raymarch_objects.comp): the opaque meshes are in the
 // framebuffer already (vk/object_pass.h, transmittance 0), and each pixel's
 // nearest hit's ray parameter in hitImage (3e38: none); the ray ends there.
+// Isosurfaces of the marched field are crossed per cell piece
+// (raymarch_objects.glsl, step=cells).
 layout(constant_id = 17) const bool kLastSample = false;  // surface_step=last_sample
 layout(set = 1, binding = 0, r32f) uniform readonly image2D hitImage;
 // The hit's t is the rasterizer's float interpolation: a sample or cell
@@ -151,12 +153,37 @@ float fieldAt(vec3 p) {
   return decoded(mix(mix(c00, c10, w.y), mix(c01, c11, w.y), w.z));
 }
 
-#ifdef VKVR_SHADED
+#if defined(VKVR_SHADED) || defined(VKVR_OBJECTS)
 #define VKVR_LIGHTING_BINDING 10
 #include "shading.glsl"
+
+vec3 gToEye;  // the ray's unit vector toward the eye, in the world (constant along a ray)
+
+vec3 worldGradient(vec3 gS) { return gS.x * frame.gradX.xyz + gS.y * frame.gradY.xyz + gS.z * frame.gradZ.xyz; }
+// An S-point relative to the eye, in the world (the lighting table's point lights are so).
+vec3 worldFromEye(vec3 p) {
+  vec3 d = p - frame.eye.xyz;
+  return d.x * frame.posX.xyz + d.y * frame.posY.xyz + d.z * frame.posZ.xyz;
+}
+
+// The trilinear interpolant's gradient in S at cell coordinates u of the cell
+// with corners f and size (in S).
+vec3 cellGradient(float f[8], vec3 size, vec3 u) {
+  vec3 w = 1.0 - u;
+  float gx = w.z * (w.y * (f[1] - f[0]) + u.y * (f[3] - f[2])) + u.z * (w.y * (f[5] - f[4]) + u.y * (f[7] - f[6]));
+  float gy = w.z * (w.x * (f[2] - f[0]) + u.x * (f[3] - f[1])) + u.z * (w.x * (f[6] - f[4]) + u.x * (f[7] - f[5]));
+  float gz = w.y * (w.x * (f[4] - f[0]) + u.x * (f[5] - f[1])) + u.y * (w.x * (f[6] - f[2]) + u.x * (f[7] - f[3]));
+  return vec3(gx, gy, gz) / size;
+}
+
+#endif
+#ifdef VKVR_SHADED
 #include "raymarch_shading.glsl"
 #endif
 #include "trilinear_cell.glsl"
+#ifdef VKVR_OBJECTS
+#include "raymarch_objects.glsl"
+#endif
 
 // --- fixed steps -----------------------------------------------------------
 
@@ -247,8 +274,10 @@ void main() {
     dir = -frame.camW.xyz;
     depthPerT = 1.0;
   }
-#ifdef VKVR_SHADED
+#if defined(VKVR_SHADED) || defined(VKVR_OBJECTS)
   gToEye = normalize(-(dir.x * frame.posX.xyz + dir.y * frame.posY.xyz + dir.z * frame.posZ.xyz));
+#endif
+#ifdef VKVR_SHADED
   gShade.cell = ivec3(-1);
 #endif
   float t0 = frame.depthRange.x / depthPerT, t1 = frame.depthRange.y / depthPerT;
@@ -304,14 +333,30 @@ void main() {
           vMax = max(vMax, v[k]);
         }
         // Empty space: the table gives nothing anywhere in the cell's range.
+#ifdef VKVR_OBJECTS
+        bool crossed = isoIn(vMin, vMax);
+        if (crossed || !(vMax <= frame.empty.x || vMin >= frame.empty.y)) {
+#else
         if (!(vMax <= frame.empty.x || vMin >= frame.empty.y)) {
+#endif
 #ifdef VKVR_SHADED
           if (cell != gShade.cell) loadShadeCell(cell);
           gSegU0 = a;
           gSegU1 = b;
           segmentCuts();
 #endif
+#ifdef VKVR_OBJECTS
+          if (crossed) {
+            if (integrateCellWithIsosurfaces(v, lo, size, a, b, te - t, C, T)) {
+              ++taken;
+              break;  // an opaque isosurface
+            }
+          } else {
+            integrateCell(v, a, b, te - t, kModel, kGlow, C, T);
+          }
+#else
           integrateCell(v, a, b, te - t, kModel, kGlow, C, T);
+#endif
         }
         ++taken;
         if (kEarlyTermination && 1.0 - T > A) break;

@@ -15,12 +15,10 @@
 //   per_voxel the factors D and S at the cell's eight voxels from their
 //             central or Sobel gradients, trilinearly interpolated.
 // The includer defines frame, kGradient, kPerVoxel, kGlow, sampleAt,
-// boundary and fieldAt; gradients are in the march's space S and go to the
-// world by frame.gradX..Z (transpose of dS/dworld), positions by posX..Z.
+// boundary, fieldAt, cellGradient, worldGradient, worldFromEye and gToEye;
+// gradients are in the march's space S and go to the world by frame.gradX..Z (transpose of dS/dworld), positions by posX..Z.
 
 const int kAnalytic = 0, kCentral = 1, kSobel = 2;
-
-vec3 gToEye;  // the ray's unit vector toward the eye, in the world (constant along a ray)
 
 // The cell the lighting was last asked about, with what it needs.
 struct ShadeCell {
@@ -31,13 +29,6 @@ struct ShadeCell {
   vec3 D[8], S[8];  // per_voxel: the corners' factors
 };
 ShadeCell gShade;
-
-vec3 worldGradient(vec3 gS) { return gS.x * frame.gradX.xyz + gS.y * frame.gradY.xyz + gS.z * frame.gradZ.xyz; }
-// An S-point relative to the eye, in the world (the lighting table's point lights are so).
-vec3 worldFromEye(vec3 p) {
-  vec3 d = p - frame.eye.xyz;
-  return d.x * frame.posX.xyz + d.y * frame.posY.xyz + d.z * frame.posZ.xyz;
-}
 
 // D and S at S-point p whose gradient in S is gS (gradientNormal, lightFactors).
 void factorsAt(vec3 gS, vec3 p, out vec3 D, out vec3 S) {
@@ -96,14 +87,7 @@ vec3 trilinear(vec3 c[8], vec3 u) {
 }
 
 // The trilinear interpolant's gradient in S at cell coordinates u.
-vec3 analyticGradient(vec3 u) {
-  float v[8] = gShade.v;
-  vec3 w = 1.0 - u;
-  float gx = w.z * (w.y * (v[1] - v[0]) + u.y * (v[3] - v[2])) + u.z * (w.y * (v[5] - v[4]) + u.y * (v[7] - v[6]));
-  float gy = w.z * (w.x * (v[2] - v[0]) + u.x * (v[3] - v[1])) + u.z * (w.x * (v[6] - v[4]) + u.x * (v[7] - v[5]));
-  float gz = w.y * (w.x * (v[4] - v[0]) + u.x * (v[5] - v[1])) + u.y * (w.x * (v[6] - v[2]) + u.x * (v[7] - v[3]));
-  return vec3(gx, gy, gz) / gShade.size;
-}
+vec3 analyticGradient(vec3 u) { return cellGradient(gShade.v, gShade.size, u); }
 
 vec3 centralGradient(vec3 p) {
   vec3 g;

@@ -1,7 +1,8 @@
 // The ray marcher's objects (issue 20): opaque meshes in front of and inside a
-// lattice volume and one that misses it, lit and unlit, both projections,
-// against the exact CPU integrator (step=cells, surface_step=exact: the
-// volume's 1e-4 bound, raymarch_renderer_test.cpp's). surface_step=last_sample
+// lattice volume and one that misses it, lit and unlit, both projections, and
+// an isosurface of the marched field, opaque and at opacity 0.4, against the
+// exact CPU integrator (step=cells, surface_step=exact: the volume's 1e-4
+// bound, raymarch_renderer_test.cpp's). surface_step=last_sample
 // against the closed form of a homogeneous slab in front of a plane: it loses
 // exactly the partial step (cell piece) in front of the surface, and nothing
 // where a sample (cell boundary) lies on it.
@@ -155,8 +156,52 @@ TEST_F(RaymarchSlabInFrontOfAPlane, LastSampleLosesThePartialStepOnly) {
   }
 }
 
+struct IsoCase {
+  Projection projection;
+  double opacity;
+  bool lit;
+};
+class RaymarchIsosurfaces : public ::testing::TestWithParam<IsoCase> {};
+
+// The level set |p|^2 = 0.5 of a radial field on a 7^3 lattice (each cell's
+// trilinear interpolant, a cubic along the ray) seen through a thin volume,
+// crossed per cell piece: opaque or composited with its opacity, lit with
+// the interpolant's gradient or not, as the exact integrator crosses it.
+TEST_P(RaymarchIsosurfaces, AgreeWithTheCpuIntegrator) {
+  VKVR_REQUIRE_RAYMARCHER();
+  const IsoCase c = GetParam();
+  Spec spec = latticeSpec(c.projection, 32);
+  spec.transfer_function.points = {point(0.0, {0.9, 0.8, 0.2}, 0.3), point(1.0, {0.2, 0.5, 0.9}, 0.9),
+                                   point(3.0, {0.9, 0.2, 0.3}, 0.1)};
+  if (c.lit) spec.lighting = test::objectLighting();
+  Volume v = test::latticeVolume({7, 7, 7}, [](const glm::dvec3& p) { return glm::dot(p, p); });
+  v.grid = 0;
+  SceneObjects objects;
+  IsosurfaceField f;
+  f.volumes = {v};
+  f.value = 0.5;
+  f.opacity = c.opacity;
+  f.color = {0.95, 0.4, 0.3};
+  f.shaded = c.lit;
+  objects.isosurfaces = {f};
+  ExactOptions o;
+  o.threads = 2;
+  const ImageRGBA rm = march(spec, {v}, objects), exact = renderExact(spec, {v}, objects, o);
+  const auto d = difference(rm, exact);
+  EXPECT_GT(d.pixels, 300);
+  EXPECT_LE(d.maxAbs, kExactBound) << "mean " << d.meanAbs;
+  EXPECT_GT(difference(rm, march(spec, {v}, {})).maxAbs, 0.1);  // the surface shows
+  std::printf("%s opacity %g %s: raymarch vs exact max abs %.3g, mean abs %.3g over %lld pixels\n",
+              c.projection == Projection::Perspective ? "perspective" : "orthographic", c.opacity,
+              c.lit ? "lit" : "unlit", d.maxAbs, d.meanAbs, (long long)d.pixels);
+}
+
+INSTANTIATE_TEST_SUITE_P(RaymarchObjects, RaymarchIsosurfaces,
+                         ::testing::Values(IsoCase{Projection::Orthographic, 1.0, false},
+                                           IsoCase{Projection::Perspective, 0.4, true}));
+
 // Without objects last_sample has nothing to stop at; an isosurface of the
-// marched field is not crossed (yet): both refused, naming the key.
+// marched field is crossed under step=cells only: both refused, naming the key.
 TEST(RaymarchObjects, RefusesWhatItDoesNotDraw) {
   VKVR_REQUIRE_RAYMARCHER();
   Spec s = latticeSpec(Projection::Orthographic, 8);
@@ -176,7 +221,7 @@ TEST(RaymarchObjects, RefusesWhatItDoesNotDraw) {
   iso.isosurfaces[0].object = 0;
   iso.isosurfaces[0].volumes = {v};
   iso.isosurfaces[0].value = 0.5;
-  EXPECT_EQ(where(iso, {}), "/objects/0");
+  EXPECT_EQ(where(iso, {{"step", "0.5vox"}}), "/objects/0");
 }
 
 }  // namespace

@@ -128,21 +128,32 @@ void checkSupported(const Spec& spec, const std::vector<Volume>& volumes, const 
 }
 
 // InputError, naming the key, for objects the ray marcher cannot draw: an
-// isosurface of the field it marches (not crossed yet), one the object pass
-// cannot mesh exactly (vk/object_pass.h), and surface_step=last_sample
-// without a surface to stop at.
+// isosurface of the field it marches under fixed steps (crossed per cell
+// piece under step=cells, raymarch_objects.glsl) or more than
+// kMaxIsosurfaces of them, one the object pass cannot mesh exactly
+// (vk/object_pass.h), and surface_step=last_sample without a surface to
+// stop at.
+constexpr int kMaxIsosurfaces = 4;  // raymarch_objects.glsl's kMaxCrossings / 3
 void checkObjects(const Spec& spec, const SceneObjects& objects, const std::vector<Volume>& volumes,
                   const Approximations& a) {
   const std::string src = spec.source.string();
   if (objects.empty() && a.surfaceStep == SurfaceStep::LastSample)
     throw InputError(src, "/renderer/approximations/surface_step",
                      "says where a ray stops in front of an opaque object, and this spec has none; leave it out");
+  int crossed = 0;
   for (const IsosurfaceField& f : objects.isosurfaces) {
     if (f.empty) continue;  // loadObjects warned: nothing to draw
-    if (gpu::crossedInVolume(f, volumes))
-      throw InputError(src, "/objects/" + std::to_string(f.object),
-                       "method raymarch does not cross isosurfaces of the field it marches; use method exact (or "
-                       "method pt with the grid's tet split)");
+    if (gpu::crossedInVolume(f, volumes)) {
+      if (a.step == Step::Fixed)
+        throw InputError(src, "/objects/" + std::to_string(f.object),
+                         "method raymarch crosses isosurfaces of the field it marches under step=cells only (each "
+                         "cell piece's cubic root); use step=cells or method exact");
+      if (++crossed > kMaxIsosurfaces)
+        throw InputError(src, "/objects/" + std::to_string(f.object),
+                         "method raymarch crosses at most " + std::to_string(kMaxIsosurfaces) +
+                             " isosurfaces of the field it marches per frame; use method exact for more");
+      continue;
+    }
     if (f.opacity < 1)
       throw InputError(src, "/objects/" + std::to_string(f.object) + "/opacity",
                        "method raymarch draws the isosurface of a field it does not march as an opaque mesh; use "
