@@ -67,6 +67,18 @@ layout(std430, binding = 6) buffer Counters { uint samples; uint cells; uint cut
 layout(binding = 7) uniform samplerBuffer preintTexels;    // N x N (emitted rgb, transmittance), front fastest
 layout(binding = 8) uniform samplerBuffer volumeTexels;    // the scalar, i fastest (lattice_storage.h)
 layout(binding = 9) uniform samplerBuffer brickTexels;     // each brick's (min, max) scalar, widened by the storage's rounding
+#ifdef VKVR_OBJECTS
+// Specs with objects (raymarch_objects.comp): the opaque meshes are in the
+// framebuffer already (vk/object_pass.h, transmittance 0), and each pixel's
+// nearest hit's ray parameter in hitImage (3e38: none); the ray ends there.
+// Isosurfaces of the marched field are crossed per cell piece
+// (raymarch_objects.glsl, step=cells).
+layout(constant_id = 17) const bool kLastSample = false;  // surface_step=last_sample
+layout(set = 1, binding = 0, r32f) uniform readonly image2D hitImage;
+// The hit's t is the rasterizer's float interpolation: a sample or cell
+// boundary within this fraction of t past it lies on the surface.
+const float kOnSurface = 1e-5;
+#endif
 
 #include "optics.glsl"
 #include "raymarch_tf.glsl"
@@ -141,12 +153,37 @@ float fieldAt(vec3 p) {
   return decoded(mix(mix(c00, c10, w.y), mix(c01, c11, w.y), w.z));
 }
 
-#ifdef VKVR_SHADED
+#if defined(VKVR_SHADED) || defined(VKVR_OBJECTS)
 #define VKVR_LIGHTING_BINDING 10
 #include "shading.glsl"
+
+vec3 gToEye;  // the ray's unit vector toward the eye, in the world (constant along a ray)
+
+vec3 worldGradient(vec3 gS) { return gS.x * frame.gradX.xyz + gS.y * frame.gradY.xyz + gS.z * frame.gradZ.xyz; }
+// An S-point relative to the eye, in the world (the lighting table's point lights are so).
+vec3 worldFromEye(vec3 p) {
+  vec3 d = p - frame.eye.xyz;
+  return d.x * frame.posX.xyz + d.y * frame.posY.xyz + d.z * frame.posZ.xyz;
+}
+
+// The trilinear interpolant's gradient in S at cell coordinates u of the cell
+// with corners f and size (in S).
+vec3 cellGradient(float f[8], vec3 size, vec3 u) {
+  vec3 w = 1.0 - u;
+  float gx = w.z * (w.y * (f[1] - f[0]) + u.y * (f[3] - f[2])) + u.z * (w.y * (f[5] - f[4]) + u.y * (f[7] - f[6]));
+  float gy = w.z * (w.x * (f[2] - f[0]) + u.x * (f[3] - f[1])) + u.z * (w.x * (f[6] - f[4]) + u.x * (f[7] - f[5]));
+  float gz = w.y * (w.x * (f[4] - f[0]) + u.x * (f[5] - f[1])) + u.y * (w.x * (f[6] - f[2]) + u.x * (f[7] - f[3]));
+  return vec3(gx, gy, gz) / size;
+}
+
+#endif
+#ifdef VKVR_SHADED
 #include "raymarch_shading.glsl"
 #endif
 #include "trilinear_cell.glsl"
+#ifdef VKVR_OBJECTS
+#include "raymarch_objects.glsl"
+#endif
 
 // --- fixed steps -----------------------------------------------------------
 
@@ -170,6 +207,16 @@ float stepDepth(float tau, float dRay) {
   return tau * (kCorrection ? dRay : u);
 }
 
+// A step's (emitted, transmittance) for r times its length, the step taken
+// as homogeneous: the transmittance to the power r, the emission in
+// proportion to the opacity.
+vec4 scaledStep(vec4 e, float r) {
+  float t = pow(max(e.w, 0.0), r);
+  e.rgb *= 1.0 - e.w > 1e-6 ? (1.0 - t) / (1.0 - e.w) : r;
+  e.w = t;
+  return e;
+}
+
 // A pre-integrated step's (emitted, transmittance): the table's entry for
 // its front and back scalars.
 vec4 preintegratedStep(float sFront, float sBack, float dRay) {
@@ -183,11 +230,7 @@ vec4 preintegratedStep(float sFront, float sBack, float dRay) {
   // The table holds steps of length march.w; another length scales the
   // transmittance by the power and the emission in proportion to the opacity.
   float r = kCorrection ? dRay / frame.march.w : 1.0;
-  if (r != 1.0) {
-    float t = pow(max(e.w, 0.0), r);
-    e.rgb *= 1.0 - e.w > 1e-6 ? (1.0 - t) / (1.0 - e.w) : r;
-    e.w = t;
-  }
+  if (r != 1.0) e = scaledStep(e, r);
   return e;
 }
 
@@ -231,8 +274,10 @@ void main() {
     dir = -frame.camW.xyz;
     depthPerT = 1.0;
   }
-#ifdef VKVR_SHADED
+#if defined(VKVR_SHADED) || defined(VKVR_OBJECTS)
   gToEye = normalize(-(dir.x * frame.posX.xyz + dir.y * frame.posY.xyz + dir.z * frame.posZ.xyz));
+#endif
+#ifdef VKVR_SHADED
   gShade.cell = ivec3(-1);
 #endif
   float t0 = frame.depthRange.x / depthPerT, t1 = frame.depthRange.y / depthPerT;
@@ -245,6 +290,11 @@ void main() {
       t1 = -1.0;
     }
   }
+#ifdef VKVR_OBJECTS
+  float tHit = imageLoad(hitImage, pixel).r;
+  bool cut = tHit < t1;  // an opaque surface ends the ray inside the volume
+  t1 = min(t1, tHit);
+#endif
 
   vec4 texel = imageLoad(framebuffer, pixel);  // the background, transmittance 1
   vec3 C = vec3(0.0);
@@ -264,6 +314,11 @@ void main() {
     float t = t0;
     while (t < t1) {
       float tn = min(tNext.x, min(tNext.y, tNext.z));
+#ifdef VKVR_OBJECTS
+      // surface_step=last_sample: the cell piece the surface cuts is dropped
+      // (exact: it is integrated to the hit, te = t1).
+      if (kLastSample && cut && tn > t1 * (1.0 + kOnSurface)) break;
+#endif
       float te = min(tn, t1);
       if (te > t) {
         vec3 lo = vec3(boundary(0, cell.x), boundary(1, cell.y), boundary(2, cell.z));
@@ -278,14 +333,30 @@ void main() {
           vMax = max(vMax, v[k]);
         }
         // Empty space: the table gives nothing anywhere in the cell's range.
+#ifdef VKVR_OBJECTS
+        bool crossed = isoIn(vMin, vMax);
+        if (crossed || !(vMax <= frame.empty.x || vMin >= frame.empty.y)) {
+#else
         if (!(vMax <= frame.empty.x || vMin >= frame.empty.y)) {
+#endif
 #ifdef VKVR_SHADED
           if (cell != gShade.cell) loadShadeCell(cell);
           gSegU0 = a;
           gSegU1 = b;
           segmentCuts();
 #endif
+#ifdef VKVR_OBJECTS
+          if (crossed) {
+            if (integrateCellWithIsosurfaces(v, lo, size, a, b, te - t, C, T)) {
+              ++taken;
+              break;  // an opaque isosurface
+            }
+          } else {
+            integrateCell(v, a, b, te - t, kModel, kGlow, C, T);
+          }
+#else
           integrateCell(v, a, b, te - t, kModel, kGlow, C, T);
+#endif
         }
         ++taken;
         if (kEarlyTermination && 1.0 - T > A) break;
@@ -317,7 +388,19 @@ void main() {
 #endif
     for (int k = 0;; ++k) {
       float t = tStart + float(k) * dRay;
+#ifdef VKVR_OBJECTS
+      // surface_step=exact: a last, partial step from the previous sample to
+      // the hit, part of a step long; last_sample: none (VTK's), but for a
+      // sample on the surface.
+      float part = 1.0;
+      if (t > t1) {
+        if (!cut || t - dRay >= t1 || (kLastSample && t > t1 * (1.0 + kOnSurface))) break;
+        part = (t1 - (t - dRay)) / dRay;
+        t = t1;
+      }
+#else
       if (t > t1) break;
+#endif
       if (kSkipEmpty) {
         // The sample's cell (as fieldAt takes it) lies in a brick whose every
         // scalar the table maps to nothing: this sample and the ones surely
@@ -357,6 +440,9 @@ void main() {
         light = homogeneousStep(front, back, dRay);
         front = back;
       }
+#ifdef VKVR_OBJECTS
+      if (part < 1.0) light = scaledStep(light, part);
+#endif
       C += T * light.rgb;
       T *= light.w;
       sFront = s;
@@ -373,5 +459,9 @@ void main() {
   int probed = 0;
   for (int i = 0; i < frame.loopProbe.x; ++i) ++probed;
   if (probed < frame.loopProbe.x) atomicAdd(counters.cutShort, 1u);
+#ifdef VKVR_OBJECTS
+  imageStore(framebuffer, pixel, vec4(C + T * texel.rgb, T * texel.a));  // a surface's texel: transmittance 0
+#else
   imageStore(framebuffer, pixel, vec4(C + T * texel.rgb, T));
+#endif
 }
