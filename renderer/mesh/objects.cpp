@@ -99,6 +99,14 @@ SceneObjects loadObjects(const Spec& spec, const std::vector<Volume>& volumes) {
       out.surfaces.push_back(std::move(s));
       continue;
     }
+    // The parser allows only these; a spec built in code is held to the same.
+    if (o.type != "isosurface")
+      throw InputError(spec.source.string(), at + "/type",
+                       "\"opaque_mesh\" or \"isosurface\", not \"" + o.type + "\"");
+    if (!o.source && (o.grid < 0 || size_t(o.grid) >= spec.dataset.grids.size()))
+      throw InputError(spec.source.string(), at + "/grid",
+                       "the index of a dataset grid (0 to " + std::to_string(spec.dataset.grids.size()) +
+                           " - 1) or a grid of its own; got " + std::to_string(o.grid));
     IsosurfaceField iso;
     iso.object = int(k);
     iso.value = o.value;

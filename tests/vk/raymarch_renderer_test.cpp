@@ -627,6 +627,12 @@ TEST(RaymarchRenderer, RefusesWhatItCannotDraw) {
   Spec noTf = s;
   noTf.transfer_function.points.clear();
   expectRefusal(noTf, {v}, "/transfer_function/points", "at least one point");
+  Spec withObject = s;  // built in code, not parsed: held to the parser's rules
+  withObject.objects.push_back(ObjectSpec{});
+  expectRefusal(withObject, {v}, "/objects/0/type", "\"opaque_mesh\" or \"isosurface\"");
+  withObject.objects[0].type = "isosurface";
+  withObject.objects[0].grid = 3;
+  expectRefusal(withObject, {v}, "/objects/0/grid", "got 3");
   Spec linear = s;
   linear.dataset.grids.push_back(GridSpec{});
   expectRefusal(linear, {v}, "/dataset/grids/0/interpolation", "trilinear");
