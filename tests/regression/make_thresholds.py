@@ -34,10 +34,13 @@ SCENES = {
     "spx_lit": ("tests/data/regression/spx_lit.json", 128),
     "blobs_raymarch": ("tests/data/regression/blobs_raymarch.json", 128),
     "ironprot_raymarch": ("specs/ironprot.json", 96),
+    "blobs_lit": ("tests/data/regression/blobs_lit.json", 64),
+    "cube_objects": ("tests/data/regression/cube_objects.json", 96),
+    "cube_split_iso": ("tests/data/regression/cube_split_iso.json", 96),
 }
 # The ray-marcher scenes: their variants are method raymarch (the benchmark,
 # as for every scene, the exact integrator's).
-METHODS = {"blobs_raymarch": "raymarch", "ironprot_raymarch": "raymarch"}
+METHODS = {"blobs_raymarch": "raymarch", "ironprot_raymarch": "raymarch", "blobs_lit": "raymarch"}
 BENCHMARKS = {}
 
 # One approximation at a time against the all-exact default, plus VTK's combination.
@@ -55,6 +58,8 @@ SETTINGS = {
     "sort_centroid": "sort=centroid",
     "sort_none": "sort=none",
     "vtk": "preset=vtk",
+    "depth_test": "objects=depth_test",
+    "isosurface_split": "isosurface=split",
 }
 
 # The ray marcher's: one approximation at a time against the all-exact
@@ -78,7 +83,27 @@ RAYMARCH_SETTINGS = {
     "r8": "volume=r8",
     "early_termination": "early_termination=0.9",
     "vtk_gpu": "preset=vtk_gpu",
+    "gradient_central": "gradient=central",
+    "gradient_sobel": "gradient=sobel",
+    "per_voxel": "gradient=central,shading=per_voxel",
 }
+
+# Scenes measured under a few settings only: the shading and object approximations, which
+# need a lit spec or objects (each scene's exact default included, where it renders). Those
+# settings are measured on these scenes only; every other scene gets the rest of its method's.
+SCENE_SETTINGS = {
+    "blobs_lit": ["cells", "gradient_central", "gradient_sobel", "per_voxel"],
+    "cube_objects": ["exact", "depth_test"],
+    "cube_split_iso": ["isosurface_split"],  # the exact default refuses a trilinear grid's isosurface
+}
+SCENE_ONLY = {t for ts in SCENE_SETTINGS.values() for t in ts} - {"exact", "cells"}
+
+
+def settings_of(scene):
+    if scene in SCENE_SETTINGS:
+        return SCENE_SETTINGS[scene]
+    table = RAYMARCH_SETTINGS if METHODS.get(scene, "pt") == "raymarch" else SETTINGS
+    return [t for t in table if t not in SCENE_ONLY]
 
 MARGIN = 1.25
 # Floors per gated metric of the combined channel, per non-background pixel where the
@@ -131,8 +156,7 @@ def main():
 
     with concurrent.futures.ThreadPoolExecutor(args.jobs) as ex:
         list(ex.map(bench, measured_scenes))
-        pairs = [(s, t) for s in measured_scenes
-                 for t in (RAYMARCH_SETTINGS if METHODS.get(s, "pt") == "raymarch" else SETTINGS)]
+        pairs = [(s, t) for s in measured_scenes for t in settings_of(s)]
         results = list(ex.map(lambda p: case(*p), pairs))
 
     old = json.loads((ROOT / "tests/thresholds.json").read_text()) if args.scenes else {"cases": []}

@@ -31,19 +31,27 @@ lines += [f"{v:.17g}" for v in vals]
 # steps make wood grain) and a narrow peak is missed by a coarse table.
 import struct
 
-n = 41
 blobs = [((-0.35, -0.2, 0.1), 0.35, 0.55), ((0.4, 0.25, -0.2), 0.3, 0.45), ((0.05, 0.45, 0.45), 0.2, 0.35)]
-data = bytearray()
-for k in range(n):
-    for j in range(n):
-        for i in range(n):
-            x, y, z = (-1 + 2 * i / (n - 1), -1 + 2 * j / (n - 1), -1 + 2 * k / (n - 1))
-            s = 0.3 + 0.15 * x
-            for (cx, cy, cz), r, a in blobs:
-                s += a * 2.718281828459045 ** (-((x - cx) ** 2 + (y - cy) ** 2 + (z - cz) ** 2) / (2 * r * r))
-            data += struct.pack(">f", s)
-header = ("# vtk DataFile Version 3.0\nvkvr regression scene: three Gaussian blobs over a ramp (make_scenes.py)\n"
-          f"BINARY\nDATASET STRUCTURED_POINTS\nDIMENSIONS {n} {n} {n}\nORIGIN -1 -1 -1\n"
-          f"SPACING {2 / (n - 1)} {2 / (n - 1)} {2 / (n - 1)}\nPOINT_DATA {n ** 3}\nSCALARS s float 1\n"
-          "LOOKUP_TABLE default\n")
-(here / "blobs.vtk").write_bytes(header.encode("ascii") + bytes(data) + b"\n")
+
+
+def write_blobs(n, name):
+    data = bytearray()
+    for k in range(n):
+        for j in range(n):
+            for i in range(n):
+                x, y, z = (-1 + 2 * i / (n - 1), -1 + 2 * j / (n - 1), -1 + 2 * k / (n - 1))
+                s = 0.3 + 0.15 * x
+                for (cx, cy, cz), r, a in blobs:
+                    s += a * 2.718281828459045 ** (-((x - cx) ** 2 + (y - cy) ** 2 + (z - cz) ** 2) / (2 * r * r))
+                data += struct.pack(">f", s)
+    header = ("# vtk DataFile Version 3.0\nvkvr regression scene: three Gaussian blobs over a ramp (make_scenes.py)\n"
+              f"BINARY\nDATASET STRUCTURED_POINTS\nDIMENSIONS {n} {n} {n}\nORIGIN -1 -1 -1\n"
+              f"SPACING {2 / (n - 1)} {2 / (n - 1)} {2 / (n - 1)}\nPOINT_DATA {n ** 3}\nSCALARS s float 1\n"
+              "LOOKUP_TABLE default\n")
+    (here / name).write_bytes(header.encode("ascii") + bytes(data) + b"\n")
+
+
+write_blobs(41, "blobs.vtk")
+# blobs17.vtk: the same field on a 17^3 lattice, for the lit ray-marcher scene (blobs_lit.json):
+# the shaded march costs per cell, and a coarse lattice keeps that regression case cheap.
+write_blobs(17, "blobs17.vtk")
