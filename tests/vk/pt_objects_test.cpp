@@ -293,6 +293,36 @@ TEST(PtObjects, IsosurfacesAndAMeshTogether) {
   EXPECT_LE(d.maxAbs, kExactBound) << "mean " << d.meanAbs;
 }
 
+// Point lights on objects: an unshaded volume with a lit sphere (vertex
+// normals) and a lit semi-transparent isosurface of the projected field,
+// under a point light close to them (so its direction varies across each
+// surface) and a headlight. The objects are lit at their points, per fragment
+// and per crossing, so PT equals the exact integrator; only a shaded volume
+// under a point light is refused (PtShading.RefusesPointLights...).
+TEST(PtObjects, PointLightsLightObjectsExactly) {
+  VKVR_REQUIRE_VULKAN();
+  for (const Projection p : {Projection::Orthographic, Projection::Perspective}) {
+    Spec spec = sceneSpec(p, true, 36);
+    spec.dataset.grids[0].shaded = false;
+    spec.lighting.lights = {{"point", {0.9, 0.7, 1.1}, {1.0, 0.9, 0.8}}, {"headlight", {}, {0.3, 0.3, 0.3}}};
+    const auto vols = bendingScene();
+    SceneObjects objects;
+    objects.surfaces = {sphere(0.45, {0.1, -0.05, 0.2}, true, true)};
+    objects.isosurfaces.push_back({1, vols, 0.45, 0.5, {0.9, 0.2, 0.4}, true, false});
+    const ImageRGBA pt = renderPt(spec, vols, objects), exact = renderExactImage(spec, vols, objects);
+    const auto d = difference(pt, exact);
+    EXPECT_GT(d.pixels, 500);
+    EXPECT_LE(d.maxAbs, kExactBound) << "mean " << d.meanAbs;
+    // The point light lights them: without it the picture changes.
+    Spec headlightOnly = spec;
+    headlightOnly.lighting.lights.erase(headlightOnly.lighting.lights.begin());
+    EXPECT_GT(differing(pt, renderPt(headlightOnly, vols, objects), 0.05), 40);  // 74, 64 pixels here
+    std::printf("%s, point light on objects: pt vs exact max abs %.3g, mean abs %.3g over %lld pixels\n",
+                p == Projection::Perspective ? "perspective" : "orthographic", d.maxAbs, d.meanAbs,
+                (long long)d.pixels);
+  }
+}
+
 // A meshed isosurface (a grid of its own) listed before a crossed one: the
 // crossed one's value, opacity and colour are its own, not the earlier one's.
 TEST(PtObjects, AMeshedIsosurfaceBeforeACrossedOneLeavesItItsOwnEntry) {

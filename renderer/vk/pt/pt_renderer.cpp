@@ -175,11 +175,16 @@ void checkSupported(const Spec& spec, const Approximations& a, size_t maxPoints)
     throw InputError(src, "/renderer/approximations/integration",
                      "psi:N applies to absorption_emission with glow williams_max");
   if (spec.lighting.model != "none") {
+    // Objects are lit at their points (per fragment, per crossing), point
+    // lights included; only a shaded volume's segments see the direction vary.
+    bool volumeShaded = false;
+    for (size_t n = 0; n < spec.dataset.grids.size(); ++n) volumeShaded = volumeShaded || gridShaded(spec, int(n));
     for (size_t i = 0; i < spec.lighting.lights.size(); ++i)
-      if (spec.lighting.lights[i].type == "point" && a.pointLight == PointLight::Exact)
+      if (spec.lighting.lights[i].type == "point" && a.pointLight == PointLight::Exact && volumeShaded)
         throw InputError(src, "/lighting/lights/" + std::to_string(i) + "/type",
-                         "method pt shades exactly with directional lights and headlights only: a point light's "
-                         "direction varies along each segment; use method exact, a directional light, or the "
+                         "method pt shades a volume exactly with directional lights and headlights only: a point "
+                         "light's direction varies along each segment; use method exact, a directional light, "
+                         "\"shaded\": false on the grids (objects are lit by point lights exactly), or the "
                          "approximation point_light=centroid");
     if ((a.integration == Integration::PreIntegrated || a.integration == Integration::Gouraud) &&
         spec.optical_model.model != OpticalModel::AbsorptionEmission)
