@@ -61,17 +61,22 @@ def as_structured_grid(path, folder):
 
 
 def sized_spec(spec_file, size, folder):
-    """A copy of the spec at size x size with its data paths made absolute
-    (and structured points made explicit, see as_structured_grid)."""
+    """A copy of the spec at size x size with its data and object paths made
+    absolute (and structured points under linear interpolation made explicit,
+    see as_structured_grid)."""
     with open(spec_file) as f:
         doc = json.load(f)
     base = os.path.dirname(os.path.abspath(spec_file))
-    for grid in doc["dataset"]["grids"]:
+    grids = doc["dataset"]["grids"] + [o["grid"] for o in doc.get("objects", []) if isinstance(o.get("grid"), dict)]
+    for grid in grids:
         for key in ("path", "solution"):
             if key in grid:
                 grid[key] = os.path.normpath(os.path.join(base, grid[key]))
-        if grid.get("format") == "vtk":
+        if grid.get("format") == "vtk" and grid.get("interpolation", "linear") == "linear":
             grid["path"] = as_structured_grid(grid["path"], folder)
+    for obj in doc.get("objects", []):
+        if "path" in obj:  # opaque meshes
+            obj["path"] = os.path.normpath(os.path.join(base, obj["path"]))
     doc["image"]["width"] = doc["image"]["height"] = size
     out = os.path.join(folder, "%s_%d.json" % (os.path.splitext(os.path.basename(spec_file))[0], size))
     with open(out, "w") as f:
