@@ -237,8 +237,10 @@ void main() {
 // pt_objects.glsl's: a whole segment, or a piece between isosurface
 // crossings. Simple tets integrate pieces with the general code: simpleSegment
 // on a piece that crosses the tet's breakpoint disagreed with the exact
-// integrator by up to 0.07 (tests/vk/pt_objects_test.cpp, Isosurfaces; the
-// cause is not yet found), integrateSegment agrees to 1e-6.
+// integrator by up to 0.07 (tests/vk/pt_objects_test.cpp, Isosurfaces),
+// integrateSegment agrees to 1e-6. Not its arithmetic: with its do-while made
+// a top-tested while loop simpleSegment agrees on pieces too (1.3e-6), but
+// that loop costs an unlit SPX frame 7% more instructions (docs/pt.md, "Objects").
 vec4 tetSegment(float L, vec4 vf, vec4 vb, bool whole) {
 #ifdef VKVR_SIMPLE_TETS
   if (whole) return simpleSegment(L, vf, vb);
