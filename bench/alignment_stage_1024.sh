@@ -19,6 +19,7 @@ out="${2:-/tmp/vkvr_alignment_1024}"
 runs="${RUNS:-5}"
 mkdir -p "$out"
 vkvr="$build/renderer/vkvr"
+[ -x "$vkvr" ] || vkvr="$(find "$build" -maxdepth 3 -type f -name vkvr -perm -u+x | head -1)"
 bench="$build/bench/alignment_bench"
 if [ ! -f "$out/gaussian_cube.vtk" ]; then
   python3 "$here/tests/data/alignment/make_gaussian_cube.py" 36 "$out/gaussian_cube.vtk.tmp"

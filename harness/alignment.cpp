@@ -423,7 +423,8 @@ nlohmann::json toJson(const Alignment& a) {
   const nlohmann::json view = {
       {"rows_columns", {{"z", a.rowsColumns.z}, {"rows", rows}, {"columns", columns}}},
       {"depth_shells",
-       {{"z", a.depthShells.z}, {"field", a.depthShells.field}, {"step", a.depthShells.stepWorld}, {"period_px", a.depthShells.periodPx},
+       {{"z", a.depthShells.z}, {"z_phase", a.depthShells.zPhase}, {"z_motion", a.depthShells.zMotion},
+        {"field", a.depthShells.field}, {"step", a.depthShells.stepWorld}, {"period_px", a.depthShells.periodPx},
         {"amplitude", a.depthShells.amplitude}}}};
   const nlohmann::json background = {{"rim", {{"z", a.rim.z}, {"contrast", a.rim.contrast}}},
                                      {"checkerboard", linesJson(a.checkerboardLines)}};

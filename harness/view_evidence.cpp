@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <limits>
 #include <numbers>
 
 #include <opencv2/core.hpp>
@@ -288,6 +289,57 @@ double peakness(const cv::Mat& spectrum, int k, const DepthBand& band) {
   return b > 0.0 ? powerAt(spectrum, k) / b : 0.0;
 }
 
+// The phase-coherent peak of SD over one depth field D. The two halves of
+// the pixels by (i + j) parity see the same depths with independent noise:
+// an oscillation with depth has the same phase in both, a chance peak does
+// not. So the statistic is the cross-spectrum's real part, Re(X1 conj X2) /
+// (s1 s2) with s^2 each half's local background power (the median of the 16
+// frequencies around, over ln 2), at the frequency where it is largest; for
+// independent halves it is Laplace: P(> c) = e^{-2c} / 2.
+struct CoherentPeak {
+  DepthBand band;
+  cv::Mat bins, spectra[2];
+  double c = 0.0;
+  int k = 0;  // 0: none
+};
+
+CoherentPeak coherentPeak(const cv::Mat& sd, const cv::Mat& counted, const cv::Mat& depth) {
+  CoherentPeak peak;
+  peak.band = depthBand(counted, depth);
+  const DepthBand& band = peak.band;
+  if (band.empty()) return peak;
+  peak.bins = depthBins(counted, depth, band);
+  double squares[2] = {0.0, 0.0};
+  peak.spectra[0] = depthTransform(sd, peak.bins, band, 1, squares[0]);
+  peak.spectra[1] = depthTransform(sd, peak.bins, band, 0, squares[1]);
+  if (!(squares[0] > 0.0) || !(squares[1] > 0.0)) return peak;
+  for (int k = band.first; k <= band.last; ++k) {
+    const double s1 = std::sqrt(background(peak.spectra[0], k, band)), s2 = std::sqrt(background(peak.spectra[1], k, band));
+    if (!(s1 > 0.0) || !(s2 > 0.0)) continue;
+    const cv::Vec2d x1 = peak.spectra[0].at<cv::Vec2d>(0, k), x2 = peak.spectra[1].at<cv::Vec2d>(0, k);
+    const double c = (x1[0] * x2[0] + x1[1] * x2[1]) / (s1 * s2);
+    if (c > peak.c) peak.c = c, peak.k = k;
+  }
+  return peak;
+}
+
+// D moved under SD by the k-th of `count` rigid motions: turns of 10-30
+// degrees either way about the counted pixels' centroid and shifts of 5-20 px
+// (NaN where the moved field has no depth).
+cv::Mat movedDepth(const cv::Mat& depth, const cv::Point2d& centre, int k, int count) {
+  constexpr double g = 1.32471795724474602596;  // the plastic number: well-spread (u, v)
+  const double u = std::fmod(0.5 + (k + 1) / g, 1.0), v = std::fmod(0.5 + (k + 1) / (g * g), 1.0);
+  const double degrees = (k % 2 ? 1.0 : -1.0) * (10.0 + 20.0 * u);
+  const double direction = 2.0 * std::numbers::pi * (k + 0.5) / count, shift = 5.0 + 15.0 * v;
+  cv::Mat motion = cv::getRotationMatrix2D(cv::Point2f(float(centre.x), float(centre.y)), degrees, 1.0);
+  motion.at<double>(0, 2) += shift * std::cos(direction);
+  motion.at<double>(1, 2) += shift * std::sin(direction);
+  cv::Mat moved;
+  cv::warpAffine(depth, moved, motion, depth.size(), cv::INTER_NEAREST, cv::BORDER_CONSTANT,
+                 cv::Scalar(std::numeric_limits<double>::quiet_NaN()));
+  return moved;
+}
+
 }  // namespace
 
 DepthShellEvidence depthShellEvidence(const cv::Mat& sd, const cv::Mat& counted, const cv::Mat& depth,
@@ -295,29 +347,11 @@ DepthShellEvidence depthShellEvidence(const cv::Mat& sd, const cv::Mat& counted,
   CV_Assert(sd.type() == CV_32F && counted.type() == CV_8U && depth.type() == CV_32F && sd.size() == counted.size() &&
             sd.size() == depth.size());
   DepthShellEvidence e;
-  const DepthBand band = depthBand(counted, depth);
-  if (band.empty()) return e;
-  // The two halves of the pixels by (i + j) parity see the same depths with
-  // independent noise: an oscillation with depth has the same phase in both,
-  // a chance peak (or one that correlated noise makes on a flat face) does
-  // not. So the cross-spectrum's real part, Re(X1 conj X2) / (s1 s2) with s^2
-  // each half's local background power (the median of the 16 frequencies
-  // around, over ln 2), is the statistic; for independent halves it is
-  // Laplace: P(> c) = e^{-2c} / 2.
-  const cv::Mat bins = depthBins(counted, depth, band);
-  double squares[2] = {0.0, 0.0};
-  const cv::Mat spectra[2] = {depthTransform(sd, bins, band, 1, squares[0]),
-                              depthTransform(sd, bins, band, 0, squares[1])};
-  if (!(squares[0] > 0.0) || !(squares[1] > 0.0)) return e;
-  double bestC = 0.0;
-  int bestK = 0;
-  for (int k = band.first; k <= band.last; ++k) {
-    const double s1 = std::sqrt(background(spectra[0], k, band)), s2 = std::sqrt(background(spectra[1], k, band));
-    if (!(s1 > 0.0) || !(s2 > 0.0)) continue;
-    const cv::Vec2d x1 = spectra[0].at<cv::Vec2d>(0, k), x2 = spectra[1].at<cv::Vec2d>(0, k);
-    const double c = (x1[0] * x2[0] + x1[1] * x2[1]) / (s1 * s2);
-    if (c > bestC) bestC = c, bestK = k;
-  }
+  const CoherentPeak peak = coherentPeak(sd, counted, depth);
+  const DepthBand& band = peak.band;
+  const cv::Mat& bins = peak.bins;
+  const cv::Mat* spectra = peak.spectra;
+  const int bestK = peak.k;
   if (bestK == 0) return e;
   cv::Mat spectrum = spectra[0] + spectra[1];
   // The data's own patterns (projected edges: a regular grid on a flat
@@ -340,8 +374,45 @@ DepthShellEvidence depthShellEvidence(const cv::Mat& sd, const cv::Mat& counted,
       return e;
     }
   }
-  const double p = std::min(1.0, double(band.last - band.first + 1) * 0.5 * std::exp(-2.0 * bestC));
-  e.z = zOfP(p);
+  const double p = std::min(1.0, double(band.last - band.first + 1) * 0.5 * std::exp(-2.0 * peak.c));
+  e.z = e.zPhase = zOfP(p);
+  // The halves are independent for noise independent from pixel to pixel, not
+  // for SD smooth over a few pixels (what is left of a blob once its smooth
+  // part is taken off; noise after the noise filter): both halves then carry
+  // the same values, and where such SD lies along a run of D its depth sums
+  // peak in phase. SD that ignores D does the same with D moved under it; an
+  // oscillation with D does not. So the peak must also stand out against the
+  // same statistic with D moved by kMotions rigid motions (the line tests'
+  // motion null) on this very SD. c is the largest over many frequencies of
+  // a statistic with an exponential tail (Laplace for independent halves,
+  // exponential for identical ones), so its null is a Gumbel, fitted to the
+  // moved fields' c by its moments (whatever smooth SD does to the spread,
+  // the fit takes up). Both must reject, so z is the smaller. Taken where the
+  // phase z reaches 3: below, the smaller cannot reach the threshold.
+  if (e.zPhase >= 3.0) {
+    constexpr int kMotions = 32;
+    const cv::Moments m = cv::moments(counted, true);
+    const cv::Point2d centre(m.m10 / m.m00, m.m01 / m.m00);
+    std::vector<double> null;
+    for (int k = 0; k < kMotions; ++k) {
+      const CoherentPeak moved = coherentPeak(sd, counted, movedDepth(depth, centre, k, kMotions));
+      if (!moved.band.empty()) null.push_back(moved.c);
+    }
+    e.zMotion = 0.0;
+    if (null.size() >= kMotions / 2) {
+      double mean = 0.0, squares = 0.0;
+      for (double x : null) mean += x;
+      mean /= double(null.size());
+      for (double x : null) squares += (x - mean) * (x - mean);
+      // Gumbel scale sqrt(6) s / pi, location mean - Euler's gamma scale.
+      const double scale = std::sqrt(6.0 * squares / double(null.size() - 1)) / std::numbers::pi;
+      if (scale > 0.0) {
+        const double location = mean - std::numbers::egamma * scale;
+        e.zMotion = zOfP(-std::expm1(-std::exp(-(peak.c - location) / scale)));
+      }
+    }
+    e.z = std::min(e.zPhase, e.zMotion);
+  }
   e.stepWorld = band.range / bestK;
   e.periodPx = e.stepWorld / band.gradient;
   // SD ~ A cos(2 pi f (D - lo) + phi): the bin sums' transform at the peak

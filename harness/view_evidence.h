@@ -49,8 +49,12 @@ RowColumnEvidence rowColumnEvidence(const cv::Mat& sd, const cv::Mat& readable, 
 // (and correlated noise on a flat face) gives independent phases. So the
 // statistic is the cross-spectrum's real part in units of the halves' local
 // background (the median power of the 16 frequencies around, over ln 2),
-// Laplace under "SD ignores D" (P(> c) = e^{-2c} / 2); z is the largest c's
-// p-value, corrected for the frequencies, as a normal deviate.
+// Laplace under "SD ignores D" (P(> c) = e^{-2c} / 2); zPhase is the largest
+// c's p-value, corrected for the frequencies, as a normal deviate. SD smooth
+// over a few pixels (a blob's remains, filtered noise) has the same values
+// in both halves and breaks that null, so the largest c must also stand out
+// against the largest c with D moved under SD by 32 rigid motions (a Gumbel
+// fitted to them: zMotion); z is the smaller.
 // When a pattern of the data (`dataPatterns`, any type: the projected edges
 // drawn, the checkerboard's squares) is itself periodic in D at that
 // frequency, half of it or twice it (p <= 0.01: a regular grid on a flat
@@ -58,7 +62,9 @@ RowColumnEvidence rowColumnEvidence(const cv::Mat& sd, const cv::Mat& readable, 
 // z = 0, dataPeriodic.
 // amplitude, phase: of SD's modulation A cos(2 pi D / step + phase).
 struct DepthShellEvidence {
-  double z = 0.0;
+  double z = 0.0;      // the smaller of the two below
+  double zPhase = 0.0;   // the parity halves' phase coherence
+  double zMotion = 0.0;  // the same against D moved under SD (taken where zPhase >= 3; else 0)
   double stepWorld = 0.0;  // 1 / f at the peak, in world units of depth
   double periodPx = 0.0;   // the same in pixels at the median depth gradient
   double amplitude = 0.0, phase = 0.0;
