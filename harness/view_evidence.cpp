@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
-#include <limits>
 #include <numbers>
 
 #include <opencv2/core.hpp>
@@ -211,6 +210,17 @@ struct DepthBand {
   bool empty() const { return last < first + 16; }
 };
 
+// The band's frequencies and bins from its range, gradient and pixels.
+DepthBand frequencies(DepthBand band) {
+  if (band.pixels < 256 || !(band.range > 0.0) || !(band.gradient > 0.0)) return band;
+  // Up to a period of kMinPeriodPx at the median gradient; bins four to a
+  // cycle at the highest frequency.
+  band.last = int(std::floor(band.range / (kMinPeriodPx * band.gradient)));
+  band.bins = 1;
+  while (band.bins < 4 * band.last) band.bins *= 2;
+  return band;
+}
+
 DepthBand depthBand(const cv::Mat& counted, const cv::Mat& depth) {
   DepthBand band;
   double lo = HUGE_VAL, hi = -HUGE_VAL;
@@ -225,13 +235,7 @@ DepthBand depthBand(const cv::Mat& counted, const cv::Mat& depth) {
         gradients.push_back(std::hypot(depth.at<float>(j, i + 1) - d, depth.at<float>(j + 1, i) - d));
     }
   band.lo = lo, band.range = hi - lo, band.gradient = median(gradients);
-  if (band.pixels < 256 || !(band.range > 0.0) || !(band.gradient > 0.0)) return band;
-  // Up to a period of kMinPeriodPx at the median gradient; bins four to a
-  // cycle at the highest frequency.
-  band.last = int(std::floor(band.range / (kMinPeriodPx * band.gradient)));
-  band.bins = 1;
-  while (band.bins < 4 * band.last) band.bins *= 2;
-  return band;
+  return frequencies(band);
 }
 
 // Each pixel's depth bin in the band, -1 where it is not counted or has no
@@ -303,6 +307,18 @@ struct CoherentPeak {
   int k = 0;  // 0: none
 };
 
+// The largest c over the band's frequencies.
+void largestCoherence(CoherentPeak& peak) {
+  const DepthBand& band = peak.band;
+  for (int k = band.first; k <= band.last; ++k) {
+    const double s1 = std::sqrt(background(peak.spectra[0], k, band)), s2 = std::sqrt(background(peak.spectra[1], k, band));
+    if (!(s1 > 0.0) || !(s2 > 0.0)) continue;
+    const cv::Vec2d x1 = peak.spectra[0].at<cv::Vec2d>(0, k), x2 = peak.spectra[1].at<cv::Vec2d>(0, k);
+    const double c = (x1[0] * x2[0] + x1[1] * x2[1]) / (s1 * s2);
+    if (c > peak.c) peak.c = c, peak.k = k;
+  }
+}
+
 CoherentPeak coherentPeak(const cv::Mat& sd, const cv::Mat& counted, const cv::Mat& depth) {
   CoherentPeak peak;
   peak.band = depthBand(counted, depth);
@@ -312,32 +328,65 @@ CoherentPeak coherentPeak(const cv::Mat& sd, const cv::Mat& counted, const cv::M
   double squares[2] = {0.0, 0.0};
   peak.spectra[0] = depthTransform(sd, peak.bins, band, 1, squares[0]);
   peak.spectra[1] = depthTransform(sd, peak.bins, band, 0, squares[1]);
-  if (!(squares[0] > 0.0) || !(squares[1] > 0.0)) return peak;
-  for (int k = band.first; k <= band.last; ++k) {
-    const double s1 = std::sqrt(background(peak.spectra[0], k, band)), s2 = std::sqrt(background(peak.spectra[1], k, band));
-    if (!(s1 > 0.0) || !(s2 > 0.0)) continue;
-    const cv::Vec2d x1 = peak.spectra[0].at<cv::Vec2d>(0, k), x2 = peak.spectra[1].at<cv::Vec2d>(0, k);
-    const double c = (x1[0] * x2[0] + x1[1] * x2[1]) / (s1 * s2);
-    if (c > peak.c) peak.c = c, peak.k = k;
-  }
+  if (squares[0] > 0.0 && squares[1] > 0.0) largestCoherence(peak);
   return peak;
 }
 
-// D moved under SD by the k-th of `count` rigid motions: turns of 10-30
-// degrees either way about the counted pixels' centroid and shifts of 5-20 px
-// (NaN where the moved field has no depth).
-cv::Mat movedDepth(const cv::Mat& depth, const cv::Point2d& centre, int k, int count) {
+// The counted pixels and their SD, listed once for the moved fields.
+struct CountedPixels {
+  std::vector<cv::Point> at;
+  std::vector<float> value;
+};
+
+CountedPixels countedPixels(const cv::Mat& sd, const cv::Mat& counted) {
+  CountedPixels px;
+  for (int j = 0; j < sd.rows; ++j)
+    for (int i = 0; i < sd.cols; ++i)
+      if (counted.at<uint8_t>(j, i)) px.at.emplace_back(i, j), px.value.push_back(sd.at<float>(j, i));
+  return px;
+}
+
+// The largest c with D moved under SD by the k-th of `count` rigid motions:
+// turns of 10-30 degrees either way about `centre` and shifts of 5-20 px,
+// each counted pixel reading D at the nearest pixel of its moved position.
+// The band's gradient is D's own (a rigid motion keeps it). Negative when
+// the moved field leaves too few pixels or too little range.
+double movedCoherence(const CountedPixels& px, const cv::Mat& depth, const cv::Point2d& centre, double gradient, int k,
+                      int count) {
   constexpr double g = 1.32471795724474602596;  // the plastic number: well-spread (u, v)
   const double u = std::fmod(0.5 + (k + 1) / g, 1.0), v = std::fmod(0.5 + (k + 1) / (g * g), 1.0);
-  const double degrees = (k % 2 ? 1.0 : -1.0) * (10.0 + 20.0 * u);
+  const double angle = (k % 2 ? 1.0 : -1.0) * (10.0 + 20.0 * u) * std::numbers::pi / 180.0;
   const double direction = 2.0 * std::numbers::pi * (k + 0.5) / count, shift = 5.0 + 15.0 * v;
-  cv::Mat motion = cv::getRotationMatrix2D(cv::Point2f(float(centre.x), float(centre.y)), degrees, 1.0);
-  motion.at<double>(0, 2) += shift * std::cos(direction);
-  motion.at<double>(1, 2) += shift * std::sin(direction);
-  cv::Mat moved;
-  cv::warpAffine(depth, moved, motion, depth.size(), cv::INTER_NEAREST, cv::BORDER_CONSTANT,
-                 cv::Scalar(std::numeric_limits<double>::quiet_NaN()));
-  return moved;
+  const double c = std::cos(angle), s = std::sin(angle);
+  const double ox = centre.x + shift * std::cos(direction), oy = centre.y + shift * std::sin(direction);
+  std::vector<float> d;
+  std::vector<uint32_t> which;
+  d.reserve(px.at.size()), which.reserve(px.at.size());
+  double lo = HUGE_VAL, hi = -HUGE_VAL;
+  for (size_t p = 0; p < px.at.size(); ++p) {
+    const double x = px.at[p].x - centre.x, y = px.at[p].y - centre.y;
+    const int i = int(std::lround(ox + c * x - s * y)), j = int(std::lround(oy + s * x + c * y));
+    if (i < 0 || j < 0 || i >= depth.cols || j >= depth.rows) continue;
+    const float value = depth.at<float>(j, i);
+    if (!std::isfinite(value)) continue;
+    d.push_back(value), which.push_back(uint32_t(p));
+    lo = std::min(lo, double(value)), hi = std::max(hi, double(value));
+  }
+  CoherentPeak peak;
+  peak.band.lo = lo, peak.band.range = hi - lo, peak.band.gradient = gradient, peak.band.pixels = int64_t(d.size());
+  peak.band = frequencies(peak.band);
+  const DepthBand& band = peak.band;
+  if (band.empty()) return -1.0;
+  // The halves as depthTransform sums them: parity 1 first.
+  std::vector<double> h[2] = {std::vector<double>(size_t(band.bins), 0.0), std::vector<double>(size_t(band.bins), 0.0)};
+  for (size_t q = 0; q < d.size(); ++q) {
+    const cv::Point& at = px.at[which[q]];
+    const int bin = std::min(band.bins - 1, int((d[q] - band.lo) / band.range * band.bins));
+    h[(at.x + at.y) % 2 ? 0 : 1][size_t(bin)] += px.value[which[q]];
+  }
+  for (int half = 0; half < 2; ++half) cv::dft(cv::Mat(h[half]).reshape(1, 1), peak.spectra[half], cv::DFT_COMPLEX_OUTPUT);
+  largestCoherence(peak);
+  return peak.c;
 }
 
 }  // namespace
@@ -393,11 +442,10 @@ DepthShellEvidence depthShellEvidence(const cv::Mat& sd, const cv::Mat& counted,
     constexpr int kMotions = 32;
     const cv::Moments m = cv::moments(counted, true);
     const cv::Point2d centre(m.m10 / m.m00, m.m01 / m.m00);
+    const CountedPixels px = countedPixels(sd, counted);
     std::vector<double> null;
-    for (int k = 0; k < kMotions; ++k) {
-      const CoherentPeak moved = coherentPeak(sd, counted, movedDepth(depth, centre, k, kMotions));
-      if (!moved.band.empty()) null.push_back(moved.c);
-    }
+    for (int k = 0; k < kMotions; ++k)
+      if (const double c = movedCoherence(px, depth, centre, band.gradient, k, kMotions); c >= 0.0) null.push_back(c);
     e.zMotion = 0.0;
     if (null.size() >= kMotions / 2) {
       double mean = 0.0, squares = 0.0;
