@@ -365,7 +365,8 @@ double movedCoherence(const CountedPixels& px, const cv::Mat& depth, const cv::P
   double lo = HUGE_VAL, hi = -HUGE_VAL;
   for (size_t p = 0; p < px.at.size(); ++p) {
     const double x = px.at[p].x - centre.x, y = px.at[p].y - centre.y;
-    const int i = int(std::lround(ox + c * x - s * y)), j = int(std::lround(oy + s * x + c * y));
+    // The nearest pixel (floor, not lround: this loop runs 32 times per pixel).
+    const int i = int(std::floor(ox + c * x - s * y + 0.5)), j = int(std::floor(oy + s * x + c * y + 0.5));
     if (i < 0 || j < 0 || i >= depth.cols || j >= depth.rows) continue;
     const float value = depth.at<float>(j, i);
     if (!std::isfinite(value)) continue;
