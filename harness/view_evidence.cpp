@@ -332,17 +332,22 @@ CoherentPeak coherentPeak(const cv::Mat& sd, const cv::Mat& counted, const cv::M
   return peak;
 }
 
-// The counted pixels and their SD, listed once for the moved fields.
+// The counted pixels and their SD, listed once for the moved fields, with
+// their offsets from the motions' centre.
 struct CountedPixels {
-  std::vector<cv::Point> at;
+  std::vector<double> x, y;
   std::vector<float> value;
+  std::vector<uint8_t> half;  // 0 for (i + j) odd: depthTransform's parity 1 comes first
 };
 
-CountedPixels countedPixels(const cv::Mat& sd, const cv::Mat& counted) {
+CountedPixels countedPixels(const cv::Mat& sd, const cv::Mat& counted, const cv::Point2d& centre) {
   CountedPixels px;
   for (int j = 0; j < sd.rows; ++j)
     for (int i = 0; i < sd.cols; ++i)
-      if (counted.at<uint8_t>(j, i)) px.at.emplace_back(i, j), px.value.push_back(sd.at<float>(j, i));
+      if (counted.at<uint8_t>(j, i)) {
+        px.x.push_back(i - centre.x), px.y.push_back(j - centre.y);
+        px.value.push_back(sd.at<float>(j, i)), px.half.push_back((i + j) % 2 ? 0 : 1);
+      }
   return px;
 }
 
@@ -358,33 +363,29 @@ double movedCoherence(const CountedPixels& px, const cv::Mat& depth, const cv::P
   const double angle = (k % 2 ? 1.0 : -1.0) * (10.0 + 20.0 * u) * std::numbers::pi / 180.0;
   const double direction = 2.0 * std::numbers::pi * (k + 0.5) / count, shift = 5.0 + 15.0 * v;
   const double c = std::cos(angle), s = std::sin(angle);
-  const double ox = centre.x + shift * std::cos(direction), oy = centre.y + shift * std::sin(direction);
-  std::vector<float> d;
-  std::vector<uint32_t> which;
-  d.reserve(px.at.size()), which.reserve(px.at.size());
-  double lo = HUGE_VAL, hi = -HUGE_VAL;
-  for (size_t p = 0; p < px.at.size(); ++p) {
-    const double x = px.at[p].x - centre.x, y = px.at[p].y - centre.y;
-    // The nearest pixel (floor, not lround: this loop runs 32 times per pixel).
-    const int i = int(std::floor(ox + c * x - s * y + 0.5)), j = int(std::floor(oy + s * x + c * y + 0.5));
+  // + 0.5: the nearest pixel by floor (this loop runs 32 times per pixel).
+  const double ox = centre.x + shift * std::cos(direction) + 0.5, oy = centre.y + shift * std::sin(direction) + 0.5;
+  const size_t n = px.value.size();
+  std::vector<float> d(n), value(n);
+  std::vector<uint8_t> half(n);
+  size_t m = 0;
+  float lo = HUGE_VALF, hi = -HUGE_VALF;
+  for (size_t p = 0; p < n; ++p) {
+    const int i = int(std::floor(ox + c * px.x[p] - s * px.y[p])), j = int(std::floor(oy + s * px.x[p] + c * px.y[p]));
     if (i < 0 || j < 0 || i >= depth.cols || j >= depth.rows) continue;
-    const float value = depth.at<float>(j, i);
-    if (!std::isfinite(value)) continue;
-    d.push_back(value), which.push_back(uint32_t(p));
-    lo = std::min(lo, double(value)), hi = std::max(hi, double(value));
+    const float at = depth.ptr<float>(j)[i];
+    if (!std::isfinite(at)) continue;
+    d[m] = at, value[m] = px.value[p], half[m] = px.half[p], ++m;
+    lo = std::min(lo, at), hi = std::max(hi, at);
   }
   CoherentPeak peak;
-  peak.band.lo = lo, peak.band.range = hi - lo, peak.band.gradient = gradient, peak.band.pixels = int64_t(d.size());
+  peak.band.lo = lo, peak.band.range = double(hi) - lo, peak.band.gradient = gradient, peak.band.pixels = int64_t(m);
   peak.band = frequencies(peak.band);
   const DepthBand& band = peak.band;
   if (band.empty()) return -1.0;
-  // The halves as depthTransform sums them: parity 1 first.
   std::vector<double> h[2] = {std::vector<double>(size_t(band.bins), 0.0), std::vector<double>(size_t(band.bins), 0.0)};
-  for (size_t q = 0; q < d.size(); ++q) {
-    const cv::Point& at = px.at[which[q]];
-    const int bin = std::min(band.bins - 1, int((d[q] - band.lo) / band.range * band.bins));
-    h[(at.x + at.y) % 2 ? 0 : 1][size_t(bin)] += px.value[which[q]];
-  }
+  for (size_t q = 0; q < m; ++q)
+    h[half[q]][size_t(std::min(band.bins - 1, int((d[q] - band.lo) / band.range * band.bins)))] += value[q];
   for (int half = 0; half < 2; ++half) cv::dft(cv::Mat(h[half]).reshape(1, 1), peak.spectra[half], cv::DFT_COMPLEX_OUTPUT);
   largestCoherence(peak);
   return peak.c;
@@ -443,7 +444,7 @@ DepthShellEvidence depthShellEvidence(const cv::Mat& sd, const cv::Mat& counted,
     constexpr int kMotions = 32;
     const cv::Moments m = cv::moments(counted, true);
     const cv::Point2d centre(m.m10 / m.m00, m.m01 / m.m00);
-    const CountedPixels px = countedPixels(sd, counted);
+    const CountedPixels px = countedPixels(sd, counted, centre);
     std::vector<double> null;
     for (int k = 0; k < kMotions; ++k)
       if (const double c = movedCoherence(px, depth, centre, band.gradient, k, kMotions); c >= 0.0) null.push_back(c);
