@@ -210,6 +210,17 @@ struct DepthBand {
   bool empty() const { return last < first + 16; }
 };
 
+// The band's frequencies and bins from its range, gradient and pixels.
+DepthBand frequencies(DepthBand band) {
+  if (band.pixels < 256 || !(band.range > 0.0) || !(band.gradient > 0.0)) return band;
+  // Up to a period of kMinPeriodPx at the median gradient; bins four to a
+  // cycle at the highest frequency.
+  band.last = int(std::floor(band.range / (kMinPeriodPx * band.gradient)));
+  band.bins = 1;
+  while (band.bins < 4 * band.last) band.bins *= 2;
+  return band;
+}
+
 DepthBand depthBand(const cv::Mat& counted, const cv::Mat& depth) {
   DepthBand band;
   double lo = HUGE_VAL, hi = -HUGE_VAL;
@@ -224,13 +235,7 @@ DepthBand depthBand(const cv::Mat& counted, const cv::Mat& depth) {
         gradients.push_back(std::hypot(depth.at<float>(j, i + 1) - d, depth.at<float>(j + 1, i) - d));
     }
   band.lo = lo, band.range = hi - lo, band.gradient = median(gradients);
-  if (band.pixels < 256 || !(band.range > 0.0) || !(band.gradient > 0.0)) return band;
-  // Up to a period of kMinPeriodPx at the median gradient; bins four to a
-  // cycle at the highest frequency.
-  band.last = int(std::floor(band.range / (kMinPeriodPx * band.gradient)));
-  band.bins = 1;
-  while (band.bins < 4 * band.last) band.bins *= 2;
-  return band;
+  return frequencies(band);
 }
 
 // Each pixel's depth bin in the band, -1 where it is not counted or has no
@@ -288,6 +293,104 @@ double peakness(const cv::Mat& spectrum, int k, const DepthBand& band) {
   return b > 0.0 ? powerAt(spectrum, k) / b : 0.0;
 }
 
+// The phase-coherent peak of SD over one depth field D. The two halves of
+// the pixels by (i + j) parity see the same depths with independent noise:
+// an oscillation with depth has the same phase in both, a chance peak does
+// not. So the statistic is the cross-spectrum's real part, Re(X1 conj X2) /
+// (s1 s2) with s^2 each half's local background power (the median of the 16
+// frequencies around, over ln 2), at the frequency where it is largest; for
+// independent halves it is Laplace: P(> c) = e^{-2c} / 2.
+struct CoherentPeak {
+  DepthBand band;
+  cv::Mat bins, spectra[2];
+  double c = 0.0;
+  int k = 0;  // 0: none
+};
+
+// The largest c over the band's frequencies.
+void largestCoherence(CoherentPeak& peak) {
+  const DepthBand& band = peak.band;
+  for (int k = band.first; k <= band.last; ++k) {
+    const double s1 = std::sqrt(background(peak.spectra[0], k, band)), s2 = std::sqrt(background(peak.spectra[1], k, band));
+    if (!(s1 > 0.0) || !(s2 > 0.0)) continue;
+    const cv::Vec2d x1 = peak.spectra[0].at<cv::Vec2d>(0, k), x2 = peak.spectra[1].at<cv::Vec2d>(0, k);
+    const double c = (x1[0] * x2[0] + x1[1] * x2[1]) / (s1 * s2);
+    if (c > peak.c) peak.c = c, peak.k = k;
+  }
+}
+
+CoherentPeak coherentPeak(const cv::Mat& sd, const cv::Mat& counted, const cv::Mat& depth) {
+  CoherentPeak peak;
+  peak.band = depthBand(counted, depth);
+  const DepthBand& band = peak.band;
+  if (band.empty()) return peak;
+  peak.bins = depthBins(counted, depth, band);
+  double squares[2] = {0.0, 0.0};
+  peak.spectra[0] = depthTransform(sd, peak.bins, band, 1, squares[0]);
+  peak.spectra[1] = depthTransform(sd, peak.bins, band, 0, squares[1]);
+  if (squares[0] > 0.0 && squares[1] > 0.0) largestCoherence(peak);
+  return peak;
+}
+
+// The counted pixels and their SD, listed once for the moved fields, with
+// their offsets from the motions' centre.
+struct CountedPixels {
+  std::vector<double> x, y;
+  std::vector<float> value;
+  std::vector<uint8_t> half;  // 0 for (i + j) odd: depthTransform's parity 1 comes first
+};
+
+CountedPixels countedPixels(const cv::Mat& sd, const cv::Mat& counted, const cv::Point2d& centre) {
+  CountedPixels px;
+  for (int j = 0; j < sd.rows; ++j)
+    for (int i = 0; i < sd.cols; ++i)
+      if (counted.at<uint8_t>(j, i)) {
+        px.x.push_back(i - centre.x), px.y.push_back(j - centre.y);
+        px.value.push_back(sd.at<float>(j, i)), px.half.push_back((i + j) % 2 ? 0 : 1);
+      }
+  return px;
+}
+
+// The largest c with D moved under SD by the k-th of `count` rigid motions:
+// turns of 10-30 degrees either way about `centre` and shifts of 5-20 px,
+// each counted pixel reading D at the nearest pixel of its moved position.
+// The band's gradient is D's own (a rigid motion keeps it). Negative when
+// the moved field leaves too few pixels or too little range.
+double movedCoherence(const CountedPixels& px, const cv::Mat& depth, const cv::Point2d& centre, double gradient, int k,
+                      int count) {
+  constexpr double g = 1.32471795724474602596;  // the plastic number: well-spread (u, v)
+  const double u = std::fmod(0.5 + (k + 1) / g, 1.0), v = std::fmod(0.5 + (k + 1) / (g * g), 1.0);
+  const double angle = (k % 2 ? 1.0 : -1.0) * (10.0 + 20.0 * u) * std::numbers::pi / 180.0;
+  const double direction = 2.0 * std::numbers::pi * (k + 0.5) / count, shift = 5.0 + 15.0 * v;
+  const double c = std::cos(angle), s = std::sin(angle);
+  // + 0.5: the nearest pixel by floor (this loop runs 32 times per pixel).
+  const double ox = centre.x + shift * std::cos(direction) + 0.5, oy = centre.y + shift * std::sin(direction) + 0.5;
+  const size_t n = px.value.size();
+  std::vector<float> d(n), value(n);
+  std::vector<uint8_t> half(n);
+  size_t m = 0;
+  float lo = HUGE_VALF, hi = -HUGE_VALF;
+  for (size_t p = 0; p < n; ++p) {
+    const int i = int(std::floor(ox + c * px.x[p] - s * px.y[p])), j = int(std::floor(oy + s * px.x[p] + c * px.y[p]));
+    if (i < 0 || j < 0 || i >= depth.cols || j >= depth.rows) continue;
+    const float at = depth.ptr<float>(j)[i];
+    if (!std::isfinite(at)) continue;
+    d[m] = at, value[m] = px.value[p], half[m] = px.half[p], ++m;
+    lo = std::min(lo, at), hi = std::max(hi, at);
+  }
+  CoherentPeak peak;
+  peak.band.lo = lo, peak.band.range = double(hi) - lo, peak.band.gradient = gradient, peak.band.pixels = int64_t(m);
+  peak.band = frequencies(peak.band);
+  const DepthBand& band = peak.band;
+  if (band.empty()) return -1.0;
+  std::vector<double> h[2] = {std::vector<double>(size_t(band.bins), 0.0), std::vector<double>(size_t(band.bins), 0.0)};
+  for (size_t q = 0; q < m; ++q)
+    h[half[q]][size_t(std::min(band.bins - 1, int((d[q] - band.lo) / band.range * band.bins)))] += value[q];
+  for (int half = 0; half < 2; ++half) cv::dft(cv::Mat(h[half]).reshape(1, 1), peak.spectra[half], cv::DFT_COMPLEX_OUTPUT);
+  largestCoherence(peak);
+  return peak.c;
+}
+
 }  // namespace
 
 DepthShellEvidence depthShellEvidence(const cv::Mat& sd, const cv::Mat& counted, const cv::Mat& depth,
@@ -295,29 +398,11 @@ DepthShellEvidence depthShellEvidence(const cv::Mat& sd, const cv::Mat& counted,
   CV_Assert(sd.type() == CV_32F && counted.type() == CV_8U && depth.type() == CV_32F && sd.size() == counted.size() &&
             sd.size() == depth.size());
   DepthShellEvidence e;
-  const DepthBand band = depthBand(counted, depth);
-  if (band.empty()) return e;
-  // The two halves of the pixels by (i + j) parity see the same depths with
-  // independent noise: an oscillation with depth has the same phase in both,
-  // a chance peak (or one that correlated noise makes on a flat face) does
-  // not. So the cross-spectrum's real part, Re(X1 conj X2) / (s1 s2) with s^2
-  // each half's local background power (the median of the 16 frequencies
-  // around, over ln 2), is the statistic; for independent halves it is
-  // Laplace: P(> c) = e^{-2c} / 2.
-  const cv::Mat bins = depthBins(counted, depth, band);
-  double squares[2] = {0.0, 0.0};
-  const cv::Mat spectra[2] = {depthTransform(sd, bins, band, 1, squares[0]),
-                              depthTransform(sd, bins, band, 0, squares[1])};
-  if (!(squares[0] > 0.0) || !(squares[1] > 0.0)) return e;
-  double bestC = 0.0;
-  int bestK = 0;
-  for (int k = band.first; k <= band.last; ++k) {
-    const double s1 = std::sqrt(background(spectra[0], k, band)), s2 = std::sqrt(background(spectra[1], k, band));
-    if (!(s1 > 0.0) || !(s2 > 0.0)) continue;
-    const cv::Vec2d x1 = spectra[0].at<cv::Vec2d>(0, k), x2 = spectra[1].at<cv::Vec2d>(0, k);
-    const double c = (x1[0] * x2[0] + x1[1] * x2[1]) / (s1 * s2);
-    if (c > bestC) bestC = c, bestK = k;
-  }
+  const CoherentPeak peak = coherentPeak(sd, counted, depth);
+  const DepthBand& band = peak.band;
+  const cv::Mat& bins = peak.bins;
+  const cv::Mat* spectra = peak.spectra;
+  const int bestK = peak.k;
   if (bestK == 0) return e;
   cv::Mat spectrum = spectra[0] + spectra[1];
   // The data's own patterns (projected edges: a regular grid on a flat
@@ -340,8 +425,44 @@ DepthShellEvidence depthShellEvidence(const cv::Mat& sd, const cv::Mat& counted,
       return e;
     }
   }
-  const double p = std::min(1.0, double(band.last - band.first + 1) * 0.5 * std::exp(-2.0 * bestC));
-  e.z = zOfP(p);
+  const double p = std::min(1.0, double(band.last - band.first + 1) * 0.5 * std::exp(-2.0 * peak.c));
+  e.z = e.zPhase = zOfP(p);
+  // The halves are independent for noise independent from pixel to pixel, not
+  // for SD smooth over a few pixels (what is left of a blob once its smooth
+  // part is taken off; noise after the noise filter): both halves then carry
+  // the same values, and where such SD lies along a run of D its depth sums
+  // peak in phase. SD that ignores D does the same with D moved under it; an
+  // oscillation with D does not. So the peak must also stand out against the
+  // same statistic with D moved by kMotions rigid motions (the line tests'
+  // motion null) on this very SD. c is the largest over many frequencies of
+  // a statistic with an exponential tail (Laplace for independent halves,
+  // exponential for identical ones), so its null is a Gumbel, fitted to the
+  // moved fields' c by its moments (whatever smooth SD does to the spread,
+  // the fit takes up). Both must reject, so z is the smaller. Taken where the
+  // phase z reaches 3: below, the smaller cannot reach the threshold.
+  if (e.zPhase >= 3.0) {
+    constexpr int kMotions = 32;
+    const cv::Moments m = cv::moments(counted, true);
+    const cv::Point2d centre(m.m10 / m.m00, m.m01 / m.m00);
+    const CountedPixels px = countedPixels(sd, counted, centre);
+    std::vector<double> null;
+    for (int k = 0; k < kMotions; ++k)
+      if (const double c = movedCoherence(px, depth, centre, band.gradient, k, kMotions); c >= 0.0) null.push_back(c);
+    e.zMotion = 0.0;
+    if (null.size() >= kMotions / 2) {
+      double mean = 0.0, squares = 0.0;
+      for (double x : null) mean += x;
+      mean /= double(null.size());
+      for (double x : null) squares += (x - mean) * (x - mean);
+      // Gumbel scale sqrt(6) s / pi, location mean - Euler's gamma scale.
+      const double scale = std::sqrt(6.0 * squares / double(null.size() - 1)) / std::numbers::pi;
+      if (scale > 0.0) {
+        const double location = mean - std::numbers::egamma * scale;
+        e.zMotion = zOfP(-std::expm1(-std::exp(-(peak.c - location) / scale)));
+      }
+    }
+    e.z = std::min(e.zPhase, e.zMotion);
+  }
   e.stepWorld = band.range / bestK;
   e.periodPx = e.stepWorld / band.gradient;
   // SD ~ A cos(2 pi f (D - lo) + phi): the bin sums' transform at the peak
