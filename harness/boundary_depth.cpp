@@ -33,23 +33,44 @@ struct Face {
 BoundaryDepth boundaryDepth(const Camera& camera, const std::vector<Volume>& volumes) {
   const cv::Rect image(0, 0, camera.width(), camera.height());
   std::vector<Face> faces;
+  const auto addFace = [&](const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c) {
+    Face face{a, b, c, {}};
+    // Faces reaching behind the near plane project badly; their pixels are
+    // left to the faces around them (the depth maps are a reference, not a render).
+    if (std::min({camera.depth(face.a), camera.depth(face.b), camera.depth(face.c)}) <= camera.view().near) return;
+    glm::dvec2 lo(HUGE_VAL), hi(-HUGE_VAL);
+    for (const glm::dvec3& p : {face.a, face.b, face.c}) {
+      const glm::dvec2 s = storedPixel(camera, camera.project(p));
+      lo = glm::min(lo, s), hi = glm::max(hi, s);
+    }
+    face.box = cv::Rect(cv::Point(int(std::floor(lo.x)), int(std::floor(lo.y))),
+                        cv::Point(int(std::ceil(hi.x)) + 1, int(std::ceil(hi.y)) + 1)) & image;
+    if (!face.box.empty()) faces.push_back(face);
+  };
   for (const Volume& volume : volumes) {
+    if (volume.trilinear()) {
+      // A lattice's boundary: its box (the first and last coordinate of each
+      // axis) placed in the world, two triangles per side.
+      const RegularGrid& g = *volume.lattice;
+      glm::dvec3 corner[8];
+      for (int c = 0; c < 8; ++c)
+        corner[c] = glm::dvec3(volume.worldFromLattice * glm::dvec4((c & 1) ? g.coords[0].back() : g.coords[0].front(),
+                                                                    (c & 2) ? g.coords[1].back() : g.coords[1].front(),
+                                                                    (c & 4) ? g.coords[2].back() : g.coords[2].front(), 1.0));
+      for (int axis = 0; axis < 3; ++axis)
+        for (int side = 0; side < 2; ++side) {
+          // The four corners with bit `axis` equal to `side`, in order around the face.
+          const int u = 1 << ((axis + 1) % 3), w = 1 << ((axis + 2) % 3), base = side << axis;
+          addFace(corner[base], corner[base | u], corner[base | u | w]);
+          addFace(corner[base], corner[base | u | w], corner[base | w]);
+        }
+      continue;
+    }
     const TetTopology topology =
         volume.topology.neighbor.size() == volume.mesh.tets.size() ? volume.topology : buildTopology(volume.mesh);
     for (const TetTopology::BoundaryFace& f : topology.boundary) {
       const auto v = tetFace(volume.mesh.tets[size_t(f.tet)], f.face);
-      Face face{volume.mesh.points[size_t(v[0])], volume.mesh.points[size_t(v[1])], volume.mesh.points[size_t(v[2])], {}};
-      // Faces reaching behind the near plane project badly; their pixels are
-      // left to the faces around them (the depth maps are a reference, not a render).
-      if (std::min({camera.depth(face.a), camera.depth(face.b), camera.depth(face.c)}) <= camera.view().near) continue;
-      glm::dvec2 lo(HUGE_VAL), hi(-HUGE_VAL);
-      for (const glm::dvec3& p : {face.a, face.b, face.c}) {
-        const glm::dvec2 s = storedPixel(camera, camera.project(p));
-        lo = glm::min(lo, s), hi = glm::max(hi, s);
-      }
-      face.box = cv::Rect(cv::Point(int(std::floor(lo.x)), int(std::floor(lo.y))),
-                          cv::Point(int(std::ceil(hi.x)) + 1, int(std::ceil(hi.y)) + 1)) & image;
-      if (!face.box.empty()) faces.push_back(face);
+      addFace(volume.mesh.points[size_t(v[0])], volume.mesh.points[size_t(v[1])], volume.mesh.points[size_t(v[2])]);
     }
   }
   // Faces in chunks, each with its own maps, merged afterwards.

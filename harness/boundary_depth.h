@@ -20,6 +20,7 @@ namespace vkvr::harness {
 // boundary point on the pixel's ray (camera.h's rays through its sample
 // point), and the distance along the ray to them (from the eye in perspective;
 // from the eye plane, so equal to the depth, in orthographic views).
+// Boundary faces: a tet mesh's (faces of one tet only), a lattice's box.
 struct BoundaryDepth {
   cv::Mat entryDepth, exitDepth, entryDistance, exitDistance;
 };
