@@ -170,11 +170,13 @@ Frame frame(const AlignmentGeometry& g, const cv::Rect& box) {
 
 // a.rowsColumns is already set (the rows and columns are compared with those
 // around them, beyond a blob).
+// `motions`: the depth-shell motion null's table over `counted`, shared by
+// the channels (none: built per call).
 void otherClasses(Alignment& a, const cv::Mat& sd, const cv::Mat& counted, const Frame& f, bool perspective, double total,
-                  const AlignmentOptions& options) {
+                  const AlignmentOptions& options, const DepthShellMotions* motions = nullptr) {
   const cv::Mat absSD = cv::abs(sd);
   const BoundaryDepth& depth = f.depth;
-  a.depthShells = depthShellEvidence(sd, counted, depth, perspective, f.dataPatterns);
+  a.depthShells = depthShellEvidence(sd, counted, depth, perspective, f.dataPatterns, motions);
   const double pView = std::min(1.0, 2.0 * pOfZ(std::max(a.rowsColumns.z, a.depthShells.z)));
   a.view.label = AlignmentLabel::View;
   a.view.z = zOfP(pView);
@@ -328,6 +330,7 @@ std::vector<Alignment> classifyAlignment(const std::vector<cv::Mat>& sd, const A
   const std::vector<LineEvidence> checker =
       g.checkerboard.empty() ? std::vector<LineEvidence>(sd.size())
                              : lineEvidence(sd, g.region, g.region, g.checkerboard, options.lines);
+  const DepthShellMotions motions(g.region);
   // The channels in parallel: each fills its own result.
   cv::parallel_for_(cv::Range(0, int(sd.size())), [&](const cv::Range& range) {
     for (size_t c = size_t(range.start); c < size_t(range.end); ++c) {
@@ -342,7 +345,7 @@ std::vector<Alignment> classifyAlignment(const std::vector<cv::Mat>& sd, const A
       a.grid = lineClass(AlignmentLabel::Grid, a.gridLines, lineShare(a.gridLines, total));
       a.tf = lineClass(AlignmentLabel::Tf, a.tfLines, lineShare(a.tfLines, total));
       a.rowsColumns = rowColumnEvidence(sd[c], g.region, g.region, whole.edgeRows, whole.edgeColumns);
-      otherClasses(a, sd[c], g.region, whole, g.perspective, total, options);
+      otherClasses(a, sd[c], g.region, whole, g.perspective, total, options, &motions);
       if (!(a.relativeRms >= options.noneRelativeRms)) a.label = AlignmentLabel::None, a.classes.clear();
     }
   }, double(sd.size()));

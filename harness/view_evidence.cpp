@@ -4,6 +4,7 @@
 #include <cmath>
 #include <complex>
 #include <numbers>
+#include <optional>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -332,48 +333,44 @@ CoherentPeak coherentPeak(const cv::Mat& sd, const cv::Mat& counted, const cv::M
   return peak;
 }
 
-// The counted pixels and their SD, listed once for the moved fields, with
-// their offsets from the motions' centre.
+// The counted pixels' SD and parity half in row-major order (that of
+// DepthShellMotions::moved), listed once for the moved fields of one SD.
 struct CountedPixels {
-  std::vector<double> x, y;
   std::vector<float> value;
   std::vector<uint8_t> half;  // 0 for (i + j) odd: depthTransform's parity 1 comes first
 };
 
-CountedPixels countedPixels(const cv::Mat& sd, const cv::Mat& counted, const cv::Point2d& centre) {
+CountedPixels countedPixels(const cv::Mat& sd, const cv::Mat& counted) {
   CountedPixels px;
   for (int j = 0; j < sd.rows; ++j)
     for (int i = 0; i < sd.cols; ++i)
-      if (counted.at<uint8_t>(j, i)) {
-        px.x.push_back(i - centre.x), px.y.push_back(j - centre.y);
-        px.value.push_back(sd.at<float>(j, i)), px.half.push_back((i + j) % 2 ? 0 : 1);
-      }
+      if (counted.at<uint8_t>(j, i)) px.value.push_back(sd.at<float>(j, i)), px.half.push_back((i + j) % 2 ? 0 : 1);
   return px;
 }
 
-// The largest c with D moved under SD by the k-th of `count` rigid motions:
-// turns of 10-30 degrees either way about `centre` and shifts of 5-20 px,
-// each counted pixel reading D at the nearest pixel of its moved position.
-// The band's gradient is D's own (a rigid motion keeps it). Negative when
-// the moved field leaves too few pixels or too little range.
-double movedCoherence(const CountedPixels& px, const cv::Mat& depth, const cv::Point2d& centre, double gradient, int k,
-                      int count) {
-  constexpr double g = 1.32471795724474602596;  // the plastic number: well-spread (u, v)
-  const double u = std::fmod(0.5 + (k + 1) / g, 1.0), v = std::fmod(0.5 + (k + 1) / (g * g), 1.0);
-  const double angle = (k % 2 ? 1.0 : -1.0) * (10.0 + 20.0 * u) * std::numbers::pi / 180.0;
-  const double direction = 2.0 * std::numbers::pi * (k + 0.5) / count, shift = 5.0 + 15.0 * v;
-  const double c = std::cos(angle), s = std::sin(angle);
-  // + 0.5: the nearest pixel by floor (this loop runs 32 times per pixel).
-  const double ox = centre.x + shift * std::cos(direction) + 0.5, oy = centre.y + shift * std::sin(direction) + 0.5;
+// One moved field's depths, values and halves, gathered flat; sized once for
+// all the motions of a field.
+struct MovedField {
+  std::vector<float> d, value;
+  std::vector<uint8_t> half;
+  explicit MovedField(size_t n) : d(n), value(n), half(n) {}
+};
+
+// The largest c with D (continuous) moved under SD by motion k. The band's
+// gradient is D's own (a rigid motion keeps it). Negative when the moved
+// field leaves too few pixels or too little range.
+double movedCoherence(const CountedPixels& px, const std::vector<int32_t>& moved, const cv::Mat& depth,
+                      double gradient, MovedField& f) {
+  const float* field = depth.ptr<float>();
   const size_t n = px.value.size();
-  std::vector<float> d(n), value(n);
-  std::vector<uint8_t> half(n);
+  float* d = f.d.data();
+  float* value = f.value.data();
+  uint8_t* half = f.half.data();
   size_t m = 0;
   float lo = HUGE_VALF, hi = -HUGE_VALF;
   for (size_t p = 0; p < n; ++p) {
-    const int i = int(std::floor(ox + c * px.x[p] - s * px.y[p])), j = int(std::floor(oy + s * px.x[p] + c * px.y[p]));
-    if (i < 0 || j < 0 || i >= depth.cols || j >= depth.rows) continue;
-    const float at = depth.ptr<float>(j)[i];
+    if (moved[p] < 0) continue;
+    const float at = field[moved[p]];
     if (!std::isfinite(at)) continue;
     d[m] = at, value[m] = px.value[p], half[m] = px.half[p], ++m;
     lo = std::min(lo, at), hi = std::max(hi, at);
@@ -391,10 +388,48 @@ double movedCoherence(const CountedPixels& px, const cv::Mat& depth, const cv::P
   return peak.c;
 }
 
+// One depth field's evidence; `px` (the SD's counted pixels, shared by the
+// fields of one SD) is listed on first use.
+DepthShellEvidence fieldEvidence(const cv::Mat& sd, const cv::Mat& counted, const cv::Mat& depth,
+                                 const std::vector<cv::Mat>& dataPatterns, const DepthShellMotions& motions,
+                                 std::optional<CountedPixels>& px);
+
 }  // namespace
 
-DepthShellEvidence depthShellEvidence(const cv::Mat& sd, const cv::Mat& counted, const cv::Mat& depth,
-                                      const std::vector<cv::Mat>& dataPatterns) {
+// Turns of 10-30 degrees either way about the counted pixels' centre and
+// shifts of 5-20 px, each counted pixel reading D at the nearest pixel of its
+// moved position.
+const std::vector<int32_t>& DepthShellMotions::moved(int k) const {
+  std::call_once(built_, [this] {
+    const cv::Moments m = cv::moments(counted_, true);
+    const cv::Point2d centre(m.m10 / m.m00, m.m01 / m.m00);
+    std::vector<double> x, y;
+    for (int j = 0; j < counted_.rows; ++j)
+      for (int i = 0; i < counted_.cols; ++i)
+        if (counted_.at<uint8_t>(j, i)) x.push_back(i - centre.x), y.push_back(j - centre.y);
+    moved_.assign(kMotions, std::vector<int32_t>(x.size()));
+    for (int q = 0; q < kMotions; ++q) {
+      constexpr double g = 1.32471795724474602596;  // the plastic number: well-spread (u, v)
+      const double u = std::fmod(0.5 + (q + 1) / g, 1.0), v = std::fmod(0.5 + (q + 1) / (g * g), 1.0);
+      const double angle = (q % 2 ? 1.0 : -1.0) * (10.0 + 20.0 * u) * std::numbers::pi / 180.0;
+      const double direction = 2.0 * std::numbers::pi * (q + 0.5) / kMotions, shift = 5.0 + 15.0 * v;
+      const double c = std::cos(angle), s = std::sin(angle);
+      // + 0.5: the nearest pixel by floor.
+      const double ox = centre.x + shift * std::cos(direction) + 0.5, oy = centre.y + shift * std::sin(direction) + 0.5;
+      for (size_t p = 0; p < x.size(); ++p) {
+        const int i = int(std::floor(ox + c * x[p] - s * y[p])), j = int(std::floor(oy + s * x[p] + c * y[p]));
+        moved_[size_t(q)][p] = i < 0 || j < 0 || i >= counted_.cols || j >= counted_.rows ? -1 : j * counted_.cols + i;
+      }
+    }
+  });
+  return moved_[size_t(k)];
+}
+
+namespace {
+
+DepthShellEvidence fieldEvidence(const cv::Mat& sd, const cv::Mat& counted, const cv::Mat& depth,
+                                 const std::vector<cv::Mat>& dataPatterns, const DepthShellMotions& motions,
+                                 std::optional<CountedPixels>& px) {
   CV_Assert(sd.type() == CV_32F && counted.type() == CV_8U && depth.type() == CV_32F && sd.size() == counted.size() &&
             sd.size() == depth.size());
   DepthShellEvidence e;
@@ -441,13 +476,14 @@ DepthShellEvidence depthShellEvidence(const cv::Mat& sd, const cv::Mat& counted,
   // the fit takes up). Both must reject, so z is the smaller. Taken where the
   // phase z reaches 3: below, the smaller cannot reach the threshold.
   if (e.zPhase >= 3.0) {
-    constexpr int kMotions = 32;
-    const cv::Moments m = cv::moments(counted, true);
-    const cv::Point2d centre(m.m10 / m.m00, m.m01 / m.m00);
-    const CountedPixels px = countedPixels(sd, counted, centre);
+    constexpr int kMotions = DepthShellMotions::kMotions;
+    if (!px) px = countedPixels(sd, counted);
+    const cv::Mat field = depth.isContinuous() ? depth : depth.clone();
+    MovedField moved(px->value.size());
     std::vector<double> null;
     for (int k = 0; k < kMotions; ++k)
-      if (const double c = movedCoherence(px, depth, centre, band.gradient, k, kMotions); c >= 0.0) null.push_back(c);
+      if (const double c = movedCoherence(*px, motions.moved(k), field, band.gradient, moved); c >= 0.0)
+        null.push_back(c);
     e.zMotion = 0.0;
     if (null.size() >= kMotions / 2) {
       double mean = 0.0, squares = 0.0;
@@ -474,8 +510,17 @@ DepthShellEvidence depthShellEvidence(const cv::Mat& sd, const cv::Mat& counted,
   return e;
 }
 
+}  // namespace
+
+DepthShellEvidence depthShellEvidence(const cv::Mat& sd, const cv::Mat& counted, const cv::Mat& depth,
+                                      const std::vector<cv::Mat>& dataPatterns) {
+  std::optional<CountedPixels> px;
+  return fieldEvidence(sd, counted, depth, dataPatterns, DepthShellMotions(counted), px);
+}
+
 DepthShellEvidence depthShellEvidence(const cv::Mat& sd, const cv::Mat& counted, const BoundaryDepth& depth,
-                                      bool perspective, const std::vector<cv::Mat>& dataPatterns) {
+                                      bool perspective, const std::vector<cv::Mat>& dataPatterns,
+                                      const DepthShellMotions* motions) {
   struct Field {
     const cv::Mat* map;
     const char* name;
@@ -494,9 +539,11 @@ DepthShellEvidence depthShellEvidence(const cv::Mat& sd, const cv::Mat& counted,
   cv::GaussianBlur(sd.mul(countedF), smooth, {0, 0}, 4.0);
   cv::GaussianBlur(countedF, weight, {0, 0}, 4.0);
   const cv::Mat detail = (sd - smooth / cv::max(weight, 1e-6f)).mul(countedF);
+  const std::optional<DepthShellMotions> own = motions ? std::nullopt : std::optional<DepthShellMotions>(counted);
+  std::optional<CountedPixels> px;
   DepthShellEvidence best;
   for (const Field& f : fields) {
-    DepthShellEvidence e = depthShellEvidence(detail, counted, *f.map, dataPatterns);
+    DepthShellEvidence e = fieldEvidence(detail, counted, *f.map, dataPatterns, motions ? *motions : *own, px);
     e.field = f.name;
     if (e.z > best.z || best.field.empty()) best = e;
   }

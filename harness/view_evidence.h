@@ -10,6 +10,8 @@
 //    extraction techniques). docs/alignment.md, "View".
 #pragma once
 
+#include <cstdint>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -72,6 +74,24 @@ struct DepthShellEvidence {
   std::string field;       // which depth field
 };
 
+// The depth-shell motion null's rigid motions over one counted mask: the
+// pixel each counted pixel reads D at under each motion. They depend on the
+// mask alone, so one table serves every depth field and every channel over
+// that mask; built on first use (once, thread-safe): most masks never need it.
+class DepthShellMotions {
+ public:
+  static constexpr int kMotions = 32;
+  explicit DepthShellMotions(const cv::Mat& counted) : counted_(counted) {}
+  // Motion k's moved pixel (j * cols + i) of each counted pixel in row-major
+  // order; -1 where it falls outside the image.
+  const std::vector<int32_t>& moved(int k) const;
+
+ private:
+  cv::Mat counted_;
+  mutable std::once_flag built_;
+  mutable std::vector<std::vector<int32_t>> moved_;
+};
+
 DepthShellEvidence depthShellEvidence(const cv::Mat& sd, const cv::Mat& counted, const cv::Mat& depth,
                                       const std::vector<cv::Mat>& dataPatterns = {});
 
@@ -80,8 +100,10 @@ DepthShellEvidence depthShellEvidence(const cv::Mat& sd, const cv::Mat& counted,
 // number, on SD less its smooth part (a 4 px Gaussian over the counted
 // pixels: a blob's depth sums would carry the depth histogram's own shape
 // into the spectrum).
+// `motions`: over `counted`, shared by the caller's channels (none: built here).
 DepthShellEvidence depthShellEvidence(const cv::Mat& sd, const cv::Mat& counted, const BoundaryDepth& depth,
-                                      bool perspective, const std::vector<cv::Mat>& dataPatterns = {});
+                                      bool perspective, const std::vector<cv::Mat>& dataPatterns = {},
+                                      const DepthShellMotions* motions = nullptr);
 
 // Standard normal deviate of an upper tail probability, and back (clamped so
 // that p = 1 gives 0 and tiny p stay finite).
