@@ -7,7 +7,6 @@
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
-#include <regex>
 #include <sstream>
 #include <sys/wait.h>
 
@@ -174,16 +173,23 @@ TEST(HarnessCli, ReportIsOneSelfContainedPage) {
   EXPECT_NE(page.find("M_struc"), std::string::npos);
   EXPECT_NE(page.find("vkvr.spec/view/near"), std::string::npos);
   // Every picture is embedded; the one link is the JSON beside the page.
-  const std::regex ref("(src|href)=\"([^\"]+)\"");
+  // Attributes found by a plain scan: libstdc++'s std::regex recurses once per
+  // character matched and overflows the stack on the pictures' data URIs
+  // (under AddressSanitizer's larger frames).
   int images = 0;
-  for (auto it = std::sregex_iterator(page.begin(), page.end(), ref); it != std::sregex_iterator(); ++it) {
-    const std::string target = (*it)[2];
-    EXPECT_EQ(std::string::npos, target.find("://")) << target;
-    if ((*it)[1] == "src") {
-      EXPECT_EQ(0u, target.rfind("data:image/png;base64,", 0)) << target.substr(0, 40);
-      ++images;
-    } else {
-      EXPECT_TRUE(fs::exists(dir / target)) << target;
+  for (const std::string name : {"src", "href"}) {
+    const std::string key = name + "=\"";
+    for (size_t at = page.find(key); at != std::string::npos; at = page.find(key, at + 1)) {
+      const size_t begin = at + key.size(), end = page.find('"', begin);
+      ASSERT_NE(std::string::npos, end) << name << " at " << at;
+      const std::string target = page.substr(begin, end - begin);
+      EXPECT_EQ(std::string::npos, target.find("://")) << target;
+      if (name == "src") {
+        EXPECT_EQ(0u, target.rfind("data:image/png;base64,", 0)) << target.substr(0, 40);
+        ++images;
+      } else {
+        EXPECT_TRUE(fs::exists(dir / target)) << target;
+      }
     }
   }
   EXPECT_GT(images, 40);
