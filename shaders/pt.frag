@@ -5,12 +5,10 @@
 // twice (shaders/CMakeLists.txt): as is for the general pipeline, and with
 // VKVR_SIMPLE_TETS for the simple tets (pt_common.glsl's kSimpleTets), each
 // holding only its own path; with VKVR_OBJECTS (the spec has objects) it
-// also stops at the opaque hit and crosses the isosurfaces (pt_objects.glsl).
+// also stops at the opaque hit and (the general one) crosses the
+// isosurfaces (pt_objects.glsl).
 #extension GL_GOOGLE_include_directive : require
 #include "pt_common.glsl"
-#ifdef VKVR_OBJECTS
-#include "pt_objects.glsl"
-#endif
 
 layout(location = 0) smooth in vec4 frontS;
 layout(location = 1) smooth in vec4 backS;
@@ -38,6 +36,10 @@ float breakpoint;
 
 // 1 for the faces where a ray lying in the face belongs to the neighbour.
 uvec4 notOurs() { return (uvec4(flags >> kFaceTieShift) >> uvec4(0u, 1u, 2u, 3u)) & 1u; }
+
+#ifdef VKVR_OBJECTS
+#include "pt_objects.glsl"
+#endif
 
 layout(location = 0) out vec4 outColor;
 
@@ -223,30 +225,12 @@ void main() {
     vf = frontN;
     vb = backN;
   }
-#ifdef VKVR_OBJECTS
+#if defined(VKVR_SIMPLE_TETS)
+  outColor = simpleSegment(L, vf, vb);  // with objects too: no isosurface crosses a simple tet (pt_objects.glsl)
+#elif defined(VKVR_OBJECTS)
   outColor = isosurfaceSegment(L, vf, vb);
-#elif defined(VKVR_SIMPLE_TETS)
-  outColor = simpleSegment(L, vf, vb);
 #else
   // Gouraud on a clipped tet: the average of its exact segment (integrateSegment).
   outColor = integrateSegment(L, vf, vb, (flags & kFlagSplits) != 0u, false);
 #endif
 }
-
-#ifdef VKVR_OBJECTS
-// pt_objects.glsl's: a whole segment, or a piece between isosurface
-// crossings. Simple tets integrate pieces with the general code: simpleSegment
-// on a piece that crosses the tet's breakpoint disagreed with the exact
-// integrator by up to 0.07 (tests/vk/pt_objects_test.cpp, Isosurfaces),
-// integrateSegment agrees to 1e-6. Not its arithmetic: with its do-while made
-// a top-tested while loop simpleSegment agrees on pieces too (1.3e-6), but
-// that loop costs an unlit SPX frame 7% more instructions (docs/pt.md, "Objects").
-vec4 tetSegment(float L, vec4 vf, vec4 vb, bool whole) {
-#ifdef VKVR_SIMPLE_TETS
-  if (whole) return simpleSegment(L, vf, vb);
-  return integrateSegment(L, vf, vb, (flags & kFlagSplits) != 0u, false);
-#else
-  return integrateSegment(L, vf, vb, (flags & kFlagSplits) != 0u, false);
-#endif
-}
-#endif

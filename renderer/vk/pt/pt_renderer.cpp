@@ -65,10 +65,10 @@ struct SpecConstants {
   float tauMax;
   int32_t perspective, tfEntries;
   int32_t shaded;  // no shader constant: picks the VKVR_SHADED modules (and keys their pipelines)
-  int32_t objectsDepthTest;  // pt_objects.glsl's, only in the VKVR_OBJECTS modules
+  int32_t objectsDepthTest, crossedIsosurfaces;  // pt_objects.glsl's, only in the VKVR_OBJECTS modules
   int32_t objects;  // no shader constant: picks the VKVR_OBJECTS modules (and keys their pipelines)
 };
-constexpr uint32_t kSpecConstants = 12, kObjectSpecConstants = 13;
+constexpr uint32_t kSpecConstants = 12, kObjectSpecConstants = 14;
 struct DrawCommand {  // VkDrawIndexedIndirectCommand
   uint32_t indexCount, instanceCount, firstIndex;
   int32_t vertexOffset;
@@ -365,6 +365,28 @@ class SimpleTetTest {
   double thinDepth_, near_;
   std::vector<float> s_;
   std::vector<double> tau_;
+};
+
+// The isovalues pt.frag crosses (pt_objects.glsl; vk/object_pass.h's
+// crossedInVolume), and whether one may cross a tet: lie within its corner
+// scalars, widened for the float rounding of the fragments' interpolated
+// scalars. Such tets are the general pipeline's, so that the simple-tet
+// shader holds no crossing code (on lavapipe every fragment would run it).
+class IsosurfaceCrossings {
+ public:
+  IsosurfaceCrossings(const SceneObjects& objects, const std::vector<Volume>& volumes) {
+    for (const IsosurfaceField& f : objects.isosurfaces)
+      if (gpu::crossedInVolume(f, volumes)) values_.push_back(float(f.value));
+  }
+  bool mayCross(const glm::vec4& s) const {
+    const float lo = std::min(std::min(s.x, s.y), std::min(s.z, s.w)), hi = std::max(std::max(s.x, s.y), std::max(s.z, s.w));
+    const float margin = 1e-5f * std::max(std::abs(lo), std::abs(hi));
+    return std::any_of(values_.begin(), values_.end(), [&](float v) { return v >= lo - margin && v <= hi + margin; });
+  }
+  int32_t count() const { return int32_t(values_.size()); }
+
+ private:
+  std::vector<float> values_;
 };
 
 // The pixels a tet may shade: columns x0..x1, rows y0..y1 (inclusive; rows
@@ -672,11 +694,12 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   }
   const int psiN = a.integration == Integration::Psi ? a.tableSize : 2;
   const bool simplePipeline = hasSimplePipeline(a);
+  const IsosurfaceCrossings crossings(objects, volumes);
   const SpecConstants sc{int32_t(a.integration), a.tf == TransferOrder::Pre, a.interp == Interpolation::Screen,
                          a.opacity == OpacityModel::Linear, int32_t(spec.optical_model.model),
                          int32_t(spec.optical_model.glow), psiN, a.quantizeVertexColors, std::max(tauMax, 1e-30f),
                          camera.perspective(), int32_t(tf.size()), isShaded(spec, volumes),
-                         a.objects == ObjectDepth::DepthTest, !objects.empty()};
+                         a.objects == ObjectDepth::DepthTest, crossings.count(), !objects.empty()};
   std::future<const Pipelines*> pipelinesMade = std::async(std::launch::async, [this, sc, &a, simplePipeline, &st] {
     const auto made = Clock::now();
     const Pipelines* p = &pipelinesFor(&sc, sizeof(sc), int(a.framebuffer), simplePipeline);
@@ -751,7 +774,7 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
           gpuTets[t].ray[4][k] = float(1.0 / height[k]);
         }
       }
-      simpleTet[t] = simplePipeline && isSimple(p, z, s);
+      simpleTet[t] = simplePipeline && isSimple(p, z, s) && !crossings.mayCross(s);
       drawn[t] = covers(p, z, boxes[t]);
     }
     clippedTets += clippedHere;
