@@ -15,10 +15,8 @@ namespace {
 constexpr vk::Format kHitFormat = vk::Format::eR32Sfloat, kDepthFormat = vk::Format::eD32Sfloat;
 constexpr float kNoHit = 3e38f;  // pt_objects.glsl: no opaque surface on this pixel's ray
 
-// opaque_mesh.vert's inputs.
-struct MeshVertex {
-  glm::vec4 clip, eye, normal, color;
-};
+// opaque_mesh.frag's triangle table: texels per triangle.
+constexpr size_t kTriangleTexels = 9;
 
 bool sameField(const Volume& a, const Volume& b) {
   return a.location == b.location && a.scalar == b.scalar && a.mesh.points == b.mesh.points && a.mesh.tets == b.mesh.tets;
@@ -74,6 +72,34 @@ glm::vec4 clipOf(const Camera& camera, const glm::dvec3& q) {
   const double sx = (hx - view.left * w) / (view.right - view.left) * W + (0.5 - ox) * w;
   const double sy = (view.top * w - hy) / (view.top - view.bottom) * H + (0.5 - oy) * w;
   return glm::vec4(float(2.0 * sx / W - w), float(2.0 * sy / H - w), float(0.5 * w), float(w));
+}
+
+// The rasterizer snaps corners to its sub-pixel grid (1/256 pixel on
+// lavapipe), so a triangle drawn as given could miss samples it covers; the
+// fragment decides coverage exactly (opaque_mesh.frag), so the drawn triangle
+// is pushed out by kDilation pixels (mitred, clamped at sharp corners), as
+// tet_project.comp does the tets' hulls. Triangles reaching behind the eye
+// are clipped by the rasterizer and drawn as given.
+constexpr double kDilation = 1.0 / 64.0;
+void dilate(std::array<glm::vec4, 3>& clip, double width, double height) {
+  glm::dvec2 s[3];
+  for (int k = 0; k < 3; ++k) {
+    if (!(clip[size_t(k)].w > 0)) return;
+    s[k] = glm::dvec2(clip[size_t(k)]) / double(clip[size_t(k)].w) * glm::dvec2(0.5 * width, 0.5 * height);  // pixels
+  }
+  const auto cross2 = [](glm::dvec2 a, glm::dvec2 b) { return a.x * b.y - a.y * b.x; };
+  const double area = cross2(s[1] - s[0], s[2] - s[0]);
+  if (area == 0) return;  // seen edge-on: no ray meets it (the rasterizer drops it too)
+  const double orient = area > 0 ? 1.0 : -1.0;
+  for (int k = 0; k < 3; ++k) {
+    const glm::dvec2 e0 = s[k] - s[(k + 2) % 3], e1 = s[(k + 1) % 3] - s[k];
+    const glm::dvec2 n0 = orient * glm::normalize(glm::dvec2(e0.y, -e0.x)),
+                     n1 = orient * glm::normalize(glm::dvec2(e1.y, -e1.x));
+    const glm::dvec2 moved = s[k] + kDilation * (n0 + n1) / std::max(1.0 + glm::dot(n0, n1), 0.25);
+    glm::vec4& c = clip[size_t(k)];
+    c.x = float(moved.x / (0.5 * width) * c.w);
+    c.y = float(moved.y / (0.5 * height) * c.w);
+  }
 }
 
 }  // namespace
@@ -152,10 +178,11 @@ OpaqueMeshPipeline::OpaqueMeshPipeline(const Context& ctx, const vk::raii::Pipel
                                 vk::AccessFlagBits::eColorAttachmentWrite)};
   renderPass = vk::raii::RenderPass(dev, vk::RenderPassCreateInfo({}, attachments, subpass, dependencies));
 
-  const vk::DescriptorSetLayoutBinding lighting(0, vk::DescriptorType::eUniformTexelBuffer, 1,
-                                                vk::ShaderStageFlagBits::eFragment);
-  setLayout = vk::raii::DescriptorSetLayout(dev, vk::DescriptorSetLayoutCreateInfo({}, lighting));
-  const vk::PushConstantRange push(vk::ShaderStageFlagBits::eFragment, 0, 2 * sizeof(glm::vec4));
+  const std::array<vk::DescriptorSetLayoutBinding, 2> bindings = {
+      vk::DescriptorSetLayoutBinding(0, vk::DescriptorType::eUniformTexelBuffer, 1, vk::ShaderStageFlagBits::eFragment),
+      vk::DescriptorSetLayoutBinding(1, vk::DescriptorType::eStorageBuffer, 1, vk::ShaderStageFlagBits::eFragment)};
+  setLayout = vk::raii::DescriptorSetLayout(dev, vk::DescriptorSetLayoutCreateInfo({}, bindings));
+  const vk::PushConstantRange push(vk::ShaderStageFlagBits::eFragment, 0, ObjectPass::kCameraVectors * sizeof(glm::vec4));
   layout = vk::raii::PipelineLayout(dev, vk::PipelineLayoutCreateInfo({}, *setLayout, push));
 
   const vk::raii::ShaderModule vert = shaderModule(ctx, spirv::kopaque_mesh_vert);
@@ -163,11 +190,9 @@ OpaqueMeshPipeline::OpaqueMeshPipeline(const Context& ctx, const vk::raii::Pipel
   const std::array<vk::PipelineShaderStageCreateInfo, 2> stages = {
       vk::PipelineShaderStageCreateInfo({}, vk::ShaderStageFlagBits::eVertex, *vert, "main"),
       vk::PipelineShaderStageCreateInfo({}, vk::ShaderStageFlagBits::eFragment, *frag, "main")};
-  const vk::VertexInputBindingDescription binding(0, sizeof(MeshVertex), vk::VertexInputRate::eVertex);
-  std::array<vk::VertexInputAttributeDescription, 4> attributes;
-  for (uint32_t i = 0; i < 4; ++i)
-    attributes[i] = vk::VertexInputAttributeDescription(i, 0, vk::Format::eR32G32B32A32Sfloat, uint32_t(i * sizeof(glm::vec4)));
-  const vk::PipelineVertexInputStateCreateInfo vertexInput({}, binding, attributes);
+  const vk::VertexInputBindingDescription binding(0, sizeof(glm::vec4), vk::VertexInputRate::eVertex);
+  const vk::VertexInputAttributeDescription attribute(0, 0, vk::Format::eR32G32B32A32Sfloat, 0);
+  const vk::PipelineVertexInputStateCreateInfo vertexInput({}, binding, attribute);
   const vk::PipelineInputAssemblyStateCreateInfo assembly({}, vk::PrimitiveTopology::eTriangleList);
   const vk::PipelineViewportStateCreateInfo viewportState({}, 1, nullptr, 1, nullptr);
   const std::array<vk::DynamicState, 2> dynamicStates = {vk::DynamicState::eViewport, vk::DynamicState::eScissor};
@@ -204,11 +229,18 @@ ObjectPass::ObjectPass(const Context& ctx, const OpaqueMeshPipeline& pipeline, v
     : pipeline_(pipeline), width_(uint32_t(camera.width())), height_(uint32_t(camera.height())) {
   const vk::raii::Device& dev = ctx.device();
   const glm::dvec3 eye = camera.eye();
-  push_[0] = glm::vec4(glm::vec3(camera.w()), 0.0f);
-  push_[1] = glm::vec4(float(camera.view().near), float(camera.view().far), camera.perspective() ? 1.0f : 0.0f, 0.0f);
+  const ViewSpec& view = camera.view();
+  const double ox = camera.sampleOffset(), oy = camera.bottomLeftOrigin() ? 1.0 - ox : ox;
+  push_[0] = glm::vec4(glm::vec3(camera.u()), 0.0f);
+  push_[1] = glm::vec4(glm::vec3(camera.v()), 0.0f);
+  push_[2] = glm::vec4(glm::vec3(camera.w()), 0.0f);
+  push_[3] = glm::vec4(float(view.left), float(view.right), float(view.bottom), float(view.top));
+  push_[4] = glm::vec4(float(width_), float(height_), float(0.5 - ox), float(0.5 - oy));
+  push_[5] = glm::vec4(float(view.near), float(view.far), float(view.view_plane_distance), camera.perspective() ? 1.0f : 0.0f);
 
-  // The meshes' corners, triangle by triangle (vertex normals are per corner),
-  // then the opaque isosurfaces of fields the renderer does not draw.
+  // The meshes' triangles, then the opaque isosurfaces of fields the renderer
+  // does not draw: three dilated clip corners each, and opaque_mesh.frag's
+  // table (corners in ascending id order, as the exact integrator takes them).
   const IsosurfaceRoutes routes = routeIsosurfaces(objects, volumes);
   std::vector<OpaqueSurface> meshed;
   for (size_t i = 0; i < objects.isosurfaces.size(); ++i) {
@@ -220,27 +252,42 @@ ObjectPass::ObjectPass(const Context& ctx, const OpaqueMeshPipeline& pipeline, v
       meshed.back().shaded = f.shaded;
     }
   }
-  std::vector<MeshVertex> vertices;
+  std::vector<glm::vec4> vertices, triangles;
   const std::vector<OpaqueSurface>* lists[] = {&objects.surfaces, &meshed};
   for (const std::vector<OpaqueSurface>* list : lists) {
     for (const OpaqueSurface& s : *list) {
       const glm::vec4 color(glm::vec3(s.color), s.shaded ? 1.0f : 0.0f);
       for (size_t t = 0; t < s.mesh.triangles.size(); ++t) {
+        const auto& tri = s.mesh.triangles[t];
+        std::array<glm::vec4, 3> clip;
+        for (size_t k = 0; k < 3; ++k) clip[k] = clipOf(camera, s.mesh.points[size_t(tri[k])] - eye);
+        dilate(clip, width_, height_);
+        vertices.insert(vertices.end(), clip.begin(), clip.end());
+        std::array<size_t, 3> order = {0, 1, 2};
+        std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return tri[a] < tri[b]; });
         const glm::dvec3 face = faceNormal(s.mesh, t);
-        for (int k = 0; k < 3; ++k) {
-          const glm::dvec3 q = s.mesh.points[size_t(s.mesh.triangles[t][size_t(k)])] - eye;
-          const glm::dvec3 n = s.vertexNormals ? s.mesh.cornerNormals[t][size_t(k)] : face;
+        glm::dvec3 p[3];
+        for (size_t k = 0; k < 3; ++k) p[k] = s.mesh.points[size_t(tri[order[k]])];
+        const glm::dvec3 e01 = p[1] - p[0], e02 = p[2] - p[0], e12 = p[2] - p[1];
+        for (size_t k = 0; k < 3; ++k) triangles.emplace_back(glm::vec3(p[k] - eye), float(e01[int(k)]));
+        triangles.emplace_back(glm::vec3(e02), 0.0f);
+        triangles.emplace_back(glm::vec3(e12), 0.0f);
+        for (size_t k : order) {
+          const glm::dvec3 n = s.vertexNormals ? s.mesh.cornerNormals[t][k] : face;
           const double len = glm::length(n);
-          vertices.push_back({clipOf(camera, q), glm::vec4(glm::vec3(q), 1.0f),
-                              glm::vec4(len > 0 ? glm::vec3(n / len) : glm::vec3(0.0f), 0.0f), color});
+          triangles.emplace_back(len > 0 ? glm::vec3(n / len) : glm::vec3(0.0f), 0.0f);
         }
+        triangles.push_back(color);
       }
     }
   }
   vertices_ = uint32_t(vertices.size());
-  vertexBuf_ = Buffer(ctx, sizeof(MeshVertex) * std::max<size_t>(vertices.size(), 1),
-                           vk::BufferUsageFlagBits::eVertexBuffer, true);
-  if (!vertices.empty()) std::memcpy(vertexBuf_.mapped, vertices.data(), sizeof(MeshVertex) * vertices.size());
+  vertexBuf_ = Buffer(ctx, sizeof(glm::vec4) * std::max<size_t>(vertices.size(), 1),
+                      vk::BufferUsageFlagBits::eVertexBuffer, true);
+  if (!vertices.empty()) std::memcpy(vertexBuf_.mapped, vertices.data(), sizeof(glm::vec4) * vertices.size());
+  if (triangles.empty()) triangles.resize(kTriangleTexels);
+  triangleBuf_ = Buffer(ctx, sizeof(glm::vec4) * triangles.size(), vk::BufferUsageFlagBits::eStorageBuffer, true);
+  std::memcpy(triangleBuf_.mapped, triangles.data(), sizeof(glm::vec4) * triangles.size());
 
   // The isosurfaces' table and, per tet of the merged mesh, -grad s/|grad s|
   // (the exact integrator's gradientNormal with floor 0) and its isosurfaces.
@@ -280,11 +327,12 @@ ObjectPass::ObjectPass(const Context& ctx, const OpaqueMeshPipeline& pipeline, v
   hit_ = makeImage(ctx, kHitFormat, vk::ImageUsageFlagBits::eColorAttachment | vk::ImageUsageFlagBits::eStorage,
                    vk::ImageAspectFlagBits::eColor);
   depth_ = makeImage(ctx, kDepthFormat, vk::ImageUsageFlagBits::eDepthStencilAttachment, vk::ImageAspectFlagBits::eDepth);
-  bytes_ += vertexBuf_.size + isoTableBuf_.size + tetIsoBuf_.size;
+  bytes_ += vertexBuf_.size + triangleBuf_.size + isoTableBuf_.size + tetIsoBuf_.size;
   const std::array<vk::ImageView, 3> views = {*colour, *hit_.view, *depth_.view};
   framebuffer_ = vk::raii::Framebuffer(dev, vk::FramebufferCreateInfo({}, *pipeline.renderPass, views, width_, height_, 1));
 
-  const std::array<vk::DescriptorPoolSize, 2> sizes = {vk::DescriptorPoolSize(vk::DescriptorType::eUniformTexelBuffer, 3),
+  const std::array<vk::DescriptorPoolSize, 3> sizes = {vk::DescriptorPoolSize(vk::DescriptorType::eUniformTexelBuffer, 3),
+                                                       vk::DescriptorPoolSize(vk::DescriptorType::eStorageBuffer, 1),
                                                        vk::DescriptorPoolSize(vk::DescriptorType::eStorageImage, 1)};
   pool_ = vk::raii::DescriptorPool(dev, vk::DescriptorPoolCreateInfo(vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet, 2, sizes));
   const std::array<vk::DescriptorSetLayout, 2> layouts = {*pipeline.setLayout, rendererSetLayout};
@@ -292,8 +340,10 @@ ObjectPass::ObjectPass(const Context& ctx, const OpaqueMeshPipeline& pipeline, v
   const vk::DescriptorImageInfo hitInfo({}, *hit_.view, vk::ImageLayout::eGeneral);
   const std::array<vk::BufferView, 3> bufferViews = {*lightingView_, *isoTableView_, *tetIsoView_};
   const auto texelType = vk::DescriptorType::eUniformTexelBuffer;
-  const std::array<vk::WriteDescriptorSet, 4> writes = {
+  const vk::DescriptorBufferInfo triangleInfo(*triangleBuf_.buffer, 0, VK_WHOLE_SIZE);
+  const std::array<vk::WriteDescriptorSet, 5> writes = {
       vk::WriteDescriptorSet(*sets_[0], 0, 0, 1, texelType, nullptr, nullptr, &bufferViews[0]),
+      vk::WriteDescriptorSet(*sets_[0], 1, 0, 1, vk::DescriptorType::eStorageBuffer, nullptr, &triangleInfo),
       vk::WriteDescriptorSet(*sets_[1], 0, 0, 1, vk::DescriptorType::eStorageImage, &hitInfo),
       vk::WriteDescriptorSet(*sets_[1], 1, 0, 1, texelType, nullptr, nullptr, &bufferViews[1]),
       vk::WriteDescriptorSet(*sets_[1], 2, 0, 1, texelType, nullptr, nullptr, &bufferViews[2])};

@@ -1,6 +1,7 @@
 // The spec's opaque objects in the Vulkan renderers (docs/pt.md and
 // docs/raymarch.md, "Objects"). Before the volume, the opaque meshes are
-// rasterized (shaders/opaque_mesh.*) into the framebuffer, lit as the exact
+// drawn (shaders/opaque_mesh.*; coverage and hit by the exact integrator's
+// ray-triangle test in the fragment) into the framebuffer, lit as the exact
 // integrator lights them, with transmittance 0, and into an image of the
 // nearest hit's ray parameter per pixel (a depth test on the depth along the
 // view picks it). The renderer's volume pass reads that image and ends each
@@ -54,7 +55,7 @@ struct OpaqueMeshPipeline {
   OpaqueMeshPipeline(const Context& ctx, const vk::raii::PipelineCache& cache, vk::Format format);
   vk::Format format;
   vk::raii::RenderPass renderPass{nullptr};
-  vk::raii::DescriptorSetLayout setLayout{nullptr};  // the lighting table
+  vk::raii::DescriptorSetLayout setLayout{nullptr};  // the lighting table, the triangle table
   vk::raii::PipelineLayout layout{nullptr};
   vk::raii::Pipeline pipeline{nullptr};
 };
@@ -73,14 +74,15 @@ class ObjectPass {
   void record(const vk::raii::CommandBuffer& cb) const;
   vk::DescriptorSet rendererSet() const { return *sets_[1]; }
   vk::DeviceSize bytes() const { return bytes_; }
+  static constexpr uint32_t kCameraVectors = 6;  // opaque_mesh.frag's OpaqueCamera
 
  private:
   Image makeImage(const Context& ctx, vk::Format format, vk::ImageUsageFlags usage, vk::ImageAspectFlags aspect);
 
   const OpaqueMeshPipeline& pipeline_;
   uint32_t width_, height_, vertices_ = 0;
-  glm::vec4 push_[2];  // opaque_mesh.frag's OpaqueCamera
-  Buffer vertexBuf_, isoTableBuf_, tetIsoBuf_;
+  glm::vec4 push_[kCameraVectors];
+  Buffer vertexBuf_, triangleBuf_, isoTableBuf_, tetIsoBuf_;
   Image hit_, depth_;
   vk::raii::BufferView isoTableView_{nullptr}, tetIsoView_{nullptr}, lightingView_{nullptr};
   vk::raii::Framebuffer framebuffer_{nullptr};

@@ -89,13 +89,12 @@ TEST_P(OpaqueMeshes, AgreeWithTheCpuIntegrator) {
   const ImageRGBA pt = renderPt(spec, vols, objects), exact = renderExactImage(spec, vols, objects);
   const auto d = difference(pt, exact);
   EXPECT_GT(d.pixels, 600);
-  // The rasterizer decides which triangle covers a sample in fixed point
-  // (lavapipe: 1/256 pixel): a sample that close to an edge between two
-  // faces of different normals may take the other face's colour (the hit's
-  // depth stays exact). Only face normals, lit, show it.
-  const bool creases = c.lit && !c.vertexNormals;
-  EXPECT_LE(differing(pt, exact, kExactBound), creases ? 3 : 0) << "max " << d.maxAbs;
-  EXPECT_LE(d.meanAbs, creases ? 1e-4 : 1e-6);
+  // Coverage is the exact integrator's ray-triangle test in the fragment, so
+  // a sample next to a crease takes its own face's normal (the rasterizer's
+  // fixed-point edges, 1/256 pixel on lavapipe, gave one pixel of 788 the
+  // neighbour's: 0.042, lit face normals, orthographic).
+  EXPECT_LE(d.maxAbs, kExactBound) << "mean " << d.meanAbs;
+  EXPECT_LE(d.meanAbs, 1e-6);
   // The spheres changed the picture.
   EXPECT_GT(differing(pt, renderPt(spec, vols, {}), 0.05), 100);
   std::printf("%s %s normals %s: pt vs exact max abs %.3g, mean abs %.3g over %lld pixels\n",
@@ -204,9 +203,8 @@ TEST(PtObjects, AnOpaqueIsosurfaceOfAnotherFieldIsItsMarchingTetrahedra) {
           {0, {cubeVolume(5, [](const glm::dvec3& p) { return glm::dot(p, p); }, 0.9)}, 0.4, 1.0, {0.9, 0.2, 0.4}, lit, false});
       const ImageRGBA pt = renderPt(spec, vols, objects), exact = renderExactImage(spec, vols, objects);
       const auto d = difference(pt, exact);
-      // As for face-normal meshes: a sample within the rasterizer's precision of a crease may take the neighbour's normal.
-      EXPECT_LE(differing(pt, exact, kExactBound), lit ? 3 : 0) << "max " << d.maxAbs;
-      EXPECT_LE(d.meanAbs, lit ? 1e-4 : 1e-6);
+      EXPECT_LE(d.maxAbs, kExactBound) << "mean " << d.meanAbs;
+      EXPECT_LE(d.meanAbs, 1e-6);
       EXPECT_GT(differing(pt, renderPt(spec, vols, {}), 0.05), 100);
       std::printf("marching tetrahedra, %s %s: pt vs exact max abs %.3g, mean abs %.3g over %lld pixels\n",
                   projection == Projection::Perspective ? "perspective" : "orthographic", lit ? "lit" : "unlit", d.maxAbs,
