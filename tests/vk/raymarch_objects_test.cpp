@@ -200,6 +200,43 @@ INSTANTIATE_TEST_SUITE_P(RaymarchObjects, RaymarchIsosurfaces,
                          ::testing::Values(IsoCase{Projection::Orthographic, 1.0, false},
                                            IsoCase{Projection::Perspective, 0.4, true}));
 
+// An opaque isosurface of another trilinear field: refused by default (its
+// surface is the trilinear interpolant's cubic level set), and under
+// isosurface=split drawn as the marching-tetrahedra surface of the lattice's
+// tet split, PT's key. For a field linear in x, y and z the split's
+// interpolant is the field, so that surface is the trilinear one.
+TEST(RaymarchObjects, AnotherTrilinearFieldsIsosurfaceIsRefusedOrDrawnAsItsSplits) {
+  VKVR_REQUIRE_RAYMARCHER();
+  Spec spec = latticeSpec(Projection::Perspective, 24);
+  bentTransfer(spec);
+  spec.lighting = test::objectLighting();
+  spec.dataset.grids[0].shaded = false;  // the plane lit, the volume not (the exact integrator's cost)
+  Volume v = test::latticeVolume({6, 7, 5}, bentField);
+  v.grid = 0;
+  SceneObjects planar;
+  planar.isosurfaces.push_back({0, {test::latticeVolume({5, 5, 5}, [](const glm::dvec3& p) {
+                                  return p.x + 0.5 * p.y - 0.3 * p.z;
+                                })},
+                                0.1, 1.0, {0.9, 0.2, 0.4}, true, false});
+  try {
+    march(spec, {v}, planar);
+    FAIL() << "a trilinear grid's isosurface drawn by default";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), "/objects/0/grid");
+    EXPECT_NE(std::string(e.what()).find("isosurface=split"), std::string::npos) << e.what();
+  }
+  ExactOptions o;
+  o.threads = 2;
+  const ImageRGBA rm = march(spec, {v}, planar, {{"isosurface", "split"}});
+  const auto d = difference(rm, renderExact(spec, {v}, planar, o));
+  EXPECT_GT(d.pixels, 150);
+  EXPECT_LE(d.maxAbs, kExactBound) << "mean " << d.meanAbs;
+  EXPECT_GT(difference(rm, march(spec, {v}, {})).maxAbs, 0.2);  // the plane shows
+  std::printf("isosurface=split, plane x + y/2 - 0.3 z = 0.1: raymarch vs exact max abs %.3g, mean abs %.3g over %lld "
+              "pixels\n",
+              d.maxAbs, d.meanAbs, (long long)d.pixels);
+}
+
 // Without objects last_sample has nothing to stop at; an isosurface of the
 // marched field is crossed under step=cells only: both refused, naming the key.
 TEST(RaymarchObjects, RefusesWhatItDoesNotDraw) {

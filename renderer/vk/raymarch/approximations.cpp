@@ -41,6 +41,9 @@ const std::vector<gpu::ApproximationKey>& approximationKeys() {
        "specs with opaque objects: the volume in front of a surface integrated up to the hit exactly (step=cells: "
        "the cell piece cut at the hit; fixed steps: a last, partial step to the hit), or only to the last sample "
        "before it (step=cells: the last cell boundary), as VTK's GPU ray caster, losing up to one step of volume"},
+      {"isosurface", "exact|split",
+       "opaque isosurfaces of a trilinear grid the ray marcher does not march: refused, or drawn as the "
+       "marching-tetrahedra surface of the lattice's tet split (the trilinear surface approximated)"},
       {"preset", "vtk_gpu",
        "vtkGPUVolumeRayCastMapper's defaults: step=1vox, origin=entry, jitter=none, integration=riemann, "
        "opacity=linear, correction=on, tf_table=1024, filter=hardware, volume as stored, "
@@ -52,7 +55,7 @@ const std::vector<gpu::ApproximationKey>& approximationKeys() {
 std::string approximationHelp() {
   return gpu::approximationHelp(approximationKeys(),
                                 "step=cells,tf_table=exact,volume=r32f,early_termination=off,gradient=analytic,shading=per_sample,"
-                                "surface_step=exact; with "
+                                "surface_step=exact,isosurface=exact; with "
                                 "step=D: "
                                 "origin=entry,jitter=none,integration=riemann,opacity=exp,correction=on,"
                                 "filter=trilinear");
@@ -174,6 +177,10 @@ Approximations parseApproximations(const std::map<std::string, std::string>& set
       if (value == "exact") a.surfaceStep = SurfaceStep::Exact;
       else if (value == "last_sample") a.surfaceStep = SurfaceStep::LastSample;
       else badValue(source, key, value);
+    } else if (key == "isosurface") {
+      if (value == "exact") a.isosurface = IsosurfaceMesh::Exact;
+      else if (value == "split") a.isosurface = IsosurfaceMesh::Split;
+      else badValue(source, key, value);
     }
   }
   // Nothing asked for is silently ignored.
@@ -229,6 +236,7 @@ nlohmann::json toJson(const Approximations& a) {
   j["gradient"] = gradient[int(a.gradient)];
   j["shading"] = a.shading == ShadingRate::PerSample ? "per_sample" : "per_voxel";
   j["surface_step"] = a.surfaceStep == SurfaceStep::Exact ? "exact" : "last_sample";
+  j["isosurface"] = a.isosurface == IsosurfaceMesh::Exact ? "exact" : "split";
   j["preset"] = a.vtkPreset ? json("vtk_gpu") : json();
   return j;
 }

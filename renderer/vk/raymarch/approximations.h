@@ -26,6 +26,10 @@ enum class VolumeFormat { R32f, R16, R8 };                 // volume=r32f|r16|r8
 enum class Gradient { Analytic, Central, Sobel };          // gradient=analytic|central|sobel
 enum class ShadingRate { PerSample, PerVoxel };            // shading=per_sample|per_voxel
 enum class SurfaceStep { Exact, LastSample };              // surface_step=exact|last_sample
+// isosurface=exact|split: an opaque isosurface of a trilinear grid the ray
+// marcher does not march is refused, or drawn as the marching-tetrahedra
+// surface of the lattice's conforming tet split (PT's key, same meaning).
+enum class IsosurfaceMesh { Exact, Split };
 
 struct Approximations {
   Step step = Step::Cells;
@@ -55,6 +59,7 @@ struct Approximations {
   // Specs with opaque objects: the volume integrated up to the hit, or to
   // the last sample (cell boundary under step=cells) before it (VTK's).
   SurfaceStep surfaceStep = SurfaceStep::Exact;
+  IsosurfaceMesh isosurface = IsosurfaceMesh::Exact;
 };
 
 const std::vector<gpu::ApproximationKey>& approximationKeys();

@@ -131,8 +131,8 @@ void checkSupported(const Spec& spec, const std::vector<Volume>& volumes, const 
 // isosurface of the field it marches under fixed steps (crossed per cell
 // piece under step=cells, raymarch_objects.glsl) or more than
 // kMaxIsosurfaces of them, one the object pass cannot mesh exactly
-// (vk/object_pass.h), and surface_step=last_sample without a surface to
-// stop at.
+// (vk/object_pass.h; isosurface=split meshes a trilinear grid's tet split),
+// and surface_step=last_sample without a surface to stop at.
 constexpr int kMaxIsosurfaces = 4;  // raymarch_objects.glsl's kMaxCrossings / 3
 void checkObjects(const Spec& spec, const SceneObjects& objects, const std::vector<Volume>& volumes,
                   const Approximations& a) {
@@ -158,7 +158,8 @@ void checkObjects(const Spec& spec, const SceneObjects& objects, const std::vect
       throw InputError(src, "/objects/" + std::to_string(f.object) + "/opacity",
                        "method raymarch draws the isosurface of a field it does not march as an opaque mesh; use "
                        "opacity 1 or method exact");
-    gpu::checkMeshedIsosurface(src, f, "method raymarch", "march", false, "", "");
+    gpu::checkMeshedIsosurface(src, f, "method raymarch", "march", a.isosurface == IsosurfaceMesh::Split,
+                               "approximate the trilinear surface by the split's (--approx isosurface=split) ", "");
   }
 }
 
