@@ -72,7 +72,8 @@ layout(binding = 9) uniform samplerBuffer brickTexels;     // each brick's (min,
 // framebuffer already (vk/object_pass.h, transmittance 0), and each pixel's
 // nearest hit's ray parameter in hitImage (3e38: none); the ray ends there.
 // Isosurfaces of the marched field are crossed per cell piece
-// (raymarch_objects.glsl, step=cells).
+// (raymarch_objects.glsl; fixed steps: the pieces each step spans, or with
+// last_sample at the samples, as VTK does).
 layout(constant_id = 17) const bool kLastSample = false;  // surface_step=last_sample
 layout(set = 1, binding = 0, r32f) uniform readonly image2D hitImage;
 // The hit's t is the rasterizer's float interpolation: a sample or cell
@@ -153,6 +154,56 @@ float fieldAt(vec3 p) {
   return decoded(mix(mix(c00, c10, w.y), mix(c01, c11, w.y), w.z));
 }
 
+// The cells along the ray from t (a 3-D DDA): step=cells walks them; fixed
+// steps with isosurfaces search the cells each step spans.
+struct CellWalk {
+  ivec3 cell;
+  vec3 tNext;  // where the ray leaves the cell across each axis
+  ivec3 stepDir;
+};
+CellWalk cellWalk(vec3 origin, vec3 dir, float t) {
+  CellWalk w;
+  vec3 p0 = origin + t * dir;
+  for (int a = 0; a < 3; ++a) {
+    w.cell[a] = cellOf(a, p0[a]);
+    w.stepDir[a] = dir[a] > 0.0 ? 1 : -1;
+    w.tNext[a] = dir[a] != 0.0 ? (boundary(a, w.cell[a] + (dir[a] > 0.0 ? 1 : 0)) - origin[a]) / dir[a] : 1e30;
+  }
+  return w;
+}
+float walkExit(CellWalk w) { return min(w.tNext.x, min(w.tNext.y, w.tNext.z)); }
+// Into the next cell, the ray leaving this one at tn; false where it leaves the lattice.
+bool walkOn(inout CellWalk w, vec3 origin, vec3 dir, float tn) {
+  int axis = w.tNext.x == tn ? 0 : w.tNext.y == tn ? 1 : 2;
+  w.cell[axis] += w.stepDir[axis];
+  if (w.cell[axis] < 0 || w.cell[axis] > frame.dims[axis] - 2) return false;
+  w.tNext[axis] = (boundary(axis, w.cell[axis] + (w.stepDir[axis] > 0 ? 1 : 0)) - origin[axis]) / dir[axis];
+  return true;
+}
+
+// The ray's piece from t to te in a cell: the cell's corner scalars and
+// their range, its low corner and size in S, the piece's ends in cell coordinates.
+struct CellSpan {
+  float v[8];
+  float vMin, vMax;
+  vec3 lo, size, a, b;
+};
+CellSpan cellSpan(ivec3 cell, vec3 origin, vec3 dir, float t, float te) {
+  CellSpan c;
+  c.lo = vec3(boundary(0, cell.x), boundary(1, cell.y), boundary(2, cell.z));
+  c.size = vec3(boundary(0, cell.x + 1), boundary(1, cell.y + 1), boundary(2, cell.z + 1)) - c.lo;
+  c.a = clamp((origin + t * dir - c.lo) / c.size, 0.0, 1.0);
+  c.b = clamp((origin + te * dir - c.lo) / c.size, 0.0, 1.0);
+  c.vMin = 1e30;
+  c.vMax = -1e30;
+  for (int k = 0; k < 8; ++k) {
+    c.v[k] = sampleAt(cell + ivec3(k & 1, (k >> 1) & 1, k >> 2));
+    c.vMin = min(c.vMin, c.v[k]);
+    c.vMax = max(c.vMax, c.v[k]);
+  }
+  return c;
+}
+
 #if defined(VKVR_SHADED) || defined(VKVR_OBJECTS)
 #define VKVR_LIGHTING_BINDING 10
 #include "shading.glsl"
@@ -181,9 +232,6 @@ vec3 cellGradient(float f[8], vec3 size, vec3 u) {
 #include "raymarch_shading.glsl"
 #endif
 #include "trilinear_cell.glsl"
-#ifdef VKVR_OBJECTS
-#include "raymarch_objects.glsl"
-#endif
 
 // --- fixed steps -----------------------------------------------------------
 
@@ -248,6 +296,38 @@ vec4 homogeneousStep(vec4 front, vec4 back, float dRay) {
   return homogeneousPiece(dRay, stepDepth(tau, dRay) / dRay, c, kModel, kGlow);
 }
 
+// The light of a fixed step dRay long ending at p, as (emitted,
+// transmittance): the table's entry there (front: the entry at the step's
+// front, trapezoid) or the pre-integrated step from sFront (the scalar
+// there); front and sFront move to p.
+vec4 fixedStep(vec3 p, float dRay, inout TfCursor cursor, inout vec4 front, inout float sFront) {
+  float s = fieldAt(p);
+  vec4 light;
+  if (kIntegration == kPreIntegrated) {
+    light = preintegratedStep(sFront, s, dRay);
+#ifdef VKVR_SHADED
+    // The step's factors those of its sample: its light D E + S (1 - T)
+    // (absorption_emission: both glows' tau S integrates to S (1 - T)).
+    vec3 D, S;
+    factorsAtPoint(p, D, S);
+    light.rgb = D * light.rgb + S * (1.0 - light.w);
+#endif
+  } else {
+    vec4 back = tfAt(cursor, s);
+#ifdef VKVR_SHADED
+    back = shadedEntry(p, back);
+#endif
+    light = homogeneousStep(front, back, dRay);
+    front = back;
+  }
+  sFront = s;
+  return light;
+}
+
+#ifdef VKVR_OBJECTS
+#include "raymarch_objects.glsl"
+#endif
+
 // --- the ray ---------------------------------------------------------------
 
 void main() {
@@ -302,18 +382,10 @@ void main() {
   float A = frame.march.z;
   uint taken = 0u, skipped = 0u;
   if (t1 > t0 && kCells) {
-    ivec3 cell;
-    vec3 tNext;
-    ivec3 stepDir;
-    vec3 p0 = origin + t0 * dir;
-    for (int a = 0; a < 3; ++a) {
-      cell[a] = cellOf(a, p0[a]);
-      stepDir[a] = dir[a] > 0.0 ? 1 : -1;
-      tNext[a] = dir[a] != 0.0 ? (boundary(a, cell[a] + (dir[a] > 0.0 ? 1 : 0)) - origin[a]) / dir[a] : 1e30;
-    }
+    CellWalk w = cellWalk(origin, dir, t0);
     float t = t0;
     while (t < t1) {
-      float tn = min(tNext.x, min(tNext.y, tNext.z));
+      float tn = walkExit(w);
 #ifdef VKVR_OBJECTS
       // surface_step=last_sample: the cell piece the surface cuts is dropped
       // (exact: it is integrated to the hit, te = t1).
@@ -321,51 +393,37 @@ void main() {
 #endif
       float te = min(tn, t1);
       if (te > t) {
-        vec3 lo = vec3(boundary(0, cell.x), boundary(1, cell.y), boundary(2, cell.z));
-        vec3 size = vec3(boundary(0, cell.x + 1), boundary(1, cell.y + 1), boundary(2, cell.z + 1)) - lo;
-        vec3 a = clamp((origin + t * dir - lo) / size, 0.0, 1.0);
-        vec3 b = clamp((origin + te * dir - lo) / size, 0.0, 1.0);
-        float v[8];
-        float vMin = 1e30, vMax = -1e30;
-        for (int k = 0; k < 8; ++k) {
-          v[k] = sampleAt(cell + ivec3(k & 1, (k >> 1) & 1, k >> 2));
-          vMin = min(vMin, v[k]);
-          vMax = max(vMax, v[k]);
-        }
+        CellSpan c = cellSpan(w.cell, origin, dir, t, te);
         // Empty space: the table gives nothing anywhere in the cell's range.
 #ifdef VKVR_OBJECTS
-        bool crossed = isoIn(vMin, vMax);
-        if (crossed || !(vMax <= frame.empty.x || vMin >= frame.empty.y)) {
+        bool crossed = isoIn(c.vMin, c.vMax);
+        if (crossed || !(c.vMax <= frame.empty.x || c.vMin >= frame.empty.y)) {
 #else
-        if (!(vMax <= frame.empty.x || vMin >= frame.empty.y)) {
+        if (!(c.vMax <= frame.empty.x || c.vMin >= frame.empty.y)) {
 #endif
 #ifdef VKVR_SHADED
-          if (cell != gShade.cell) loadShadeCell(cell);
-          gSegU0 = a;
-          gSegU1 = b;
+          if (w.cell != gShade.cell) loadShadeCell(w.cell);
+          gSegU0 = c.a;
+          gSegU1 = c.b;
           segmentCuts();
 #endif
 #ifdef VKVR_OBJECTS
           if (crossed) {
-            if (integrateCellWithIsosurfaces(v, lo, size, a, b, te - t, C, T)) {
+            if (integrateCellWithIsosurfaces(c.v, c.lo, c.size, c.a, c.b, te - t, C, T)) {
               ++taken;
               break;  // an opaque isosurface
             }
           } else {
-            integrateCell(v, a, b, te - t, kModel, kGlow, C, T);
+            integrateCell(c.v, c.a, c.b, te - t, kModel, kGlow, C, T);
           }
 #else
-          integrateCell(v, a, b, te - t, kModel, kGlow, C, T);
+          integrateCell(c.v, c.a, c.b, te - t, kModel, kGlow, C, T);
 #endif
         }
         ++taken;
         if (kEarlyTermination && 1.0 - T > A) break;
       }
-      if (tn >= t1) break;
-      int axis = tNext.x == tn ? 0 : tNext.y == tn ? 1 : 2;
-      cell[axis] += stepDir[axis];
-      if (cell[axis] < 0 || cell[axis] > frame.dims[axis] - 2) break;
-      tNext[axis] = (boundary(axis, cell[axis] + (stepDir[axis] > 0 ? 1 : 0)) - origin[axis]) / dir[axis];
+      if (tn >= t1 || !walkOn(w, origin, dir, tn)) break;
       t = te;
     }
     atomicAdd(counters.cells, taken);
@@ -386,17 +444,40 @@ void main() {
 #ifdef VKVR_SHADED
     if (kIntegration == kTrapezoid) front = shadedEntry(origin + max(tStart - dRay, t0) * dir, front);
 #endif
+#ifdef VKVR_OBJECTS
+    // Isosurfaces of the marched field: surface_step=exact cuts each step
+    // at its crossings (crossStep), last_sample tracks the samples as VTK does.
+    bool crossing = isoCount() > 0;
+    IsoTrack track;
+    bool tracked = false;
+#endif
     for (int k = 0;; ++k) {
       float t = tStart + float(k) * dRay;
 #ifdef VKVR_OBJECTS
       // surface_step=exact: a last, partial step from the previous sample to
       // the hit, part of a step long; last_sample: none (VTK's), but for a
-      // sample on the surface.
+      // sample on the surface. Past the ray's end without such a step, the
+      // step to the end is still searched for crossings (exact).
+      float tPrev = t - dRay;
       float part = 1.0;
       if (t > t1) {
-        if (!cut || t - dRay >= t1 || (kLastSample && t > t1 * (1.0 + kOnSurface))) break;
-        part = (t1 - (t - dRay)) / dRay;
+        bool tail = !cut || (kLastSample && t > t1 * (1.0 + kOnSurface));
+        if (tPrev >= t1 || (tail && (kLastSample || !crossing))) break;
+        part = (t1 - tPrev) / dRay;
         t = t1;
+        if (tail) {
+          float tCut = tPrev;
+          crossStep(origin, dir, max(tPrev, t0), t, dRay, tCut, cursor, front, sFront, C, T);
+          break;
+        }
+      }
+      if (crossing && !kLastSample) {
+        float tCut = tPrev;
+        if (crossStep(origin, dir, max(tPrev, t0), t, dRay, tCut, cursor, front, sFront, C, T)) {
+          ++taken;
+          break;  // an opaque isosurface
+        }
+        if (tCut > tPrev) part = (t - tCut) / dRay;  // the rest of the step
       }
 #else
       if (t > t1) break;
@@ -421,31 +502,23 @@ void main() {
           continue;
         }
       }
-      float s = fieldAt(origin + t * dir);
-      vec4 light;
-      if (kIntegration == kPreIntegrated) {
-        light = preintegratedStep(sFront, s, dRay);
-#ifdef VKVR_SHADED
-        // The step's factors those of its sample: its light D E + S (1 - T)
-        // (absorption_emission: both glows' tau S integrates to S (1 - T)).
-        vec3 D, S;
-        factorsAtPoint(origin + t * dir, D, S);
-        light.rgb = D * light.rgb + S * (1.0 - light.w);
-#endif
-      } else {
-        vec4 back = tfAt(cursor, s);
-#ifdef VKVR_SHADED
-        back = shadedEntry(origin + t * dir, back);
-#endif
-        light = homogeneousStep(front, back, dRay);
-        front = back;
-      }
+      vec4 light = fixedStep(origin + t * dir, dRay, cursor, front, sFront);
 #ifdef VKVR_OBJECTS
       if (part < 1.0) light = scaledStep(light, part);
 #endif
       C += T * light.rgb;
       T *= light.w;
-      sFront = s;
+#ifdef VKVR_OBJECTS
+      if (crossing && kLastSample) {
+        if (!tracked) {
+          track = isoTrack(sFront);
+          tracked = true;
+        } else if (isoTrackAt(track, origin + t * dir, sFront, C, T)) {
+          ++taken;
+          break;  // an opaque isosurface
+        }
+      }
+#endif
       ++taken;
       if (kEarlyTermination && 1.0 - T > A) break;
     }

@@ -13,8 +13,8 @@ std::span<const RenderMethod> renderMethods() {
        "every approximation switched by --approx",
        true, true, false},
       {"raymarch",
-       "Vulkan ray marcher for trilinear regular and rectilinear grids, with opaque meshes and (step=cells) "
-       "isosurfaces of the marched field, every approximation switched by --approx",
+       "Vulkan ray marcher for trilinear regular and rectilinear grids, with opaque meshes and isosurfaces of "
+       "the marched field, every approximation switched by --approx",
        true, true, false},
   };
   return kMethods;

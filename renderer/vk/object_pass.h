@@ -9,8 +9,8 @@
 // pt_objects.glsl; objects=depth_test is VTK's cheaper choice) and the ray
 // marcher's rays (raymarch.comp with VKVR_OBJECTS). Isosurfaces of the field
 // the renderer draws are crossed there (PT: linear in a tet, so the crossing
-// and its normal are exact; the ray marcher, under step=cells: each cell
-// piece's cubic's roots); the opaque ones of another field are meshed here
+// and its normal are exact; the ray marcher: each cell piece's cubic's
+// roots); the opaque ones of another field are meshed here
 // (mesh/marching_tetrahedra.h) and drawn with the meshes.
 #pragma once
 

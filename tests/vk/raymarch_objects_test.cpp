@@ -8,6 +8,7 @@
 // where a sample (cell boundary) lies on it.
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -237,8 +238,125 @@ TEST(RaymarchObjects, AnotherTrilinearFieldsIsosurfaceIsRefusedOrDrawnAsItsSplit
               d.maxAbs, d.meanAbs, (long long)d.pixels);
 }
 
-// Without objects last_sample has nothing to stop at; an isosurface of the
-// marched field is crossed under step=cells only: both refused, naming the key.
+// The same level set |p|^2 = 0.5 under fixed steps, surface_step=exact,
+// through a volume that only absorbs, its extinction constant over the
+// field's range, on a black background, compared in colour (fixed steps
+// integrate such a volume exactly, but for the part step behind the last
+// sample before the exit, which darkens only the black behind it and shows
+// in the alpha alone): each step cut at the trilinear interpolant's root in
+// the cell pieces it spans, the volume in front of it integrated by the
+// partial step, as the exact integrator crosses it. Opaque unlit orthographic, and at opacity 0.4, lit (the
+// surface only), in perspective with trapezoid steps.
+struct FixedIsoCase {
+  std::string name;
+  Projection projection;
+  double opacity;
+  bool lit;
+  std::map<std::string, std::string> approx;
+};
+class RaymarchFixedStepIsosurfaces : public ::testing::TestWithParam<FixedIsoCase> {};
+
+TEST_P(RaymarchFixedStepIsosurfaces, AgreeWithTheCpuIntegrator) {
+  VKVR_REQUIRE_RAYMARCHER();
+  const FixedIsoCase& c = GetParam();
+  Spec spec = latticeSpec(c.projection, 24);
+  spec.transfer_function.points = {point(0.0, {0, 0, 0}, 0.6), point(3.0, {0, 0, 0}, 0.6)};
+  spec.background.color = {0, 0, 0};
+  if (c.lit) spec.lighting = test::objectLighting();
+  spec.dataset.grids[0].shaded = false;  // the surface lit, the volume not (fixed steps would shade it approximately)
+  Volume v = test::latticeVolume({7, 7, 7}, [](const glm::dvec3& p) { return glm::dot(p, p); });
+  v.grid = 0;
+  SceneObjects objects;
+  objects.isosurfaces = {{0, {v}, 0.5, c.opacity, {0.95, 0.4, 0.3}, c.lit, false}};
+  ExactOptions o;
+  o.threads = 2;
+  const ImageRGBA rm = march(spec, {v}, objects, c.approx), exact = renderExact(spec, {v}, objects, o);
+  double maxAbs = 0, sum = 0;
+  int shown = 0;  // pixels the surface lies on
+  for (int y = 0; y < rm.height; ++y)
+    for (int x = 0; x < rm.width; ++x) {
+      shown += exact.at(x, y)[0] > 0;
+      for (int ch = 0; ch < 3; ++ch) {
+        const double e = std::fabs(double(rm.at(x, y)[ch]) - double(exact.at(x, y)[ch]));
+        maxAbs = std::max(maxAbs, e);
+        sum += e;
+      }
+    }
+  EXPECT_GT(shown, 40);
+  EXPECT_LE(maxAbs, 2e-5) << "mean " << sum / (3.0 * rm.width * rm.height);
+  EXPECT_GT(difference(rm, march(spec, {v}, {}, c.approx)).maxAbs, 0.1);  // the surface shows
+  std::printf("fixed steps (%s), %s opacity %g %s: raymarch vs exact colour max abs %.3g, mean abs %.3g, surface on "
+              "%d pixels\n",
+              c.approx.at("step").c_str(), c.projection == Projection::Perspective ? "perspective" : "orthographic",
+              c.opacity, c.lit ? "lit" : "unlit", maxAbs, sum / (3.0 * rm.width * rm.height), shown);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    RaymarchObjects, RaymarchFixedStepIsosurfaces,
+    ::testing::Values(FixedIsoCase{"OpaqueOrthographic", Projection::Orthographic, 1.0, false, {{"step", "0.5vox"}}},
+                      FixedIsoCase{"TranslucentPerspectiveLitTrapezoid", Projection::Perspective, 0.4, true,
+                                   {{"step", "0.37"}, {"integration", "trapezoid"}}}),
+    [](const ::testing::TestParamInfo<FixedIsoCase>& info) { return info.param.name; });
+
+// The isosurface z = v of the field s = z through the homogeneous slab
+// above (orthographic down -z: the ray enters at depth 0 where s = 1, the
+// surface at depth L = 1 - v), fixed steps D, samples at depths D, 2D, ...
+// surface_step=exact stops at the crossing: P(L). last_sample, VTK's
+// isosurface blend mode, sees the crossing only at the first sample past it
+// and draws the surface there: P(L'), L' = (floor(L / D) + 1) D, the volume
+// over the part step behind the surface added. A crossing before the first
+// sample is never seen (that sample's scalar starts the ray's interval); of
+// two isovalues passed in one step the nearer is drawn at the sample, the
+// other one a sample later.
+TEST_F(RaymarchSlabInFrontOfAPlane, LastSampleDrawsAnIsosurfaceAtTheSamplePastIt) {
+  VKVR_REQUIRE_RAYMARCHER();
+  Spec s = spec();
+  s.transfer_function.points = {point(-1.0, kColor, kTau), point(1.0, kColor, kTau)};
+  Volume z = test::latticeVolume({5, 5, 5}, [](const glm::dvec3& p) { return p.z; });
+  z.grid = 0;
+  const auto iso = [&](double value, double opacity, glm::dvec3 color) {
+    return IsosurfaceField{0, {z}, value, opacity, color, false, false};
+  };
+  struct Case {
+    std::string step;
+    double zIso, lastL;
+  };
+  const Case cases[] = {{"0.2", 0.5, 0.6}, {"0.3", -0.05, 1.2}, {"0.25", 0.3, 0.75}};
+  for (const Case& c : cases) {
+    SceneObjects objects;
+    objects.isosurfaces = {iso(c.zIso, 1.0, kPlane)};
+    std::map<std::string, std::string> exact = {{"step", c.step}}, last = exact;
+    last["surface_step"] = "last_sample";
+    const ImageRGBA e = march(s, {z}, objects, exact), l = march(s, {z}, objects, last);
+    EXPECT_LE(error(e, s, 1.0 - c.zIso), 2e-5) << c.step << " exact, isosurface z = " << c.zIso;
+    EXPECT_LE(error(l, s, c.lastL), 2e-5) << c.step << " last_sample, isosurface z = " << c.zIso;
+    std::printf("step=%s, isosurface z = %g: exact L = %g, last_sample L' = %g, pixel differs by %.3g\n",
+                c.step.c_str(), c.zIso, 1.0 - c.zIso, c.lastL, difference(e, l).maxAbs);
+  }
+  // Before the first sample (depth 0.5): not drawn, the picture without it.
+  SceneObjects early;
+  early.isosurfaces = {iso(0.8, 1.0, kPlane)};
+  const std::map<std::string, std::string> half = {{"step", "0.5"}, {"surface_step", "last_sample"}};
+  EXPECT_LE(difference(march(s, {z}, early, half), march(s, {z}, {}, {{"step", "0.5"}})).maxAbs, 1e-6);
+  // z = 0.5 (opacity 0.5, colour a) and z = 0.45 (opaque, b) both passed
+  // between depths 0.4 and 0.6: a at 0.6, b at 0.8.
+  const glm::dvec3 a(0.2, 0.9, 0.4);
+  SceneObjects two;
+  two.isosurfaces = {iso(0.5, 0.5, a), iso(0.45, 1.0, kPlane)};
+  two.isosurfaces[1].object = 1;
+  const ImageRGBA l = march(s, {z}, two, {{"step", "0.2"}, {"surface_step", "last_sample"}});
+  const double T6 = std::exp(-kTau * 0.6), T2 = std::exp(-kTau * 0.2);
+  const glm::dvec3 g = s.optical_model.glow == Glow::WilliamsMax ? kColor * kTau : kColor;
+  const glm::dvec3 want = g * (1 - T6) / kTau + T6 * (0.5 * a + 0.5 * (g * (1 - T2) / kTau + T2 * kPlane));
+  double err = 0;
+  for (int y = 0; y < l.height; ++y)
+    for (int x = 0; x < l.width; ++x)
+      for (int ch = 0; ch < 3; ++ch) err = std::max(err, std::fabs(double(l.at(x, y)[ch]) - want[ch]));
+  EXPECT_LE(err, 2e-5) << "two isovalues in one step";
+}
+
+// Without objects last_sample has nothing to stop at; more than four
+// isosurfaces of the marched field: both refused, naming the key.
 TEST(RaymarchObjects, RefusesWhatItDoesNotDraw) {
   VKVR_REQUIRE_RAYMARCHER();
   Spec s = latticeSpec(Projection::Orthographic, 8);
@@ -254,11 +372,8 @@ TEST(RaymarchObjects, RefusesWhatItDoesNotDraw) {
   };
   EXPECT_EQ(where({}, {{"surface_step", "last_sample"}}), "/renderer/approximations/surface_step");
   SceneObjects iso;
-  iso.isosurfaces.emplace_back();
-  iso.isosurfaces[0].object = 0;
-  iso.isosurfaces[0].volumes = {v};
-  iso.isosurfaces[0].value = 0.5;
-  EXPECT_EQ(where(iso, {{"step", "0.5vox"}}), "/objects/0");
+  for (int i = 0; i < 5; ++i) iso.isosurfaces.push_back({i, {v}, 0.1 * (i + 1), 1.0, {1, 1, 1}, false, false});
+  EXPECT_EQ(where(iso, {{"step", "0.5vox"}}), "/objects/4");  // more than four of the marched field
 }
 
 }  // namespace

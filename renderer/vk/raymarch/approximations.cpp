@@ -38,9 +38,11 @@ const std::vector<gpu::ApproximationKey>& approximationKeys() {
        "lit specs: the lighting evaluated at every sample, or at the voxels (their gradients: central or sobel) and "
        "its diffuse and specular factors trilinearly interpolated"},
       {"surface_step", "exact|last_sample",
-       "specs with opaque objects: the volume in front of a surface integrated up to the hit exactly (step=cells: "
-       "the cell piece cut at the hit; fixed steps: a last, partial step to the hit), or only to the last sample "
-       "before it (step=cells: the last cell boundary), as VTK's GPU ray caster, losing up to one step of volume"},
+       "specs with objects: the volume in front of a surface integrated up to the hit exactly (step=cells: the "
+       "cell piece cut at the hit; fixed steps: a last, partial step to the hit, an isosurface of the marched field "
+       "at its crossing inside the step), or only to the last sample before an opaque mesh (step=cells: the last "
+       "cell boundary), as VTK's GPU ray caster, losing up to one step of volume, and under fixed steps an "
+       "isosurface drawn at the first sample past its crossing (VTK's isosurface blend mode)"},
       {"isosurface", "exact|split",
        "opaque isosurfaces of a trilinear grid the ray marcher does not march: refused, or drawn as the "
        "marching-tetrahedra surface of the lattice's tet split (the trilinear surface approximated)"},

@@ -56,8 +56,10 @@ struct Approximations {
   // (docs/raymarch.md, "Shading"); analytic per_sample is the exact one.
   Gradient gradient = Gradient::Analytic;
   ShadingRate shading = ShadingRate::PerSample;
-  // Specs with opaque objects: the volume integrated up to the hit, or to
-  // the last sample (cell boundary under step=cells) before it (VTK's).
+  // Specs with objects: the volume integrated up to the hit, or to the last
+  // sample (cell boundary under step=cells) before an opaque mesh, and under
+  // fixed steps an isosurface of the marched field at the first sample past
+  // its crossing (VTK's depth image and isosurface blend mode).
   SurfaceStep surfaceStep = SurfaceStep::Exact;
   IsosurfaceMesh isosurface = IsosurfaceMesh::Exact;
 };

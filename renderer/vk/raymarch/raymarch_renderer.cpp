@@ -127,10 +127,9 @@ void checkSupported(const Spec& spec, const std::vector<Volume>& volumes, const 
                          " images; use filter=trilinear or another volume=");
 }
 
-// InputError, naming the key, for objects the ray marcher cannot draw: an
-// isosurface of the field it marches under fixed steps (crossed per cell
-// piece under step=cells, raymarch_objects.glsl) or more than
-// kMaxIsosurfaces of them, one the object pass cannot mesh exactly
+// InputError, naming the key, for objects the ray marcher cannot draw: more
+// than kMaxIsosurfaces isosurfaces of the field it marches (crossed per cell
+// piece, raymarch_objects.glsl), one the object pass cannot mesh exactly
 // (vk/object_pass.h; isosurface=split meshes a trilinear grid's tet split),
 // and surface_step=last_sample without a surface to stop at.
 constexpr int kMaxIsosurfaces = 4;  // raymarch_objects.glsl's kMaxCrossings / 3
@@ -144,10 +143,6 @@ void checkObjects(const Spec& spec, const SceneObjects& objects, const std::vect
   for (const IsosurfaceField& f : objects.isosurfaces) {
     if (f.empty) continue;  // loadObjects warned: nothing to draw
     if (gpu::crossedInVolume(f, volumes)) {
-      if (a.step == Step::Fixed)
-        throw InputError(src, "/objects/" + std::to_string(f.object),
-                         "method raymarch crosses isosurfaces of the field it marches under step=cells only (each "
-                         "cell piece's cubic root); use step=cells or method exact");
       if (++crossed > kMaxIsosurfaces)
         throw InputError(src, "/objects/" + std::to_string(f.object),
                          "method raymarch crosses at most " + std::to_string(kMaxIsosurfaces) +
@@ -466,9 +461,13 @@ RaymarchResult RaymarchRenderer::render(const Spec& spec, const std::vector<Volu
 
   // Fixed riemann steps through a regular lattice skip bricks where the table
   // is zero (an image the same to the bit, every step counted); the ranges
-  // are made with the volume's upload.
+  // are made with the volume's upload. Not where isosurfaces of the marched
+  // field are crossed: every step is searched for them.
   const glm::vec2 empty = emptyRange(tfSpec, spec.optical_model);
-  const bool skipEmpty = skipEmptySpace_ && a.step == Step::Fixed && a.integration == Integration::Riemann && !grid.rectilinear &&
+  const bool crossesIsosurfaces = std::any_of(objects.isosurfaces.begin(), objects.isosurfaces.end(),
+                                              [&](const IsosurfaceField& f) { return gpu::crossedInVolume(f, volumes); });
+  const bool skipEmpty = skipEmptySpace_ && a.step == Step::Fixed && a.integration == Integration::Riemann &&
+                         !grid.rectilinear && !crossesIsosurfaces &&
                          (empty.x > -std::numeric_limits<float>::infinity() || empty.y < std::numeric_limits<float>::infinity());
   const glm::ivec3 brickCount((grid.dims[0] - 2) / kBrickCells + 1, (grid.dims[1] - 2) / kBrickCells + 1,
                               (grid.dims[2] - 2) / kBrickCells + 1);
