@@ -124,7 +124,8 @@ nlohmann::json toJson(const Approximations& a) {
   nlohmann::json j;
   const char* integ[] = {"exact", "psi", "preint", "average", "gouraud"};
   std::string integration = integ[int(a.integration)];
-  if (a.tableSize) integration += ":" + std::to_string(a.tableSize);
+  // Built by append: GCC 12's -Wrestrict misreads ":" + std::string&& (a false positive).
+  if (a.tableSize) integration.append(":").append(std::to_string(a.tableSize));
   j["integration"] = integration;
   j["tf"] = a.tf == TransferOrder::Post ? "post" : "pre";
   j["interp"] = a.interp == Interpolation::Perspective ? "perspective" : "screen";

@@ -222,10 +222,11 @@ nlohmann::json toJson(const Approximations& a) {
   const char* jitter[] = {"none", "white", "blue"};
   j["jitter"] = fixed ? json(jitter[int(a.jitter)]) : json();
   j["jitter_tile"] = fixed && a.jitter != Jitter::None ? json(a.jitterTile) : json();
-  const char* integration[] = {"riemann", "trapezoid", "preint"};
-  j["integration"] = fixed ? json(std::string(integration[int(a.integration)]) +
-                                  (a.preintSize ? ":" + std::to_string(a.preintSize) : ""))
-                           : json();
+  const char* integrations[] = {"riemann", "trapezoid", "preint"};
+  // Built by append: GCC 12's -Wrestrict misreads ":" + std::string&& (a false positive).
+  std::string integration = integrations[int(a.integration)];
+  if (a.preintSize) integration.append(":").append(std::to_string(a.preintSize));
+  j["integration"] = fixed ? json(integration) : json();
   j["opacity"] = fixed ? json(a.opacity == OpacityModel::Exp ? "exp" : "linear") : json();
   j["correction"] = fixed ? json(a.correction ? "on" : "off") : json();
   j["tf_table"] = a.tfTable ? json(std::to_string(a.tfTable)) : json("exact");
