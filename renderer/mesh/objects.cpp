@@ -117,12 +117,15 @@ SceneObjects loadObjects(const Spec& spec, const std::vector<Volume>& volumes) {
       appendGridVolumes(spec, *o.source, at + "/grid", iso.volumes);
     } else {
       GridSpec g = spec.dataset.grids[size_t(o.grid)];
+      if (o.field == g.field)  // the rendered field: the caller's volumes of that grid, not the file read again
+        for (const Volume& v : volumes)
+          if (v.grid == o.grid) iso.volumes.push_back(v);
       if (o.field != g.field) {
         g.field = o.field;
         g.derived.reset();
         if (!dependsOnGamma(o.field)) g.reader_options.erase("gamma");  // the rendered field's, not this one's
       }
-      appendGridVolumes(spec, g, "/dataset/grids/" + std::to_string(o.grid), iso.volumes);
+      if (iso.volumes.empty()) appendGridVolumes(spec, g, "/dataset/grids/" + std::to_string(o.grid), iso.volumes);
     }
     double lo = INFINITY, hi = -INFINITY;
     for (const Volume& v : iso.volumes)

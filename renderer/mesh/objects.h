@@ -45,8 +45,10 @@ struct SceneObjects {
 };
 
 // Reads every object's file (InputError for bad files, a mesh asked for
-// vertex normals that its file lacks, ...); volumes are the dataset's, for
-// the warnings.
+// vertex normals that its file lacks, ...); volumes are the dataset's
+// (loadVolumes), for the warnings and as the field of an isosurface of a
+// grid's own field (those of Volume::grid; a grid none of them came from is
+// read again).
 SceneObjects loadObjects(const Spec& spec, const std::vector<Volume>& volumes);
 
 }  // namespace vkvr

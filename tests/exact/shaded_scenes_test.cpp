@@ -482,5 +482,32 @@ TEST(ShadedScenes, AnIsovalueOutsideTheRangeIsWarnedAboutAndEmpty) {
   EXPECT_FALSE(inside.isosurfaces[0].empty);
 }
 
+// An isosurface of the rendered field takes the loaded volumes of its grid:
+// the file is not read a second time (so a path gone since does not matter),
+// while volumes that came from no spec grid (built in code) send it to the file.
+TEST(ShadedScenes, AnIsosurfaceOfTheRenderedFieldTakesTheLoadedVolumes) {
+  Spec spec = fileSpec();
+  GridSpec g;
+  g.format = "vtk";
+  g.path = std::string(VKVR_TEST_DATA) + "/mesh/grid.vtk";
+  g.field = "s";
+  spec.dataset.grids = {g};
+  ObjectSpec iso;
+  iso.type = "isosurface";
+  iso.grid = 0;
+  iso.field = "s";
+  iso.value = 5.5;
+  spec.objects = {iso};
+  std::vector<Volume> volumes = loadVolumes(spec);
+  spec.dataset.grids[0].path = std::string(VKVR_TEST_DATA) + "/mesh/no_such_grid.vtk";
+  const SceneObjects out = loadObjects(spec, volumes);
+  ASSERT_EQ(out.isosurfaces.size(), 1u);
+  ASSERT_EQ(out.isosurfaces[0].volumes.size(), volumes.size());
+  EXPECT_EQ(out.isosurfaces[0].volumes[0].scalar, volumes[0].scalar);
+  EXPECT_EQ(out.isosurfaces[0].volumes[0].mesh.tets, volumes[0].mesh.tets);
+  for (Volume& v : volumes) v.grid = -1;
+  EXPECT_THROW(loadObjects(spec, volumes), InputError);
+}
+
 }  // namespace
 }  // namespace vkvr
