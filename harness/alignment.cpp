@@ -176,7 +176,7 @@ void otherClasses(Alignment& a, const cv::Mat& sd, const cv::Mat& counted, const
                   const AlignmentOptions& options, const DepthShellMotions* motions = nullptr) {
   const cv::Mat absSD = cv::abs(sd);
   const BoundaryDepth& depth = f.depth;
-  a.depthShells = depthShellEvidence(sd, counted, depth, perspective, f.dataPatterns, motions);
+  a.depthShells = depthShellEvidence(sd, counted, depth, perspective, f.dataPatterns, options.zThreshold, motions);
   const double pView = std::min(1.0, 2.0 * pOfZ(std::max(a.rowsColumns.z, a.depthShells.z)));
   a.view.label = AlignmentLabel::View;
   a.view.z = zOfP(pView);

@@ -391,8 +391,8 @@ double movedCoherence(const CountedPixels& px, const std::vector<int32_t>& moved
 // One depth field's evidence; `px` (the SD's counted pixels, shared by the
 // fields of one SD) is listed on first use.
 DepthShellEvidence fieldEvidence(const cv::Mat& sd, const cv::Mat& counted, const cv::Mat& depth,
-                                 const std::vector<cv::Mat>& dataPatterns, const DepthShellMotions& motions,
-                                 std::optional<CountedPixels>& px);
+                                 const std::vector<cv::Mat>& dataPatterns, double zThreshold,
+                                 const DepthShellMotions& motions, std::optional<CountedPixels>& px);
 
 }  // namespace
 
@@ -428,8 +428,8 @@ const std::vector<int32_t>& DepthShellMotions::moved(int k) const {
 namespace {
 
 DepthShellEvidence fieldEvidence(const cv::Mat& sd, const cv::Mat& counted, const cv::Mat& depth,
-                                 const std::vector<cv::Mat>& dataPatterns, const DepthShellMotions& motions,
-                                 std::optional<CountedPixels>& px) {
+                                 const std::vector<cv::Mat>& dataPatterns, double zThreshold,
+                                 const DepthShellMotions& motions, std::optional<CountedPixels>& px) {
   CV_Assert(sd.type() == CV_32F && counted.type() == CV_8U && depth.type() == CV_32F && sd.size() == counted.size() &&
             sd.size() == depth.size());
   DepthShellEvidence e;
@@ -474,8 +474,12 @@ DepthShellEvidence fieldEvidence(const cv::Mat& sd, const cv::Mat& counted, cons
   // exponential for identical ones), so its null is a Gumbel, fitted to the
   // moved fields' c by its moments (whatever smooth SD does to the spread,
   // the fit takes up). Both must reject, so z is the smaller. Taken where the
-  // phase z reaches 3: below, the smaller cannot reach the threshold.
-  if (e.zPhase >= 3.0) {
+  // phase z reaches 3, or the class threshold where that is lower: below the
+  // threshold the smaller cannot reach it (the corrections for the fields and
+  // for rows and columns only lower z), and from 3 up the z reported is the
+  // checked one (at the threshold alone, phase z of 3-5 the motions reject
+  // would be reported: the Gaussian cube's gouraud G channel, view z 0 -> 4.2).
+  if (e.zPhase >= std::min(3.0, zThreshold)) {
     constexpr int kMotions = DepthShellMotions::kMotions;
     if (!px) px = countedPixels(sd, counted);
     const cv::Mat field = depth.isContinuous() ? depth : depth.clone();
@@ -513,13 +517,13 @@ DepthShellEvidence fieldEvidence(const cv::Mat& sd, const cv::Mat& counted, cons
 }  // namespace
 
 DepthShellEvidence depthShellEvidence(const cv::Mat& sd, const cv::Mat& counted, const cv::Mat& depth,
-                                      const std::vector<cv::Mat>& dataPatterns) {
+                                      const std::vector<cv::Mat>& dataPatterns, double zThreshold) {
   std::optional<CountedPixels> px;
-  return fieldEvidence(sd, counted, depth, dataPatterns, DepthShellMotions(counted), px);
+  return fieldEvidence(sd, counted, depth, dataPatterns, zThreshold, DepthShellMotions(counted), px);
 }
 
 DepthShellEvidence depthShellEvidence(const cv::Mat& sd, const cv::Mat& counted, const BoundaryDepth& depth,
-                                      bool perspective, const std::vector<cv::Mat>& dataPatterns,
+                                      bool perspective, const std::vector<cv::Mat>& dataPatterns, double zThreshold,
                                       const DepthShellMotions* motions) {
   struct Field {
     const cv::Mat* map;
@@ -543,7 +547,7 @@ DepthShellEvidence depthShellEvidence(const cv::Mat& sd, const cv::Mat& counted,
   std::optional<CountedPixels> px;
   DepthShellEvidence best;
   for (const Field& f : fields) {
-    DepthShellEvidence e = fieldEvidence(detail, counted, *f.map, dataPatterns, motions ? *motions : *own, px);
+    DepthShellEvidence e = fieldEvidence(detail, counted, *f.map, dataPatterns, zThreshold, motions ? *motions : *own, px);
     e.field = f.name;
     if (e.z > best.z || best.field.empty()) best = e;
   }
