@@ -37,13 +37,13 @@ int roundHalfAway(double x) {
   return rest >= 0.5 ? i + 1 : rest <= -0.5 ? i - 1 : i;
 }
 
-// |f(t) - (mean + slope t)| summed over t = -3..3 (f[-3..3]).
-double bentness(const float* f) {
+// |f(t) - (mean + slope t)| summed over t = -3..3 (f[-3 stride..3 stride]).
+double bentness(const float* f, int stride) {
   double mean = 0.0, slope = 0.0;
-  for (int t = -3; t <= 3; ++t) mean += f[t], slope += t * double(f[t]);
+  for (int t = -3; t <= 3; ++t) mean += f[t * stride], slope += t * double(f[t * stride]);
   mean /= 7.0, slope /= 28.0;
   double out = 0.0;
-  for (int t = -3; t <= 3; ++t) out += std::abs(f[t] - mean - slope * t);
+  for (int t = -3; t <= 3; ++t) out += std::abs(f[t * stride] - mean - slope * t);
   return out;
 }
 
@@ -78,40 +78,12 @@ class LineSampler {
   }
 
   void pieces(size_t line, const ImageSegment& segment, int minSamples, std::vector<Piece>& out) const {
-    const Walk w(segment, minSamples, size_);
-    if (w.empty()) return;
-    // The reads summed over the piece's sample points: kink and step are
-    // linear in the reads, so their sums over the points are the kink and
-    // step of these sums, taken once when the piece closes.
-    std::array<std::array<double, kReads>, kMaxChannels> reads{};
-    Piece piece;
-    piece.line = line;
-    const auto close = [&] {
-      if (piece.samples >= minSamples) {
-        for (int c = 0; c < channels_; ++c)
-          for (size_t o = 0; o < kOffsets.size(); ++o) {
-            const double* centre = reads[size_t(c)].data() + kReach + kOffsets[o];
-            const double sums[2] = {kinkAcross(centre), stepAcross(centre)};
-            for (int m = 0; m < 2; ++m)
-              piece.energy[size_t(c)][size_t(m)][o] = float(sums[m] * sums[m] / piece.samples);
-          }
-        out.push_back(piece);
-      }
-      reads = {};
-      piece.samples = 0;
-    };
-    float f[kMaxChannels * kReads];
-    glm::dvec2 p;
-    for (int k = w.first; k <= w.last; ++k) {
-      if (k % kPieceSamples == 0) close();
-      if (!sample(w, k, p, f)) continue;
-      if (piece.samples == 0) piece.first = p, piece.block = k / kPieceSamples;
-      piece.last = p;
-      ++piece.samples;
-      for (int c = 0; c < channels_; ++c)
-        for (int t = 0; t < kReads; ++t) reads[size_t(c)][size_t(t)] += f[c * kReads + t];
+    switch (channels_) {
+      case 1: return piecesOf<1>(line, segment, minSamples, out);
+      case 2: return piecesOf<2>(line, segment, minSamples, out);
+      case 3: return piecesOf<3>(line, segment, minSamples, out);
+      default: return piecesOf<4>(line, segment, minSamples, out);
     }
-    close();
   }
 
   // A piece's bentness (SD's departure from a straight line over the seven
@@ -122,20 +94,12 @@ class LineSampler {
   // after the tests, on the same sample points.
   void bent(const ImageSegment& segment, const Piece& piece, int minSamples, size_t beside,
             const std::array<bool, kMaxChannels>& wanted, std::array<std::array<float, 2>, kMaxChannels>& out) const {
-    const Walk w(segment, minSamples, size_);
-    std::array<std::array<double, 2>, kMaxChannels> sums{};
-    float f[kMaxChannels * kReads];
-    glm::dvec2 p;
-    const int end = std::min(w.last, (piece.block + 1) * kPieceSamples - 1);
-    for (int k = std::max(w.first, piece.block * kPieceSamples); k <= end; ++k) {
-      if (!sample(w, k, p, f)) continue;
-      for (int c = 0; c < channels_; ++c)
-        if (wanted[size_t(c)])
-          for (size_t o = 0; o < 2; ++o)
-            sums[size_t(c)][o] += bentness(f + c * kReads + kReach + kOffsets[o == 0 ? 0 : beside]);
+    switch (channels_) {
+      case 1: return bentOf<1>(segment, piece, minSamples, beside, wanted, out);
+      case 2: return bentOf<2>(segment, piece, minSamples, beside, wanted, out);
+      case 3: return bentOf<3>(segment, piece, minSamples, beside, wanted, out);
+      default: return bentOf<4>(segment, piece, minSamples, beside, wanted, out);
     }
-    for (int c = 0; c < channels_; ++c)
-      for (size_t o = 0; o < 2; ++o) out[size_t(c)][o] = float(sums[size_t(c)][o]);
   }
 
  private:
@@ -173,42 +137,106 @@ class LineSampler {
     bool empty() const { return last < first; }
   };
 
+  // The channel count C fixed at compile time, the reads laid out
+  // f[(t + kReach) * C + c]: a bilinear read of all channels is one short
+  // vector operation and the piece's sums one run of memory.
+  template <int C>
+  void piecesOf(size_t line, const ImageSegment& segment, int minSamples, std::vector<Piece>& out) const {
+    const Walk w(segment, minSamples, size_);
+    if (w.empty()) return;
+    // The reads summed over the piece's sample points: kink and step are
+    // linear in the reads, so their sums over the points are the kink and
+    // step of these sums, taken once when the piece closes.
+    std::array<double, kReads * C> reads{};
+    Piece piece;
+    piece.line = line;
+    const auto close = [&] {
+      if (piece.samples >= minSamples) {
+        for (int c = 0; c < C; ++c) {
+          double across[kReads];
+          for (int t = 0; t < kReads; ++t) across[t] = reads[size_t(t * C + c)];
+          for (size_t o = 0; o < kOffsets.size(); ++o) {
+            const double* centre = across + kReach + kOffsets[o];
+            const double sums[2] = {kinkAcross(centre), stepAcross(centre)};
+            for (int m = 0; m < 2; ++m)
+              piece.energy[size_t(c)][size_t(m)][o] = float(sums[m] * sums[m] / piece.samples);
+          }
+        }
+        out.push_back(piece);
+      }
+      reads = {};
+      piece.samples = 0;
+    };
+    float f[kReads * C];
+    glm::dvec2 p;
+    for (int k = w.first; k <= w.last; ++k) {
+      if (k % kPieceSamples == 0) close();
+      if (!sample<C>(w, k, p, f)) continue;
+      if (piece.samples == 0) piece.first = p, piece.block = k / kPieceSamples;
+      piece.last = p;
+      ++piece.samples;
+      for (int r = 0; r < kReads * C; ++r) reads[size_t(r)] += f[r];
+    }
+    close();
+  }
+
+  template <int C>
+  void bentOf(const ImageSegment& segment, const Piece& piece, int minSamples, size_t beside,
+              const std::array<bool, kMaxChannels>& wanted, std::array<std::array<float, 2>, kMaxChannels>& out) const {
+    const Walk w(segment, minSamples, size_);
+    std::array<std::array<double, 2>, kMaxChannels> sums{};
+    float f[kReads * C];
+    glm::dvec2 p;
+    const int end = std::min(w.last, (piece.block + 1) * kPieceSamples - 1);
+    for (int k = std::max(w.first, piece.block * kPieceSamples); k <= end; ++k) {
+      if (!sample<C>(w, k, p, f)) continue;
+      for (int c = 0; c < C; ++c)
+        if (wanted[size_t(c)])
+          for (size_t o = 0; o < 2; ++o)
+            sums[size_t(c)][o] += bentness(f + (kReach + kOffsets[o == 0 ? 0 : beside]) * C + c, C);
+    }
+    for (int c = 0; c < C; ++c)
+      for (size_t o = 0; o < 2; ++o) out[size_t(c)][o] = float(sums[size_t(c)][o]);
+  }
+
   // Sample point k of a walk at p, and its reads (t = -kReach..kReach along
   // the normal, every channel) into f; false where it does not count or a
   // read is not valid.
+  template <int C>
   bool sample(const Walk& w, int k, glm::dvec2& p, float* f) const {
     p = w.a + ((k + 0.5) * w.length / w.n) * w.along;
     const int ci = roundHalfAway(p.x), cj = roundHalfAway(p.y);
     if (ci < 0 || cj < 0 || ci >= size_.width || cj >= size_.height || !counted_.at<uint8_t>(cj, ci)) return false;
     if (deep_.at<uint8_t>(cj, ci)) {
-      for (int t = -kReach; t <= kReach; ++t) readInside(p + double(t) * w.normal, f + (t + kReach));
+      for (int t = -kReach; t <= kReach; ++t) readInside<C>(p + double(t) * w.normal, f + (t + kReach) * C);
       return true;
     }
     for (int t = -kReach; t <= kReach; ++t)
-      if (!read(p + double(t) * w.normal, f + (t + kReach))) return false;
+      if (!read<C>(p + double(t) * w.normal, f + (t + kReach) * C)) return false;
     return true;
   }
 
-  // Every channel at p into f[c * kReads]; false off the readable pixels.
+  // Every channel at p into f[0..C); false off the readable pixels.
+  template <int C>
   bool read(const glm::dvec2& p, float* f) const {
     const double fx = std::floor(p.x), fy = std::floor(p.y);
     if (!(fx >= 0.0 && fy >= 0.0 && fx < size_.width - 1 && fy < size_.height - 1)) return false;
     if (!quad_.at<uint8_t>(int(fy), int(fx))) return false;
-    readInside(p, f);
+    readInside<C>(p, f);
     return true;
   }
 
   // The same where the read is known to be valid.
+  template <int C>
   void readInside(const glm::dvec2& p, float* f) const {
     const double fx = std::floor(p.x), fy = std::floor(p.y);
     const int i = int(fx), j = int(fy);
     const float u = float(p.x - fx), v = float(p.y - fy);
     const float w00 = (1 - u) * (1 - v), w10 = u * (1 - v), w01 = (1 - u) * v, w11 = u * v;
-    const size_t stride = size_t(size_.width) * size_t(channels_);
-    const float* a = data_.data() + size_t(j) * stride + size_t(i) * size_t(channels_);
+    const size_t stride = size_t(size_.width) * C;
+    const float* a = data_.data() + size_t(j) * stride + size_t(i) * C;
     const float* b = a + stride;
-    for (int c = 0; c < channels_; ++c)
-      f[c * kReads] = w00 * a[c] + w10 * a[c + channels_] + w01 * b[c] + w11 * b[c + channels_];
+    for (int c = 0; c < C; ++c) f[c] = w00 * a[c] + w10 * a[c + C] + w01 * b[c] + w11 * b[c + C];
   }
 
   int channels_;
