@@ -91,16 +91,22 @@ ComparisonAlignment alignComparison(const Comparison& c, const Spec& benchmarkSp
                            std::sqrt(std::max(1.0, double(cv::countNonZero(c.mask)))));
   }
   const std::vector<Alignment> channels = classifyAlignment(sd, a.geometry, benchmarkRms, options);
-  std::vector<BlobLabels> labelImages;
-  for (size_t k = 0; k < c.channels.size(); ++k) {
-    a.channels[k] = channels[k];
-    for (const BlobLevel& level : c.channels[k].blobs) {
-      const cv::Mat labels = listedLabels(c.channels[k].SD, c.mask, level);
-      const int listed = int(level.regions.size());
-      a.blobs[k].push_back(classifyBlobs(c.channels[k].SD, labels, listed, a.geometry, options));
-      labelImages.push_back({labels, listed});
+  // Every level's label image, the levels in parallel (each a connected
+  // components pass over the whole image).
+  std::vector<std::pair<size_t, const BlobLevel*>> levels;
+  for (size_t k = 0; k < c.channels.size(); ++k)
+    for (const BlobLevel& level : c.channels[k].blobs) levels.push_back({k, &level});
+  std::vector<BlobLabels> labelImages(levels.size());
+  cv::parallel_for_(cv::Range(0, int(levels.size())), [&](const cv::Range& range) {
+    for (int l = range.start; l < range.end; ++l) {
+      const auto [k, level] = levels[size_t(l)];
+      labelImages[size_t(l)] = {listedLabels(c.channels[k].SD, c.mask, *level), int(level->regions.size())};
     }
-  }
+  });
+  for (size_t k = 0; k < c.channels.size(); ++k) a.channels[k] = channels[k];
+  for (size_t l = 0; l < levels.size(); ++l)
+    a.blobs[levels[l].first].push_back(classifyBlobs(c.channels[levels[l].first].SD, labelImages[l].labels,
+                                                     labelImages[l].blobCount, a.geometry, options));
   const auto cells = attributeCells(camera, volumes, labelImages);
   size_t next = 0;
   for (size_t k = 0; k < c.channels.size(); ++k)

@@ -17,28 +17,33 @@ double cross(const glm::dvec2& o, const glm::dvec2& a, const glm::dvec2& b) {
 
 // Convex hull of up to four points (Andrew's monotone chain), counter-clockwise
 // in (column, row) coordinates; collinear points dropped.
-std::vector<glm::dvec2> hull(std::array<glm::dvec2, 4> p) {
+struct Hull {
+  std::array<glm::dvec2, 8> p;
+  size_t size = 0;
+};
+
+Hull hull(std::array<glm::dvec2, 4> p) {
   std::sort(p.begin(), p.end(), [](const glm::dvec2& a, const glm::dvec2& b) {
     return a.x < b.x || (a.x == b.x && a.y < b.y);
   });
-  std::vector<glm::dvec2> h(8);
+  Hull h;
   size_t k = 0;
   for (size_t i = 0; i < 4; ++i) {
-    while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
-    h[k++] = p[i];
+    while (k >= 2 && cross(h.p[k - 2], h.p[k - 1], p[i]) <= 0) --k;
+    h.p[k++] = p[i];
   }
   for (size_t i = 3, t = k + 1; i-- > 0;) {
-    while (k >= t && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
-    h[k++] = p[i];
+    while (k >= t && cross(h.p[k - 2], h.p[k - 1], p[i]) <= 0) --k;
+    h.p[k++] = p[i];
   }
-  h.resize(k > 1 ? k - 1 : k);
+  h.size = k > 1 ? k - 1 : k;
   return h;
 }
 
-bool inside(const std::vector<glm::dvec2>& h, const glm::dvec2& q) {
-  if (h.size() < 3) return false;  // an edge-on tet covers no area
-  for (size_t i = 0; i < h.size(); ++i)
-    if (cross(h[i], h[(i + 1) % h.size()], q) < 0) return false;
+bool inside(const Hull& h, const glm::dvec2& q) {
+  if (h.size < 3) return false;  // an edge-on tet covers no area
+  for (size_t i = 0; i < h.size; ++i)
+    if (cross(h.p[i], h.p[(i + 1) % h.size], q) < 0) return false;
   return true;
 }
 
@@ -64,6 +69,15 @@ std::vector<std::vector<std::vector<CellRef>>> attributeCells(const Camera& came
   std::vector<CellRef> all;
   for (size_t v = 0; v < volumes.size(); ++v)
     for (size_t t = 0; t < volumes[v].mesh.tets.size(); ++t) all.push_back({int32_t(v), int32_t(t)});
+  // Every vertex projected once (a vertex is shared by many tets).
+  std::vector<std::vector<glm::dvec3>> projected(volumes.size());
+  for (size_t v = 0; v < volumes.size(); ++v) {
+    const auto& points = volumes[v].mesh.points;
+    projected[v].resize(points.size());
+    cv::parallel_for_(cv::Range(0, int(points.size())), [&](const cv::Range& range) {
+      for (int i = range.start; i < range.end; ++i) projected[v][size_t(i)] = camera.project(points[size_t(i)]);
+    });
+  }
   constexpr int kChunks = 32;
   using Lists = std::vector<std::vector<std::vector<CellRef>>>;  // [image][blob]
   std::vector<Lists> chunkLists(kChunks);
@@ -87,15 +101,16 @@ std::vector<std::vector<std::vector<CellRef>>> attributeCells(const Camera& came
         std::array<glm::dvec2, 4> p;
         bool inRange = true;
         for (int k = 0; k < 4; ++k) {
-          const glm::dvec3 q = camera.project(mesh.points[tet[k]]);
+          const glm::dvec3& q = projected[size_t(cell.volume)][size_t(tet[k])];
           inRange = inRange && q.z >= near && q.z <= far;
           p[k] = storedPixel(camera, q);
         }
         if (!inRange) continue;
-        const std::vector<glm::dvec2> h = hull(p);
-        double x0 = h[0].x, x1 = h[0].x, y0 = h[0].y, y1 = h[0].y;
-        for (const auto& q : h)
-          x0 = std::min(x0, q.x), x1 = std::max(x1, q.x), y0 = std::min(y0, q.y), y1 = std::max(y1, q.y);
+        const Hull h = hull(p);
+        double x0 = h.p[0].x, x1 = h.p[0].x, y0 = h.p[0].y, y1 = h.p[0].y;
+        for (size_t q = 0; q < h.size; ++q)
+          x0 = std::min(x0, h.p[q].x), x1 = std::max(x1, h.p[q].x), y0 = std::min(y0, h.p[q].y),
+          y1 = std::max(y1, h.p[q].y);
         const int i0 = std::max(0, int(std::ceil(x0))), i1 = std::min(width - 1, int(std::floor(x1)));
         const int j0 = std::max(0, int(std::ceil(y0))), j1 = std::min(height - 1, int(std::floor(y1)));
         if (i0 > i1 || j0 > j1) continue;

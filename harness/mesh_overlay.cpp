@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include <opencv2/imgproc.hpp>
 
@@ -66,6 +68,25 @@ bool projectWorldSegment(const Camera& camera, glm::dvec3 p, glm::dvec3 q, Image
   return true;
 }
 
+// Ascending order of 64-bit keys by a least-significant-digit radix sort, 16
+// bits a pass, over the digits the largest key has: std::sort's order, in a
+// few passes over the millions of edge keys of a large mesh (their sort was
+// 3 % of the alignment stage at 1024^2 on 257k tets).
+void radixSort(std::vector<uint64_t>& keys) {
+  if (keys.empty()) return;
+  const uint64_t top = *std::max_element(keys.begin(), keys.end());
+  std::vector<uint64_t> sorted(keys.size());
+  std::vector<size_t> start(size_t(1) << 16);
+  for (int shift = 0; shift < 64 && (top >> shift) != 0; shift += 16) {
+    std::fill(start.begin(), start.end(), 0);
+    for (const uint64_t k : keys) ++start[(k >> shift) & 0xffff];
+    size_t at = 0;
+    for (size_t& s : start) at += std::exchange(s, at);
+    for (const uint64_t k : keys) sorted[start[(k >> shift) & 0xffff]++] = k;
+    keys.swap(sorted);
+  }
+}
+
 void addWorldSegment(ImageSegments& segments, const Camera& camera, const glm::dvec3& p, const glm::dvec3& q) {
   ImageSegment s;
   if (projectWorldSegment(camera, p, q, s)) segments.push_back(s);
@@ -92,7 +113,7 @@ ImageSegments projectedEdgeSegments(const Camera& camera, const std::vector<Volu
         const auto [a, b] = std::minmax(tet[e[0]], tet[e[1]]);
         edges.push_back(uint64_t(uint32_t(a)) << 32 | uint32_t(b));
       }
-    std::sort(edges.begin(), edges.end());
+    radixSort(edges);
     edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
     for (const uint64_t e : edges)
       addWorldSegment(segments, camera, volume.mesh.points[size_t(e >> 32)], volume.mesh.points[size_t(e & 0xffffffffu)]);
