@@ -38,9 +38,14 @@ const std::vector<gpu::ApproximationKey>& approximationKeys() {
        "lit specs: the lighting evaluated at every sample, or at the voxels (their gradients: central or sobel) and "
        "its diffuse and specular factors trilinearly interpolated"},
       {"surface_step", "exact|last_sample",
-       "specs with opaque objects: the volume in front of a surface integrated up to the hit exactly (step=cells: "
-       "the cell piece cut at the hit; fixed steps: a last, partial step to the hit), or only to the last sample "
-       "before it (step=cells: the last cell boundary), as VTK's GPU ray caster, losing up to one step of volume"},
+       "specs with objects: the volume in front of a surface integrated up to the hit exactly (step=cells: the "
+       "cell piece cut at the hit; fixed steps: a last, partial step to the hit, an isosurface of the marched field "
+       "at its crossing inside the step), or only to the last sample before an opaque mesh (step=cells: the last "
+       "cell boundary), as VTK's GPU ray caster, losing up to one step of volume, and under fixed steps an "
+       "isosurface drawn at the first sample past its crossing (VTK's isosurface blend mode)"},
+      {"isosurface", "exact|split",
+       "opaque isosurfaces of a trilinear grid the ray marcher does not march: refused, or drawn as the "
+       "marching-tetrahedra surface of the lattice's tet split (the trilinear surface approximated)"},
       {"preset", "vtk_gpu",
        "vtkGPUVolumeRayCastMapper's defaults: step=1vox, origin=entry, jitter=none, integration=riemann, "
        "opacity=linear, correction=on, tf_table=1024, filter=hardware, volume as stored, "
@@ -52,7 +57,7 @@ const std::vector<gpu::ApproximationKey>& approximationKeys() {
 std::string approximationHelp() {
   return gpu::approximationHelp(approximationKeys(),
                                 "step=cells,tf_table=exact,volume=r32f,early_termination=off,gradient=analytic,shading=per_sample,"
-                                "surface_step=exact; with "
+                                "surface_step=exact,isosurface=exact; with "
                                 "step=D: "
                                 "origin=entry,jitter=none,integration=riemann,opacity=exp,correction=on,"
                                 "filter=trilinear");
@@ -174,6 +179,10 @@ Approximations parseApproximations(const std::map<std::string, std::string>& set
       if (value == "exact") a.surfaceStep = SurfaceStep::Exact;
       else if (value == "last_sample") a.surfaceStep = SurfaceStep::LastSample;
       else badValue(source, key, value);
+    } else if (key == "isosurface") {
+      if (value == "exact") a.isosurface = IsosurfaceMesh::Exact;
+      else if (value == "split") a.isosurface = IsosurfaceMesh::Split;
+      else badValue(source, key, value);
     }
   }
   // Nothing asked for is silently ignored.
@@ -213,10 +222,11 @@ nlohmann::json toJson(const Approximations& a) {
   const char* jitter[] = {"none", "white", "blue"};
   j["jitter"] = fixed ? json(jitter[int(a.jitter)]) : json();
   j["jitter_tile"] = fixed && a.jitter != Jitter::None ? json(a.jitterTile) : json();
-  const char* integration[] = {"riemann", "trapezoid", "preint"};
-  j["integration"] = fixed ? json(std::string(integration[int(a.integration)]) +
-                                  (a.preintSize ? ":" + std::to_string(a.preintSize) : ""))
-                           : json();
+  const char* integrations[] = {"riemann", "trapezoid", "preint"};
+  // Built by append: GCC 12's -Wrestrict misreads ":" + std::string&& (a false positive).
+  std::string integration = integrations[int(a.integration)];
+  if (a.preintSize) integration.append(":").append(std::to_string(a.preintSize));
+  j["integration"] = fixed ? json(integration) : json();
   j["opacity"] = fixed ? json(a.opacity == OpacityModel::Exp ? "exp" : "linear") : json();
   j["correction"] = fixed ? json(a.correction ? "on" : "off") : json();
   j["tf_table"] = a.tfTable ? json(std::to_string(a.tfTable)) : json("exact");
@@ -229,6 +239,7 @@ nlohmann::json toJson(const Approximations& a) {
   j["gradient"] = gradient[int(a.gradient)];
   j["shading"] = a.shading == ShadingRate::PerSample ? "per_sample" : "per_voxel";
   j["surface_step"] = a.surfaceStep == SurfaceStep::Exact ? "exact" : "last_sample";
+  j["isosurface"] = a.isosurface == IsosurfaceMesh::Exact ? "exact" : "split";
   j["preset"] = a.vtkPreset ? json("vtk_gpu") : json();
   return j;
 }
