@@ -170,13 +170,14 @@ Frame frame(const AlignmentGeometry& g, const cv::Rect& box) {
 
 // a.rowsColumns is already set (the rows and columns are compared with those
 // around them, beyond a blob).
-// `motions`: the depth-shell motion null's table over `counted`, shared by
-// the channels (none: built per call).
+// `motionFromZ`: the phase z from which the depth-shell motion null is taken;
+// `motions`: its table over `counted`, shared by the channels (none: built
+// per call).
 void otherClasses(Alignment& a, const cv::Mat& sd, const cv::Mat& counted, const Frame& f, bool perspective, double total,
-                  const AlignmentOptions& options, const DepthShellMotions* motions = nullptr) {
+                  const AlignmentOptions& options, double motionFromZ, const DepthShellMotions* motions = nullptr) {
   const cv::Mat absSD = cv::abs(sd);
   const BoundaryDepth& depth = f.depth;
-  a.depthShells = depthShellEvidence(sd, counted, depth, perspective, f.dataPatterns, options.zThreshold, motions);
+  a.depthShells = depthShellEvidence(sd, counted, depth, perspective, f.dataPatterns, motionFromZ, motions);
   const double pView = std::min(1.0, 2.0 * pOfZ(std::max(a.rowsColumns.z, a.depthShells.z)));
   a.view.label = AlignmentLabel::View;
   a.view.z = zOfP(pView);
@@ -345,7 +346,13 @@ std::vector<Alignment> classifyAlignment(const std::vector<cv::Mat>& sd, const A
       a.grid = lineClass(AlignmentLabel::Grid, a.gridLines, lineShare(a.gridLines, total));
       a.tf = lineClass(AlignmentLabel::Tf, a.tfLines, lineShare(a.tfLines, total));
       a.rowsColumns = rowColumnEvidence(sd[c], g.region, g.region, whole.edgeRows, whole.edgeColumns);
-      otherClasses(a, sd[c], g.region, whole, g.perspective, total, options, &motions);
+      // The motion null from a phase z of 3, or the threshold where that is
+      // lower: below the threshold it decides nothing, but from 3 up the view
+      // z reported is the checked one (from the threshold alone, phase z of
+      // 3-5 that the motions reject would be reported: the Gaussian cube's
+      // gouraud G channel at 512^2, view z 0 -> 4.2).
+      otherClasses(a, sd[c], g.region, whole, g.perspective, total, options, std::min(3.0, options.zThreshold),
+                   &motions);
       if (!(a.relativeRms >= options.noneRelativeRms)) a.label = AlignmentLabel::None, a.classes.clear();
     }
   }, double(sd.size()));
@@ -412,7 +419,9 @@ std::vector<Alignment> classifyBlobs(const cv::Mat& sd, const cv::Mat& labels, i
       for (int& c : a.rowsColumns.columns) c += around.x - box.x;
       std::erase_if(a.rowsColumns.rows, [&](int r) { return r < 0 || r >= box.height; });
       std::erase_if(a.rowsColumns.columns, [&](int c) { return c < 0 || c >= box.width; });
-      otherClasses(a, blobSD, blob, frame(g, box), g.perspective, total, options);
+      // Of a blob only the label is reported: the motion null where it can
+      // decide it, from the threshold up.
+      otherClasses(a, blobSD, blob, frame(g, box), g.perspective, total, options, options.zThreshold);
     }
   }, double(blobCount));
   return result;

@@ -133,7 +133,9 @@ std::vector<Alignment> classifyAlignment(const std::vector<cv::Mat>& sd, const A
 // (CV_32S, 0 = no blob): result[k] for blob label k + 1, every test
 // restricted to the blob's pixels (lines count where they cross the blob; the
 // depths are the blob's own), but rows and columns, which are compared with
-// those around them in the blob's box and 24 px beyond.
+// those around them in the blob's box and 24 px beyond. The label is what
+// counts: the depth-shell motion null is taken where it can decide the label
+// (a phase z at the threshold), so below it the view z is the phase z alone.
 std::vector<Alignment> classifyBlobs(const cv::Mat& sd, const cv::Mat& labels, int blobCount,
                                      const AlignmentGeometry& geometry, const AlignmentOptions& options = {});
 

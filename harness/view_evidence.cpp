@@ -57,19 +57,24 @@ struct AcrossRows {
 AcrossRows acrossRows(const cv::Mat& sd, const cv::Mat& readable, const cv::Mat& counted) {
   AcrossRows a{cv::Mat::zeros(sd.size(), CV_64F), cv::Mat::zeros(sd.size(), CV_64F), cv::Mat::zeros(sd.size(), CV_8U)};
   float f[7];
-  for (int y = 3; y + 3 < sd.rows; ++y)
+  const float* sdRows[7];
+  const uint8_t* readableRows[7];
+  for (int y = 3; y + 3 < sd.rows; ++y) {
+    for (int t = -3; t <= 3; ++t) sdRows[t + 3] = sd.ptr<float>(y + t), readableRows[t + 3] = readable.ptr<uint8_t>(y + t);
+    const uint8_t* countedRow = counted.ptr<uint8_t>(y);
+    double* kink = a.kink.ptr<double>(y);
+    double* step = a.step.ptr<double>(y);
+    uint8_t* valid = a.valid.ptr<uint8_t>(y);
     for (int i = 0; i < sd.cols; ++i) {
-      if (!counted.at<uint8_t>(y, i)) continue;
+      if (!countedRow[i]) continue;
       bool ok = true;
-      for (int t = -3; t <= 3 && ok; ++t) {
-        ok = readable.at<uint8_t>(y + t, i) != 0;
-        f[t + 3] = sd.at<float>(y + t, i);
-      }
+      for (int t = 0; t < 7 && ok; ++t) ok = readableRows[t][i] != 0, f[t] = sdRows[t][i];
       if (!ok) continue;
-      a.kink.at<double>(y, i) = kinkAcross(f + 3);
-      a.step.at<double>(y, i) = stepAcross(f + 3);
-      a.valid.at<uint8_t>(y, i) = 1;
+      kink[i] = kinkAcross(f + 3);
+      step[i] = stepAcross(f + 3);
+      valid[i] = 1;
     }
+  }
   return a;
 }
 
@@ -391,7 +396,7 @@ double movedCoherence(const CountedPixels& px, const std::vector<int32_t>& moved
 // One depth field's evidence; `px` (the SD's counted pixels, shared by the
 // fields of one SD) is listed on first use.
 DepthShellEvidence fieldEvidence(const cv::Mat& sd, const cv::Mat& counted, const cv::Mat& depth,
-                                 const std::vector<cv::Mat>& dataPatterns, double zThreshold,
+                                 const std::vector<cv::Mat>& dataPatterns, double motionFromZ,
                                  const DepthShellMotions& motions, std::optional<CountedPixels>& px);
 
 }  // namespace
@@ -428,7 +433,7 @@ const std::vector<int32_t>& DepthShellMotions::moved(int k) const {
 namespace {
 
 DepthShellEvidence fieldEvidence(const cv::Mat& sd, const cv::Mat& counted, const cv::Mat& depth,
-                                 const std::vector<cv::Mat>& dataPatterns, double zThreshold,
+                                 const std::vector<cv::Mat>& dataPatterns, double motionFromZ,
                                  const DepthShellMotions& motions, std::optional<CountedPixels>& px) {
   CV_Assert(sd.type() == CV_32F && counted.type() == CV_8U && depth.type() == CV_32F && sd.size() == counted.size() &&
             sd.size() == depth.size());
@@ -474,12 +479,9 @@ DepthShellEvidence fieldEvidence(const cv::Mat& sd, const cv::Mat& counted, cons
   // exponential for identical ones), so its null is a Gumbel, fitted to the
   // moved fields' c by its moments (whatever smooth SD does to the spread,
   // the fit takes up). Both must reject, so z is the smaller. Taken where the
-  // phase z reaches 3, or the class threshold where that is lower: below the
-  // threshold the smaller cannot reach it (the corrections for the fields and
-  // for rows and columns only lower z), and from 3 up the z reported is the
-  // checked one (at the threshold alone, phase z of 3-5 the motions reject
-  // would be reported: the Gaussian cube's gouraud G channel, view z 0 -> 4.2).
-  if (e.zPhase >= std::min(3.0, zThreshold)) {
+  // phase z reaches motionFromZ (the caller's: at most the class threshold,
+  // below which the smaller cannot reach it).
+  if (e.zPhase >= motionFromZ) {
     constexpr int kMotions = DepthShellMotions::kMotions;
     if (!px) px = countedPixels(sd, counted);
     const cv::Mat field = depth.isContinuous() ? depth : depth.clone();
@@ -517,13 +519,13 @@ DepthShellEvidence fieldEvidence(const cv::Mat& sd, const cv::Mat& counted, cons
 }  // namespace
 
 DepthShellEvidence depthShellEvidence(const cv::Mat& sd, const cv::Mat& counted, const cv::Mat& depth,
-                                      const std::vector<cv::Mat>& dataPatterns, double zThreshold) {
+                                      const std::vector<cv::Mat>& dataPatterns, double motionFromZ) {
   std::optional<CountedPixels> px;
-  return fieldEvidence(sd, counted, depth, dataPatterns, zThreshold, DepthShellMotions(counted), px);
+  return fieldEvidence(sd, counted, depth, dataPatterns, motionFromZ, DepthShellMotions(counted), px);
 }
 
 DepthShellEvidence depthShellEvidence(const cv::Mat& sd, const cv::Mat& counted, const BoundaryDepth& depth,
-                                      bool perspective, const std::vector<cv::Mat>& dataPatterns, double zThreshold,
+                                      bool perspective, const std::vector<cv::Mat>& dataPatterns, double motionFromZ,
                                       const DepthShellMotions* motions) {
   struct Field {
     const cv::Mat* map;
@@ -547,7 +549,7 @@ DepthShellEvidence depthShellEvidence(const cv::Mat& sd, const cv::Mat& counted,
   std::optional<CountedPixels> px;
   DepthShellEvidence best;
   for (const Field& f : fields) {
-    DepthShellEvidence e = fieldEvidence(detail, counted, *f.map, dataPatterns, zThreshold, motions ? *motions : *own, px);
+    DepthShellEvidence e = fieldEvidence(detail, counted, *f.map, dataPatterns, motionFromZ, motions ? *motions : *own, px);
     e.field = f.name;
     if (e.z > best.z || best.field.empty()) best = e;
   }

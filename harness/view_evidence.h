@@ -56,8 +56,9 @@ RowColumnEvidence rowColumnEvidence(const cv::Mat& sd, const cv::Mat& readable, 
 // over a few pixels (a blob's remains, filtered noise) has the same values
 // in both halves and breaks that null, so the largest c must also stand out
 // against the largest c with D moved under SD by 32 rigid motions (a Gumbel
-// fitted to them: zMotion, taken where zPhase reaches 3 or the class
-// threshold zThreshold where that is lower); z is the smaller.
+// fitted to them: zMotion, taken where zPhase reaches motionFromZ, which
+// must be at most the class threshold: below it the smaller cannot reach
+// it); z is the smaller.
 // When a pattern of the data (`dataPatterns`, any type: the projected edges
 // drawn, the checkerboard's squares) is itself periodic in D at that
 // frequency, half of it or twice it (p <= 0.01: a regular grid on a flat
@@ -67,7 +68,7 @@ RowColumnEvidence rowColumnEvidence(const cv::Mat& sd, const cv::Mat& readable, 
 struct DepthShellEvidence {
   double z = 0.0;      // the smaller of the two below
   double zPhase = 0.0;   // the parity halves' phase coherence
-  double zMotion = 0.0;  // the same against D moved under SD (taken where zPhase >= min(3, zThreshold); else 0)
+  double zMotion = 0.0;  // the same against D moved under SD (taken where zPhase >= motionFromZ; else 0)
   double stepWorld = 0.0;  // 1 / f at the peak, in world units of depth
   double periodPx = 0.0;   // the same in pixels at the median depth gradient
   double amplitude = 0.0, phase = 0.0;
@@ -94,7 +95,7 @@ class DepthShellMotions {
 };
 
 DepthShellEvidence depthShellEvidence(const cv::Mat& sd, const cv::Mat& counted, const cv::Mat& depth,
-                                      const std::vector<cv::Mat>& dataPatterns, double zThreshold);
+                                      const std::vector<cv::Mat>& dataPatterns, double motionFromZ);
 
 // The strongest over a boundary's depth fields (entry and exit; depth and,
 // in perspective, distance from the eye), Bonferroni-corrected for their
@@ -103,7 +104,7 @@ DepthShellEvidence depthShellEvidence(const cv::Mat& sd, const cv::Mat& counted,
 // into the spectrum).
 // `motions`: over `counted`, shared by the caller's channels (none: built here).
 DepthShellEvidence depthShellEvidence(const cv::Mat& sd, const cv::Mat& counted, const BoundaryDepth& depth,
-                                      bool perspective, const std::vector<cv::Mat>& dataPatterns, double zThreshold,
+                                      bool perspective, const std::vector<cv::Mat>& dataPatterns, double motionFromZ,
                                       const DepthShellMotions* motions = nullptr);
 
 // Standard normal deviate of an upper tail probability, and back (clamped so
