@@ -451,20 +451,26 @@ TEST(ShadedScenes, AMeshThatMissesTheVolumeIsWarnedAbout) {
   EXPECT_NE(out.warnings[0].find("outside the view"), std::string::npos) << out.warnings[0];
 }
 
-TEST(ShadedScenes, AnIsovalueOutsideTheRangeIsWarnedAboutAndEmpty) {
+// tests/data/mesh/grid.vtk (field s, 0 .. 11) with the isosurface s = value of it.
+Spec gridIsosurfaceSpec(double value, double opacity) {
   Spec spec = fileSpec();
   GridSpec g;
   g.format = "vtk";
   g.path = std::string(VKVR_TEST_DATA) + "/mesh/grid.vtk";
-  g.field = "s";  // 0 .. 11
+  g.field = "s";
   spec.dataset.grids = {g};
   ObjectSpec iso;
   iso.type = "isosurface";
   iso.grid = 0;
   iso.field = "s";
-  iso.value = 12.5;
-  iso.opacity = 0.5;
+  iso.value = value;
+  iso.opacity = opacity;
   spec.objects = {iso};
+  return spec;
+}
+
+TEST(ShadedScenes, AnIsovalueOutsideTheRangeIsWarnedAboutAndEmpty) {
+  Spec spec = gridIsosurfaceSpec(12.5, 0.5);
   const std::vector<Volume> volumes = loadVolumes(spec);
   const SceneObjects out = loadObjects(spec, volumes);
   ASSERT_EQ(out.warnings.size(), 1u);
@@ -486,18 +492,7 @@ TEST(ShadedScenes, AnIsovalueOutsideTheRangeIsWarnedAboutAndEmpty) {
 // the file is not read a second time (so a path gone since does not matter),
 // while volumes that came from no spec grid (built in code) send it to the file.
 TEST(ShadedScenes, AnIsosurfaceOfTheRenderedFieldTakesTheLoadedVolumes) {
-  Spec spec = fileSpec();
-  GridSpec g;
-  g.format = "vtk";
-  g.path = std::string(VKVR_TEST_DATA) + "/mesh/grid.vtk";
-  g.field = "s";
-  spec.dataset.grids = {g};
-  ObjectSpec iso;
-  iso.type = "isosurface";
-  iso.grid = 0;
-  iso.field = "s";
-  iso.value = 5.5;
-  spec.objects = {iso};
+  Spec spec = gridIsosurfaceSpec(5.5, 1.0);
   std::vector<Volume> volumes = loadVolumes(spec);
   spec.dataset.grids[0].path = std::string(VKVR_TEST_DATA) + "/mesh/no_such_grid.vtk";
   const SceneObjects out = loadObjects(spec, volumes);
