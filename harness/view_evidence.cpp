@@ -518,12 +518,6 @@ DepthShellEvidence fieldEvidence(const cv::Mat& sd, const cv::Mat& counted, cons
 
 }  // namespace
 
-DepthShellEvidence depthShellEvidence(const cv::Mat& sd, const cv::Mat& counted, const cv::Mat& depth,
-                                      const std::vector<cv::Mat>& dataPatterns, double motionFromZ) {
-  std::optional<CountedPixels> px;
-  return fieldEvidence(sd, counted, depth, dataPatterns, motionFromZ, DepthShellMotions(counted), px);
-}
-
 DepthShellEvidence depthShellEvidence(const cv::Mat& sd, const cv::Mat& counted, const BoundaryDepth& depth,
                                       bool perspective, const std::vector<cv::Mat>& dataPatterns, double motionFromZ,
                                       const DepthShellMotions* motions) {

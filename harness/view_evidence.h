@@ -94,9 +94,6 @@ class DepthShellMotions {
   mutable std::vector<std::vector<int32_t>> moved_;
 };
 
-DepthShellEvidence depthShellEvidence(const cv::Mat& sd, const cv::Mat& counted, const cv::Mat& depth,
-                                      const std::vector<cv::Mat>& dataPatterns, double motionFromZ);
-
 // The strongest over a boundary's depth fields (entry and exit; depth and,
 // in perspective, distance from the eye), Bonferroni-corrected for their
 // number, on SD less its smooth part (a 4 px Gaussian over the counted
