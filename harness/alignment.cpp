@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "mesh_overlay.h"
+#include "visibility_peak.h"
 
 namespace vkvr::harness {
 namespace {
@@ -134,10 +135,7 @@ double rowColumnShare(const RowColumnEvidence& e, const cv::Mat& absSD, const cv
 double depthShare(const DepthShellEvidence& e, const cv::Mat& absSD, const cv::Mat& counted,
                   const BoundaryDepth& depth, double total) {
   if (!(total > 0.0) || e.field.empty() || !(e.stepWorld > 0.0)) return 0.0;
-  const cv::Mat& d = e.field == "entry_depth"  ? depth.entryDepth
-                     : e.field == "exit_depth" ? depth.exitDepth
-                     : e.field == "entry_distance" ? depth.entryDistance
-                                                   : depth.exitDistance;
+  const cv::Mat& d = depth.field(e.field);
   double explained = 0.0;
   for (int j = 0; j < absSD.rows; ++j)
     for (int i = 0; i < absSD.cols; ++i)
@@ -163,7 +161,7 @@ Frame frame(const AlignmentGeometry& g, const cv::Rect& box) {
   return {g.region(box).clone(),
           g.rimDistance(box),
           patterns,
-          {g.depth.entryDepth(box), g.depth.exitDepth(box), g.depth.entryDistance(box), g.depth.exitDistance(box)},
+          g.depth.crop(box),
           std::vector<bool>(g.edgeRows.begin() + box.y, g.edgeRows.begin() + box.y + box.height),
           std::vector<bool>(g.edgeColumns.begin() + box.x, g.edgeColumns.begin() + box.x + box.width)};
 }
@@ -178,12 +176,19 @@ void otherClasses(Alignment& a, const cv::Mat& sd, const cv::Mat& counted, const
   const cv::Mat absSD = cv::abs(sd);
   const BoundaryDepth& depth = f.depth;
   a.depthShells = depthShellEvidence(sd, counted, depth, perspective, f.dataPatterns, motionFromZ, motions);
-  const double pView = std::min(1.0, 2.0 * pOfZ(std::max(a.rowsColumns.z, a.depthShells.z)));
+  // The class is carried by the stronger of its two sub-tests that would be
+  // present on their own (rows that stand out but explain no |SD| must not
+  // hide depth shells that do), else by the stronger; z corrected for both.
+  const double rowsShare = rowColumnShare(a.rowsColumns, absSD, counted, total),
+               shellShare = depthShare(a.depthShells, absSD, counted, depth, total);
+  const auto passes = [&](double z, double share) { return z >= options.zThreshold && share >= options.minShare; };
+  const bool rowsPass = passes(a.rowsColumns.z, rowsShare), shellsPass = passes(a.depthShells.z, shellShare);
+  const bool rows = rowsPass != shellsPass ? rowsPass : a.rowsColumns.z >= a.depthShells.z;
+  const double pView = std::min(1.0, 2.0 * pOfZ(rows ? a.rowsColumns.z : a.depthShells.z));
   a.view.label = AlignmentLabel::View;
   a.view.z = zOfP(pView);
   a.view.confidence = 1.0 - pView;
-  a.view.share = a.rowsColumns.z >= a.depthShells.z ? rowColumnShare(a.rowsColumns, absSD, counted, total)
-                                                    : depthShare(a.depthShells, absSD, counted, depth, total);
+  a.view.share = rows ? rowsShare : shellShare;
   a.rim = rimEvidence(absSD, counted, f.rimDistance);
   const LineEvidence& cb = a.checkerboardLines;
   const double zChecker = strongest(cb);
@@ -297,6 +302,7 @@ AlignmentGeometry alignmentGeometry(const Spec& spec, const std::vector<Volume>&
         g.tfCoverage = localCoverage(drawSegments(g.isoContours, size.width, size.height), g.region);
       } else if (task == 2) {
         g.depth = boundaryDepth(camera, volumes);
+        addVisibilityPeaks(g.depth, camera, volumes, spec.transfer_function);
       } else {
         g.checkerboard = checkerboardEdgeSegments(spec.background, size.width, size.height);
         g.checkerboardIndex = segmentIndex(g.checkerboard, size);

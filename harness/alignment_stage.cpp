@@ -43,10 +43,7 @@ void drawPieces(cv::Mat& mask, const ImageSegments& pieces) { mask |= drawSegmen
 // Where the fitted depth modulation's phase passes a whole turn: its crests.
 cv::Mat depthCrests(const DepthShellEvidence& e, const BoundaryDepth& depth, const cv::Mat& region) {
   cv::Mat crests = cv::Mat::zeros(region.size(), CV_8U);
-  const cv::Mat& d = e.field == "entry_depth"  ? depth.entryDepth
-                     : e.field == "exit_depth" ? depth.exitDepth
-                     : e.field == "entry_distance" ? depth.entryDistance
-                                                   : depth.exitDistance;
+  const cv::Mat& d = depth.field(e.field);
   const auto turn = [&](int j, int i) {
     return std::floor((2.0 * M_PI * d.at<float>(j, i) / e.stepWorld + e.phase) / (2.0 * M_PI));
   };

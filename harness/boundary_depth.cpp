@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "mesh_overlay.h"
 
@@ -29,6 +30,21 @@ struct Face {
 };
 
 }  // namespace
+
+const cv::Mat& BoundaryDepth::field(const std::string& name) const {
+  if (name == "entry_depth") return entryDepth;
+  if (name == "exit_depth") return exitDepth;
+  if (name == "entry_distance") return entryDistance;
+  if (name == "exit_distance") return exitDistance;
+  if (name == "peak_depth") return peakDepth;
+  if (name == "peak_from_entry") return peakFromEntry;
+  throw std::invalid_argument("no depth field '" + name + "'");
+}
+
+BoundaryDepth BoundaryDepth::crop(const cv::Rect& box) const {
+  const auto cut = [&box](const cv::Mat& m) { return m.empty() ? cv::Mat() : m(box); };
+  return {cut(entryDepth), cut(exitDepth), cut(entryDistance), cut(exitDistance), cut(peakDepth), cut(peakFromEntry)};
+}
 
 BoundaryDepth boundaryDepth(const Camera& camera, const std::vector<Volume>& volumes) {
   const cv::Rect image(0, 0, camera.width(), camera.height());
@@ -104,7 +120,7 @@ BoundaryDepth boundaryDepth(const Camera& camera, const std::vector<Volume>& vol
       }
     }
   });
-  BoundaryDepth out{maps[0].entryDepth, maps[0].exitDepth, maps[0].entryDistance, maps[0].exitDistance};
+  BoundaryDepth out{maps[0].entryDepth, maps[0].exitDepth, maps[0].entryDistance, maps[0].exitDistance, {}, {}};
   for (size_t k = 1; k < maps.size(); ++k)
     for (int j = 0; j < image.height; ++j)
       for (int i = 0; i < image.width; ++i) {

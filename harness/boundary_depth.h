@@ -6,6 +6,7 @@
 // surfaces of constant depth. docs/alignment.md, "View".
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -21,8 +22,19 @@ namespace vkvr::harness {
 // point), and the distance along the ray to them (from the eye in perspective;
 // from the eye plane, so equal to the depth, in orthographic views).
 // Boundary faces: a tet mesh's (faces of one tet only), a lattice's box.
+// Beside them, where addVisibilityPeaks set them (empty otherwise), the
+// depth fields of where each ray's light mostly comes from
+// (visibility_peak.h).
 struct BoundaryDepth {
   cv::Mat entryDepth, exitDepth, entryDistance, exitDistance;
+  cv::Mat peakDepth, peakFromEntry;
+
+  // The field by its name in DepthShellEvidence::field ("entry_depth",
+  // "exit_depth", "entry_distance", "exit_distance", "peak_depth",
+  // "peak_from_entry").
+  const cv::Mat& field(const std::string& name) const;
+  // Every field cut to box (views, not copies).
+  BoundaryDepth crop(const cv::Rect& box) const;
 };
 
 BoundaryDepth boundaryDepth(const Camera& camera, const std::vector<Volume>& volumes);

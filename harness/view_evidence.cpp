@@ -530,6 +530,12 @@ DepthShellEvidence depthShellEvidence(const cv::Mat& sd, const cv::Mat& counted,
     fields.push_back({&depth.entryDistance, "entry_distance"});
     fields.push_back({&depth.exitDistance, "exit_distance"});
   }
+  // Where the light comes from (lattices: visibility_peak.h), for steps
+  // from the view planes and from the entry point.
+  if (!depth.peakDepth.empty()) {
+    fields.push_back({&depth.peakDepth, "peak_depth"});
+    fields.push_back({&depth.peakFromEntry, "peak_from_entry"});
+  }
   // SD less its smooth part (a Gaussian of 4 px over the counted pixels):
   // blobs and gradients, whose depth sums would carry the shape of the depth
   // histogram into the spectrum, go; an oscillation of period 6 px or more

@@ -256,17 +256,21 @@ TEST_F(RealRenders, NoiseOrSmoothBlobsAddedToABenchmarkHaveNoClass) {
   // the spec's 256 x 256 (the CI's budget; VKVR_NULL_CHECK_SIZE=512 runs it at
   // 512 x 512, bench/alignment_null.sh): no class present, in any channel, in
   // at least 99 of 100. Under the sanitizers (about 6x slower) 5 trials check
-  // the code paths, all clean.
-  Spec spec = loadSpec(spx());
+  // the code paths, all clean. VKVR_NULL_CHECK_SPEC names another spec with
+  // a square window (bench/alignment_null.sh: a lattice's, for its
+  // visibility-peak depth fields).
+  const char* specVar = std::getenv("VKVR_NULL_CHECK_SPEC");
+  const fs::path specPath = specVar ? fs::path(specVar) : spx();
+  Spec spec = loadSpec(specPath);
   const char* sizeVar = std::getenv("VKVR_NULL_CHECK_SIZE");
   const int size = sizeVar ? std::atoi(sizeVar) : spec.image.width;
   ASSERT_GT(size, 0) << "VKVR_NULL_CHECK_SIZE=" << sizeVar;
-  spec.image.width = spec.image.height = size;  // SPX's window is square
+  spec.image.width = spec.image.height = size;  // the window is square
   std::string log;
-  const fs::path exact = dir / ("spx_null_exact_" + std::to_string(size) + ".exr");
-  if (!run(std::string(VKVR_CLI) + " render " + spx().string() + " -o " + exact.string() + " --method exact --width " +
+  const fs::path exact = dir / (specPath.stem().string() + "_null_exact_" + std::to_string(size) + ".exr");
+  if (!run(std::string(VKVR_CLI) + " render " + specPath.string() + " -o " + exact.string() + " --method exact --width " +
                std::to_string(size) + " --height " + std::to_string(size),
-           "spx_null_exact", log))
+           "null_exact", log))
     GTEST_SKIP() << "vkvr render cannot run here: " << log;
   const LoadedImage b = loadImage(exact);
   CompareOptions options;
