@@ -216,22 +216,22 @@ class LineSampler {
     return true;
   }
 
-  // Every channel at p into f[0..C); false off the readable pixels.
+  // Every channel at p into f[0..C); false off the readable pixels. (floor(x)
+  // >= 0 is x >= 0, and floor(x) < n is x < n for a whole n.)
   template <int C>
   bool read(const glm::dvec2& p, float* f) const {
-    const double fx = std::floor(p.x), fy = std::floor(p.y);
-    if (!(fx >= 0.0 && fy >= 0.0 && fx < size_.width - 1 && fy < size_.height - 1)) return false;
-    if (!quad_.at<uint8_t>(int(fy), int(fx))) return false;
+    if (!(p.x >= 0.0 && p.y >= 0.0 && p.x < size_.width - 1 && p.y < size_.height - 1)) return false;
+    if (!quad_.at<uint8_t>(int(p.y), int(p.x))) return false;
     readInside<C>(p, f);
     return true;
   }
 
-  // The same where the read is known to be valid.
+  // The same where the read is known to be valid, so p >= 0: floor is the
+  // conversion to int (towards zero), without std::floor's general case.
   template <int C>
   void readInside(const glm::dvec2& p, float* f) const {
-    const double fx = std::floor(p.x), fy = std::floor(p.y);
-    const int i = int(fx), j = int(fy);
-    const float u = float(p.x - fx), v = float(p.y - fy);
+    const int i = int(p.x), j = int(p.y);
+    const float u = float(p.x - double(i)), v = float(p.y - double(j));
     const float w00 = (1 - u) * (1 - v), w10 = u * (1 - v), w01 = (1 - u) * v, w11 = u * v;
     const size_t stride = size_t(size_.width) * C;
     const float* a = data_.data() + size_t(j) * stride + size_t(i) * C;
