@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <list>
+#include <mutex>
 #include <numbers>
 #include <optional>
 
@@ -325,17 +327,97 @@ void largestCoherence(CoherentPeak& peak) {
   }
 }
 
-CoherentPeak coherentPeak(const cv::Mat& sd, const cv::Mat& counted, const cv::Mat& depth) {
+// `band` and `bins`: depthBand and depthBins of the counted pixels' depth
+// field (the same for every SD over them).
+CoherentPeak coherentPeak(const cv::Mat& sd, const DepthBand& band, const cv::Mat& bins) {
   CoherentPeak peak;
-  peak.band = depthBand(counted, depth);
-  const DepthBand& band = peak.band;
+  peak.band = band;
   if (band.empty()) return peak;
-  peak.bins = depthBins(counted, depth, band);
+  peak.bins = bins;
   double squares[2] = {0.0, 0.0};
   peak.spectra[0] = depthTransform(sd, peak.bins, band, 1, squares[0]);
   peak.spectra[1] = depthTransform(sd, peak.bins, band, 0, squares[1]);
   if (squares[0] > 0.0 && squares[1] > 0.0) largestCoherence(peak);
   return peak;
+}
+
+// A data pattern's depth transform over one field's bins (patternSquares:
+// the sum of its squares; 0: no pattern there).
+struct PatternTransform {
+  const void* key = nullptr;
+  cv::Mat spectrum;
+  double squares = 0.0;
+};
+
+// One depth field over the mask: its band and bins, and the data patterns'
+// transforms over them, each taken once for all the channels.
+struct FieldShared {
+  const void* key = nullptr;
+  std::once_flag built;
+  DepthBand band;
+  cv::Mat bins;
+  std::mutex patternsMutex;
+  std::list<PatternTransform> patterns;
+};
+
+}  // namespace
+
+struct DepthShellMotions::Shared {
+  std::once_flag weightBuilt;
+  cv::Mat countedF, weight;  // the mask as 0/1 floats, and its 4 px Gaussian
+  std::mutex fieldsMutex;
+  std::list<FieldShared> fields;  // a list: entries stay put while others are added
+};
+
+DepthShellMotions::Shared& DepthShellMotions::shared() const {
+  std::call_once(sharedBuilt_, [this] { shared_ = std::make_shared<Shared>(); });
+  return *shared_;
+}
+
+namespace {
+
+// The mask's Gaussian weight (depthShellEvidence's smoothing), once per mask.
+const DepthShellMotions::Shared& smoothingWeight(const DepthShellMotions& motions, const cv::Mat& counted) {
+  DepthShellMotions::Shared& s = motions.shared();
+  std::call_once(s.weightBuilt, [&] {
+    counted.convertTo(s.countedF, CV_32F, 1.0 / 255.0);
+    cv::GaussianBlur(s.countedF, s.weight, {0, 0}, 4.0);
+  });
+  return s;
+}
+
+// The depth field's band and bins over the mask, once per field (a field is
+// known by its pixels' address: the caller's maps outlive the table).
+const FieldShared& fieldShared(const DepthShellMotions& motions, const cv::Mat& counted, const cv::Mat& depth) {
+  DepthShellMotions::Shared& s = motions.shared();
+  FieldShared* f = nullptr;
+  {
+    const std::lock_guard<std::mutex> lock(s.fieldsMutex);
+    for (FieldShared& e : s.fields)
+      if (e.key == depth.data) f = &e;
+    if (!f) f = &s.fields.emplace_back(), f->key = depth.data;
+  }
+  std::call_once(f->built, [&] {
+    f->band = depthBand(counted, depth);
+    if (!f->band.empty()) f->bins = depthBins(counted, depth, f->band);
+  });
+  return *f;
+}
+
+// A data pattern's transform over a field's bins, once per field and pattern.
+PatternTransform patternTransform(const FieldShared& field, const cv::Mat& counted, const cv::Mat& pattern) {
+  FieldShared& f = const_cast<FieldShared&>(field);
+  const std::lock_guard<std::mutex> lock(f.patternsMutex);
+  for (const PatternTransform& t : f.patterns)
+    if (t.key == pattern.data) return t;
+  PatternTransform t;
+  t.key = pattern.data;
+  cv::Mat values;
+  pattern.convertTo(values, CV_32F);
+  values -= cv::mean(values, counted)[0];
+  t.spectrum = depthTransform(values, f.bins, f.band, -1, t.squares);
+  f.patterns.push_back(t);
+  return t;
 }
 
 // The counted pixels' SD and parity half in row-major order (that of
@@ -419,11 +501,14 @@ const std::vector<int32_t>& DepthShellMotions::moved(int k) const {
       const double angle = (q % 2 ? 1.0 : -1.0) * (10.0 + 20.0 * u) * std::numbers::pi / 180.0;
       const double direction = 2.0 * std::numbers::pi * (q + 0.5) / kMotions, shift = 5.0 + 15.0 * v;
       const double c = std::cos(angle), s = std::sin(angle);
-      // + 0.5: the nearest pixel by floor.
+      // + 0.5: the nearest pixel by floor (inside the image, where the moved
+      // position is >= 0, the conversion to int; floor(v) < n is v < n).
       const double ox = centre.x + shift * std::cos(direction) + 0.5, oy = centre.y + shift * std::sin(direction) + 0.5;
+      const double cols = counted_.cols, rows = counted_.rows;
       for (size_t p = 0; p < x.size(); ++p) {
-        const int i = int(std::floor(ox + c * x[p] - s * y[p])), j = int(std::floor(oy + s * x[p] + c * y[p]));
-        moved_[size_t(q)][p] = i < 0 || j < 0 || i >= counted_.cols || j >= counted_.rows ? -1 : j * counted_.cols + i;
+        const double mx = ox + c * x[p] - s * y[p], my = oy + s * x[p] + c * y[p];
+        moved_[size_t(q)][p] =
+            !(mx >= 0.0 && my >= 0.0 && mx < cols && my < rows) ? -1 : int(my) * counted_.cols + int(mx);
       }
     }
   });
@@ -438,9 +523,9 @@ DepthShellEvidence fieldEvidence(const cv::Mat& sd, const cv::Mat& counted, cons
   CV_Assert(sd.type() == CV_32F && counted.type() == CV_8U && depth.type() == CV_32F && sd.size() == counted.size() &&
             sd.size() == depth.size());
   DepthShellEvidence e;
-  const CoherentPeak peak = coherentPeak(sd, counted, depth);
+  const FieldShared& shared = fieldShared(motions, counted, depth);
+  const CoherentPeak peak = coherentPeak(sd, shared.band, shared.bins);
   const DepthBand& band = peak.band;
-  const cv::Mat& bins = peak.bins;
   const cv::Mat* spectra = peak.spectra;
   const int bestK = peak.k;
   if (bestK == 0) return e;
@@ -449,12 +534,9 @@ DepthShellEvidence fieldEvidence(const cv::Mat& sd, const cv::Mat& counted, cons
   // boundary; a checkerboard behind a tilted face) periodic in this depth put
   // their structure at the same frequency, or half or twice it: not the view's.
   for (const cv::Mat& pattern : dataPatterns) {
-    cv::Mat values;
-    pattern.convertTo(values, CV_32F);
-    values -= cv::mean(values, counted)[0];
-    double patternSquares = 0.0;
-    const cv::Mat patternSpectrum = depthTransform(values, bins, band, -1, patternSquares);
-    if (!(patternSquares > 0.0)) continue;
+    const PatternTransform t = patternTransform(shared, counted, pattern);
+    if (!(t.squares > 0.0)) continue;
+    const cv::Mat& patternSpectrum = t.spectrum;
     double g = 0.0;
     int tried = 0;
     for (const int centre : {bestK / 2, bestK, 2 * bestK})
@@ -534,16 +616,17 @@ DepthShellEvidence depthShellEvidence(const cv::Mat& sd, const cv::Mat& counted,
   // blobs and gradients, whose depth sums would carry the shape of the depth
   // histogram into the spectrum, go; an oscillation of period 6 px or more
   // stays (attenuated by at most 12 % at 6 px, e^{-2 pi^2 4^2 / P^2}).
-  cv::Mat weight, smooth, countedF;
-  counted.convertTo(countedF, CV_32F, 1.0 / 255.0);
-  cv::GaussianBlur(sd.mul(countedF), smooth, {0, 0}, 4.0);
-  cv::GaussianBlur(countedF, weight, {0, 0}, 4.0);
-  const cv::Mat detail = (sd - smooth / cv::max(weight, 1e-6f)).mul(countedF);
   const std::optional<DepthShellMotions> own = motions ? std::nullopt : std::optional<DepthShellMotions>(counted);
+  const DepthShellMotions& table = motions ? *motions : *own;
+  const DepthShellMotions::Shared& mask = smoothingWeight(table, counted);
+  const cv::Mat &countedF = mask.countedF, &weight = mask.weight;
+  cv::Mat smooth;
+  cv::GaussianBlur(sd.mul(countedF), smooth, {0, 0}, 4.0);
+  const cv::Mat detail = (sd - smooth / cv::max(weight, 1e-6f)).mul(countedF);
   std::optional<CountedPixels> px;
   DepthShellEvidence best;
   for (const Field& f : fields) {
-    DepthShellEvidence e = fieldEvidence(detail, counted, *f.map, dataPatterns, motionFromZ, motions ? *motions : *own, px);
+    DepthShellEvidence e = fieldEvidence(detail, counted, *f.map, dataPatterns, motionFromZ, table, px);
     e.field = f.name;
     if (e.z > best.z || best.field.empty()) best = e;
   }

@@ -11,6 +11,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -88,10 +89,17 @@ class DepthShellMotions {
   // order; -1 where it falls outside the image.
   const std::vector<int32_t>& moved(int k) const;
 
+  // What the channels' depth-shell tests over this mask also share, built on
+  // first use (thread-safe): the mask's smoothing weight and, per depth field,
+  // its band, bins and the data patterns' transforms (view_evidence.cpp).
+  struct Shared;
+  Shared& shared() const;
+
  private:
   cv::Mat counted_;
-  mutable std::once_flag built_;
+  mutable std::once_flag built_, sharedBuilt_;
   mutable std::vector<std::vector<int32_t>> moved_;
+  mutable std::shared_ptr<Shared> shared_;
 };
 
 // The strongest over a boundary's depth fields (entry and exit; depth and,
