@@ -16,24 +16,32 @@ namespace {
 // in listing order and everything else 0. Labelled exactly as findBlobs does
 // (8-connected |SD| >= threshold within the mask) and matched by area and box.
 cv::Mat listedLabels(const cv::Mat& sd, const cv::Mat& mask, const BlobLevel& level) {
-  cv::Mat labels, stats, centroids;
-  const int n = cv::connectedComponentsWithStats((cv::abs(sd) >= level.threshold) & mask, labels, stats, centroids,
-                                                 8, CV_32S);
+  cv::Mat labels = cv::Mat::zeros(sd.size(), CV_32S);
+  const cv::Mat bin = (cv::abs(sd) >= level.threshold) & mask;
+  // The components in the box of the level's pixels only (most of the image
+  // at the higher thresholds lies outside it), its corner even as in
+  // findBlobs, so that they are numbered in the whole image's order.
+  cv::Rect box = cv::boundingRect(bin);
+  if (box.empty()) return labels;
+  box = cv::Rect(cv::Point(box.x & ~1, box.y & ~1), box.br());
+  cv::Mat boxLabels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(bin(box), boxLabels, stats, centroids, 8, CV_32S);
   std::vector<int32_t> listed(size_t(n), 0);
   for (size_t r = 0; r < level.regions.size(); ++r) {
     const BlobRegion& region = level.regions[r];
     for (int i = 1; i < n; ++i) {
-      const cv::Rect box(stats.at<int>(i, cv::CC_STAT_LEFT), stats.at<int>(i, cv::CC_STAT_TOP),
-                         stats.at<int>(i, cv::CC_STAT_WIDTH), stats.at<int>(i, cv::CC_STAT_HEIGHT));
-      if (listed[size_t(i)] == 0 && stats.at<int>(i, cv::CC_STAT_AREA) == region.pixels && box == region.bbox) {
+      const cv::Rect bbox(stats.at<int>(i, cv::CC_STAT_LEFT) + box.x, stats.at<int>(i, cv::CC_STAT_TOP) + box.y,
+                          stats.at<int>(i, cv::CC_STAT_WIDTH), stats.at<int>(i, cv::CC_STAT_HEIGHT));
+      if (listed[size_t(i)] == 0 && stats.at<int>(i, cv::CC_STAT_AREA) == region.pixels && bbox == region.bbox) {
         listed[size_t(i)] = int32_t(r + 1);
         break;
       }
     }
   }
-  for (int j = 0; j < labels.rows; ++j) {
-    int32_t* l = labels.ptr<int32_t>(j);
-    for (int i = 0; i < labels.cols; ++i) l[i] = listed[size_t(l[i])];
+  for (int j = 0; j < box.height; ++j) {
+    const int32_t* from = boxLabels.ptr<int32_t>(j);
+    int32_t* l = labels.ptr<int32_t>(j + box.y) + box.x;
+    for (int i = 0; i < box.width; ++i) l[i] = listed[size_t(from[i])];
   }
   return labels;
 }
