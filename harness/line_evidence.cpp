@@ -208,27 +208,12 @@ class LineSampler {
     const int ci = roundHalfAway(p.x), cj = roundHalfAway(p.y);
     if (ci < 0 || cj < 0 || ci >= size_.width || cj >= size_.height || !counted_.at<uint8_t>(cj, ci)) return false;
     if (deep_.at<uint8_t>(cj, ci)) {
-      readAcross<C>(p, w.normal, f);
+      for (int t = -kReach; t <= kReach; ++t) readInside<C>(p + double(t) * w.normal, f + (t + kReach) * C);
       return true;
     }
     for (int t = -kReach; t <= kReach; ++t)
       if (!read<C>(p + double(t) * w.normal, f + (t + kReach) * C)) return false;
     return true;
-  }
-
-  // readInside at p + t n for t = -kReach..kReach into f, where all are
-  // known to be valid: the positions, pixels and fractions of all the reads
-  // first (loops the compiler vectorises), then the reads.
-  template <int C>
-  void readAcross(const glm::dvec2& p, const glm::dvec2& n, float* f) const {
-    int is[kReads], js[kReads];
-    float us[kReads], vs[kReads];
-    for (int t = 0; t < kReads; ++t) {
-      const double x = p.x + double(t - kReach) * n.x, y = p.y + double(t - kReach) * n.y;
-      is[t] = int(x), js[t] = int(y);
-      us[t] = float(x - double(is[t])), vs[t] = float(y - double(js[t]));
-    }
-    for (int t = 0; t < kReads; ++t) bilinear<C>(is[t], js[t], us[t], vs[t], f + t * C);
   }
 
   // Every channel at p into f[0..C); false off the readable pixels. (floor(x)
@@ -246,12 +231,7 @@ class LineSampler {
   template <int C>
   void readInside(const glm::dvec2& p, float* f) const {
     const int i = int(p.x), j = int(p.y);
-    bilinear<C>(i, j, float(p.x - double(i)), float(p.y - double(j)), f);
-  }
-
-  // Every channel in [i, i+1] x [j, j+1] at fractions (u, v) into f[0..C).
-  template <int C>
-  void bilinear(int i, int j, float u, float v, float* f) const {
+    const float u = float(p.x - double(i)), v = float(p.y - double(j));
     const float w00 = (1 - u) * (1 - v), w10 = u * (1 - v), w01 = (1 - u) * v, w11 = u * v;
     const size_t stride = size_t(size_.width) * C;
     const float* a = data_.data() + size_t(j) * stride + size_t(i) * C;
