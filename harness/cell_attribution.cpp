@@ -40,22 +40,12 @@ Hull hull(std::array<glm::dvec2, 4> p) {
   return h;
 }
 
-// The hull's edges o -> a as cross(o, a, q) reads them: o and a - o, so that
-// a pixel's test is the same arithmetic with the per-edge parts taken once.
-struct HullEdges {
-  std::array<glm::dvec2, 8> o, d;
-  size_t size = 0;
-  explicit HullEdges(const Hull& h) : size(h.size < 3 ? 0 : h.size) {  // an edge-on tet covers no area
-    for (size_t i = 0; i < size; ++i) o[i] = h.p[i], d[i] = h.p[i + 1 == size ? 0 : i + 1] - h.p[i];
-  }
-  // cross(o, a, (x, y)) >= 0 for every edge; `ry[e]` = y - o[e].y of the row.
-  bool inside(const double* ry, double x) const {
-    if (size == 0) return false;
-    for (size_t e = 0; e < size; ++e)
-      if (d[e].x * ry[e] - d[e].y * (x - o[e].x) < 0) return false;
-    return true;
-  }
-};
+bool inside(const Hull& h, const glm::dvec2& q) {
+  if (h.size < 3) return false;  // an edge-on tet covers no area
+  for (size_t i = 0; i < h.size; ++i)
+    if (cross(h.p[i], h.p[(i + 1) % h.size], q) < 0) return false;
+  return true;
+}
 
 }  // namespace
 
@@ -117,7 +107,6 @@ std::vector<std::vector<std::vector<CellRef>>> attributeCells(const Camera& came
         }
         if (!inRange) continue;
         const Hull h = hull(p);
-        const HullEdges edges(h);
         double x0 = h.p[0].x, x1 = h.p[0].x, y0 = h.p[0].y, y1 = h.p[0].y;
         for (size_t q = 0; q < h.size; ++q)
           x0 = std::min(x0, h.p[q].x), x1 = std::max(x1, h.p[q].x), y0 = std::min(y0, h.p[q].y),
@@ -137,11 +126,9 @@ std::vector<std::vector<std::vector<CellRef>>> attributeCells(const Camera& came
                     sums.at<int32_t>(j, i0) == 0)
               continue;
             const int32_t* l = images[m].labels.ptr<int32_t>(j);
-            double ry[8];
-            for (size_t e = 0; e < edges.size; ++e) ry[e] = double(j) - edges.o[e].y;
             for (int i = i0; i <= i1; ++i) {
               const int32_t k = l[i] - 1;
-              if (k < 0 || k >= blobCount || last[m][size_t(k)] == cell || !edges.inside(ry, double(i))) continue;
+              if (k < 0 || k >= blobCount || last[m][size_t(k)] == cell || !inside(h, {i, j})) continue;
               result[m][size_t(k)].push_back(cell);
               last[m][size_t(k)] = cell;
             }
