@@ -73,6 +73,18 @@ BoundaryDepth boundaryDepth(const Camera& camera, const std::vector<Volume>& vol
       addFace(volume.mesh.points[size_t(v[0])], volume.mesh.points[size_t(v[1])], volume.mesh.points[size_t(v[2])]);
     }
   }
+  // Each pixel's ray, once (faces' boxes overlap: a pixel is in several),
+  // over the box that the faces' boxes cover.
+  cv::Rect covered;
+  for (const Face& face : faces) covered = covered.empty() ? face.box : (covered | face.box);
+  std::vector<Ray> rays(size_t(covered.area()));
+  cv::parallel_for_(cv::Range(0, covered.height), [&](const cv::Range& range) {
+    for (int j = range.start; j < range.end; ++j)
+      for (int i = 0; i < covered.width; ++i) {
+        const glm::dvec2 s = camera.samplePosition(covered.x + i, covered.y + j);
+        rays[size_t(j) * size_t(covered.width) + size_t(i)] = camera.rayThrough(s.x, s.y);
+      }
+  });
   // Faces in chunks, each with its own maps, merged afterwards.
   const int chunks = std::max(1, cv::getNumThreads());
   struct Maps {
@@ -91,8 +103,7 @@ BoundaryDepth boundaryDepth(const Camera& camera, const std::vector<Volume>& vol
         const Face& face = faces[f];
         for (int j = face.box.y; j < face.box.y + face.box.height; ++j)
           for (int i = face.box.x; i < face.box.x + face.box.width; ++i) {
-            const glm::dvec2 s = camera.samplePosition(i, j);
-            const Ray ray = camera.rayThrough(s.x, s.y);
+            const Ray& ray = rays[size_t(j - covered.y) * size_t(covered.width) + size_t(i - covered.x)];
             const double t = crossing(ray, face.a, face.b, face.c);
             if (!(t >= ray.tMin && t <= ray.tMax)) continue;
             const float depth = float(camera.depth(ray.origin + t * ray.direction)), distance = float(t);
