@@ -89,6 +89,36 @@ bool reconstruct(out float L, out vec4 vf, out vec4 vb) {
     vb = vec4(clamp(s + rayE.w * t1, tetMisc.x, tetMisc.y), 0.0, 0.0, 0.0);
     return true;
   }
+  if (kPerspectiveRays) {
+    // Along t D, D the pixel's unnormalised direction (pt_common.glsl's
+    // Tet.ray): face k's plane is rayD[k] + t nD[k], crossed at -rayD / nD;
+    // a face with nD = 0 is parallel to the ray, which is outside where the
+    // plane is negative at the eye, or 0 there unless the tie is ours.
+    vec2 px = gl_FragCoord.xy;
+    vec4 nD = rayA * px.x + rayB * px.y + rayC;
+    vec4 crossing = -rayD / nD;
+    uvec4 outside = uvec4(lessThan(rayD, vec4(0.0))) | (uvec4(equal(rayD, vec4(0.0))) & notOurs());
+    if (any(notEqual(uvec4(equal(nD, vec4(0.0))) & outside, uvec4(0u)))) return false;
+    vec4 entry = mix(vec4(-3e38), crossing, greaterThan(nD, vec4(0.0)));
+    vec4 exit = mix(vec4(3e38), crossing, lessThan(nD, vec4(0.0)));
+    float f = cam.depthRange.z;  // the depth per unit of t
+    float tD0 = max(near / f, max(max(entry.x, entry.y), max(entry.z, entry.w)));
+    float tD1 = min(far / f, min(min(exit.x, exit.y), min(exit.z, exit.w)));
+    vec2 q = px - cam.viewport.zw;
+    float len = length(vec3(f, cam.window.x + q.x * (cam.window.y - cam.window.x) / cam.viewport.x,
+                            cam.window.w - q.y * (cam.window.w - cam.window.z) / cam.viewport.y));  // |D|
+    float t0 = tD0 * len, t1 = tD1 * len;  // distances from the eye
+#ifdef VKVR_OBJECTS
+    if (!clipToOpaque(t0, t1)) return false;
+    tD1 = t1 / len;
+#endif
+    if (!(t1 > t0)) return false;
+    L = t1 - t0;
+    float sD = dot(rayE.xyz, vec3(px, 1.0));  // ds/dt
+    vf = vec4(clamp(rayE.w + sD * tD0, tetMisc.x, tetMisc.y), 0.0, 0.0, 0.0);
+    vb = vec4(clamp(rayE.w + sD * tD1, tetMisc.x, tetMisc.y), 0.0, 0.0, 0.0);
+    return true;
+  }
   vec3 o, d;
   pixelRay(o, d);
   float depthPerT = dot(d, -cam.w.xyz);

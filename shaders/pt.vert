@@ -97,9 +97,14 @@ void main() {
     uvec4 kind = uvec4(t.ray[3]);
     flags |= (kind.x | kind.y << 2 | kind.z << 4 | kind.w << 6) << kFaceKindShift;
   }
-  // pt_common.glsl's tie rule: the orthographic image gradients (Tet.ray[0..1]) or the planes' normals.
+  // pt_common.glsl's tie rule: the orthographic image gradients (Tet.ray[0..1]), n.D's
+  // coefficients in perspective (Tet.ray[0..2]; negated in the neighbour as the
+  // normal is), or the planes' normals.
   mat4 n = transpose(mat4(t.ray[0], t.ray[1], t.ray[2], t.ray[3]));  // rows: the normals' x, y, z components
-  uvec4 theirs = uvec4(not(kOrthographicRays ? firstPositive(t.ray[0], t.ray[1], vec4(0.0)) : firstPositive(n[0], n[1], n[2])));
+  bvec4 ours = kOrthographicRays ? firstPositive(t.ray[0], t.ray[1], vec4(0.0))
+             : kPerspectiveRays  ? firstPositive(t.ray[0], t.ray[1], t.ray[2])
+                                 : firstPositive(n[0], n[1], n[2]);
+  uvec4 theirs = uvec4(not(ours));
   flags |= (theirs.x | theirs.y << 1 | theirs.z << 2 | theirs.w << 3) << kFaceTieShift;
   tetMisc = vec4(min(min(tetS.x, tetS.y), min(tetS.z, tetS.w)), max(max(tetS.x, tetS.y), max(tetS.z, tetS.w)), v.misc.w,
                  uintBitsToFloat(flags));

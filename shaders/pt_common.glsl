@@ -13,7 +13,11 @@
 // where the ray enters the tet there, 0 where it leaves and 2 where the face is
 // parallel to the rays (ray[0..2] then give the face plane's value at the
 // ray), and the scalar at depth t is dot(ray[4].xyz, (px, py, 1)) + ray[4].w t.
-// Otherwise ray[k] is face k's plane P_k(q) = dot(ray[k].xyz, q) + ray[k].w and
+// With kPerspectiveRays (perspectiveRayTet) the ray from the eye along
+// D = -f w + x u + y v (unnormalised, affine in the pixel) reads face k's
+// plane as ray[3][k] + t n_k.D, n_k.D = ray[0][k] px + ray[1][k] py +
+// ray[2][k], and the scalar as ray[4].w + t dot(ray[4].xyz, (px, py, 1)).
+// Otherwise (tf=pre) ray[k] is face k's plane P_k(q) = dot(ray[k].xyz, q) + ray[k].w and
 // ray[4][k] = 1 / P_k(corner k), so that P_k(q) ray[4][k] is q's barycentric
 // coordinate.
 struct Tet {
@@ -121,6 +125,9 @@ layout(std140, set = 0, binding = 4) uniform TransferTable { vec4 tf[kTfEntries]
 // intersecting (tf=pre interpolates corner colours and keeps the barycentric
 // planes).
 const bool kOrthographicRays = kPerspective == 0 && kTfPre == 0;
+// In perspective the rays leave the eye along a direction affine in the
+// pixel, so the face planes and the scalar along a ray are affine in it too.
+const bool kPerspectiveRays = kPerspective != 0 && kTfPre == 0;
 
 // Where pt.frag interpolates per-vertex values (interp=screen, gouraud), the
 // Shirley-Tuchman triangles fan from the thick vertex, slot 0; otherwise the

@@ -229,10 +229,12 @@ std::array<glm::dvec4, 4> orientedFacePlanes(const glm::dvec3 p[4]) {
   return planes;
 }
 
-// The orthographic ray through framebuffer point (px, py) (gl_FragCoord):
-// origin x u + y v relative to the eye, with x = x0 + dx px and y = y0 + dy py,
-// direction -w; its parameter t is the depth.
-struct OrthographicRays {
+// The ray through framebuffer point (px, py) (gl_FragCoord), relative to the
+// eye, with x = x0 + dx px and y = y0 + dy py on the view plane: seen
+// orthographically, origin x u + y v and direction -w, its parameter t the
+// depth; in perspective, origin the eye and direction D = -f w + x u + y v
+// (f the view plane distance; not normalised), its parameter the depth over f.
+struct PixelRays {
   glm::dvec3 u, v, w;
   double x0, dx, y0, dy;
 };
@@ -248,7 +250,7 @@ struct OrthographicRays {
 // has ray[3][k] = 2 and ray[0..2] its oriented plane's value P_k(origin)
 // instead: the ray is inside where that is positive.
 void orthographicRayTet(const std::array<glm::dvec4, 4>& faces, const std::array<glm::dvec4, 4>& barycentric,
-                        const glm::vec4& s, const OrthographicRays& r, glm::vec4 out[5]) {
+                        const glm::vec4& s, const PixelRays& r, glm::vec4 out[5]) {
   glm::dvec4 scalar(0.0);
   for (int k = 0; k < 4; ++k) {
     const auto affine = [&r](const glm::dvec4& plane) {  // plane(origin) = a px + b py + c; beta = d plane / dt
@@ -264,6 +266,30 @@ void orthographicRayTet(const std::array<glm::dvec4, 4>& faces, const std::array
       for (int i = 0; i < 3; ++i) out[i][k] = float(-f[i] / f.w);
       out[3][k] = f.w > 0.0 ? 1.0f : 0.0f;
     }
+    scalar += double(s[k]) * affine(barycentric[size_t(k)]);
+  }
+  out[4] = glm::vec4(scalar);
+}
+
+// What pt.frag's perspective reconstruction evaluates (pt_common.glsl's
+// kPerspectiveRays): the ray's direction D is affine in (px, py), so along
+// t D face plane k reads P_k(t D) = w_k + t n_k.D with n_k.D = ray[0][k] px +
+// ray[1][k] py + ray[2][k], and ray[3][k] = w_k (the plane's value at the
+// eye): the crossing is t_k = -w_k / n_k.D, entering where n_k.D > 0. The
+// scalar is s(t D) = ray[4].w + t (dot(ray[4].xyz, (px, py, 1))), from the
+// barycentric planes. Coefficients of a plane negated are the same numbers
+// negated, so neighbours cross their face bit-identically.
+void perspectiveRayTet(const std::array<glm::dvec4, 4>& faces, const std::array<glm::dvec4, 4>& barycentric,
+                       const glm::vec4& s, const PixelRays& r, double f, glm::vec4 out[5]) {
+  const auto affine = [&r, f](const glm::dvec4& plane) {  // n.D = a px + b py + c, and the plane at the eye
+    const glm::dvec3 n(plane);
+    const double nu = glm::dot(n, r.u), nv = glm::dot(n, r.v);
+    return glm::dvec4(nu * r.dx, nv * r.dy, nu * r.x0 + nv * r.y0 - f * glm::dot(n, r.w), plane.w);
+  };
+  glm::dvec4 scalar(0.0);
+  for (int k = 0; k < 4; ++k) {
+    const glm::dvec4 a = affine(faces[size_t(k)]);
+    for (int i = 0; i < 4; ++i) out[i][k] = float(a[i]);
     scalar += double(s[k]) * affine(barycentric[size_t(k)]);
   }
   out[4] = glm::vec4(scalar);
@@ -739,9 +765,10 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
   const SimpleTetTest isSimple(spec, a);
   const SampleCover covers(camera);
   const bool orthographicRays = !camera.perspective() && a.tf != TransferOrder::Pre;  // kOrthographicRays
+  const bool perspectiveRays = camera.perspective() && a.tf != TransferOrder::Pre;   // kPerspectiveRays
   const double ox = camera.sampleOffset(), oy = camera.bottomLeftOrigin() ? 1.0 - ox : ox;
   const double dx = (spec.view.right - spec.view.left) / W, dy = -(spec.view.top - spec.view.bottom) / H;
-  const OrthographicRays rays{camera.u(), camera.v(), camera.w(), spec.view.left - (0.5 - ox) * dx, dx,
+  const PixelRays rays{camera.u(), camera.v(), camera.w(), spec.view.left - (0.5 - ox) * dx, dx,
                               spec.view.top - (0.5 - oy) * dy, dy};
   std::atomic<int64_t> clippedTets{0};
   parallelRanges(nTets, [&](uint32_t begin, uint32_t end) {
@@ -764,10 +791,11 @@ PtResult PtRenderer::render(const Spec& spec, const std::vector<Volume>& volumes
       // coordinate (1 there, 0 on the face).
       double height[4];
       for (int k = 0; k < 4; ++k) height[k] = glm::dot(glm::dvec3(faces[size_t(k)]), p[k]) + faces[size_t(k)].w;
-      if (orthographicRays) {
+      if (orthographicRays || perspectiveRays) {
         std::array<glm::dvec4, 4> barycentric;
         for (int k = 0; k < 4; ++k) barycentric[size_t(k)] = faces[size_t(k)] / height[k];
-        orthographicRayTet(faces, barycentric, s, rays, gpuTets[t].ray);
+        if (orthographicRays) orthographicRayTet(faces, barycentric, s, rays, gpuTets[t].ray);
+        else perspectiveRayTet(faces, barycentric, s, rays, spec.view.view_plane_distance, gpuTets[t].ray);
       } else {
         for (int k = 0; k < 4; ++k) {
           gpuTets[t].ray[k] = glm::vec4(faces[size_t(k)]);
