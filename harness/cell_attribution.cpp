@@ -121,6 +121,10 @@ std::vector<std::vector<std::vector<CellRef>>> attributeCells(const Camera& came
             continue;
           const int blobCount = images[m].blobCount;
           for (int j = j0; j <= j1; ++j) {
+            // Rows of the box with no labelled pixel are passed over.
+            if (sums.at<int32_t>(j + 1, i1 + 1) - sums.at<int32_t>(j, i1 + 1) - sums.at<int32_t>(j + 1, i0) +
+                    sums.at<int32_t>(j, i0) == 0)
+              continue;
             const int32_t* l = images[m].labels.ptr<int32_t>(j);
             for (int i = i0; i <= i1; ++i) {
               const int32_t k = l[i] - 1;
