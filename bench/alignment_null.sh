@@ -7,7 +7,7 @@
 # (tests/data/regression/blobs_raymarch.json) for its visibility-peak fields.
 #   bash bench/alignment_null.sh BUILD [SIZE] [SPEC]
 set -euo pipefail
-build=${1:?usage: bench/alignment_null.sh BUILD [SIZE]}
+build=${1:?usage: bench/alignment_null.sh BUILD [SIZE] [SPEC]}
 size=${2:-512}
 spec=${3:-}
 echo "== machine: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs), $(nproc) cores; load: $(cut -d' ' -f1-3 /proc/loadavg); $(git rev-parse --short HEAD)"

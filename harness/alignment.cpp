@@ -183,12 +183,12 @@ void otherClasses(Alignment& a, const cv::Mat& sd, const cv::Mat& counted, const
                shellShare = depthShare(a.depthShells, absSD, counted, depth, total);
   const auto passes = [&](double z, double share) { return z >= options.zThreshold && share >= options.minShare; };
   const bool rowsPass = passes(a.rowsColumns.z, rowsShare), shellsPass = passes(a.depthShells.z, shellShare);
-  const bool rows = rowsPass != shellsPass ? rowsPass : a.rowsColumns.z >= a.depthShells.z;
-  const double pView = std::min(1.0, 2.0 * pOfZ(rows ? a.rowsColumns.z : a.depthShells.z));
+  a.viewByRows = rowsPass != shellsPass ? rowsPass : a.rowsColumns.z >= a.depthShells.z;
+  const double pView = std::min(1.0, 2.0 * pOfZ(a.viewByRows ? a.rowsColumns.z : a.depthShells.z));
   a.view.label = AlignmentLabel::View;
   a.view.z = zOfP(pView);
   a.view.confidence = 1.0 - pView;
-  a.view.share = rows ? rowsShare : shellShare;
+  a.view.share = a.viewByRows ? rowsShare : shellShare;
   a.rim = rimEvidence(absSD, counted, f.rimDistance);
   const LineEvidence& cb = a.checkerboardLines;
   const double zChecker = strongest(cb);
@@ -439,6 +439,7 @@ nlohmann::json toJson(const Alignment& a) {
     classes.push_back({{"label", toString(c.label)}, {"confidence", c.confidence}, {"share", c.share}});
   nlohmann::json rows = a.rowsColumns.rows, columns = a.rowsColumns.columns;
   const nlohmann::json view = {
+      {"carried_by", a.viewByRows ? "rows_columns" : "depth_shells"},
       {"rows_columns", {{"z", a.rowsColumns.z}, {"rows", rows}, {"columns", columns}}},
       {"depth_shells",
        {{"z", a.depthShells.z}, {"z_phase", a.depthShells.zPhase}, {"z_motion", a.depthShells.zMotion},

@@ -115,6 +115,7 @@ struct Alignment {
   LineEvidence gridLines, tfLines, checkerboardLines;
   RowColumnEvidence rowsColumns;
   DepthShellEvidence depthShells;
+  bool viewByRows = true;  // which of the two carries the view class (its z and share)
   RimEvidence rim;
   // The local coverages of AlignmentGeometry averaged with weight |SD| over
   // the tested pixels.

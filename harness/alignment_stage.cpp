@@ -171,7 +171,7 @@ std::array<std::vector<ReportPicture>, 4> alignmentPictures(const ComparisonAlig
           break;
         case AlignmentLabel::View:
           faint = cv::Mat::zeros(size, CV_8U), colour = cyan;
-          if (al.rowsColumns.z >= al.depthShells.z) {
+          if (al.viewByRows) {
             what = "rows and columns that stand out (cyan)";
             for (int r : al.rowsColumns.rows) strong.row(r) = 255;
             for (int col : al.rowsColumns.columns) strong.col(col) = 255;

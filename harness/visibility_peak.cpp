@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
-#include <utility>
 #include <vector>
 
 #include "exact/lattice_walk.h"
@@ -12,40 +12,44 @@
 namespace vkvr::harness {
 namespace {
 
-// Extinction as a table over the lattices' scalar range: the peak is a
-// reference depth, and a lookup is what makes eight samples a cell cheap.
+// Extinction as a table over the lattice's scalar range (the peak is a
+// reference depth; a lookup is what makes eight samples a cell affordable),
+// and the table's largest value over a scalar interval, from a sparse table
+// of maxima over runs of 2^k entries.
 class ExtinctionTable {
  public:
-  static constexpr int kEntries = 4096;
+  static constexpr int kEntries = 4096, kLevels = 13;  // 2^12 = kEntries
   ExtinctionTable(const TransferFunctionSpec& spec, double lo, double hi)
-      : lo_(lo), scale_(hi > lo ? (kEntries - 1) / (hi - lo) : 0.0) {
+      : lo_(lo), scale_(hi > lo ? (kEntries - 1) / (hi - lo) : 0.0), runMax_(kLevels) {
     const TransferFunction tf(spec);
-    for (int k = 0; k < kEntries; ++k) {
-      const double s = scale_ > 0.0 ? lo + k / scale_ : lo;
-      tau_[size_t(k)] = std::max(0.0, tf.evaluate(s).extinction);
-      max_ = std::max(max_, tau_[size_t(k)]);
+    runMax_[0].resize(kEntries);
+    for (int k = 0; k < kEntries; ++k)
+      runMax_[0][size_t(k)] = std::max(0.0, tf.evaluate(scale_ > 0.0 ? lo + k / scale_ : lo).extinction);
+    for (int l = 1; l < kLevels; ++l) {
+      const size_t run = size_t(1) << l, half = run / 2;
+      for (size_t k = 0; k + run <= kEntries; ++k)
+        runMax_[size_t(l)].push_back(std::max(runMax_[size_t(l) - 1][k], runMax_[size_t(l) - 1][k + half]));
     }
-    for (const TransferPoint& p : spec.points) points_.push_back({p.s, std::max(0.0, p.extinction)});
-  }
-  // At least the largest extinction over scalars in [a, b]: the table at both
-  // ends and the entries between (a piecewise linear function peaks at one).
-  double maxOver(double a, double b) const {
-    double m = std::max((*this)(a), (*this)(b));
-    auto it = std::lower_bound(points_.begin(), points_.end(), a, [](const auto& p, double s) { return p.first < s; });
-    for (; it != points_.end() && it->first <= b; ++it) m = std::max(m, it->second);
-    return m;
   }
   double operator()(double s) const {
-    const double x = std::clamp((s - lo_) * scale_, 0.0, double(kEntries - 1));
+    const double x = position(s);
     const int k = std::min(int(x), kEntries - 2);
-    return tau_[size_t(k)] + (x - k) * (tau_[size_t(k) + 1] - tau_[size_t(k)]);
+    const std::vector<double>& t = runMax_[0];
+    return t[size_t(k)] + (x - k) * (t[size_t(k) + 1] - t[size_t(k)]);
   }
-  double max() const { return max_; }
+  // The largest value the table's interpolant takes over [a, b]: that of an
+  // entry from the one at or below a to the one at or above b.
+  double maxOver(double a, double b) const {
+    const int i = std::min(int(position(a)), kEntries - 1), j = std::min(int(std::ceil(position(b))), kEntries - 1);
+    const int l = std::bit_width(unsigned(j - i + 1)) - 1;
+    return std::max(runMax_[size_t(l)][size_t(i)], runMax_[size_t(l)][size_t(j + 1 - (1 << l))]);
+  }
+  double max() const { return runMax_.back()[0]; }
 
  private:
-  double lo_, scale_, max_ = 0.0;
-  std::array<double, kEntries> tau_{};
-  std::vector<std::pair<double, double>> points_;  // (s, extinction), ascending
+  double position(double s) const { return std::clamp((s - lo_) * scale_, 0.0, double(kEntries - 1)); }
+  double lo_, scale_;
+  std::vector<std::vector<double>> runMax_;  // [l][k]: the largest of entries k .. k + 2^l - 1
 };
 
 double trilinear(const std::array<double, 8>& c, const glm::dvec3& u) {
@@ -79,21 +83,16 @@ struct Peak {
 
 void addVisibilityPeaks(BoundaryDepth& depth, const Camera& camera, const std::vector<Volume>& volumes,
                         const TransferFunctionSpec& transferFunction) {
-  std::vector<const Volume*> lattices;
-  double lo = HUGE_VAL, hi = -HUGE_VAL;
-  for (const Volume& v : volumes)
-    if (v.trilinear() && !v.scalar.empty()) {
-      lattices.push_back(&v);
-      const auto [mn, mx] = std::minmax_element(v.scalar.begin(), v.scalar.end());
-      lo = std::min(lo, *mn), hi = std::max(hi, *mx);
-    }
-  if (lattices.empty()) return;
-  const ExtinctionTable tau(transferFunction, lo, hi);
+  // One lattice and nothing else: the walk follows one lattice's cells, and
+  // neither other volumes nor their order along the ray enter its
+  // transmittance.
+  if (volumes.size() != 1 || !volumes[0].trilinear() || volumes[0].scalar.empty()) return;
+  const Volume& v = volumes[0];
+  const auto [lo, hi] = std::minmax_element(v.scalar.begin(), v.scalar.end());
+  const ExtinctionTable tau(transferFunction, *lo, *hi);
   if (!(tau.max() > 0.0)) return;
-  const std::vector<uint8_t> noneClear;
-  std::vector<LatticeWalker> walkers;
-  walkers.reserve(lattices.size());
-  for (const Volume* v : lattices) walkers.emplace_back(*v, noneClear);
+  const LatticeWalker walker(v, {});
+  const int64_t nx = v.lattice->dims[0], nxy = nx * v.lattice->dims[1];
 
   constexpr int kSamples = 8;  // per cell crossed
   // The ray parameter of the peak of tau T along ray, NaN where there is none
@@ -101,40 +100,30 @@ void addVisibilityPeaks(BoundaryDepth& depth, const Camera& camera, const std::v
   const auto peakDistance = [&](const Ray& ray) {
     LatticeSegment seg;
     Peak peak;
-    for (size_t l = 0; l < lattices.size(); ++l) {
-      const Volume& v = *lattices[l];
-      const LatticeWalker& walker = walkers[l];
-      const int64_t nx = v.lattice->dims[0], nxy = nx * v.lattice->dims[1];
-      LatticeWalker::Walk walk;
-      if (!walker.start(ray, walk)) continue;
-      double opticalDepth = 0.0;
-      while (walker.next(walk, seg)) {
-        // Nothing ahead can beat the peak (once its neighbour after it is read).
-        if (!peak.wantAfter && tau.max() * std::exp(-opticalDepth) <= peak.value) break;
-        walker.locate(walk, seg);
-        std::array<double, 8> c;
-        if (v.location == FieldLocation::Cell) {
-          c.fill(v.scalar[size_t(seg.index)]);
-        } else {
-          const int64_t base = seg.cell.x + nx * seg.cell.y + nxy * seg.cell.z;
-          for (int k = 0; k < 8; ++k) c[size_t(k)] = v.scalar[size_t(base + (k & 1) + nx * ((k >> 1) & 1) + nxy * (k >> 2))];
-        }
-        const double length = seg.tBack - seg.tFront;
-        const auto [cLo, cHi] = std::minmax_element(c.begin(), c.end());  // bound the cell's scalars
-        if (!peak.wantAfter && tau.maxOver(*cLo, *cHi) * std::exp(-opticalDepth) <= peak.value) {
-          // Nothing in this cell can beat the peak: only its optical depth, by the trapezoid.
-          const double back = tau(trilinear(c, seg.exit));
-          opticalDepth += 0.5 * length * (tau(trilinear(c, seg.entry)) + back);
-          peak.tPrevious = seg.tBack, peak.vPrevious = back * std::exp(-opticalDepth);  // the next best's neighbour
-          continue;
-        }
-        const double dt = length / kSamples;
-        for (int k = 0; k < kSamples; ++k) {
-          const double f = (k + 0.5) / kSamples;
-          const double e = tau(trilinear(c, seg.entry + f * (seg.exit - seg.entry)));
-          peak.add(seg.tFront + f * length, e * std::exp(-(opticalDepth + 0.5 * e * dt)));
-          opticalDepth += e * dt;
-        }
+    LatticeWalker::Walk walk;
+    if (!walker.start(ray, walk)) return double(NAN);
+    double opticalDepth = 0.0;
+    while (walker.next(walk, seg)) {
+      // Nothing ahead can beat the peak (once its neighbour after it is read).
+      if (!peak.wantAfter && tau.max() * std::exp(-opticalDepth) <= peak.value) break;
+      walker.locate(walk, seg);
+      std::array<double, 8> c;
+      if (v.location == FieldLocation::Cell) {
+        c.fill(v.scalar[size_t(seg.index)]);
+      } else {
+        const int64_t base = seg.cell.x + nx * seg.cell.y + nxy * seg.cell.z;
+        for (int k = 0; k < 8; ++k) c[size_t(k)] = v.scalar[size_t(base + (k & 1) + nx * ((k >> 1) & 1) + nxy * (k >> 2))];
+      }
+      const double length = seg.tBack - seg.tFront, dt = length / kSamples;
+      const auto [cLo, cHi] = std::minmax_element(c.begin(), c.end());  // bound the cell's scalars
+      const bool beatable = peak.wantAfter || tau.maxOver(*cLo, *cHi) * std::exp(-opticalDepth) > peak.value;
+      for (int k = 0; k < kSamples; ++k) {
+        const double f = (k + 0.5) / kSamples;
+        const double e = tau(trilinear(c, seg.entry + f * (seg.exit - seg.entry)));
+        // A cell that cannot beat the peak adds only its optical depth; its
+        // last sample stays the neighbour of a best in the next cell.
+        if (beatable || k == kSamples - 1) peak.add(seg.tFront + f * length, e * std::exp(-(opticalDepth + 0.5 * e * dt)));
+        opticalDepth += e * dt;
       }
     }
     // A peak at the first or last sample is the boundary's (entry_depth, exit_depth), not a feature's.

@@ -19,16 +19,18 @@
 
 namespace vkvr::harness {
 
-// Sets depth.peakDepth (the depth dot(p - eye, -w) of the peak) and
-// depth.peakFromEntry (its distance along the ray past depth.entryDistance)
-// for the pixels whose rays cross a trilinear lattice of volumes with
-// positive extinction; NaN elsewhere. Tet meshes are left out (their
-// renderers here do not step), and so is a peak at a ray's first or last
-// sample (the boundary's). The peak is searched at eight points per lattice
-// cell crossed, refined by a parabola through its neighbours; a cell whose
-// largest extinction cannot beat the peak found so far only adds its optical
-// depth (trapezoid): a reference for phases of a step of a voxel or more,
-// not a render.
+// Where volumes are one trilinear lattice under a transfer function with
+// some extinction, sets depth.peakDepth (the depth dot(p - eye, -w) of the
+// peak) and depth.peakFromEntry (its distance along the ray past
+// depth.entryDistance), NaN where a ray has no peak inside the lattice (one
+// at its first or last sample is the boundary's); otherwise leaves them
+// empty: tet meshes (their renderers here do not step), and several volumes
+// (mirror images, more grids), whose transmittance along a ray would need
+// their segments merged in ray order. Opaque objects are not seen. The peak
+// is searched at eight points per cell crossed, refined by a parabola
+// through its neighbours; in a cell whose largest extinction cannot beat the
+// peak found so far the points only add optical depth: a reference for
+// phases of a step of a voxel or more, not a render.
 void addVisibilityPeaks(BoundaryDepth& depth, const Camera& camera, const std::vector<Volume>& volumes,
                         const TransferFunctionSpec& transferFunction);
 

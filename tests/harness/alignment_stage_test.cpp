@@ -265,7 +265,8 @@ TEST_F(RealRenders, NoiseOrSmoothBlobsAddedToABenchmarkHaveNoClass) {
   const char* sizeVar = std::getenv("VKVR_NULL_CHECK_SIZE");
   const int size = sizeVar ? std::atoi(sizeVar) : spec.image.width;
   ASSERT_GT(size, 0) << "VKVR_NULL_CHECK_SIZE=" << sizeVar;
-  spec.image.width = spec.image.height = size;  // the window is square
+  ASSERT_EQ(spec.view.right - spec.view.left, spec.view.top - spec.view.bottom) << specPath << ": a square window";
+  spec.image.width = spec.image.height = size;
   std::string log;
   const fs::path exact = dir / (specPath.stem().string() + "_null_exact_" + std::to_string(size) + ".exr");
   if (!run(std::string(VKVR_CLI) + " render " + specPath.string() + " -o " + exact.string() + " --method exact --width " +

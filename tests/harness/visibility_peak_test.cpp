@@ -91,6 +91,16 @@ TEST_P(VisibilityPeak, IsUndefinedWhereTheLightPeaksAtTheBoundaryOrThereIsNone) 
   EXPECT_TRUE(clear.peakDepth.empty());  // no extinction anywhere: no field
 }
 
+TEST(VisibilityPeak, IsNotComputedForSeveralLattices) {  // e.g. mirror images: no merged walk
+  const Spec spec = viewOf(Projection::Orthographic);
+  const Camera camera(spec.view, spec.image);
+  Volume near = linearLattice(), far = linearLattice();
+  far.worldFromLattice[3] = glm::dvec4(0.0, 0.0, -1.0, 1.0);
+  BoundaryDepth d = boundaryDepth(camera, {far, near});
+  addVisibilityPeaks(d, camera, {far, near}, tent(0.5));
+  EXPECT_TRUE(d.peakDepth.empty());
+}
+
 TEST(VisibilityPeak, IsNotComputedForTetMeshes) {
   const Spec spec = viewOf(Projection::Orthographic);
   const Camera camera(spec.view, spec.image);
