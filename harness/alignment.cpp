@@ -78,15 +78,27 @@ double strongest(const LineEvidence& e) {
   return std::max({e.kink.z, e.step.z, e.kink.sparseZ, e.step.sparseZ, e.kink.motionZ, e.step.motionZ});
 }
 
-// The line tests' verdict: the strongest, corrected for the six.
-ClassEvidence lineClass(AlignmentLabel label, const LineEvidence& e, double share) {
+// The line tests' verdict: the strongest, corrected for the six (for `sets`
+// line sets, six each).
+ClassEvidence lineClass(AlignmentLabel label, const LineEvidence& e, double share, int sets = 1) {
   ClassEvidence c;
   c.label = label;
-  const double p = std::min(1.0, 6.0 * pOfZ(strongest(e)));
+  const double p = std::min(1.0, 6.0 * sets * pOfZ(strongest(e)));
   c.z = zOfP(p);
   c.confidence = 1.0 - p;
   c.share = share;
   return c;
+}
+
+// grid: the better of the two edge sets' six tests, corrected for all twelve
+// (the breakpoint cells' edges are a subset of all edges, so the correction
+// is conservative); the share that of the set that decided.
+void gridClass(Alignment& a, double total) {
+  const LineEvidence& all = a.gridLines;
+  const LineEvidence& cells = a.breakpointCellLines;
+  a.gridFromBreakpointCells = cells.lines > 0 && strongest(cells) > strongest(all);
+  const LineEvidence& best = a.gridFromBreakpointCells ? cells : all;
+  a.grid = lineClass(AlignmentLabel::Grid, best, lineShare(best, total), cells.lines > 0 ? 2 : 1);
 }
 
 RimEvidence rimEvidence(const cv::Mat& absSD, const cv::Mat& counted, const cv::Mat& rimDistance) {
@@ -146,6 +158,23 @@ double depthShare(const DepthShellEvidence& e, const cv::Mat& absSD, const cv::M
   return std::clamp(explained / total, 0.0, 1.0);
 }
 
+// Present classes, largest share first; the label is the first.
+void decide(Alignment& a, const AlignmentOptions& options) {
+  a.classes.clear();
+  for (ClassEvidence* c : {&a.grid, &a.tf, &a.view, &a.background}) {
+    c->present = c->z >= options.zThreshold && c->share >= options.minShare;
+    if (c->present) a.classes.push_back(*c);
+  }
+  std::stable_sort(a.classes.begin(), a.classes.end(),
+                   [](const ClassEvidence& x, const ClassEvidence& y) { return x.share > y.share; });
+  a.label = a.classes.empty() ? AlignmentLabel::Unaligned : a.classes.front().label;
+}
+
+// The image level's none floor: no structured difference to speak of.
+void noneFloor(Alignment& a, const AlignmentOptions& options) {
+  if (!(a.relativeRms >= options.noneRelativeRms)) a.label = AlignmentLabel::None, a.classes.clear();
+}
+
 // Everything but the line tests (done for all channels together) for one
 // SD, restricted to `counted`.
 // The parts of the geometry that the image-level and blob tests read, the
@@ -193,15 +222,7 @@ void otherClasses(Alignment& a, const cv::Mat& sd, const cv::Mat& counted, const
   a.background.confidence = 1.0 - pBackground;
   a.background.share = a.rim.z >= zChecker ? std::clamp(a.rim.excess / std::max(total, 1e-300), 0.0, 1.0)
                                            : lineShare(cb, total);
-  // Present classes, largest share first; the label is the first.
-  a.classes.clear();
-  for (ClassEvidence* c : {&a.grid, &a.tf, &a.view, &a.background}) {
-    c->present = c->z >= options.zThreshold && c->share >= options.minShare;
-    if (c->present) a.classes.push_back(*c);
-  }
-  std::stable_sort(a.classes.begin(), a.classes.end(),
-                   [](const ClassEvidence& x, const ClassEvidence& y) { return x.share > y.share; });
-  a.label = a.classes.empty() ? AlignmentLabel::Unaligned : a.classes.front().label;
+  decide(a, options);
 }
 
 // The cells of a SegmentIndex that a box of pixel coordinates meets.
@@ -257,6 +278,13 @@ nlohmann::json linesJson(const LineEvidence& e) {
           {"step", {{"contrast", e.step.contrast}, {"z", e.step.z}, {"z_sparse", e.step.sparseZ}, {"z_motion", e.step.motionZ}}}};
 }
 
+// The colour channel whose evidence poolColourChannels took, or the
+// channel's own (-1).
+nlohmann::json channelName(int colour) {
+  static constexpr const char* kColours[] = {"R", "G", "B"};
+  return colour >= 0 && colour < 3 ? nlohmann::json(kColours[colour]) : nlohmann::json("own");
+}
+
 }  // namespace
 
 const char* toString(AlignmentLabel label) {
@@ -291,6 +319,8 @@ AlignmentGeometry alignmentGeometry(const Spec& spec, const std::vector<Volume>&
         g.edgeColumns = axisLines(g.edges, 0, g.region);
         g.edgeIndex = segmentIndex(g.edges, size);
         g.gridCoverage = localCoverage(g.edgeLines, g.region);
+        g.breakpointEdges = breakpointCellEdgeSegments(camera, volumes, transferBreakpoints(spec.transfer_function));
+        g.breakpointEdgeIndex = segmentIndex(g.breakpointEdges, size);
       } else if (task == 1) {
         g.isoContours = isoContourSegments(camera, volumes, transferBreakpoints(spec.transfer_function));
         g.isoIndex = segmentIndex(g.isoContours, size);
@@ -327,6 +357,9 @@ std::vector<Alignment> classifyAlignment(const std::vector<cv::Mat>& sd, const A
   if (n == 0) return out;
   const Frame whole = frame(g, cv::Rect(0, 0, g.region.cols, g.region.rows));
   const std::vector<LineEvidence> grid = lineEvidence(sd, g.region, g.region, g.edges, options.lines);
+  const std::vector<LineEvidence> cells =
+      g.breakpointEdges.empty() ? std::vector<LineEvidence>(sd.size())
+                                : lineEvidence(sd, g.region, g.region, g.breakpointEdges, options.lines);
   const std::vector<LineEvidence> tf = lineEvidence(sd, g.region, g.region, g.isoContours, options.lines);
   const std::vector<LineEvidence> checker =
       g.checkerboard.empty() ? std::vector<LineEvidence>(sd.size())
@@ -338,12 +371,12 @@ std::vector<Alignment> classifyAlignment(const std::vector<cv::Mat>& sd, const A
       Alignment& a = out[c];
       const double rms = cv::norm(sd[c], cv::NORM_L2, g.region) / std::sqrt(double(n));
       a.relativeRms = benchmarkRms[c] > 0.0 ? rms / benchmarkRms[c] : (rms > 0.0 ? HUGE_VAL : 0.0);
-      a.gridLines = grid[c], a.tfLines = tf[c], a.checkerboardLines = checker[c];
+      a.gridLines = grid[c], a.breakpointCellLines = cells[c], a.tfLines = tf[c], a.checkerboardLines = checker[c];
       const cv::Mat absSD = cv::abs(sd[c]);
       const double total = sumOver(absSD, g.region);
       a.gridCoverage = weightedCoverage(g.gridCoverage, absSD, g.region);
       a.tfCoverage = weightedCoverage(g.tfCoverage, absSD, g.region);
-      a.grid = lineClass(AlignmentLabel::Grid, a.gridLines, lineShare(a.gridLines, total));
+      gridClass(a, total);
       a.tf = lineClass(AlignmentLabel::Tf, a.tfLines, lineShare(a.tfLines, total));
       a.rowsColumns = rowColumnEvidence(sd[c], g.region, g.region, whole.edgeRows, whole.edgeColumns);
       // The motion null from a phase z of 3, or the threshold where that is
@@ -353,10 +386,30 @@ std::vector<Alignment> classifyAlignment(const std::vector<cv::Mat>& sd, const A
       // gouraud G channel at 512^2, view z 0 -> 4.2).
       otherClasses(a, sd[c], g.region, whole, g.perspective, total, options, std::min(3.0, options.zThreshold),
                    &motions);
-      if (!(a.relativeRms >= options.noneRelativeRms)) a.label = AlignmentLabel::None, a.classes.clear();
+      noneFloor(a, options);
     }
   }, double(sd.size()));
   return out;
+}
+
+void poolColourChannels(Alignment& combined, const std::vector<const Alignment*>& colours,
+                        const AlignmentOptions& options) {
+  const auto pool = [&](ClassEvidence Alignment::*cls, int& from) {
+    // p of the best of the four, each already corrected for its own tests.
+    const Alignment* best = &combined;
+    from = -1;
+    for (size_t c = 0; c < colours.size(); ++c)
+      if ((colours[c]->*cls).z > (best->*cls).z) best = colours[c], from = int(c);
+    ClassEvidence e = best->*cls;
+    const double p = std::min(1.0, double(colours.size() + 1) * pOfZ(e.z));
+    e.z = zOfP(p);
+    e.confidence = 1.0 - p;
+    combined.*cls = e;
+  };
+  pool(&Alignment::grid, combined.gridChannel);
+  pool(&Alignment::tf, combined.tfChannel);
+  decide(combined, options);
+  noneFloor(combined, options);
 }
 
 std::vector<Alignment> classifyBlobs(const cv::Mat& sd, const cv::Mat& labels, int blobCount, const AlignmentGeometry& g,
@@ -396,6 +449,9 @@ std::vector<Alignment> classifyBlobs(const cv::Mat& sd, const cv::Mat& labels, i
       const std::vector<cv::Mat> one{blobSD};
       Alignment& a = result[size_t(k)];
       a.gridLines = lineEvidence(one, region, blob, linesNear(g.edges, g.edgeIndex, box), blobLines)[0];
+      if (!g.breakpointEdges.empty())
+        a.breakpointCellLines =
+            lineEvidence(one, region, blob, linesNear(g.breakpointEdges, g.breakpointEdgeIndex, box), blobLines)[0];
       a.tfLines = lineEvidence(one, region, blob, linesNear(g.isoContours, g.isoIndex, box), blobLines)[0];
       if (!g.checkerboard.empty())
         a.checkerboardLines =
@@ -404,7 +460,7 @@ std::vector<Alignment> classifyBlobs(const cv::Mat& sd, const cv::Mat& labels, i
       const double total = sumOver(absSD, blob);
       a.gridCoverage = weightedCoverage(g.gridCoverage(box), absSD, blob);
       a.tfCoverage = weightedCoverage(g.tfCoverage(box), absSD, blob);
-      a.grid = lineClass(AlignmentLabel::Grid, a.gridLines, lineShare(a.gridLines, total));
+      gridClass(a, total);
       a.tf = lineClass(AlignmentLabel::Tf, a.tfLines, lineShare(a.tfLines, total));
       // A blob's rows and columns against those around it: the blob's box and
       // 24 px more each way (a row that is the blob stands out of them).
@@ -445,8 +501,18 @@ nlohmann::json toJson(const Alignment& a) {
           {"coverage", {{"grid", a.gridCoverage}, {"tf", a.tfCoverage}}},
           {"relative_rms", std::isfinite(a.relativeRms) ? nlohmann::json(a.relativeRms) : nlohmann::json()},
           {"evidence",
-           {{"grid", classJson(a.grid, linesJson(a.gridLines))},
-            {"tf", classJson(a.tf, linesJson(a.tfLines))},
+           {{"grid", classJson(a.grid, [&] {
+              nlohmann::json j = linesJson(a.gridLines);
+              j["breakpoint_cells"] = linesJson(a.breakpointCellLines);
+              j["lines_deciding"] = a.gridFromBreakpointCells ? "breakpoint_cells" : "edges";
+              j["channel_deciding"] = channelName(a.gridChannel);
+              return j;
+            }())},
+            {"tf", classJson(a.tf, [&] {
+              nlohmann::json j = linesJson(a.tfLines);
+              j["channel_deciding"] = channelName(a.tfChannel);
+              return j;
+            }())},
             {"view", classJson(a.view, view)},
             {"background", classJson(a.background, background)}}}};
 }

@@ -64,6 +64,7 @@ struct SegmentIndex {
 // for every channel and blob.
 struct AlignmentGeometry {
   ImageSegments edges;         // projected tet edges
+  ImageSegments breakpointEdges;  // those of the tets that hold a breakpoint (breakpointCellEdgeSegments)
   cv::Mat edgeLines;           // the same drawn (drawSegments)
   ImageSegments isoContours;   // projected breakpoint iso-contours
   ImageSegments checkerboard;  // the checkerboard's square edges (none for a solid background)
@@ -78,7 +79,7 @@ struct AlignmentGeometry {
   // and three either side: structure on them is the grid's, which the view
   // test leaves out.
   std::vector<bool> edgeRows, edgeColumns;
-  SegmentIndex edgeIndex, isoIndex, checkerboardIndex;
+  SegmentIndex edgeIndex, breakpointEdgeIndex, isoIndex, checkerboardIndex;
   // Local coverage (CV_32F): the share of the non-background pixels of the
   // 31 x 31 window around each pixel that lie within a pixel of a projected
   // edge (grid) or iso-contour (tf). Reported, not tested: it says how densely
@@ -112,7 +113,16 @@ struct Alignment {
   AlignmentLabel label = AlignmentLabel::None;
   std::vector<ClassEvidence> classes;         // the present ones, largest share first
   ClassEvidence grid, tf, view, background;   // every class
-  LineEvidence gridLines, tfLines, checkerboardLines;
+  // grid: the better of all projected edges (gridLines) and those of the
+  // tets that hold a breakpoint (breakpointCellLines), corrected for both.
+  LineEvidence gridLines, breakpointCellLines, tfLines, checkerboardLines;
+  bool gridFromBreakpointCells = false;  // the latter decided grid
+  // Where grid and tf were pooled over the colour channels
+  // (poolColourChannels): the colour channel whose evidence decided, or -1
+  // (the channel's own).
+  int gridChannel = -1, tfChannel = -1;
+  // The line evidence that decided grid.
+  const LineEvidence& gridDecidingLines() const { return gridFromBreakpointCells ? breakpointCellLines : gridLines; }
   RowColumnEvidence rowsColumns;
   DepthShellEvidence depthShells;
   RimEvidence rim;
@@ -128,6 +138,18 @@ struct Alignment {
 // non-background pixels (the signal the none floor is relative to).
 std::vector<Alignment> classifyAlignment(const std::vector<cv::Mat>& sd, const AlignmentGeometry& geometry,
                                          const std::vector<double>& benchmarkRms, const AlignmentOptions& options = {});
+
+// The combined channel is the per-pixel mean of R, G and B, in which what the
+// colour channels show with opposite signs cancels: a per-vertex colour
+// (tf=pre) or an averaged segment (integration=average) shifts the hue across
+// a cell, so its kinks on the lines are of one sign in R and the other in G
+// (SPX at 512^2, tf=pre: tf z 8.0 in R, 7.4 in G, 4.7 in the mean). The
+// image's own grid and tf, reported on the combined channel, are therefore the
+// best of the combined channel's and the colour channels' (`colours`, R, G, B
+// classified with it by classifyAlignment), corrected for the four; the other
+// classes stay the combined channel's. Re-decides the classes and the label.
+void poolColourChannels(Alignment& combined, const std::vector<const Alignment*>& colours,
+                        const AlignmentOptions& options = {});
 
 // One label per blob of a cv::connectedComponentsWithStats label image
 // (CV_32S, 0 = no blob): result[k] for blob label k + 1, every test

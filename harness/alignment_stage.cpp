@@ -90,7 +90,8 @@ ComparisonAlignment alignComparison(const Comparison& c, const Spec& benchmarkSp
     benchmarkRms.push_back(cv::norm(ch.b, cv::NORM_L2, c.mask) /
                            std::sqrt(std::max(1.0, double(cv::countNonZero(c.mask)))));
   }
-  const std::vector<Alignment> channels = classifyAlignment(sd, a.geometry, benchmarkRms, options);
+  std::vector<Alignment> channels = classifyAlignment(sd, a.geometry, benchmarkRms, options);
+  poolColourChannels(channels[3], {&channels[0], &channels[1], &channels[2]}, options);
   // Every level's label image, the levels in parallel (each a connected
   // components pass over the whole image).
   std::vector<std::pair<size_t, const BlobLevel*>> levels;
@@ -112,6 +113,16 @@ ComparisonAlignment alignComparison(const Comparison& c, const Spec& benchmarkSp
   for (size_t k = 0; k < c.channels.size(); ++k)
     for (size_t l = 0; l < c.channels[k].blobs.size(); ++l) a.cells[k].push_back(cells[next++]);
   return a;
+}
+
+const ImageSegments& gridEvidencePieces(const ComparisonAlignment& a, size_t k) {
+  const Alignment& al = a.channels[k];
+  return (al.gridChannel >= 0 ? a.channels[size_t(al.gridChannel)] : al).gridDecidingLines().plus;
+}
+
+const ImageSegments& tfEvidencePieces(const ComparisonAlignment& a, size_t k) {
+  const Alignment& al = a.channels[k];
+  return (al.tfChannel >= 0 ? a.channels[size_t(al.tfChannel)] : al).tfLines.plus;
 }
 
 void addAlignmentJson(nlohmann::json& json, const ComparisonAlignment& a, const std::vector<Volume>& volumes) {
@@ -157,12 +168,12 @@ std::array<std::vector<ReportPicture>, 4> alignmentPictures(const ComparisonAlig
       switch (cls.label) {
         case AlignmentLabel::Grid:
           faint = edges, colour = green, what = "projected tet edges (faint), where SD kinks or steps on them (green)";
-          drawPieces(strong, al.gridLines.plus);
+          drawPieces(strong, gridEvidencePieces(a, k));
           break;
         case AlignmentLabel::Tf:
           faint = iso, colour = magenta,
           what = "breakpoint iso-contours (faint), where SD kinks or steps on them (magenta)";
-          drawPieces(strong, al.tfLines.plus);
+          drawPieces(strong, tfEvidencePieces(a, k));
           break;
         case AlignmentLabel::View:
           faint = cv::Mat::zeros(size, CV_8U), colour = cyan;

@@ -33,6 +33,12 @@ struct ComparisonAlignment {
 ComparisonAlignment alignComparison(const Comparison& comparison, const Spec& spec,
                                     const std::vector<Volume>& volumes, const AlignmentOptions& options = {});
 
+// Where channel k's grid (tf) evidence says SD kinks or steps: the upper-tail
+// pieces of the line set and channel that decided it (a colour channel's for
+// the combined channel where poolColourChannels took that one's).
+const ImageSegments& gridEvidencePieces(const ComparisonAlignment& alignment, size_t k);
+const ImageSegments& tfEvidencePieces(const ComparisonAlignment& alignment, size_t k);
+
 // Fills channels.*.structured.alignment and each blob region's "alignment"
 // label and "cells" in the JSON of json_output.h.
 void addAlignmentJson(nlohmann::json& json, const ComparisonAlignment& alignment, const std::vector<Volume>& volumes);

@@ -37,11 +37,11 @@ std::vector<ReportOverlay> reportOverlays(const ComparisonRun& run) {
     if (combined.grid.present)
       overlays.push_back({"grid evidence",
                           "The projected edges along which the combined channel's SD kinks or steps (grid present).",
-                          {120, 255, 120}, drawSegments(combined.gridLines.plus, size.width, size.height)});
+                          {120, 255, 120}, drawSegments(gridEvidencePieces(*run.alignment, 3), size.width, size.height)});
     if (combined.tf.present)
       overlays.push_back({"tf evidence",
                           "The breakpoint contours along which the combined channel's SD kinks or steps (tf present).",
-                          {255, 140, 255}, drawSegments(combined.tfLines.plus, size.width, size.height)});
+                          {255, 140, 255}, drawSegments(tfEvidencePieces(*run.alignment, 3), size.width, size.height)});
   }
   return overlays;
 }

@@ -100,23 +100,49 @@ glm::dvec2 storedPixel(const Camera& camera, const glm::dvec3& projected) {
   return {projected.x - o, row - o};
 }
 
-ImageSegments projectedEdgeSegments(const Camera& camera, const std::vector<Volume>& volumes) {
+namespace {
+
+// The edges of the tets `keep` accepts (every tet: none given), each once:
+// shared edges are listed by every tet around them. One 64-bit key per edge
+// (smaller vertex first) sorts much faster than pairs.
+template <typename Keep>
+void addTetEdges(ImageSegments& segments, const Camera& camera, const Volume& volume, const Keep& keep) {
   static constexpr int kEdges[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
+  std::vector<uint64_t> edges;
+  edges.reserve(volume.mesh.tets.size() * 6);
+  for (const auto& tet : volume.mesh.tets) {
+    if (!keep(tet)) continue;
+    for (const auto& e : kEdges) {
+      const auto [a, b] = std::minmax(tet[e[0]], tet[e[1]]);
+      edges.push_back(uint64_t(uint32_t(a)) << 32 | uint32_t(b));
+    }
+  }
+  radixSort(edges);
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  for (const uint64_t e : edges)
+    addWorldSegment(segments, camera, volume.mesh.points[size_t(e >> 32)], volume.mesh.points[size_t(e & 0xffffffffu)]);
+}
+
+}  // namespace
+
+ImageSegments projectedEdgeSegments(const Camera& camera, const std::vector<Volume>& volumes) {
+  ImageSegments segments;
+  for (const Volume& volume : volumes) addTetEdges(segments, camera, volume, [](const auto&) { return true; });
+  return segments;
+}
+
+ImageSegments breakpointCellEdgeSegments(const Camera& camera, const std::vector<Volume>& volumes,
+                                         const std::vector<double>& breakpoints) {
   ImageSegments segments;
   for (const Volume& volume : volumes) {
-    // Each edge once: shared edges are listed by every tet around them. One
-    // 64-bit key per edge (smaller vertex first) sorts much faster than pairs.
-    std::vector<uint64_t> edges;
-    edges.reserve(volume.mesh.tets.size() * 6);
-    for (const auto& tet : volume.mesh.tets)
-      for (const auto& e : kEdges) {
-        const auto [a, b] = std::minmax(tet[e[0]], tet[e[1]]);
-        edges.push_back(uint64_t(uint32_t(a)) << 32 | uint32_t(b));
-      }
-    radixSort(edges);
-    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-    for (const uint64_t e : edges)
-      addWorldSegment(segments, camera, volume.mesh.points[size_t(e >> 32)], volume.mesh.points[size_t(e & 0xffffffffu)]);
+    if (volume.location != FieldLocation::Vertex) continue;
+    // A breakpoint c lies in the tet when some corner is below it and some
+    // at or above it (isoPolygon's convention): its iso-polygon crosses the tet.
+    addTetEdges(segments, camera, volume, [&](const std::array<int32_t, 4>& tet) {
+      double lo = HUGE_VAL, hi = -HUGE_VAL;
+      for (const int32_t v : tet) lo = std::min(lo, double(volume.scalar[v])), hi = std::max(hi, double(volume.scalar[v]));
+      return std::any_of(breakpoints.begin(), breakpoints.end(), [&](double c) { return lo < c && c <= hi; });
+    });
   }
   return segments;
 }

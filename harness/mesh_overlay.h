@@ -36,6 +36,16 @@ using ImageSegments = std::vector<ImageSegment>;
 // edges are the right set.
 ImageSegments projectedEdgeSegments(const Camera& camera, const std::vector<Volume>& volumes);
 
+// The edges (each once, projected) of the tets that hold a breakpoint: some
+// corner scalar below it and some at or above it. Where the transfer function
+// is linear over a tet's scalars, approximations that interpolate colours
+// (tf=pre) or average the segment's ends (integration=average) are exact or
+// nearly so; their error lives in these tets and bends or steps on their
+// projected edges, which the full edge set dilutes with the many where SD is
+// flat. Vertex data only (a cell of cell data holds one value): none else.
+ImageSegments breakpointCellEdgeSegments(const Camera& camera, const std::vector<Volume>& volumes,
+                                         const std::vector<double>& breakpoints);
+
 // The transfer function's breakpoints: the distinct s of its points (the
 // first and last too: the table is constant outside them, so they are kinks).
 std::vector<double> transferBreakpoints(const TransferFunctionSpec& tf);

@@ -168,12 +168,26 @@ TEST_F(RealRenders, CentroidSortOnSpxIsGridAligned) {
 TEST_F(RealRenders, PreClassificationIsTfAligned) {
   // tf=pre interpolates the corners' colours and extinctions without
   // splitting at breakpoints: in the Gaussian cube the error rings follow the
-  // breakpoints' iso-contours. Measured: tf z 13 (kinks on the contours), grid
-  // absent (z 1.4).
+  // breakpoints' iso-contours. Measured: tf z 14 (kinks on the contours), the
+  // label; grid also present (z 6.0, in B on the edges of the tets that hold a
+  // breakpoint), with a smaller share.
   const Result r = pt(gaussianCube(), "tf=pre");
   if (!skipReason.empty()) GTEST_SKIP() << skipReason;
   EXPECT_TRUE(present(r.combined, AlignmentLabel::Tf));
   EXPECT_EQ(r.combined.label, AlignmentLabel::Tf);
+}
+
+TEST_F(RealRenders, AverageIsGridAndPreClassificationTfAlignedOnSpx) {
+  // Issue 19's average -> grid and tf=pre -> tf on SPX at 512^2. Both errors
+  // live in the tets whose scalars hold a breakpoint and shift the hue, so
+  // they show on those tets' edges and in the colour channels, not in their
+  // mean (docs/alignment.md: grid z 5.8, tf z 7.9; before, grid 0.4 and tf 4.7).
+  const Result average = pt(spx(), "integration=average");
+  if (!skipReason.empty()) GTEST_SKIP() << skipReason;
+  EXPECT_TRUE(present(average.combined, AlignmentLabel::Grid));
+  const Result pre = pt(spx(), "tf=pre");
+  if (!skipReason.empty()) GTEST_SKIP() << skipReason;
+  EXPECT_TRUE(present(pre.combined, AlignmentLabel::Tf));
 }
 
 TEST_F(RealRenders, VtkProjectedTetrahedraAreGridAndTfAligned) {
@@ -203,7 +217,8 @@ TEST_F(RealRenders, VtkRayCasterIsBiasAndNotGridAligned) {
 
 TEST_F(RealRenders, LinesMovedOffTheMeshFindNothing) {
   // The calibration of the line tests on real structure: the projected edges
-  // and iso-contours turned by 10-30 degrees and shifted by 5-15 px are lines
+  // (all of them and those of the tets that hold a breakpoint) and the
+  // iso-contours turned by 10-30 degrees and shifted by 5-15 px are lines
   // that SD (gouraud on SPX, grid z 19 on the true edges) ignores. Their z
   // stays below the threshold in all 24 motions, with spread about 1 (every
   // third motion under the sanitizers, which check the code paths).
@@ -223,7 +238,7 @@ TEST_F(RealRenders, LinesMovedOffTheMeshFindNothing) {
     const double angle = (10.0 + 20.0 * ((k * 7) % 24) / 24.0) * (k % 2 ? 1 : -1) * M_PI / 180.0;
     const double shift = 5.0 + 10.0 * ((k * 5) % 24) / 24.0, direction = 2 * M_PI * k / 24.0;
     const glm::dvec2 centre(0.5 * kSize), offset = shift * glm::dvec2(std::cos(direction), std::sin(direction));
-    for (const ImageSegments* lines : {&g.edges, &g.isoContours}) {
+    for (const ImageSegments* lines : {&g.edges, &g.breakpointEdges, &g.isoContours}) {
       ImageSegments moved;
       for (ImageSegment s : *lines) {
         for (glm::dvec2* p : {&s.a, &s.b}) {
@@ -321,7 +336,9 @@ TEST_F(RealRenders, NoiseOrSmoothBlobsAddedToABenchmarkHaveNoClass) {
         rmsB.push_back(cv::norm(ch.b, cv::NORM_L2, c.mask) / std::sqrt(double(cv::countNonZero(c.mask))));
       }
       bool anyClass = false;
-      for (const Alignment& al : classifyAlignment(sd, g, rmsB)) {
+      std::vector<Alignment> channels = classifyAlignment(sd, g, rmsB);
+      poolColourChannels(channels[3], {&channels[0], &channels[1], &channels[2]});
+      for (const Alignment& al : channels) {
         anyClass |= !al.classes.empty();
         for (const ClassEvidence& c : al.classes)
           std::cout << "    seed " << seed << ": " << toString(c.label) << " present, z " << c.z << ", share " << c.share << "\n";

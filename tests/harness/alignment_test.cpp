@@ -152,6 +152,42 @@ TEST(Alignment, ThinLinesOnInteriorEdgesAreGridAligned) {
   EXPECT_EQ(labels[0].label, AlignmentLabel::Grid);
 }
 
+TEST(Alignment, OppositeKinksInTwoColoursAreFoundOnTheCombinedChannel) {
+  // Lines on the interior edges, +0.05 in R and -0.05 in G (a hue shift, as
+  // tf=pre and integration=average make): they cancel in the combined
+  // channel, the mean of R, G and B. The combined channel's own grid test
+  // cannot see them; pooled with the colour channels' (corrected for the
+  // four), grid is present, taken from R or G.
+  const Scene s(2, 320);
+  cv::Mat lines = cv::Mat::zeros(320, 320, CV_32F);
+  for (const auto& [p, q] : interiorEdges(s.volumes[0], 2.0, 5)) {
+    const cv::Point2d u = s.pixel(p), v = s.pixel(q);
+    cv::line(lines, cv::Point(int(std::lround(u.x * 16)), int(std::lround(u.y * 16))),
+             cv::Point(int(std::lround(v.x * 16)), int(std::lround(v.y * 16))), 0.05, 1, cv::LINE_AA, 4);
+  }
+  std::vector<cv::Mat> sd = {s.floorImage(1) + lines, s.floorImage(2) - lines, s.floorImage(3)};
+  sd.push_back((sd[0] + sd[1] + sd[2]) / 3.0);
+  for (cv::Mat& m : sd) {
+    cv::Mat masked = cv::Mat::zeros(m.size(), CV_32F);
+    m.copyTo(masked, s.nonBackground);
+    m = masked;
+  }
+  std::vector<Alignment> a = classifyAlignment(sd, s.geometry, std::vector<double>(4, kBenchmarkRms));
+  print("R", a[0]);
+  print("combined, own", a[3]);
+  EXPECT_TRUE(present(a[0], AlignmentLabel::Grid));
+  EXPECT_TRUE(present(a[1], AlignmentLabel::Grid));
+  EXPECT_LT(a[3].grid.z, AlignmentOptions().zThreshold);
+  const double best = std::max(a[0].grid.z, a[1].grid.z);
+  poolColourChannels(a[3], {&a[0], &a[1], &a[2]});
+  print("combined, pooled", a[3]);
+  EXPECT_TRUE(present(a[3], AlignmentLabel::Grid));
+  EXPECT_EQ(a[3].label, AlignmentLabel::Grid);
+  EXPECT_TRUE(a[3].gridChannel == 0 || a[3].gridChannel == 1);
+  EXPECT_LT(a[3].grid.z, best);  // corrected for the four channels
+  EXPECT_EQ(toJson(a[3]).at("evidence").at("grid").at("channel_deciding"), a[3].gridChannel == 0 ? "R" : "G");
+}
+
 TEST(Alignment, StepsAndKinksAcrossTheFrontFacesEdgesAreGridAlignedAtAnyDensity) {
   // 8^3 cubes (3072 tets) in 320 x 320 pixels: projected edges within a few
   // pixels of each other everywhere. SD piecewise linear over the front
@@ -447,7 +483,10 @@ TEST(Alignment, JsonHasTheDocumentedKeys) {
   for (const char* c : {"grid", "tf", "view", "background"})
     for (const char* key : {"z", "confidence", "share", "present"}) EXPECT_TRUE(j.at("evidence").at(c).contains(key)) << c << key;
   for (const char* c : {"grid", "tf"})
-    for (const char* key : {"lines", "samples", "kink", "step"}) EXPECT_TRUE(j.at("evidence").at(c).contains(key));
+    for (const char* key : {"lines", "samples", "kink", "step", "channel_deciding"})
+      EXPECT_TRUE(j.at("evidence").at(c).contains(key));
+  EXPECT_TRUE(j.at("evidence").at("grid").at("breakpoint_cells").contains("kink"));
+  EXPECT_TRUE(j.at("evidence").at("grid").contains("lines_deciding"));
   EXPECT_TRUE(j.at("evidence").at("view").at("rows_columns").contains("rows"));
   EXPECT_TRUE(j.at("evidence").at("view").at("depth_shells").contains("step"));
   EXPECT_TRUE(j.at("evidence").at("background").at("rim").contains("z"));

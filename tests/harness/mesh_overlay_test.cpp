@@ -161,6 +161,42 @@ TEST(IsoContours, CellDataDrawsFacesBetweenCellsOnOppositeSides) {
   EXPECT_EQ(cv::countNonZero(isoContourLines(camera, volumes, {2.0})), 0);
 }
 
+TEST(BreakpointCellEdges, TheEdgesOfTheTetsWhoseCornerScalarsHoldABreakpoint) {
+  const Spec spec = orthographicSpec({0, 0, 0}, {0.3, 0.2, 1}, 1.5, 64, 64);
+  const Camera camera(spec.view, spec.image);
+  std::vector<Volume> volumes(1);
+  // Two tets sharing the face (1, 2, 3): scalars [0, 1] and [1, 2].
+  volumes[0].mesh.points = {{-1, 0, 0}, {0, -1, -0.5}, {0, 1, -0.5}, {0, 0, 1}, {1, 0, 0}};
+  volumes[0].mesh.tets = {{0, 1, 2, 3}, {4, 2, 1, 3}};
+  volumes[0].scalar = {0.0, 1.0, 1.0, 1.0, 2.0};
+  const auto edgesOf = [&](std::vector<std::array<int32_t, 4>> tets) {
+    std::vector<Volume> v = volumes;
+    v[0].mesh.tets = std::move(tets);
+    return projectedEdgeSegments(camera, v);
+  };
+  const auto same = [](const ImageSegments& x, const ImageSegments& y) {
+    if (x.size() != y.size()) return false;
+    for (size_t k = 0; k < x.size(); ++k)
+      if (x[k].a != y[k].a || x[k].b != y[k].b) return false;
+    return true;
+  };
+  // 0.5 lies in the first tet only: its six edges, each once.
+  EXPECT_EQ(breakpointCellEdgeSegments(camera, volumes, {0.5}).size(), 6u);
+  EXPECT_TRUE(same(breakpointCellEdgeSegments(camera, volumes, {0.5}), edgesOf({volumes[0].mesh.tets[0]})));
+  EXPECT_TRUE(same(breakpointCellEdgeSegments(camera, volumes, {1.5, 9.0}), edgesOf({volumes[0].mesh.tets[1]})));
+  // A corner exactly at the breakpoint counts as above (isoPolygon's rule):
+  // 1 is in the first tet ([0, 1] has corners below and at it), not the
+  // second (all at or above); 0 and 2 in neither but the second for 2.
+  EXPECT_TRUE(same(breakpointCellEdgeSegments(camera, volumes, {1.0}), edgesOf({volumes[0].mesh.tets[0]})));
+  EXPECT_TRUE(breakpointCellEdgeSegments(camera, volumes, {0.0, -1.0, 3.0}).empty());
+  // Both: the shared face's edges once (9 edges in all).
+  EXPECT_EQ(breakpointCellEdgeSegments(camera, volumes, {0.5, 1.5}).size(), 9u);
+  // Cell data: a cell holds one value.
+  volumes[0].location = FieldLocation::Cell;
+  volumes[0].scalar = {0.0, 2.0};
+  EXPECT_TRUE(breakpointCellEdgeSegments(camera, volumes, {0.5, 1.0}).empty());
+}
+
 TEST(Silhouette, BoundaryOfADiscNotTheImageBorder) {
   cv::Mat mask = cv::Mat::zeros(64, 64, CV_8U);
   cv::circle(mask, {32, 32}, 20, 255, cv::FILLED);
