@@ -121,7 +121,7 @@ class RealRenders : public ::testing::Test {
 TEST_F(RealRenders, AllExactIsNone) {
   // The PT renderer's float32 arithmetic against the exact integrator's
   // doubles: RMS(SD)/RMS(B) about 1e-6, below the 1e-5 floor. (Its float
-  // differences do follow the projected edges, grid z up to 7: the floor,
+  // differences do follow the projected edges, grid z up to 8: the floor,
   // not the tests, says none.)
   for (const fs::path& spec : {spx(), gaussianCube(), notchedTetraMesh()}) {
     const Result r = pt(spec, "");
