@@ -12,9 +12,6 @@ namespace vkvr::harness {
 namespace {
 
 constexpr int kRimTilePx = 16;
-// The breakpoint cells' edges are tested as a set of their own up to this
-// share of all edges' projected length (alignmentGeometry).
-constexpr double kMaxBreakpointCellShare = 0.5;
 
 // The lines of one axis (axis 1: rows, 0: columns) along which segments
 // within half a degree of it run, over a quarter of the region's pixels on
@@ -323,17 +320,6 @@ AlignmentGeometry alignmentGeometry(const Spec& spec, const std::vector<Volume>&
         g.edgeIndex = segmentIndex(g.edges, size);
         g.gridCoverage = localCoverage(g.edgeLines, g.region);
         g.breakpointEdges = breakpointCellEdgeSegments(camera, volumes, transferBreakpoints(spec.transfer_function));
-        // The sub-test is for breakpoint cells that are few among all: where
-        // their edges are over half of all edges' length (most cells hold a
-        // breakpoint: an 8-point table over the Gaussian cube at 1024^2, 68 %),
-        // all edges dilute them little, and testing both would spend the
-        // correction and the time (line tests cost per sample point) for little.
-        const auto length = [](const ImageSegments& segments) {
-          double l = 0.0;
-          for (const ImageSegment& s : segments) l += glm::length(s.b - s.a);
-          return l;
-        };
-        if (length(g.breakpointEdges) > kMaxBreakpointCellShare * length(g.edges)) g.breakpointEdges.clear();
         g.breakpointEdgeIndex = segmentIndex(g.breakpointEdges, size);
       } else if (task == 1) {
         g.isoContours = isoContourSegments(camera, volumes, transferBreakpoints(spec.transfer_function));

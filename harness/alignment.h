@@ -64,9 +64,7 @@ struct SegmentIndex {
 // for every channel and blob.
 struct AlignmentGeometry {
   ImageSegments edges;         // projected tet edges
-  // Those of the tets that hold a breakpoint (breakpointCellEdgeSegments);
-  // none where they are over half of all edges' projected length.
-  ImageSegments breakpointEdges;
+  ImageSegments breakpointEdges;  // those of the tets that hold a breakpoint (breakpointCellEdgeSegments)
   cv::Mat edgeLines;           // the same drawn (drawSegments)
   ImageSegments isoContours;   // projected breakpoint iso-contours
   ImageSegments checkerboard;  // the checkerboard's square edges (none for a solid background)
