@@ -320,7 +320,6 @@ AlignmentGeometry alignmentGeometry(const Spec& spec, const std::vector<Volume>&
         g.edgeIndex = segmentIndex(g.edges, size);
         g.gridCoverage = localCoverage(g.edgeLines, g.region);
         g.breakpointEdges = breakpointCellEdgeSegments(camera, volumes, transferBreakpoints(spec.transfer_function));
-        g.breakpointEdgeIndex = segmentIndex(g.breakpointEdges, size);
       } else if (task == 1) {
         g.isoContours = isoContourSegments(camera, volumes, transferBreakpoints(spec.transfer_function));
         g.isoIndex = segmentIndex(g.isoContours, size);
@@ -357,9 +356,16 @@ std::vector<Alignment> classifyAlignment(const std::vector<cv::Mat>& sd, const A
   if (n == 0) return out;
   const Frame whole = frame(g, cv::Rect(0, 0, g.region.cols, g.region.rows));
   const std::vector<LineEvidence> grid = lineEvidence(sd, g.region, g.region, g.edges, options.lines);
+  // The breakpoint cells' edges measured on at most a quarter of all edges'
+  // sample points (one line in k beyond, as for all edges): SPX and the cube
+  // at 512^2 keep all of theirs (70k and 125k counted), the blunt fin (211k
+  // counted of more drawn) a subset, while at 1024^2 an 8-point table over the
+  // 257k-tet cube would add 575k to all edges' 839k (docs/alignment.md, "Time").
+  LineEvidenceOptions cellLines = options.lines;
+  cellLines.maxSamples = options.lines.maxSamples / 4;
   const std::vector<LineEvidence> cells =
       g.breakpointEdges.empty() ? std::vector<LineEvidence>(sd.size())
-                                : lineEvidence(sd, g.region, g.region, g.breakpointEdges, options.lines);
+                                : lineEvidence(sd, g.region, g.region, g.breakpointEdges, cellLines);
   const std::vector<LineEvidence> tf = lineEvidence(sd, g.region, g.region, g.isoContours, options.lines);
   const std::vector<LineEvidence> checker =
       g.checkerboard.empty() ? std::vector<LineEvidence>(sd.size())
@@ -449,9 +455,6 @@ std::vector<Alignment> classifyBlobs(const cv::Mat& sd, const cv::Mat& labels, i
       const std::vector<cv::Mat> one{blobSD};
       Alignment& a = result[size_t(k)];
       a.gridLines = lineEvidence(one, region, blob, linesNear(g.edges, g.edgeIndex, box), blobLines)[0];
-      if (!g.breakpointEdges.empty())
-        a.breakpointCellLines =
-            lineEvidence(one, region, blob, linesNear(g.breakpointEdges, g.breakpointEdgeIndex, box), blobLines)[0];
       a.tfLines = lineEvidence(one, region, blob, linesNear(g.isoContours, g.isoIndex, box), blobLines)[0];
       if (!g.checkerboard.empty())
         a.checkerboardLines =

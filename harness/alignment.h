@@ -79,7 +79,7 @@ struct AlignmentGeometry {
   // and three either side: structure on them is the grid's, which the view
   // test leaves out.
   std::vector<bool> edgeRows, edgeColumns;
-  SegmentIndex edgeIndex, breakpointEdgeIndex, isoIndex, checkerboardIndex;
+  SegmentIndex edgeIndex, isoIndex, checkerboardIndex;
   // Local coverage (CV_32F): the share of the non-background pixels of the
   // 31 x 31 window around each pixel that lie within a pixel of a projected
   // edge (grid) or iso-contour (tf). Reported, not tested: it says how densely
@@ -114,7 +114,8 @@ struct Alignment {
   std::vector<ClassEvidence> classes;         // the present ones, largest share first
   ClassEvidence grid, tf, view, background;   // every class
   // grid: the better of all projected edges (gridLines) and those of the
-  // tets that hold a breakpoint (breakpointCellLines), corrected for both.
+  // tets that hold a breakpoint (breakpointCellLines; image level only, for
+  // time, as the motion test), corrected for both.
   LineEvidence gridLines, breakpointCellLines, tfLines, checkerboardLines;
   bool gridFromBreakpointCells = false;  // the latter decided grid
   // Where grid and tf were pooled over the colour channels
