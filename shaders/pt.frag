@@ -43,12 +43,17 @@ uvec4 notOurs() { return (uvec4(flags >> kFaceTieShift) >> uvec4(0u, 1u, 2u, 3u)
 
 layout(location = 0) out vec4 outColor;
 
+// Where this pixel's sample point lies on the view plane (window coordinates).
+vec2 viewPlanePoint() {
+  vec2 px = gl_FragCoord.xy - cam.viewport.zw;
+  return vec2(cam.window.x + px.x * (cam.window.y - cam.window.x) / cam.viewport.x,
+              cam.window.w - px.y * (cam.window.w - cam.window.z) / cam.viewport.y);
+}
+
 // This pixel's ray, relative to the eye: origin o and unit direction d (the
 // CPU integrator's Camera rays).
 void pixelRay(out vec3 o, out vec3 d) {
-  vec2 px = gl_FragCoord.xy - cam.viewport.zw;
-  vec2 xy = vec2(cam.window.x + px.x * (cam.window.y - cam.window.x) / cam.viewport.x,
-                 cam.window.w - px.y * (cam.window.w - cam.window.z) / cam.viewport.y);
+  vec2 xy = viewPlanePoint();
   if (kPerspective != 0) {
     o = vec3(0.0);
     d = normalize(-cam.depthRange.z * cam.w.xyz + xy.x * cam.u.xyz + xy.y * cam.v.xyz);
@@ -104,9 +109,7 @@ bool reconstruct(out float L, out vec4 vf, out vec4 vb) {
     float f = cam.depthRange.z;  // the depth per unit of t
     float tD0 = max(near / f, max(max(entry.x, entry.y), max(entry.z, entry.w)));
     float tD1 = min(far / f, min(min(exit.x, exit.y), min(exit.z, exit.w)));
-    vec2 q = px - cam.viewport.zw;
-    float len = length(vec3(f, cam.window.x + q.x * (cam.window.y - cam.window.x) / cam.viewport.x,
-                            cam.window.w - q.y * (cam.window.w - cam.window.z) / cam.viewport.y));  // |D|
+    float len = length(vec3(f, viewPlanePoint()));  // |D|
     float t0 = tD0 * len, t1 = tD1 * len;  // distances from the eye
 #ifdef VKVR_OBJECTS
     if (!clipToOpaque(t0, t1)) return false;

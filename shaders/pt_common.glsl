@@ -56,8 +56,9 @@ const uint kFaceKindShift = 8u;
 const uint kPartsShift = 16u;
 const int kMaxParts = 4;
 // A ray lying in a face belongs to one of the two tets that share it: the
-// one whose side of the face has a normal (or, seen orthographically, an image
-// gradient) whose first nonzero component is positive. The two hold the same
+// one whose side of the face has a normal (seen orthographically, an image
+// gradient; in perspective, n.D's pixel coefficients, kPerspectiveRays) whose
+// first nonzero component is positive. The two hold the same
 // plane negated (vk/pt_renderer.cpp's orientedFacePlanes), so exactly one
 // does. pt.vert decides it per face, once per tet, and sets these four bits
 // for the faces whose ties are the neighbour's.
