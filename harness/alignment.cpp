@@ -406,20 +406,30 @@ std::vector<Alignment> classifyAlignment(const std::vector<cv::Mat>& sd, const A
 
 void poolColourChannels(Alignment& combined, const std::vector<const Alignment*>& colours,
                         const AlignmentOptions& options) {
+  const double channels = double(colours.size() + 1);
   const auto pool = [&](ClassEvidence Alignment::*cls, int& from) {
-    // p of the best of the four, each already corrected for its own tests.
+    // p of the best of the four, each already corrected for its own tests;
+    // the best of those that are present after the correction, if any (a
+    // channel whose z explains no |SD| must not hide one that does).
+    const auto corrected = [&](const ClassEvidence& e) { return zOfP(std::min(1.0, channels * pOfZ(e.z))); };
+    const auto present = [&](const ClassEvidence& e) {
+      return corrected(e) >= options.zThreshold && e.share >= options.minShare;
+    };
     const Alignment* best = &combined;
     from = -1;
-    for (size_t c = 0; c < colours.size(); ++c)
-      if ((colours[c]->*cls).z > (best->*cls).z) best = colours[c], from = int(c);
+    for (size_t c = 0; c < colours.size(); ++c) {
+      const ClassEvidence &x = colours[c]->*cls, &b = best->*cls;
+      if (present(x) != present(b) ? present(x) : x.z > b.z) best = colours[c], from = int(c);
+    }
     ClassEvidence e = best->*cls;
-    const double p = std::min(1.0, double(colours.size() + 1) * pOfZ(e.z));
+    const double p = std::min(1.0, channels * pOfZ(e.z));
     e.z = zOfP(p);
     e.confidence = 1.0 - p;
     combined.*cls = e;
   };
   pool(&Alignment::grid, combined.gridChannel);
   pool(&Alignment::tf, combined.tfChannel);
+  pool(&Alignment::view, combined.viewChannel);
   decide(combined, options);
   noneFloor(combined, options);
 }
@@ -523,7 +533,11 @@ nlohmann::json toJson(const Alignment& a) {
               j["channel_deciding"] = channelName(a.tfChannel);
               return j;
             }())},
-            {"view", classJson(a.view, view)},
+            {"view", classJson(a.view, [&] {
+              nlohmann::json j = view;
+              j["channel_deciding"] = channelName(a.viewChannel);
+              return j;
+            }())},
             {"background", classJson(a.background, background)}}}};
 }
 

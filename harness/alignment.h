@@ -118,10 +118,10 @@ struct Alignment {
   // time, as the motion test), corrected for both.
   LineEvidence gridLines, breakpointCellLines, tfLines, checkerboardLines;
   bool gridFromBreakpointCells = false;  // the latter decided grid
-  // Where grid and tf were pooled over the colour channels
+  // Where grid, tf and view were pooled over the colour channels
   // (poolColourChannels): the colour channel whose evidence decided, or -1
   // (the channel's own).
-  int gridChannel = -1, tfChannel = -1;
+  int gridChannel = -1, tfChannel = -1, viewChannel = -1;
   // The line evidence that decided grid.
   const LineEvidence& gridDecidingLines() const { return gridFromBreakpointCells ? breakpointCellLines : gridLines; }
   RowColumnEvidence rowsColumns;

@@ -180,20 +180,24 @@ std::array<std::vector<ReportPicture>, 4> alignmentPictures(const ComparisonAlig
           what = "breakpoint iso-contours (faint), where SD kinks or steps on them (magenta)";
           drawPieces(strong, tfEvidencePieces(a, k));
           break;
-        case AlignmentLabel::View:
+        case AlignmentLabel::View: {
+          // The channel whose evidence decided (a colour's, for the combined channel pooled).
+          const Alignment& v = al.viewChannel >= 0 ? a.channels[size_t(al.viewChannel)] : al;
           faint = cv::Mat::zeros(size, CV_8U), colour = cyan;
-          if (al.viewByRows) {
+          if (v.viewByRows) {
             what = "rows and columns that stand out (cyan)";
-            for (int r : al.rowsColumns.rows) strong.row(r) = 255;
-            for (int col : al.rowsColumns.columns) strong.col(col) = 255;
+            for (int r : v.rowsColumns.rows) strong.row(r) = 255;
+            for (int col : v.rowsColumns.columns) strong.col(col) = 255;
             strong &= g.region;
           } else {
             char step[64];
-            std::snprintf(step, sizeof step, "%.4g", al.depthShells.stepWorld);
-            what = "crests of SD's oscillation with the " + al.depthShells.field + " (step " + step + ", cyan)";
-            strong = depthCrests(al.depthShells, g.depth, g.region);
+            std::snprintf(step, sizeof step, "%.4g", v.depthShells.stepWorld);
+            what = "crests of SD's oscillation with the " + v.depthShells.field + " (step " + step + ", cyan)";
+            strong = depthCrests(v.depthShells, g.depth, g.region);
           }
+          if (al.viewChannel >= 0) what += std::string(", from channel ") + kChannelNames[size_t(al.viewChannel)];
           break;
+        }
         default:
           colour = orange;
           if (al.rim.z >= std::max({al.checkerboardLines.kink.z, al.checkerboardLines.step.z,
