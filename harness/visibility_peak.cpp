@@ -7,6 +7,8 @@
 #include <vector>
 
 #include "exact/lattice_walk.h"
+#include "optics/bernstein.h"
+#include "optics/trilinear_cell.h"
 #include "transfer/transfer_function.h"
 
 namespace vkvr::harness {
@@ -51,13 +53,6 @@ class ExtinctionTable {
   double lo_, scale_;
   std::vector<std::vector<double>> runMax_;  // [l][k]: the largest of entries k .. k + 2^l - 1
 };
-
-double trilinear(const std::array<double, 8>& c, const glm::dvec3& u) {
-  const double x00 = c[0] + u.x * (c[1] - c[0]), x10 = c[2] + u.x * (c[3] - c[2]);
-  const double x01 = c[4] + u.x * (c[5] - c[4]), x11 = c[6] + u.x * (c[7] - c[6]);
-  const double y0 = x00 + u.y * (x10 - x00), y1 = x01 + u.y * (x11 - x01);
-  return y0 + u.z * (y1 - y0);
-}
 
 // The peak of tau T along one ray: the best sample and its neighbours.
 struct Peak {
@@ -107,19 +102,22 @@ void addVisibilityPeaks(BoundaryDepth& depth, const Camera& camera, const std::v
       // Nothing ahead can beat the peak (once its neighbour after it is read).
       if (!peak.wantAfter && tau.max() * std::exp(-opticalDepth) <= peak.value) break;
       walker.locate(walk, seg);
-      std::array<double, 8> c;
+      TrilinearSegment cell;
       if (v.location == FieldLocation::Cell) {
-        c.fill(v.scalar[size_t(seg.index)]);
+        cell.corner.fill(v.scalar[size_t(seg.index)]);
       } else {
         const int64_t base = seg.cell.x + nx * seg.cell.y + nxy * seg.cell.z;
-        for (int k = 0; k < 8; ++k) c[size_t(k)] = v.scalar[size_t(base + (k & 1) + nx * ((k >> 1) & 1) + nxy * (k >> 2))];
+        for (int k = 0; k < 8; ++k)
+          cell.corner[size_t(k)] = v.scalar[size_t(base + (k & 1) + nx * ((k >> 1) & 1) + nxy * (k >> 2))];
       }
+      cell.entry = seg.entry, cell.exit = seg.exit;
+      const bernstein::Poly<double, 4> along = scalarAlong(cell);  // s along the segment, a cubic
       const double length = seg.tBack - seg.tFront, dt = length / kSamples;
-      const auto [cLo, cHi] = std::minmax_element(c.begin(), c.end());  // bound the cell's scalars
+      const auto [cLo, cHi] = std::minmax_element(cell.corner.begin(), cell.corner.end());  // bound the cell's scalars
       const bool beatable = peak.wantAfter || tau.maxOver(*cLo, *cHi) * std::exp(-opticalDepth) > peak.value;
       for (int k = 0; k < kSamples; ++k) {
         const double f = (k + 0.5) / kSamples;
-        const double e = tau(trilinear(c, seg.entry + f * (seg.exit - seg.entry)));
+        const double e = tau(bernstein::evaluate(along, f));
         // A cell that cannot beat the peak adds only its optical depth; its
         // last sample stays the neighbour of a best in the next cell.
         if (beatable || k == kSamples - 1) peak.add(seg.tFront + f * length, e * std::exp(-(opticalDepth + 0.5 * e * dt)));

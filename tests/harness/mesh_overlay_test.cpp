@@ -141,13 +141,19 @@ TEST(IsoContours, LinearFieldGivesTheProjectedIsoPlane) {
   EXPECT_EQ(cv::countNonZero(isoContourLines(camera, volumes, {-1.0, 7.0})), 0);
 }
 
+// Two tets sharing the face (1, 2, 3), tets (0, 1, 2, 3) and (4, 2, 1, 3).
+Volume twoTetsSharingAFace() {
+  Volume v;
+  v.mesh.points = {{-1, 0, 0}, {0, -1, -0.5}, {0, 1, -0.5}, {0, 0, 1}, {1, 0, 0}};
+  v.mesh.tets = {{0, 1, 2, 3}, {4, 2, 1, 3}};
+  return v;
+}
+
 TEST(IsoContours, CellDataDrawsFacesBetweenCellsOnOppositeSides) {
   const Spec spec = orthographicSpec({0, 0, 0}, {0.3, 0.2, 1}, 1.5, 64, 64);
   const Camera camera(spec.view, spec.image);
-  std::vector<Volume> volumes(1);
   // Two tets sharing the face (1, 2, 3).
-  volumes[0].mesh.points = {{-1, 0, 0}, {0, -1, -0.5}, {0, 1, -0.5}, {0, 0, 1}, {1, 0, 0}};
-  volumes[0].mesh.tets = {{0, 1, 2, 3}, {4, 2, 1, 3}};
+  std::vector<Volume> volumes = {twoTetsSharingAFace()};
   volumes[0].location = FieldLocation::Cell;
   volumes[0].scalar = {0.0, 1.0};
   volumes[0].topology = buildTopology(volumes[0].mesh);
@@ -164,10 +170,8 @@ TEST(IsoContours, CellDataDrawsFacesBetweenCellsOnOppositeSides) {
 TEST(BreakpointCellEdges, TheEdgesOfTheTetsWhoseCornerScalarsHoldABreakpoint) {
   const Spec spec = orthographicSpec({0, 0, 0}, {0.3, 0.2, 1}, 1.5, 64, 64);
   const Camera camera(spec.view, spec.image);
-  std::vector<Volume> volumes(1);
   // Two tets sharing the face (1, 2, 3): scalars [0, 1] and [1, 2].
-  volumes[0].mesh.points = {{-1, 0, 0}, {0, -1, -0.5}, {0, 1, -0.5}, {0, 0, 1}, {1, 0, 0}};
-  volumes[0].mesh.tets = {{0, 1, 2, 3}, {4, 2, 1, 3}};
+  std::vector<Volume> volumes = {twoTetsSharingAFace()};
   volumes[0].scalar = {0.0, 1.0, 1.0, 1.0, 2.0};
   const auto edgesOf = [&](std::vector<std::array<int32_t, 4>> tets) {
     std::vector<Volume> v = volumes;
