@@ -312,10 +312,11 @@ AlignmentGeometry alignmentGeometry(const Spec& spec, const std::vector<Volume>&
   AlignmentGeometry g;
   g.perspective = camera.perspective();
   g.region = nonBackground != 0;
-  // Four independent tasks, taken by the cores as they come free (nested
-  // parallel_for_ calls run serially in each): the edges, the iso-contours,
-  // the boundary depth, the background's and the silhouette's geometry.
-  cv::parallel_for_(cv::Range(0, 4), [&](const cv::Range& range) {
+  // Five independent tasks, taken by the cores as they come free (nested
+  // parallel_for_ calls run serially in each): the edges, the breakpoint
+  // cells' edges, the iso-contours, the boundary depth, the background's and
+  // the silhouette's geometry.
+  cv::parallel_for_(cv::Range(0, 5), [&](const cv::Range& range) {
     for (int task = range.start; task < range.end; ++task)
       if (task == 0) {
         g.edges = projectedEdgeSegments(camera, volumes);
@@ -324,12 +325,13 @@ AlignmentGeometry alignmentGeometry(const Spec& spec, const std::vector<Volume>&
         g.edgeColumns = axisLines(g.edges, 0, g.region);
         g.edgeIndex = segmentIndex(g.edges, size);
         g.gridCoverage = localCoverage(g.edgeLines, g.region);
-        g.breakpointEdges = breakpointCellEdgeSegments(camera, volumes, transferBreakpoints(spec.transfer_function));
       } else if (task == 1) {
+        g.breakpointEdges = breakpointCellEdgeSegments(camera, volumes, transferBreakpoints(spec.transfer_function));
+      } else if (task == 2) {
         g.isoContours = isoContourSegments(camera, volumes, transferBreakpoints(spec.transfer_function));
         g.isoIndex = segmentIndex(g.isoContours, size);
         g.tfCoverage = localCoverage(drawSegments(g.isoContours, size.width, size.height), g.region);
-      } else if (task == 2) {
+      } else if (task == 3) {
         g.depth = boundaryDepth(camera, volumes);
         addVisibilityPeaks(g.depth, camera, volumes, spec.transfer_function);
       } else {
@@ -349,7 +351,7 @@ AlignmentGeometry alignmentGeometry(const Spec& spec, const std::vector<Volume>&
         cv::distanceTransform(padded, padded, cv::DIST_L2, cv::DIST_MASK_PRECISE);
         g.rimDistance = padded(cv::Rect(1, 1, g.region.cols, g.region.rows)).clone();
       }
-  }, 4);
+  }, 5);
   return g;
 }
 
@@ -434,71 +436,107 @@ void poolColourChannels(Alignment& combined, const std::vector<const Alignment*>
   noneFloor(combined, options);
 }
 
-std::vector<Alignment> classifyBlobs(const cv::Mat& sd, const cv::Mat& labels, int blobCount, const AlignmentGeometry& g,
-                                     const AlignmentOptions& options) {
-  CV_Assert(sd.type() == CV_32F && labels.type() == CV_32S && labels.size() == sd.size() &&
-            sd.size() == g.region.size() && blobCount >= 0);
-  std::vector<cv::Rect> boxes(static_cast<size_t>(blobCount));
-  std::vector<bool> seen(size_t(blobCount), false);
-  for (int j = 0; j < labels.rows; ++j) {
-    const int32_t* l = labels.ptr<int32_t>(j);
-    for (int i = 0; i < labels.cols; ++i) {
-      const int32_t k = l[i] - 1;
-      if (k < 0 || k >= blobCount) continue;
-      const cv::Rect pixel(i, j, 1, 1);
-      boxes[size_t(k)] = seen[size_t(k)] ? (boxes[size_t(k)] | pixel) : pixel;
-      seen[size_t(k)] = true;
-    }
-  }
+namespace {
+
+// Blob label k + 1's tests (b: the box of its pixels).
+Alignment classifyBlob(const cv::Mat& sd, const cv::Mat& labels, int k, const cv::Rect& b, const AlignmentGeometry& g,
+                       const AlignmentOptions& options) {
   const cv::Rect all(0, 0, sd.cols, sd.rows);
-  std::vector<Alignment> result(static_cast<size_t>(blobCount));
   // No motion null for blobs: its 32 re-samplings of every blob's lines were
   // nearly all of the stage's time (hundreds of listed blobs at 512^2 and
   // more; docs/alignment.md, "Time"). A blob's line tests are the diffuse
   // and sparse ones, which need no re-sampling.
   LineEvidenceOptions blobLines = options.lines;
   blobLines.motionSamples = 0;
-  // The blobs in parallel: each fills its own result.
-  cv::parallel_for_(cv::Range(0, blobCount), [&](const cv::Range& range) {
-    for (int k = range.start; k < range.end; ++k) {
-      if (!seen[size_t(k)]) continue;  // an empty label (a dropped speck): label none
-      // The blob and what its line reads reach around it.
-      constexpr int kMargin = 8;
-      const cv::Rect& b = boxes[size_t(k)];
-      const cv::Rect box = cv::Rect(b.x - kMargin, b.y - kMargin, b.width + 2 * kMargin, b.height + 2 * kMargin) & all;
-      const cv::Mat blob = labels(box) == (k + 1);
-      const cv::Mat blobSD = sd(box).clone(), region = g.region(box);
-      const std::vector<cv::Mat> one{blobSD};
-      Alignment& a = result[size_t(k)];
-      a.gridLines = lineEvidence(one, region, blob, linesNear(g.edges, g.edgeIndex, box), blobLines)[0];
-      a.tfLines = lineEvidence(one, region, blob, linesNear(g.isoContours, g.isoIndex, box), blobLines)[0];
-      if (!g.checkerboard.empty())
-        a.checkerboardLines =
-            lineEvidence(one, region, blob, linesNear(g.checkerboard, g.checkerboardIndex, box), blobLines)[0];
-      const cv::Mat absSD = cv::abs(blobSD);
-      const double total = sumOver(absSD, blob);
-      a.gridCoverage = weightedCoverage(g.gridCoverage(box), absSD, blob);
-      a.tfCoverage = weightedCoverage(g.tfCoverage(box), absSD, blob);
-      gridClass(a, total);
-      a.tf = lineClass(AlignmentLabel::Tf, a.tfLines, lineShare(a.tfLines, total));
-      // A blob's rows and columns against those around it: the blob's box and
-      // 24 px more each way (a row that is the blob stands out of them).
-      constexpr int kAround = 24;
-      const cv::Rect around =
-          cv::Rect(b.x - kAround, b.y - kAround, b.width + 2 * kAround, b.height + 2 * kAround) & all;
-      const Frame aroundFrame = frame(g, around);
-      a.rowsColumns = rowColumnEvidence(sd(around), aroundFrame.region, aroundFrame.region, aroundFrame.edgeRows,
-                                        aroundFrame.edgeColumns);
-      // Shifted to the blob's box, whose rows and columns the share counts.
-      for (int& r : a.rowsColumns.rows) r += around.y - box.y;
-      for (int& c : a.rowsColumns.columns) c += around.x - box.x;
-      std::erase_if(a.rowsColumns.rows, [&](int r) { return r < 0 || r >= box.height; });
-      std::erase_if(a.rowsColumns.columns, [&](int c) { return c < 0 || c >= box.width; });
-      // Of a blob only the label is reported: the motion null where it can
-      // decide it, from the threshold up.
-      otherClasses(a, blobSD, blob, frame(g, box), g.perspective, total, options, options.zThreshold);
+  // The blob and what its line reads reach around it.
+  constexpr int kMargin = 8;
+  const cv::Rect box = cv::Rect(b.x - kMargin, b.y - kMargin, b.width + 2 * kMargin, b.height + 2 * kMargin) & all;
+  const cv::Mat blob = labels(box) == (k + 1);
+  const cv::Mat blobSD = sd(box).clone(), region = g.region(box);
+  const std::vector<cv::Mat> one{blobSD};
+  Alignment a;
+  a.gridLines = lineEvidence(one, region, blob, linesNear(g.edges, g.edgeIndex, box), blobLines)[0];
+  a.tfLines = lineEvidence(one, region, blob, linesNear(g.isoContours, g.isoIndex, box), blobLines)[0];
+  if (!g.checkerboard.empty())
+    a.checkerboardLines =
+        lineEvidence(one, region, blob, linesNear(g.checkerboard, g.checkerboardIndex, box), blobLines)[0];
+  const cv::Mat absSD = cv::abs(blobSD);
+  const double total = sumOver(absSD, blob);
+  a.gridCoverage = weightedCoverage(g.gridCoverage(box), absSD, blob);
+  a.tfCoverage = weightedCoverage(g.tfCoverage(box), absSD, blob);
+  gridClass(a, total);
+  a.tf = lineClass(AlignmentLabel::Tf, a.tfLines, lineShare(a.tfLines, total));
+  // A blob's rows and columns against those around it: the blob's box and
+  // 24 px more each way (a row that is the blob stands out of them).
+  constexpr int kAround = 24;
+  const cv::Rect around =
+      cv::Rect(b.x - kAround, b.y - kAround, b.width + 2 * kAround, b.height + 2 * kAround) & all;
+  const Frame aroundFrame = frame(g, around);
+  a.rowsColumns = rowColumnEvidence(sd(around), aroundFrame.region, aroundFrame.region, aroundFrame.edgeRows,
+                                    aroundFrame.edgeColumns);
+  // Shifted to the blob's box, whose rows and columns the share counts.
+  for (int& r : a.rowsColumns.rows) r += around.y - box.y;
+  for (int& c : a.rowsColumns.columns) c += around.x - box.x;
+  std::erase_if(a.rowsColumns.rows, [&](int r) { return r < 0 || r >= box.height; });
+  std::erase_if(a.rowsColumns.columns, [&](int c) { return c < 0 || c >= box.width; });
+  // Of a blob only the label is reported: the motion null where it can
+  // decide it, from the threshold up.
+  otherClasses(a, blobSD, blob, frame(g, box), g.perspective, total, options, options.zThreshold);
+  return a;
+}
+
+}  // namespace
+
+std::vector<Alignment> classifyBlobs(const cv::Mat& sd, const cv::Mat& labels, int blobCount, const AlignmentGeometry& g,
+                                     const AlignmentOptions& options) {
+  return classifyBlobs({{sd, labels, blobCount}}, g, options)[0];
+}
+
+std::vector<std::vector<Alignment>> classifyBlobs(const std::vector<LabelledBlobs>& images,
+                                                  const AlignmentGeometry& g, const AlignmentOptions& options) {
+  // Each image's blobs' boxes (images in parallel), then every blob of every
+  // image as one task each, taken by the cores as they come free: a level's
+  // few large blobs no longer leave a core idle until the next level.
+  std::vector<std::vector<cv::Rect>> boxes(images.size());
+  std::vector<std::vector<bool>> seen(images.size());
+  for (const LabelledBlobs& image : images)
+    CV_Assert(image.sd.type() == CV_32F && image.labels.type() == CV_32S && image.labels.size() == image.sd.size() &&
+              image.sd.size() == g.region.size() && image.blobCount >= 0);
+  cv::parallel_for_(cv::Range(0, int(images.size())), [&](const cv::Range& range) {
+    for (size_t m = size_t(range.start); m < size_t(range.end); ++m) {
+      const cv::Mat& labels = images[m].labels;
+      const int blobCount = images[m].blobCount;
+      boxes[m].resize(size_t(blobCount));
+      seen[m].assign(size_t(blobCount), false);
+      for (int j = 0; j < labels.rows; ++j) {
+        const int32_t* l = labels.ptr<int32_t>(j);
+        for (int i = 0; i < labels.cols; ++i) {
+          const int32_t k = l[i] - 1;
+          if (k < 0 || k >= blobCount) continue;
+          const cv::Rect pixel(i, j, 1, 1);
+          boxes[m][size_t(k)] = seen[m][size_t(k)] ? (boxes[m][size_t(k)] | pixel) : pixel;
+          seen[m][size_t(k)] = true;
+        }
+      }
     }
-  }, double(blobCount));
+  });
+  std::vector<std::vector<Alignment>> result(images.size());
+  std::vector<std::pair<size_t, int>> blobs;  // (image, label - 1); an empty label (a dropped speck) stays none
+  for (size_t m = 0; m < images.size(); ++m) {
+    result[m].resize(size_t(images[m].blobCount));
+    for (int k = 0; k < images[m].blobCount; ++k)
+      if (seen[m][size_t(k)]) blobs.push_back({m, k});
+  }
+  // The largest boxes first, so that the last tasks are small ones.
+  std::stable_sort(blobs.begin(), blobs.end(), [&](const auto& x, const auto& y) {
+    return boxes[x.first][size_t(x.second)].area() > boxes[y.first][size_t(y.second)].area();
+  });
+  cv::parallel_for_(cv::Range(0, int(blobs.size())), [&](const cv::Range& range) {
+    for (int t = range.start; t < range.end; ++t) {
+      const auto [m, k] = blobs[size_t(t)];
+      result[m][size_t(k)] = classifyBlob(images[m].sd, images[m].labels, k, boxes[m][size_t(k)], g, options);
+    }
+  }, double(blobs.size()));
   return result;
 }
 

@@ -163,6 +163,16 @@ void poolColourChannels(Alignment& combined, const std::vector<const Alignment*>
 std::vector<Alignment> classifyBlobs(const cv::Mat& sd, const cv::Mat& labels, int blobCount,
                                      const AlignmentGeometry& geometry, const AlignmentOptions& options = {});
 
+// The same for several label images at once (every blob of every image a
+// task of its own): result[i] for images[i].
+struct LabelledBlobs {
+  cv::Mat sd, labels;
+  int blobCount = 0;
+};
+std::vector<std::vector<Alignment>> classifyBlobs(const std::vector<LabelledBlobs>& images,
+                                                  const AlignmentGeometry& geometry,
+                                                  const AlignmentOptions& options = {});
+
 // The value of structured.alignment (docs/alignment.md, "JSON").
 nlohmann::json toJson(const Alignment& alignment);
 

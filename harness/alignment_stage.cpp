@@ -110,9 +110,11 @@ ComparisonAlignment alignComparison(const Comparison& c, const Spec& benchmarkSp
     }
   });
   for (size_t k = 0; k < c.channels.size(); ++k) a.channels[k] = channels[k];
+  std::vector<LabelledBlobs> blobImages;
   for (size_t l = 0; l < levels.size(); ++l)
-    a.blobs[levels[l].first].push_back(classifyBlobs(c.channels[levels[l].first].SD, labelImages[l].labels,
-                                                     labelImages[l].blobCount, a.geometry, options));
+    blobImages.push_back({c.channels[levels[l].first].SD, labelImages[l].labels, labelImages[l].blobCount});
+  std::vector<std::vector<Alignment>> blobs = classifyBlobs(blobImages, a.geometry, options);
+  for (size_t l = 0; l < levels.size(); ++l) a.blobs[levels[l].first].push_back(std::move(blobs[l]));
   const auto cells = attributeCells(camera, volumes, labelImages);
   size_t next = 0;
   for (size_t k = 0; k < c.channels.size(); ++k)

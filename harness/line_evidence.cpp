@@ -325,24 +325,6 @@ ImageSegments moved(const ImageSegments& lines, const std::vector<size_t>& which
 
 }  // namespace
 
-namespace {
-
-template <class T>
-double kink(const T* f) {
-  return 0.5 * (double(f[1]) + f[-1]) - 2.0 * f[0] + f[2] + f[-2] - 0.5 * (double(f[3]) + f[-3]);
-}
-
-template <class T>
-double step(const T* f) {
-  return 1.5 * (double(f[1]) - f[-1]) - 0.5 * (double(f[3]) - f[-3]);
-}
-
-}  // namespace
-
-double kinkAcross(const float* f) { return kink(f); }
-double kinkAcross(const double* f) { return kink(f); }
-double stepAcross(const float* f) { return step(f); }
-double stepAcross(const double* f) { return step(f); }
 
 std::vector<LineEvidence> lineEvidence(const std::vector<cv::Mat>& sd, const cv::Mat& readable,
                                        const cv::Mat& counted, const ImageSegments& lines,

@@ -9,6 +9,8 @@
 // offset 0 (docs/alignment.md, "Line evidence").
 #pragma once
 
+#include <concepts>
+
 #include <array>
 #include <vector>
 
@@ -28,10 +30,17 @@ namespace vkvr::harness {
 // for a max(t - d, 0), step = b for b H(t - d) (H(0) = 1/2). kink is the
 // least-squares hinge coefficient of a fit of 1, t, t^2, hinge and step to
 // the seven reads.
-double kinkAcross(const float* f);  // f[-3..3] around the offset
-double kinkAcross(const double* f);
-double stepAcross(const float* f);
-double stepAcross(const double* f);
+// Inline: the rows-and-columns test takes them at every pixel.
+template <class T>
+  requires std::same_as<T, float> || std::same_as<T, double>
+inline double kinkAcross(const T* f) {  // f[-3..3] around the offset
+  return 0.5 * (double(f[1]) + f[-1]) - 2.0 * f[0] + f[2] + f[-2] - 0.5 * (double(f[3]) + f[-3]);
+}
+template <class T>
+  requires std::same_as<T, float> || std::same_as<T, double>
+inline double stepAcross(const T* f) {
+  return 1.5 * (double(f[1]) - f[-1]) - 0.5 * (double(f[3]) - f[-3]);
+}
 
 // The offsets beside a line against which the line itself is compared.
 inline constexpr std::array<int, 4> kBesideOffsetsPx = {-4, -3, 3, 4};

@@ -22,11 +22,14 @@ namespace {
 // far boundary), and the grid test's business.
 constexpr double kMinPeriodPx = 6.0;
 
-double median(std::vector<double> v) {
+// The median, reordering v.
+double medianInPlace(std::vector<double>& v) {
   if (v.empty()) return 0.0;
   std::nth_element(v.begin(), v.begin() + ptrdiff_t(v.size() / 2), v.end());
   return v[v.size() / 2];
 }
+
+double median(std::vector<double> v) { return medianInPlace(v); }
 
 double rms(const cv::Mat& sd, const cv::Mat& counted) {
   double s = 0.0;
@@ -53,11 +56,12 @@ struct Profile {
 // i)), valid where the pixel counts and its reads are readable: the same for
 // every family of lines (rows and sheared rows read the same columns).
 struct AcrossRows {
-  cv::Mat kink, step, valid;  // CV_64F, CV_64F, CV_8U
+  cv::Mat kink, step, valid;  // CV_64F, CV_64F (set where valid), CV_8U
 };
 
 AcrossRows acrossRows(const cv::Mat& sd, const cv::Mat& readable, const cv::Mat& counted) {
-  AcrossRows a{cv::Mat::zeros(sd.size(), CV_64F), cv::Mat::zeros(sd.size(), CV_64F), cv::Mat::zeros(sd.size(), CV_8U)};
+  // kink and step are read only where valid: left unset elsewhere.
+  AcrossRows a{cv::Mat(sd.size(), CV_64F), cv::Mat(sd.size(), CV_64F), cv::Mat::zeros(sd.size(), CV_8U)};
   float f[7];
   const float* sdRows[7];
   const uint8_t* readableRows[7];
@@ -85,18 +89,33 @@ Profile lineProfile(const AcrossRows& a, double floor, double slope, const std::
   Profile p;
   for (int m = 0; m < 2; ++m) p.t[m].assign(size_t(rows), 0.0);
   p.n.assign(size_t(rows), 0);
-  std::vector<int> shift(static_cast<size_t>(cols));
-  for (int i = 0; i < cols; ++i) shift[size_t(i)] = int(std::lround(slope * (i - 0.5 * cols)));
+  // The line's runs of columns at one row offset (shift), each read along a
+  // row of the maps.
+  struct Run {
+    int shift, begin, end;
+  };
+  std::vector<Run> runs;
+  for (int i = 0; i < cols; ++i) {
+    const int shift = int(std::lround(slope * (i - 0.5 * cols)));
+    if (runs.empty() || runs.back().shift != shift) runs.push_back({shift, i, i});
+    runs.back().end = i + 1;
+  }
   for (int r = 0; r < rows; ++r) {
     if (size_t(r) < skip.size() && skip[size_t(r)]) continue;
     double sum[2] = {0.0, 0.0}, squares[2] = {0.0, 0.0};
     int n = 0;
-    for (int i = 0; i < cols; ++i) {
-      const int y = r + shift[size_t(i)];
-      if (y < 0 || y >= rows || !a.valid.at<uint8_t>(y, i)) continue;
-      const double v[2] = {a.kink.at<double>(y, i), a.step.at<double>(y, i)};
-      for (int m = 0; m < 2; ++m) sum[m] += v[m], squares[m] += v[m] * v[m];
-      ++n;
+    for (const Run& run : runs) {
+      const int y = r + run.shift;
+      if (y < 0 || y >= rows) continue;
+      const uint8_t* valid = a.valid.ptr<uint8_t>(y);
+      const double* kink = a.kink.ptr<double>(y);
+      const double* step = a.step.ptr<double>(y);
+      for (int i = run.begin; i < run.end; ++i) {
+        if (!valid[i]) continue;
+        const double v[2] = {kink[i], step[i]};
+        for (int m = 0; m < 2; ++m) sum[m] += v[m], squares[m] += v[m] * v[m];
+        ++n;
+      }
     }
     if (n < 16) continue;
     p.n[size_t(r)] = n;
@@ -125,13 +144,14 @@ FamilyStatistics familyStatistics(const Profile& p) {
   for (int m = 0; m < 2; ++m) {
     std::vector<double> h(size_t(rows), 0.0), absH;
     std::vector<bool> has(size_t(rows), false);
+    std::vector<double> around;
     for (int r = 0; r < rows; ++r) {
       if (p.n[size_t(r)] == 0) continue;
-      std::vector<double> around;
+      around.clear();
       for (int q = std::max(0, r - 8); q <= std::min(rows - 1, r + 8); ++q)
         if (p.n[size_t(q)] > 0) around.push_back(p.t[m][size_t(q)]);
       if (around.size() < 9) continue;
-      h[size_t(r)] = p.t[m][size_t(r)] - median(around), has[size_t(r)] = true;
+      h[size_t(r)] = p.t[m][size_t(r)] - medianInPlace(around), has[size_t(r)] = true;
       absH.push_back(std::abs(h[size_t(r)]));
     }
     if (absH.size() < 32) continue;
