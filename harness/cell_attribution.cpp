@@ -89,7 +89,6 @@ std::vector<std::vector<std::vector<CellRef>>> attributeCells(const Camera& came
       // The last tet added to each blob, so that a tet covering many pixels
       // of one blob is listed once without a set per blob.
       std::vector<std::vector<CellRef>> last(images.size());
-      std::vector<size_t> boxImages, rowImages;
       result.resize(images.size());
       for (size_t m = 0; m < images.size(); ++m) {
         result[m].resize(static_cast<size_t>(std::max(images[m].blobCount, 0)));
@@ -115,29 +114,21 @@ std::vector<std::vector<std::vector<CellRef>>> attributeCells(const Camera& came
         const int i0 = std::max(0, int(std::ceil(x0))), i1 = std::min(width - 1, int(std::floor(x1)));
         const int j0 = std::max(0, int(std::ceil(y0))), j1 = std::min(height - 1, int(std::floor(y1)));
         if (i0 > i1 || j0 > j1) continue;
-        // The images with a labelled pixel in the box, then per row those with
-        // one in the row; the hull test once per pixel for all of them.
-        const auto labelledIn = [&](size_t m, int ja, int jb) {
+        for (size_t m = 0; m < images.size(); ++m) {
           const cv::Mat& sums = labelled[m];
-          return sums.at<int32_t>(jb + 1, i1 + 1) - sums.at<int32_t>(ja, i1 + 1) - sums.at<int32_t>(jb + 1, i0) +
-                     sums.at<int32_t>(ja, i0) != 0;
-        };
-        boxImages.clear();
-        for (size_t m = 0; m < images.size(); ++m)
-          if (labelledIn(m, j0, j1)) boxImages.push_back(m);
-        if (boxImages.empty()) continue;
-        for (int j = j0; j <= j1; ++j) {
-          rowImages.clear();
-          for (size_t m : boxImages)
-            if (labelledIn(m, j, j)) rowImages.push_back(m);
-          if (rowImages.empty()) continue;
-          for (int i = i0; i <= i1; ++i) {
-            int in = -1;  // the hull test, taken at most once
-            for (size_t m : rowImages) {
-              const int32_t k = images[m].labels.ptr<int32_t>(j)[i] - 1;
-              if (k < 0 || k >= images[m].blobCount || last[m][size_t(k)] == cell) continue;
-              if (in < 0) in = inside(h, {i, j});
-              if (!in) break;
+          if (sums.at<int32_t>(j1 + 1, i1 + 1) - sums.at<int32_t>(j0, i1 + 1) - sums.at<int32_t>(j1 + 1, i0) +
+                  sums.at<int32_t>(j0, i0) == 0)
+            continue;
+          const int blobCount = images[m].blobCount;
+          for (int j = j0; j <= j1; ++j) {
+            // Rows of the box with no labelled pixel are passed over.
+            if (sums.at<int32_t>(j + 1, i1 + 1) - sums.at<int32_t>(j, i1 + 1) - sums.at<int32_t>(j + 1, i0) +
+                    sums.at<int32_t>(j, i0) == 0)
+              continue;
+            const int32_t* l = images[m].labels.ptr<int32_t>(j);
+            for (int i = i0; i <= i1; ++i) {
+              const int32_t k = l[i] - 1;
+              if (k < 0 || k >= blobCount || last[m][size_t(k)] == cell || !inside(h, {i, j})) continue;
               result[m][size_t(k)].push_back(cell);
               last[m][size_t(k)] = cell;
             }
