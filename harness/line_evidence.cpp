@@ -325,7 +325,6 @@ ImageSegments moved(const ImageSegments& lines, const std::vector<size_t>& which
 
 }  // namespace
 
-
 std::vector<LineEvidence> lineEvidence(const std::vector<cv::Mat>& sd, const cv::Mat& readable,
                                        const cv::Mat& counted, const ImageSegments& lines,
                                        const LineEvidenceOptions& options) {

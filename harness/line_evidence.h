@@ -9,9 +9,8 @@
 // offset 0 (docs/alignment.md, "Line evidence").
 #pragma once
 
-#include <concepts>
-
 #include <array>
+#include <concepts>
 #include <vector>
 
 #include <opencv2/core.hpp>

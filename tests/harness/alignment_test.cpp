@@ -271,6 +271,40 @@ TEST(Alignment, RowsAndColumnsAreViewAligned) {
   EXPECT_EQ(labels[0].label, AlignmentLabel::View);
 }
 
+// The stage classifies the blobs of all its label images as one task list
+// (largest boxes first): each image's blobs must come out as that image
+// classified alone, whatever the others hold (other blobs, or none).
+TEST(Alignment, SeveralLabelImagesClassifyAsEachAlone) {
+  const Scene s(2, kSize);
+  cv::Mat lines = s.floorImage(3);
+  for (const auto& [p, q] : interiorEdges(s.volumes[0], 2.0, 7)) {
+    const cv::Point2d u = s.pixel(p), v = s.pixel(q);
+    cv::line(lines, cv::Point(int(std::lround(u.x * 16)), int(std::lround(u.y * 16))),
+             cv::Point(int(std::lround(v.x * 16)), int(std::lround(v.y * 16))), 0.05, 1, cv::LINE_AA, 4);
+  }
+  cv::Mat rows = s.floorImage();  // RowsAndColumnsAreViewAligned's one row
+  rows.row(200) += 0.05;
+  rows.setTo(0, ~s.nonBackground);
+  std::vector<LabelledBlobs> images;
+  for (const cv::Mat& sd : {lines, rows, s.floorImage(5)}) {
+    cv::Mat labels, stats, centroids;
+    const int count = cv::connectedComponentsWithStats((cv::abs(sd) >= 0.03f) & s.nonBackground, labels, stats,
+                                                       centroids, 8, CV_32S) - 1;
+    images.push_back({sd, labels, count});
+  }
+  ASSERT_GE(images[0].blobCount, 1);
+  ASSERT_EQ(images[1].blobCount, 1);
+  ASSERT_EQ(images[2].blobCount, 0);  // noise of sigma 2e-3 never reaches 0.03
+  const std::vector<std::vector<Alignment>> together = classifyBlobs(images, s.geometry);
+  ASSERT_EQ(together.size(), images.size());
+  for (size_t i = 0; i < images.size(); ++i) {
+    const std::vector<Alignment> alone = classifyBlobs(images[i].sd, images[i].labels, images[i].blobCount, s.geometry);
+    ASSERT_EQ(together[i].size(), alone.size()) << i;
+    for (size_t b = 0; b < alone.size(); ++b) EXPECT_EQ(toJson(together[i][b]), toJson(alone[b])) << i << " " << b;
+  }
+  EXPECT_EQ(together[1][0].label, AlignmentLabel::View);
+}
+
 TEST(Alignment, OscillationWithTheBoundarysDepthIsViewAligned) {
   // Wood grain: SD = a sin(2 pi depth / step) with the depth of the point
   // where each pixel's ray enters the box, as a ray marcher's fixed steps from
