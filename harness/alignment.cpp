@@ -13,6 +13,13 @@ namespace vkvr::harness {
 namespace {
 
 constexpr int kRimTilePx = 16;
+// The varying cells' edges (varyingCellEdgeSegments): the most varying tets'
+// edges up to this many sample points, whatever the image size (a few hundred
+// lines: on the blunt fin's average at 512^2 the sparse kink test reaches
+// z 8.4 on 10k, 8.7 on 15k, 8.5 on 20k and 6.4 on 40k in R, the many less
+// varying cells diluting it), of tets at least this wide in projection.
+constexpr int64_t kVaryingCellSamples = 16000;
+constexpr double kVaryingCellWidthPx = 3.0;
 
 // The lines of one axis (axis 1: rows, 0: columns) along which segments
 // within half a degree of it run, over a quarter of the region's pixels on
@@ -91,15 +98,21 @@ ClassEvidence lineClass(AlignmentLabel label, const LineEvidence& e, double shar
   return c;
 }
 
-// grid: the better of the two edge sets' six tests, corrected for all twelve
-// (the breakpoint cells' edges are a subset of all edges, so the correction
-// is conservative); the share that of the set that decided.
+// grid: the best of the edge sets' six tests, corrected for all of them (the
+// breakpoint cells' and the varying cells' edges are subsets of all edges, so
+// the correction is conservative); the share that of the set that decided.
 void gridClass(Alignment& a, double total) {
-  const LineEvidence& all = a.gridLines;
-  const LineEvidence& cells = a.breakpointCellLines;
-  a.gridFromBreakpointCells = cells.lines > 0 && strongest(cells) > strongest(all);
-  const LineEvidence& best = a.gridFromBreakpointCells ? cells : all;
-  a.grid = lineClass(AlignmentLabel::Grid, best, lineShare(best, total), cells.lines > 0 ? 2 : 1);
+  using Set = Alignment::GridLines;
+  a.gridLinesDeciding = Set::Edges;
+  int sets = 1;
+  for (const Set s : {Set::BreakpointCells, Set::VaryingCells}) {
+    const LineEvidence& e = s == Set::BreakpointCells ? a.breakpointCellLines : a.varyingCellLines;
+    if (e.lines == 0) continue;
+    ++sets;
+    if (strongest(e) > strongest(a.gridDecidingLines())) a.gridLinesDeciding = s;
+  }
+  const LineEvidence& best = a.gridDecidingLines();
+  a.grid = lineClass(AlignmentLabel::Grid, best, lineShare(best, total), sets);
 }
 
 RimEvidence rimEvidence(const cv::Mat& absSD, const cv::Mat& counted, const cv::Mat& rimDistance) {
@@ -327,6 +340,8 @@ AlignmentGeometry alignmentGeometry(const Spec& spec, const std::vector<Volume>&
         g.breakpointEdges = breakpointCellEdgeSegments(camera, volumes, transferBreakpoints(spec.transfer_function));
       } else if (task == 1) {
         g.isoContours = isoContourSegments(camera, volumes, transferBreakpoints(spec.transfer_function));
+        g.varyingEdges = varyingCellEdgeSegments(camera, volumes, spec.transfer_function, kVaryingCellSamples,
+                                                 kVaryingCellWidthPx);
         g.isoIndex = segmentIndex(g.isoContours, size);
         g.tfCoverage = localCoverage(drawSegments(g.isoContours, size.width, size.height), g.region);
       } else if (task == 2) {
@@ -372,6 +387,14 @@ std::vector<Alignment> classifyAlignment(const std::vector<cv::Mat>& sd, const A
   const std::vector<LineEvidence> cells =
       g.breakpointEdges.empty() ? std::vector<LineEvidence>(sd.size())
                                 : lineEvidence(sd, g.region, g.region, g.breakpointEdges, cellLines);
+  // The varying cells' edges are few by construction (kVaryingCellSamples)
+  // and go without the motion test, for time: their kinks show in the sparse
+  // test (the blunt fin's average at 512^2, docs/alignment.md).
+  LineEvidenceOptions varyingLines = options.lines;
+  varyingLines.motionSamples = 0;
+  const std::vector<LineEvidence> varying =
+      g.varyingEdges.empty() ? std::vector<LineEvidence>(sd.size())
+                             : lineEvidence(sd, g.region, g.region, g.varyingEdges, varyingLines);
   const std::vector<LineEvidence> tf = lineEvidence(sd, g.region, g.region, g.isoContours, options.lines);
   const std::vector<LineEvidence> checker =
       g.checkerboard.empty() ? std::vector<LineEvidence>(sd.size())
@@ -383,7 +406,8 @@ std::vector<Alignment> classifyAlignment(const std::vector<cv::Mat>& sd, const A
       Alignment& a = out[c];
       const double rms = cv::norm(sd[c], cv::NORM_L2, g.region) / std::sqrt(double(n));
       a.relativeRms = benchmarkRms[c] > 0.0 ? rms / benchmarkRms[c] : (rms > 0.0 ? HUGE_VAL : 0.0);
-      a.gridLines = grid[c], a.breakpointCellLines = cells[c], a.tfLines = tf[c], a.checkerboardLines = checker[c];
+      a.gridLines = grid[c], a.breakpointCellLines = cells[c], a.varyingCellLines = varying[c];
+      a.tfLines = tf[c], a.checkerboardLines = checker[c];
       const cv::Mat absSD = cv::abs(sd[c]);
       const double total = sumOver(absSD, g.region);
       a.gridCoverage = weightedCoverage(g.gridCoverage, absSD, g.region);
@@ -524,7 +548,11 @@ nlohmann::json toJson(const Alignment& a) {
            {{"grid", classJson(a.grid, [&] {
               nlohmann::json j = linesJson(a.gridLines);
               j["breakpoint_cells"] = linesJson(a.breakpointCellLines);
-              j["lines_deciding"] = a.gridFromBreakpointCells ? "breakpoint_cells" : "edges";
+              j["varying_cells"] = linesJson(a.varyingCellLines);
+              using Set = Alignment::GridLines;
+              j["lines_deciding"] = a.gridLinesDeciding == Set::BreakpointCells ? "breakpoint_cells"
+                                    : a.gridLinesDeciding == Set::VaryingCells  ? "varying_cells"
+                                                                                : "edges";
               j["channel_deciding"] = channelName(a.gridChannel);
               return j;
             }())},

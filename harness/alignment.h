@@ -65,6 +65,7 @@ struct SegmentIndex {
 struct AlignmentGeometry {
   ImageSegments edges;         // projected tet edges
   ImageSegments breakpointEdges;  // those of the tets that hold a breakpoint (breakpointCellEdgeSegments)
+  ImageSegments varyingEdges;     // those of the most optically varying wide tets (varyingCellEdgeSegments)
   cv::Mat edgeLines;           // the same drawn (drawSegments)
   ImageSegments isoContours;   // projected breakpoint iso-contours
   ImageSegments checkerboard;  // the checkerboard's square edges (none for a solid background)
@@ -113,17 +114,23 @@ struct Alignment {
   AlignmentLabel label = AlignmentLabel::None;
   std::vector<ClassEvidence> classes;         // the present ones, largest share first
   ClassEvidence grid, tf, view, background;   // every class
-  // grid: the better of all projected edges (gridLines) and those of the
-  // tets that hold a breakpoint (breakpointCellLines; image level only, for
-  // time, as the motion test), corrected for both.
-  LineEvidence gridLines, breakpointCellLines, tfLines, checkerboardLines;
-  bool gridFromBreakpointCells = false;  // the latter decided grid
+  // grid: the best of all projected edges (gridLines), those of the tets
+  // that hold a breakpoint (breakpointCellLines) and those of the most
+  // optically varying wide tets (varyingCellLines; both image level only, for
+  // time, as the motion test), corrected for the sets.
+  LineEvidence gridLines, breakpointCellLines, varyingCellLines, tfLines, checkerboardLines;
+  enum class GridLines { Edges, BreakpointCells, VaryingCells };
+  GridLines gridLinesDeciding = GridLines::Edges;  // the set that decided grid
   // Where grid, tf and view were pooled over the colour channels
   // (poolColourChannels): the colour channel whose evidence decided, or -1
   // (the channel's own).
   int gridChannel = -1, tfChannel = -1, viewChannel = -1;
   // The line evidence that decided grid.
-  const LineEvidence& gridDecidingLines() const { return gridFromBreakpointCells ? breakpointCellLines : gridLines; }
+  const LineEvidence& gridDecidingLines() const {
+    return gridLinesDeciding == GridLines::BreakpointCells ? breakpointCellLines
+           : gridLinesDeciding == GridLines::VaryingCells  ? varyingCellLines
+                                                           : gridLines;
+  }
   RowColumnEvidence rowsColumns;
   DepthShellEvidence depthShells;
   bool viewByRows = true;  // which of the two carries the view class (its z and share)

@@ -3,10 +3,13 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <tuple>
 #include <utility>
 #include <vector>
 
 #include <opencv2/imgproc.hpp>
+
+#include "transfer/transfer_function.h"
 
 namespace vkvr::harness {
 namespace {
@@ -143,6 +146,113 @@ ImageSegments breakpointCellEdgeSegments(const Camera& camera, const std::vector
       for (const int32_t v : tet) lo = std::min(lo, double(volume.scalar[v])), hi = std::max(hi, double(volume.scalar[v]));
       return std::any_of(breakpoints.begin(), breakpoints.end(), [&](double c) { return lo < c && c <= hi; });
     });
+  }
+  return segments;
+}
+
+namespace {
+
+// The total variation over the scalar interval [lo, hi] of extinction and of
+// each channel's emission (colour times extinction): the table is linear
+// between breakpoints, so the variation is that between its values at lo, hi
+// and the breakpoints inside.
+double opticalVariation(const TransferFunction& tf, double lo, double hi) {
+  const auto properties = [&](double s) {
+    const TransferSample t = tf.evaluate(s);
+    return glm::dvec4(t.color * t.extinction, t.extinction);
+  };
+  double variation = 0.0;
+  glm::dvec4 last = properties(lo);
+  const auto to = [&](double s) {
+    const glm::dvec4 next = properties(s);
+    const glm::dvec4 d = glm::abs(next - last);
+    variation += d.x + d.y + d.z + d.w;
+    last = next;
+  };
+  for (const double b : tf.breakpoints())
+    if (b > lo && b < hi) to(b);
+  to(hi);
+  return variation;
+}
+
+// The width of the convex hull of four image points across its narrowest
+// edge direction: over the six pairs, the largest distance of a point from
+// the pair's line, the smallest of those (the hull's narrowest width is
+// attained across one of its edges, which are among the pairs).
+double projectedWidth(const std::array<glm::dvec2, 4>& p) {
+  static constexpr int kEdges[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
+  double width = HUGE_VAL;
+  for (const auto& e : kEdges) {
+    const glm::dvec2 d = p[size_t(e[1])] - p[size_t(e[0])];
+    const double length = glm::length(d);
+    if (!(length > 0.0)) return 0.0;
+    const glm::dvec2 normal(-d.y / length, d.x / length);
+    double across = 0.0;
+    for (const glm::dvec2& q : p) across = std::max(across, std::abs(glm::dot(q - p[size_t(e[0])], normal)));
+    width = std::min(width, across);
+  }
+  return width;
+}
+
+}  // namespace
+
+ImageSegments varyingCellEdgeSegments(const Camera& camera, const std::vector<Volume>& volumes,
+                                      const TransferFunctionSpec& tfSpec, int64_t samples, double minWidthPx) {
+  const TransferFunction tf(tfSpec);
+  const double near = camera.view().near, far = camera.view().far;
+  // (score, volume, tet) of every tet that counts.
+  struct Candidate {
+    double score;
+    uint32_t volume, tet;
+  };
+  std::vector<Candidate> candidates;
+  for (size_t v = 0; v < volumes.size(); ++v) {
+    const Volume& volume = volumes[v];
+    if (volume.location != FieldLocation::Vertex) continue;
+    const auto& points = volume.mesh.points;
+    for (size_t t = 0; t < volume.mesh.tets.size(); ++t) {
+      const auto& tet = volume.mesh.tets[t];
+      double lo = HUGE_VAL, hi = -HUGE_VAL, longest = 0.0;
+      std::array<glm::dvec2, 4> projected;
+      bool inDepth = true;
+      for (size_t k = 0; k < 4; ++k) {
+        const glm::dvec3& p = points[size_t(tet[k])];
+        const double depth = camera.depth(p);
+        inDepth &= depth >= near && depth <= far;
+        projected[k] = storedPixel(camera, camera.project(p));
+        lo = std::min(lo, volume.scalar[size_t(tet[k])]), hi = std::max(hi, volume.scalar[size_t(tet[k])]);
+        for (size_t m = 0; m < k; ++m) longest = std::max(longest, glm::length(p - points[size_t(tet[m])]));
+      }
+      if (!inDepth || !(hi > lo) || projectedWidth(projected) < minWidthPx) continue;
+      const double score = opticalVariation(tf, lo, hi) * longest;
+      if (score > 0.0) candidates.push_back({score, uint32_t(v), uint32_t(t)});
+    }
+  }
+  // Most varying first; ties in mesh order, so the set is reproducible.
+  std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
+    return a.score != b.score ? a.score > b.score : std::tie(a.volume, a.tet) < std::tie(b.volume, b.tet);
+  });
+  static constexpr int kEdges[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
+  ImageSegments segments;
+  std::vector<std::vector<uint64_t>> seen(volumes.size());  // each volume's edge keys taken, sorted
+  int64_t taken = 0;
+  for (const Candidate& c : candidates) {
+    const Volume& volume = volumes[c.volume];
+    const auto& tet = volume.mesh.tets[c.tet];
+    for (const auto& e : kEdges) {
+      const auto [a, b] = std::minmax(tet[size_t(e[0])], tet[size_t(e[1])]);
+      const uint64_t key = uint64_t(uint32_t(a)) << 32 | uint32_t(b);
+      std::vector<uint64_t>& keys = seen[c.volume];
+      const auto at = std::lower_bound(keys.begin(), keys.end(), key);
+      if (at != keys.end() && *at == key) continue;
+      keys.insert(at, key);
+      ImageSegment s;
+      if (!projectWorldSegment(camera, volume.mesh.points[size_t(a)], volume.mesh.points[size_t(b)], s)) continue;
+      const int64_t n = int64_t(glm::length(s.b - s.a));
+      if (taken + n > samples) return segments;
+      taken += n;
+      segments.push_back(s);
+    }
   }
   return segments;
 }

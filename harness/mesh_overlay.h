@@ -7,6 +7,7 @@
 // sample point at (i, j). Masks are CV_8U, 0 or 255.
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -45,6 +46,23 @@ ImageSegments projectedEdgeSegments(const Camera& camera, const std::vector<Volu
 // flat. Vertex data only (a cell of cell data holds one value): none else.
 ImageSegments breakpointCellEdgeSegments(const Camera& camera, const std::vector<Volume>& volumes,
                                          const std::vector<double>& breakpoints);
+
+// The edges (each once, projected) of the tets across which the transfer
+// function's extinction and emission (colour times extinction, per channel)
+// vary the most: the total variation of the four over the tet's scalar range
+// times its longest edge, the optical depth and emission the cell could
+// misplace. Most varying first, up to `samples` sample points (one per pixel
+// of projected length, as the line tests take them). An approximation of the
+// integral within a cell (integration=average's one homogeneous piece) is
+// exact where the properties are constant across the cell and errs the more
+// they vary, bending on the cell's projected edges; only tets whose projection
+// is at least `minWidthPx` wide across every edge direction count, since
+// kinks of edges less than a few pixels apart cannot be told apart at one
+// sample per pixel. Tets not wholly within depth [near, far] are left out
+// (as by cell attribution). Vertex data only (a cell of cell data holds one
+// value): none else.
+ImageSegments varyingCellEdgeSegments(const Camera& camera, const std::vector<Volume>& volumes,
+                                      const TransferFunctionSpec& tf, int64_t samples, double minWidthPx);
 
 // The transfer function's breakpoints: the distinct s of its points (the
 // first and last too: the table is constant outside them, so they are kinks).

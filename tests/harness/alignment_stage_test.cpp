@@ -114,6 +114,25 @@ class RealRenders : public ::testing::Test {
     return compare(image, exact, spec);
   }
 
+  // Motion k of kMotions: lines turned by 10-30 degrees about the image
+  // centre and shifted by 5-15 px, which SD ignores (the line tests' null).
+  static constexpr int kMotions = 24;
+  static ImageSegments moved(const ImageSegments& lines, int k) {
+    const double angle = (10.0 + 20.0 * ((k * 7) % 24) / 24.0) * (k % 2 ? 1 : -1) * M_PI / 180.0;
+    const double shift = 5.0 + 10.0 * ((k * 5) % 24) / 24.0, direction = 2 * M_PI * k / 24.0;
+    const glm::dvec2 centre(0.5 * kSize), offset = shift * glm::dvec2(std::cos(direction), std::sin(direction));
+    ImageSegments out;
+    for (ImageSegment s : lines) {
+      for (glm::dvec2* p : {&s.a, &s.b}) {
+        const glm::dvec2 d = *p - centre;
+        *p = centre + glm::dvec2(std::cos(angle) * d.x - std::sin(angle) * d.y,
+                                 std::sin(angle) * d.x + std::cos(angle) * d.y) + offset;
+      }
+      out.push_back(s);
+    }
+    return out;
+  }
+
   static inline fs::path dir;
   static inline std::string skipReason;
 };
@@ -190,6 +209,38 @@ TEST_F(RealRenders, AverageIsGridAndPreClassificationTfAlignedOnSpx) {
   EXPECT_TRUE(present(pre.combined, AlignmentLabel::Tf));
 }
 
+TEST_F(RealRenders, AverageIsGridAlignedOnTheBluntFin) {
+  // Issue 19's average -> grid on the blunt fin (224,759 tets) at 512^2. One
+  // homogeneous piece per cell errs where the optical properties vary across
+  // the cell, and its error bends on the cell's projected edges; on all edges
+  // (one line in four measured, most of them less than a pixel apart) and on
+  // the breakpoint cells' edges that is lost among the cells where SD is flat
+  // (grid z <= 1 in every channel). The edges of the most varying tets at
+  // least 3 px wide in projection (varyingCellEdgeSegments, about 450 lines)
+  // show it: measured, R's sparse kink test z 8.7, grid z 7.9 after the
+  // corrections. The same lines moved off the mesh (24 rigid motions) stay
+  // under the threshold in every channel (measured: largest 2.9).
+  if (!fs::exists(fs::path(VKVR_SHARED_DATA) / "bluntfin_plot3d" / "bluntfinxyz.bin"))
+    GTEST_SKIP() << "the blunt fin is not in " << VKVR_SHARED_DATA;
+  const Result r = pt(bluntFin(), "integration=average");
+  if (!skipReason.empty()) GTEST_SKIP() << skipReason;
+  EXPECT_TRUE(present(r.combined, AlignmentLabel::Grid));
+  Spec spec = loadSpec(bluntFin());
+  spec.image.width = spec.image.height = kSize;
+  const AlignmentGeometry g = alignmentGeometry(spec, loadVolumes(spec), r.comparison.mask);
+  ASSERT_FALSE(g.varyingEdges.empty());
+  std::vector<cv::Mat> sd;
+  for (const ChannelAnalysis& ch : r.comparison.channels) sd.push_back(ch.SD);
+  LineEvidenceOptions options;
+  options.motionSamples = 0;  // as classifyAlignment takes this set
+  double largest = -HUGE_VAL;
+  for (int k = 0; k < kMotions; ++k)
+    for (const LineEvidence& e : lineEvidence(sd, g.region, g.region, moved(g.varyingEdges, k), options))
+      largest = std::max({largest, e.kink.z, e.step.z, e.kink.sparseZ, e.step.sparseZ});
+  std::cout << "  varying cells' edges moved: largest z " << largest << "\n";
+  EXPECT_LT(largest, AlignmentOptions().zThreshold);
+}
+
 TEST_F(RealRenders, VtkProjectedTetrahedraAreGridAndTfAligned) {
   // VTK 9.1's vtkProjectedTetrahedraMapper (Shirley-Tuchman averaging at the
   // thick vertex, colours at the vertices, 8-bit vertex colours and output) on
@@ -217,7 +268,8 @@ TEST_F(RealRenders, VtkRayCasterIsBiasAndNotGridAligned) {
 
 TEST_F(RealRenders, LinesMovedOffTheMeshFindNothing) {
   // The calibration of the line tests on real structure: the projected edges
-  // (all of them and those of the tets that hold a breakpoint) and the
+  // (all of them, those of the tets that hold a breakpoint and those of the
+  // most varying tets) and the
   // iso-contours turned by 10-30 degrees and shifted by 5-15 px are lines
   // that SD (gouraud on SPX, grid z 19 on the true edges) ignores. Their z
   // stays below the threshold in all 24 motions, with spread about 1 (every
@@ -234,24 +286,11 @@ TEST_F(RealRenders, LinesMovedOffTheMeshFindNothing) {
 #else
   constexpr int kEvery = 1;
 #endif
-  for (int k = 0; k < 24; k += kEvery) {
-    const double angle = (10.0 + 20.0 * ((k * 7) % 24) / 24.0) * (k % 2 ? 1 : -1) * M_PI / 180.0;
-    const double shift = 5.0 + 10.0 * ((k * 5) % 24) / 24.0, direction = 2 * M_PI * k / 24.0;
-    const glm::dvec2 centre(0.5 * kSize), offset = shift * glm::dvec2(std::cos(direction), std::sin(direction));
-    for (const ImageSegments* lines : {&g.edges, &g.breakpointEdges, &g.isoContours}) {
-      ImageSegments moved;
-      for (ImageSegment s : *lines) {
-        for (glm::dvec2* p : {&s.a, &s.b}) {
-          const glm::dvec2 d = *p - centre;
-          *p = centre + glm::dvec2(std::cos(angle) * d.x - std::sin(angle) * d.y,
-                                   std::sin(angle) * d.x + std::cos(angle) * d.y) + offset;
-        }
-        moved.push_back(s);
-      }
-      const LineEvidence e = lineEvidence({sd}, g.region, g.region, moved)[0];
+  for (int k = 0; k < kMotions; k += kEvery)
+    for (const ImageSegments* lines : {&g.edges, &g.breakpointEdges, &g.varyingEdges, &g.isoContours}) {
+      const LineEvidence e = lineEvidence({sd}, g.region, g.region, moved(*lines, k))[0];
       for (double z : {e.kink.z, e.step.z, e.kink.sparseZ, e.step.sparseZ, e.kink.motionZ, e.step.motionZ}) zs.push_back(z);
     }
-  }
   double mean = 0.0, squares = 0.0, largest = -HUGE_VAL;
   for (double z : zs) mean += z, largest = std::max(largest, z);
   mean /= double(zs.size());

@@ -3,6 +3,9 @@
 // linear field, a disc's boundary, checkerboard squares.
 #include "mesh_overlay.h"
 
+#include <algorithm>
+#include <tuple>
+
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
@@ -199,6 +202,66 @@ TEST(BreakpointCellEdges, TheEdgesOfTheTetsWhoseCornerScalarsHoldABreakpoint) {
   volumes[0].location = FieldLocation::Cell;
   volumes[0].scalar = {0.0, 2.0};
   EXPECT_TRUE(breakpointCellEdgeSegments(camera, volumes, {0.5, 1.0}).empty());
+}
+
+TEST(VaryingCellEdges, TheMostVaryingTetsEdgesFirstWithinTheSampleBudget) {
+  const Spec spec = orthographicSpec({0, 0, 0}, {0.3, 0.2, 1}, 1.5, 64, 64);
+  const Camera camera(spec.view, spec.image);
+  // Two tets sharing the face (1, 2, 3), both with a longest edge of 2 (1-2):
+  // scalars [0, 1] and [1, 3]. Red emission and extinction both s (the table
+  // linear from s = 0 to 4), so the variation over [lo, hi] is 2 (hi - lo):
+  // 2 for the first tet, 4 for the second, which comes first.
+  std::vector<Volume> volumes = {twoTetsSharingAFace()};
+  volumes[0].scalar = {0.0, 1.0, 1.0, 1.0, 3.0};
+  TransferFunctionSpec tf;
+  tf.points = {{0.0, {1, 0, 0}, 0.0}, {4.0, {1, 0, 0}, 4.0}};
+  const auto sorted = [](ImageSegments x) {
+    std::sort(x.begin(), x.end(), [](const ImageSegment& p, const ImageSegment& q) {
+      return std::tie(p.a.x, p.a.y, p.b.x, p.b.y) < std::tie(q.a.x, q.a.y, q.b.x, q.b.y);
+    });
+    return x;
+  };
+  const auto edgesOf = [&](std::vector<std::array<int32_t, 4>> tets) {
+    std::vector<Volume> v = volumes;
+    v[0].mesh.tets = std::move(tets);
+    return sorted(projectedEdgeSegments(camera, v));
+  };
+  const auto same = [](const ImageSegments& x, const ImageSegments& y) {
+    if (x.size() != y.size()) return false;
+    for (size_t k = 0; k < x.size(); ++k)
+      if (x[k].a != y[k].a || x[k].b != y[k].b) return false;
+    return true;
+  };
+  const auto samplesOf = [](const ImageSegments& x) {
+    int64_t n = 0;
+    for (const ImageSegment& s : x) n += int64_t(glm::length(s.b - s.a));
+    return n;
+  };
+  const ImageSegments second = edgesOf({volumes[0].mesh.tets[1]}), both = edgesOf(volumes[0].mesh.tets);
+  // All: the second tet's six edges, then the first's three not shared.
+  const ImageSegments all = varyingCellEdgeSegments(camera, volumes, tf, 1 << 20, 3.0);
+  ASSERT_EQ(all.size(), 9u);
+  EXPECT_TRUE(same(sorted(ImageSegments(all.begin(), all.begin() + 6)), second));
+  EXPECT_TRUE(same(sorted(all), both));
+  // A budget of the second tet's sample points takes its edges alone; one
+  // fewer stops before the edge that would exceed it.
+  EXPECT_TRUE(same(sorted(varyingCellEdgeSegments(camera, volumes, tf, samplesOf(second), 3.0)), second));
+  EXPECT_LT(varyingCellEdgeSegments(camera, volumes, tf, samplesOf(second) - 1, 3.0).size(), 6u);
+  // The first tet varies more once its range is the wider ([0, 1] against
+  // [1, 1.5]): its edges come first.
+  volumes[0].scalar = {0.0, 1.0, 1.0, 1.0, 1.5};
+  const ImageSegments firstFirst = varyingCellEdgeSegments(camera, volumes, tf, 1 << 20, 3.0);
+  ASSERT_EQ(firstFirst.size(), 9u);
+  EXPECT_TRUE(same(sorted(ImageSegments(firstFirst.begin(), firstFirst.begin() + 6)), edgesOf({volumes[0].mesh.tets[0]})));
+  // Narrower in projection than asked (the tets are about 20 px wide here):
+  // none. Nor where the table is constant over the scalars, nor for cell data.
+  EXPECT_TRUE(varyingCellEdgeSegments(camera, volumes, tf, 1 << 20, 200.0).empty());
+  TransferFunctionSpec flat;
+  flat.points = {{5.0, {1, 0, 0}, 1.0}, {6.0, {0, 1, 0}, 2.0}};
+  EXPECT_TRUE(varyingCellEdgeSegments(camera, volumes, flat, 1 << 20, 3.0).empty());
+  volumes[0].location = FieldLocation::Cell;
+  volumes[0].scalar = {0.0, 2.0};
+  EXPECT_TRUE(varyingCellEdgeSegments(camera, volumes, tf, 1 << 20, 3.0).empty());
 }
 
 TEST(Silhouette, BoundaryOfADiscNotTheImageBorder) {
