@@ -39,6 +39,8 @@ class RealRenders : public ::testing::Test {
 
   static fs::path spx() { return fs::path(VKVR_SOURCE_DIR) / "specs" / "spx.json"; }
   static fs::path bluntFin() { return fs::path(VKVR_SOURCE_DIR) / "specs" / "bluntfin.json"; }
+  // Its data lie in the shared data folder, not in the repository.
+  static bool haveBluntFin() { return fs::exists(fs::path(VKVR_SHARED_DATA) / "bluntfin_plot3d" / "bluntfinxyz.bin"); }
   // Two Gaussian blobs in a 13^3 lattice (13,182 tets), an 8-point transfer
   // function, perspective, 512 x 512 (make_gaussian_cube.py).
   static fs::path gaussianCube() { return fs::path(VKVR_TEST_DATA) / "alignment" / "gaussian_cube.json"; }
@@ -166,8 +168,7 @@ TEST_F(RealRenders, GouraudOnTheBluntFinIsGridAligned) {
   // 224,759 tets at 512 x 512: projected edges several to a pixel, so one
   // line in three is measured (LineEvidenceOptions::maxSamples). Measured:
   // grid z 8.0.
-  if (!fs::exists(fs::path(VKVR_SHARED_DATA) / "bluntfin_plot3d" / "bluntfinxyz.bin"))
-    GTEST_SKIP() << "the blunt fin is not in " << VKVR_SHARED_DATA;
+  if (!haveBluntFin()) GTEST_SKIP() << "the blunt fin is not in " << VKVR_SHARED_DATA;
   const Result r = pt(bluntFin(), "integration=gouraud");
   if (!skipReason.empty()) GTEST_SKIP() << skipReason;
   EXPECT_TRUE(present(r.combined, AlignmentLabel::Grid));
@@ -213,15 +214,14 @@ TEST_F(RealRenders, AverageIsGridAlignedOnTheBluntFin) {
   // Issue 19's average -> grid on the blunt fin (224,759 tets) at 512^2. One
   // homogeneous piece per cell errs where the optical properties vary across
   // the cell, and its error bends on the cell's projected edges; on all edges
-  // (one line in four measured, most of them less than a pixel apart) and on
+  // (one line in k measured, most of them less than a pixel apart) and on
   // the breakpoint cells' edges that is lost among the cells where SD is flat
   // (grid z <= 1 in every channel). The edges of the most varying tets at
-  // least 3 px wide in projection (varyingCellEdgeSegments, about 450 lines)
-  // show it: measured, R's sparse kink test z 8.7, grid z 7.9 after the
+  // least 3 px wide in projection (varyingCellEdgeSegments, 451 lines) show
+  // it: measured, R's sparse kink test z 8.7, grid z 8.2 after the
   // corrections. The same lines moved off the mesh (24 rigid motions) stay
-  // under the threshold in every channel (measured: largest 2.9).
-  if (!fs::exists(fs::path(VKVR_SHARED_DATA) / "bluntfin_plot3d" / "bluntfinxyz.bin"))
-    GTEST_SKIP() << "the blunt fin is not in " << VKVR_SHARED_DATA;
+  // under the threshold in every channel (measured: largest 2.6).
+  if (!haveBluntFin()) GTEST_SKIP() << "the blunt fin is not in " << VKVR_SHARED_DATA;
   const Result r = pt(bluntFin(), "integration=average");
   if (!skipReason.empty()) GTEST_SKIP() << skipReason;
   EXPECT_TRUE(present(r.combined, AlignmentLabel::Grid));
