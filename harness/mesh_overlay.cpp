@@ -200,7 +200,7 @@ ImageSegments varyingCellEdgeSegments(const Camera& camera, const std::vector<Vo
                                       const TransferFunctionSpec& tfSpec, int64_t samples, double minWidthPx) {
   const TransferFunction tf(tfSpec);
   const double near = camera.view().near, far = camera.view().far;
-  // (score, volume, tet) of every tet that counts.
+  // (score, volume, tet) of every tet whose properties vary.
   struct Candidate {
     double score;
     uint32_t volume, tet;
@@ -212,33 +212,42 @@ ImageSegments varyingCellEdgeSegments(const Camera& camera, const std::vector<Vo
     const auto& points = volume.mesh.points;
     for (size_t t = 0; t < volume.mesh.tets.size(); ++t) {
       const auto& tet = volume.mesh.tets[t];
-      double lo = HUGE_VAL, hi = -HUGE_VAL, longest = 0.0;
-      std::array<glm::dvec2, 4> projected;
-      bool inDepth = true;
-      for (size_t k = 0; k < 4; ++k) {
-        const glm::dvec3& p = points[size_t(tet[k])];
-        const double depth = camera.depth(p);
-        inDepth &= depth >= near && depth <= far;
-        projected[k] = storedPixel(camera, camera.project(p));
-        lo = std::min(lo, volume.scalar[size_t(tet[k])]), hi = std::max(hi, volume.scalar[size_t(tet[k])]);
-        for (size_t m = 0; m < k; ++m) longest = std::max(longest, glm::length(p - points[size_t(tet[m])]));
-      }
-      if (!inDepth || !(hi > lo) || projectedWidth(projected) < minWidthPx) continue;
-      const double score = opticalVariation(tf, lo, hi) * longest;
-      if (score > 0.0) candidates.push_back({score, uint32_t(v), uint32_t(t)});
+      double lo = HUGE_VAL, hi = -HUGE_VAL;
+      for (const int32_t k : tet) lo = std::min(lo, volume.scalar[size_t(k)]), hi = std::max(hi, volume.scalar[size_t(k)]);
+      if (!(hi > lo)) continue;
+      const double variation = opticalVariation(tf, lo, hi);
+      if (!(variation > 0.0)) continue;
+      double longest = 0.0;
+      for (size_t k = 1; k < 4; ++k)
+        for (size_t m = 0; m < k; ++m)
+          longest = std::max(longest, glm::length(points[size_t(tet[k])] - points[size_t(tet[m])]));
+      candidates.push_back({variation * longest, uint32_t(v), uint32_t(t)});
     }
   }
-  // Most varying first; ties in mesh order, so the set is reproducible.
-  std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
-    return a.score != b.score ? a.score > b.score : std::tie(a.volume, a.tet) < std::tie(b.volume, b.tet);
-  });
+  // Most varying first (ties in mesh order, so the set is reproducible),
+  // taken from a heap: the budget is spent on a few hundred of them.
+  const auto later = [](const Candidate& a, const Candidate& b) {
+    return a.score != b.score ? a.score < b.score : std::tie(a.volume, a.tet) > std::tie(b.volume, b.tet);
+  };
+  std::make_heap(candidates.begin(), candidates.end(), later);
   static constexpr int kEdges[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
   ImageSegments segments;
   std::vector<std::vector<uint64_t>> seen(volumes.size());  // each volume's edge keys taken, sorted
   int64_t taken = 0;
-  for (const Candidate& c : candidates) {
+  for (auto end = candidates.end(); end != candidates.begin(); --end) {
+    std::pop_heap(candidates.begin(), end, later);
+    const Candidate& c = end[-1];
     const Volume& volume = volumes[c.volume];
     const auto& tet = volume.mesh.tets[c.tet];
+    std::array<glm::dvec2, 4> projected;
+    bool inDepth = true;
+    for (size_t k = 0; k < 4; ++k) {
+      const glm::dvec3& p = volume.mesh.points[size_t(tet[k])];
+      const double depth = camera.depth(p);
+      inDepth &= depth >= near && depth <= far;
+      projected[k] = storedPixel(camera, camera.project(p));
+    }
+    if (!inDepth || projectedWidth(projected) < minWidthPx) continue;
     for (const auto& e : kEdges) {
       const auto [a, b] = std::minmax(tet[size_t(e[0])], tet[size_t(e[1])]);
       const uint64_t key = uint64_t(uint32_t(a)) << 32 | uint32_t(b);
