@@ -486,6 +486,7 @@ TEST(Alignment, JsonHasTheDocumentedKeys) {
     for (const char* key : {"lines", "samples", "kink", "step", "channel_deciding"})
       EXPECT_TRUE(j.at("evidence").at(c).contains(key));
   EXPECT_TRUE(j.at("evidence").at("grid").at("breakpoint_cells").contains("kink"));
+  EXPECT_TRUE(j.at("evidence").at("grid").at("varying_cells").contains("kink"));
   EXPECT_TRUE(j.at("evidence").at("grid").contains("lines_deciding"));
   EXPECT_TRUE(j.at("evidence").at("view").at("rows_columns").contains("rows"));
   EXPECT_TRUE(j.at("evidence").at("view").at("depth_shells").contains("step"));
