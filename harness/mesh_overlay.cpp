@@ -175,10 +175,12 @@ double opticalVariation(const TransferFunction& tf, double lo, double hi) {
   return variation;
 }
 
-// The width of the convex hull of four image points across its narrowest
-// edge direction: over the six pairs, the largest distance of a point from
-// the pair's line, the smallest of those (the hull's narrowest width is
-// attained across one of its edges, which are among the pairs).
+// The width of the convex hull of four image points: over the six pairs'
+// directions, the extent of the points across the pair's line (largest minus
+// smallest signed distance), the smallest of those. The extent across any
+// direction is at least the width, and the width is attained across one of
+// the hull's edges, which are among the pairs; a diagonal's points lie on
+// both sides of it, hence signed distances.
 double projectedWidth(const std::array<glm::dvec2, 4>& p) {
   static constexpr int kEdges[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
   double width = HUGE_VAL;
@@ -187,9 +189,12 @@ double projectedWidth(const std::array<glm::dvec2, 4>& p) {
     const double length = glm::length(d);
     if (!(length > 0.0)) return 0.0;
     const glm::dvec2 normal(-d.y / length, d.x / length);
-    double across = 0.0;
-    for (const glm::dvec2& q : p) across = std::max(across, std::abs(glm::dot(q - p[size_t(e[0])], normal)));
-    width = std::min(width, across);
+    double lo = 0.0, hi = 0.0;
+    for (const glm::dvec2& q : p) {
+      const double across = glm::dot(q - p[size_t(e[0])], normal);
+      lo = std::min(lo, across), hi = std::max(hi, across);
+    }
+    width = std::min(width, hi - lo);
   }
   return width;
 }

@@ -264,6 +264,26 @@ TEST(VaryingCellEdges, TheMostVaryingTetsEdgesFirstWithinTheSampleBudget) {
   EXPECT_TRUE(varyingCellEdgeSegments(camera, volumes, tf, 1 << 20, 3.0).empty());
 }
 
+TEST(VaryingCellEdges, WidthIsAcrossEveryDirectionNotFromTheDiagonals) {
+  // A tet seen down z as a 4 x 4 px square (32 px per unit, corners
+  // alternately at z 0 and 0.5): its width is 4 across the sides, its
+  // diagonals 5.7 long with the other two corners 2.8 px either side. Kept at
+  // 3 px and at 3.9, not at 4.1.
+  const Spec spec = orthographicSpec({0, 0, 0}, {0, 0, 1}, 1.0, 64, 64);
+  const Camera camera(spec.view, spec.image);
+  const double side = 4.0 / 32.0;
+  Volume v;
+  v.mesh.points = {{0, 0, 0}, {side, 0, 0.5}, {side, side, 0}, {0, side, 0.5}};
+  v.mesh.tets = {{0, 1, 2, 3}};
+  v.scalar = {0.0, 1.0, 2.0, 3.0};
+  TransferFunctionSpec tf;
+  tf.points = {{0.0, {1, 0, 0}, 0.0}, {4.0, {1, 0, 0}, 4.0}};
+  const std::vector<Volume> volumes = {v};
+  EXPECT_EQ(varyingCellEdgeSegments(camera, volumes, tf, 1 << 20, 3.0).size(), 6u);
+  EXPECT_EQ(varyingCellEdgeSegments(camera, volumes, tf, 1 << 20, 3.9).size(), 6u);
+  EXPECT_TRUE(varyingCellEdgeSegments(camera, volumes, tf, 1 << 20, 4.1).empty());
+}
+
 TEST(Silhouette, BoundaryOfADiscNotTheImageBorder) {
   cv::Mat mask = cv::Mat::zeros(64, 64, CV_8U);
   cv::circle(mask, {32, 32}, 20, 255, cv::FILLED);
