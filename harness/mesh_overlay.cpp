@@ -202,7 +202,8 @@ double projectedWidth(const std::array<glm::dvec2, 4>& p) {
 }  // namespace
 
 ImageSegments varyingCellEdgeSegments(const Camera& camera, const std::vector<Volume>& volumes,
-                                      const TransferFunctionSpec& tfSpec, int64_t samples, double minWidthPx) {
+                                      const TransferFunctionSpec& tfSpec, int64_t samples, double minWidthPx,
+                                      std::vector<glm::dvec2>* cellCentroids) {
   const TransferFunction tf(tfSpec);
   const double near = camera.view().near, far = camera.view().far;
   // (score, volume, tet) of every tet whose properties vary.
@@ -253,6 +254,7 @@ ImageSegments varyingCellEdgeSegments(const Camera& camera, const std::vector<Vo
       projected[k] = storedPixel(camera, camera.project(p));
     }
     if (!inDepth || projectedWidth(projected) < minWidthPx) continue;
+    const glm::dvec2 centroid = 0.25 * (projected[0] + projected[1] + projected[2] + projected[3]);
     for (const auto& e : kEdges) {
       const auto [a, b] = std::minmax(tet[size_t(e[0])], tet[size_t(e[1])]);
       const uint64_t key = uint64_t(uint32_t(a)) << 32 | uint32_t(b);
@@ -266,6 +268,7 @@ ImageSegments varyingCellEdgeSegments(const Camera& camera, const std::vector<Vo
       if (taken + n > samples) return segments;
       taken += n;
       segments.push_back(s);
+      if (cellCentroids) cellCentroids->push_back(centroid);
     }
   }
   return segments;

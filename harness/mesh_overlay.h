@@ -60,9 +60,12 @@ ImageSegments breakpointCellEdgeSegments(const Camera& camera, const std::vector
 // kinks of edges less than a few pixels apart cannot be told apart at one
 // sample per pixel. Tets not wholly within depth [near, far] are left out
 // (as by cell attribution). Vertex data only (a cell of cell data holds one
-// value): none else.
+// value): none else. Where `cellCentroids` is given it receives, per segment,
+// the projected centroid of the tet it was taken for (the line tests' local
+// null turns each tet's edges about it).
 ImageSegments varyingCellEdgeSegments(const Camera& camera, const std::vector<Volume>& volumes,
-                                      const TransferFunctionSpec& tf, int64_t samples, double minWidthPx);
+                                      const TransferFunctionSpec& tf, int64_t samples, double minWidthPx,
+                                      std::vector<glm::dvec2>* cellCentroids = nullptr);
 
 // The transfer function's breakpoints: the distinct s of its points (the
 // first and last too: the table is constant outside them, so they are kinks).

@@ -220,7 +220,11 @@ TEST_F(RealRenders, AverageIsGridAlignedOnTheBluntFin) {
   // least 3 px wide in projection (varyingCellEdgeSegments, 451 lines) show
   // it: measured, R's sparse kink test z 8.7, grid z 8.2 after the
   // corrections. The same lines moved off the mesh (24 rigid motions) stay
-  // under the threshold in every channel (measured: largest 2.6).
+  // under the threshold in every channel (measured: largest 2.6), and so do
+  // they turned each about its tet's projected centroid by 30 to 150 degrees,
+  // lines over the same high-|SD| cells but off their edges (measured, largest
+  // over 7 angles: R 2.1, G 1.9, B 2.0, combined 2.1; on the true edges 8.7,
+  // 4.9, 8.5, 8.5 before the corrections): the edges, not the region.
   if (!haveBluntFin()) GTEST_SKIP() << "the blunt fin is not in " << VKVR_SHARED_DATA;
   const Result r = pt(bluntFin(), "integration=average");
   if (!skipReason.empty()) GTEST_SKIP() << skipReason;
@@ -239,6 +243,35 @@ TEST_F(RealRenders, AverageIsGridAlignedOnTheBluntFin) {
       largest = std::max({largest, e.kink.z, e.step.z, e.kink.sparseZ, e.step.sparseZ});
   std::cout << "  varying cells' edges moved: largest z " << largest << "\n";
   EXPECT_LT(largest, AlignmentOptions().zThreshold);
+  // The local null: each tet's edges turned about its own projected centroid,
+  // lines over the same cells (where |SD| is) but off their edges.
+  std::vector<glm::dvec2> centroids;
+  const ImageSegments edges = varyingCellEdgeSegments(Camera(spec.view, spec.image), loadVolumes(spec), spec.transfer_function,
+                                                      16000, 3.0, &centroids);
+  ASSERT_EQ(edges.size(), g.varyingEdges.size());
+  const auto turned = [&](double degrees) {
+    const double c = std::cos(degrees * M_PI / 180.0), s = std::sin(degrees * M_PI / 180.0);
+    ImageSegments out = edges;
+    for (size_t k = 0; k < out.size(); ++k)
+      for (glm::dvec2* p : {&out[k].a, &out[k].b}) {
+        const glm::dvec2 d = *p - centroids[k];
+        *p = centroids[k] + glm::dvec2(c * d.x - s * d.y, s * d.x + c * d.y);
+      }
+    return out;
+  };
+  const auto strongest = [](const LineEvidence& e) { return std::max({e.kink.z, e.step.z, e.kink.sparseZ, e.step.sparseZ}); };
+  const std::vector<LineEvidence> truth = lineEvidence(sd, g.region, g.region, edges, options);
+  std::vector<double> local(sd.size(), -HUGE_VAL);
+  for (const double degrees : {30.0, 45.0, 60.0, 90.0, 120.0, 135.0, 150.0}) {
+    const std::vector<LineEvidence> e = lineEvidence(sd, g.region, g.region, turned(degrees), options);
+    for (size_t c = 0; c < sd.size(); ++c) local[c] = std::max(local[c], strongest(e[c]));
+  }
+  for (size_t c = 0; c < sd.size(); ++c) {
+    std::cout << "  channel " << c << ": true edges z " << strongest(truth[c]) << ", turned about the cells' centroids"
+              << " largest z " << local[c] << "\n";
+    EXPECT_LT(local[c], AlignmentOptions().zThreshold) << c;
+  }
+  EXPECT_GT(strongest(truth[3]), AlignmentOptions().zThreshold);
 }
 
 TEST_F(RealRenders, VtkProjectedTetrahedraAreGridAndTfAligned) {
