@@ -17,6 +17,23 @@ namespace {
 constexpr int kShift = 4;  // cv::line sub-pixel bits: endpoints to 1/16 pixel
 constexpr double kScale = 1 << kShift;
 
+// A tet's six edges as pairs of its corner indices.
+constexpr int kTetEdges[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
+
+// One 64-bit key per edge of vertices a and b, smaller vertex first, so an
+// edge listed by each tet around it gives one key.
+uint64_t edgeKey(int32_t a, int32_t b) {
+  const auto [lo, hi] = std::minmax(a, b);
+  return uint64_t(uint32_t(lo)) << 32 | uint32_t(hi);
+}
+
+// The smallest and largest corner scalar of a tet of vertex data.
+std::pair<double, double> scalarRange(const Volume& volume, const std::array<int32_t, 4>& tet) {
+  double lo = HUGE_VAL, hi = -HUGE_VAL;
+  for (const int32_t k : tet) lo = std::min(lo, double(volume.scalar[size_t(k)])), hi = std::max(hi, double(volume.scalar[size_t(k)]));
+  return {lo, hi};
+}
+
 // Liang-Barsky clip of the 2D segment a-b to [lo, hi]^2 per axis; false when
 // nothing is left. Keeps cv::line's fixed-point coordinates from overflowing.
 bool clip2d(glm::dvec2& a, glm::dvec2& b, const glm::dvec2& lo, const glm::dvec2& hi) {
@@ -110,15 +127,11 @@ namespace {
 // (smaller vertex first) sorts much faster than pairs.
 template <typename Keep>
 void addTetEdges(ImageSegments& segments, const Camera& camera, const Volume& volume, const Keep& keep) {
-  static constexpr int kEdges[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
   std::vector<uint64_t> edges;
   edges.reserve(volume.mesh.tets.size() * 6);
   for (const auto& tet : volume.mesh.tets) {
     if (!keep(tet)) continue;
-    for (const auto& e : kEdges) {
-      const auto [a, b] = std::minmax(tet[e[0]], tet[e[1]]);
-      edges.push_back(uint64_t(uint32_t(a)) << 32 | uint32_t(b));
-    }
+    for (const auto& e : kTetEdges) edges.push_back(edgeKey(tet[e[0]], tet[e[1]]));
   }
   radixSort(edges);
   edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
@@ -142,8 +155,7 @@ ImageSegments breakpointCellEdgeSegments(const Camera& camera, const std::vector
     // A breakpoint c lies in the tet when some corner is below it and some
     // at or above it (isoPolygon's convention): its iso-polygon crosses the tet.
     addTetEdges(segments, camera, volume, [&](const std::array<int32_t, 4>& tet) {
-      double lo = HUGE_VAL, hi = -HUGE_VAL;
-      for (const int32_t v : tet) lo = std::min(lo, double(volume.scalar[v])), hi = std::max(hi, double(volume.scalar[v]));
+      const auto [lo, hi] = scalarRange(volume, tet);
       return std::any_of(breakpoints.begin(), breakpoints.end(), [&](double c) { return lo < c && c <= hi; });
     });
   }
@@ -182,9 +194,8 @@ double opticalVariation(const TransferFunction& tf, double lo, double hi) {
 // the hull's edges, which are among the pairs; a diagonal's points lie on
 // both sides of it, hence signed distances.
 double projectedWidth(const std::array<glm::dvec2, 4>& p) {
-  static constexpr int kEdges[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
   double width = HUGE_VAL;
-  for (const auto& e : kEdges) {
+  for (const auto& e : kTetEdges) {
     const glm::dvec2 d = p[size_t(e[1])] - p[size_t(e[0])];
     const double length = glm::length(d);
     if (!(length > 0.0)) return 0.0;
@@ -218,8 +229,7 @@ ImageSegments varyingCellEdgeSegments(const Camera& camera, const std::vector<Vo
     const auto& points = volume.mesh.points;
     for (size_t t = 0; t < volume.mesh.tets.size(); ++t) {
       const auto& tet = volume.mesh.tets[t];
-      double lo = HUGE_VAL, hi = -HUGE_VAL;
-      for (const int32_t k : tet) lo = std::min(lo, volume.scalar[size_t(k)]), hi = std::max(hi, volume.scalar[size_t(k)]);
+      const auto [lo, hi] = scalarRange(volume, tet);
       if (!(hi > lo)) continue;
       const double variation = opticalVariation(tf, lo, hi);
       if (!(variation > 0.0)) continue;
@@ -236,7 +246,6 @@ ImageSegments varyingCellEdgeSegments(const Camera& camera, const std::vector<Vo
     return a.score != b.score ? a.score < b.score : std::tie(a.volume, a.tet) > std::tie(b.volume, b.tet);
   };
   std::make_heap(candidates.begin(), candidates.end(), later);
-  static constexpr int kEdges[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
   ImageSegments segments;
   std::vector<std::vector<uint64_t>> seen(volumes.size());  // each volume's edge keys taken, sorted
   int64_t taken = 0;
@@ -255,15 +264,15 @@ ImageSegments varyingCellEdgeSegments(const Camera& camera, const std::vector<Vo
     }
     if (!inDepth || projectedWidth(projected) < minWidthPx) continue;
     const glm::dvec2 centroid = 0.25 * (projected[0] + projected[1] + projected[2] + projected[3]);
-    for (const auto& e : kEdges) {
-      const auto [a, b] = std::minmax(tet[size_t(e[0])], tet[size_t(e[1])]);
-      const uint64_t key = uint64_t(uint32_t(a)) << 32 | uint32_t(b);
+    for (const auto& e : kTetEdges) {
+      const uint64_t key = edgeKey(tet[size_t(e[0])], tet[size_t(e[1])]);
       std::vector<uint64_t>& keys = seen[c.volume];
       const auto at = std::lower_bound(keys.begin(), keys.end(), key);
       if (at != keys.end() && *at == key) continue;
       keys.insert(at, key);
       ImageSegment s;
-      if (!projectWorldSegment(camera, volume.mesh.points[size_t(a)], volume.mesh.points[size_t(b)], s)) continue;
+      if (!projectWorldSegment(camera, volume.mesh.points[size_t(key >> 32)], volume.mesh.points[size_t(key & 0xffffffffu)], s))
+        continue;
       const int64_t n = int64_t(glm::length(s.b - s.a));
       if (taken + n > samples) return segments;
       taken += n;
