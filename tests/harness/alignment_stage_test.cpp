@@ -216,7 +216,7 @@ TEST_F(RealRenders, AverageIsGridAlignedOnTheBluntFin) {
   // the cell, and its error bends on the cell's projected edges; on all edges
   // (one line in k measured, most of them less than a pixel apart) and on
   // the breakpoint cells' edges that is lost among the cells where SD is flat
-  // (grid z <= 1 in every channel). The edges of the most varying tets at
+  // (the tests' z <= 2.1 in every channel before the corrections). The edges of the most varying tets at
   // least 3 px wide in projection (varyingCellEdgeSegments, 451 lines) show
   // it: measured, R's sparse kink test z 8.7, grid z 8.2 after the
   // corrections. The same lines moved off the mesh (24 rigid motions) stay
