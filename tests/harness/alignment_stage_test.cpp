@@ -229,6 +229,7 @@ TEST_F(RealRenders, AverageIsGridAlignedOnTheBluntFin) {
   const Result r = pt(bluntFin(), "integration=average");
   if (!skipReason.empty()) GTEST_SKIP() << skipReason;
   EXPECT_TRUE(present(r.combined, AlignmentLabel::Grid));
+  EXPECT_EQ(r.combined.gridLinesDeciding, Alignment::GridLines::VaryingCells);
   Spec spec = loadSpec(bluntFin());
   spec.image.width = spec.image.height = kSize;
   const AlignmentGeometry g = alignmentGeometry(spec, loadVolumes(spec), r.comparison.mask);

@@ -244,9 +244,11 @@ TEST(VaryingCellEdges, TheMostVaryingTetsEdgesFirstWithinTheSampleBudget) {
   EXPECT_TRUE(same(sorted(ImageSegments(all.begin(), all.begin() + 6)), second));
   EXPECT_TRUE(same(sorted(all), both));
   // A budget of the second tet's sample points takes its edges alone; one
-  // fewer stops before the edge that would exceed it.
+  // fewer stops before its sixth edge (each is about 20 px long), the first
+  // five as taken with the whole budget.
   EXPECT_TRUE(same(sorted(varyingCellEdgeSegments(camera, volumes, tf, samplesOf(second), 3.0)), second));
-  EXPECT_LT(varyingCellEdgeSegments(camera, volumes, tf, samplesOf(second) - 1, 3.0).size(), 6u);
+  EXPECT_TRUE(same(varyingCellEdgeSegments(camera, volumes, tf, samplesOf(second) - 1, 3.0),
+                   ImageSegments(all.begin(), all.begin() + 5)));
   // The first tet varies more once its range is the wider ([0, 1] against
   // [1, 1.5]): its edges come first.
   volumes[0].scalar = {0.0, 1.0, 1.0, 1.0, 1.5};
