@@ -3,16 +3,36 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <tuple>
 #include <utility>
 #include <vector>
 
 #include <opencv2/imgproc.hpp>
+
+#include "transfer/transfer_function.h"
 
 namespace vkvr::harness {
 namespace {
 
 constexpr int kShift = 4;  // cv::line sub-pixel bits: endpoints to 1/16 pixel
 constexpr double kScale = 1 << kShift;
+
+// A tet's six edges as pairs of its corner indices.
+constexpr int kTetEdges[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
+
+// One 64-bit key per edge of vertices a and b, smaller vertex first, so an
+// edge listed by each tet around it gives one key.
+uint64_t edgeKey(int32_t a, int32_t b) {
+  const auto [lo, hi] = std::minmax(a, b);
+  return uint64_t(uint32_t(lo)) << 32 | uint32_t(hi);
+}
+
+// The smallest and largest corner scalar of a tet of vertex data.
+std::pair<double, double> scalarRange(const Volume& volume, const std::array<int32_t, 4>& tet) {
+  double lo = HUGE_VAL, hi = -HUGE_VAL;
+  for (const int32_t k : tet) lo = std::min(lo, double(volume.scalar[size_t(k)])), hi = std::max(hi, double(volume.scalar[size_t(k)]));
+  return {lo, hi};
+}
 
 // Liang-Barsky clip of the 2D segment a-b to [lo, hi]^2 per axis; false when
 // nothing is left. Keeps cv::line's fixed-point coordinates from overflowing.
@@ -107,15 +127,11 @@ namespace {
 // (smaller vertex first) sorts much faster than pairs.
 template <typename Keep>
 void addTetEdges(ImageSegments& segments, const Camera& camera, const Volume& volume, const Keep& keep) {
-  static constexpr int kEdges[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
   std::vector<uint64_t> edges;
   edges.reserve(volume.mesh.tets.size() * 6);
   for (const auto& tet : volume.mesh.tets) {
     if (!keep(tet)) continue;
-    for (const auto& e : kEdges) {
-      const auto [a, b] = std::minmax(tet[e[0]], tet[e[1]]);
-      edges.push_back(uint64_t(uint32_t(a)) << 32 | uint32_t(b));
-    }
+    for (const auto& e : kTetEdges) edges.push_back(edgeKey(tet[e[0]], tet[e[1]]));
   }
   radixSort(edges);
   edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
@@ -139,10 +155,130 @@ ImageSegments breakpointCellEdgeSegments(const Camera& camera, const std::vector
     // A breakpoint c lies in the tet when some corner is below it and some
     // at or above it (isoPolygon's convention): its iso-polygon crosses the tet.
     addTetEdges(segments, camera, volume, [&](const std::array<int32_t, 4>& tet) {
-      double lo = HUGE_VAL, hi = -HUGE_VAL;
-      for (const int32_t v : tet) lo = std::min(lo, double(volume.scalar[v])), hi = std::max(hi, double(volume.scalar[v]));
+      const auto [lo, hi] = scalarRange(volume, tet);
       return std::any_of(breakpoints.begin(), breakpoints.end(), [&](double c) { return lo < c && c <= hi; });
     });
+  }
+  return segments;
+}
+
+namespace {
+
+// The total variation over the scalar interval [lo, hi] of extinction and of
+// each channel's emission (colour times extinction): the table is linear
+// between breakpoints, so the variation is that between its values at lo, hi
+// and the breakpoints inside.
+double opticalVariation(const TransferFunction& tf, double lo, double hi) {
+  const auto properties = [&](double s) {
+    const TransferSample t = tf.evaluate(s);
+    return glm::dvec4(t.color * t.extinction, t.extinction);
+  };
+  double variation = 0.0;
+  glm::dvec4 last = properties(lo);
+  const auto to = [&](double s) {
+    const glm::dvec4 next = properties(s);
+    const glm::dvec4 d = glm::abs(next - last);
+    variation += d.x + d.y + d.z + d.w;
+    last = next;
+  };
+  for (const double b : tf.breakpoints())
+    if (b > lo && b < hi) to(b);
+  to(hi);
+  return variation;
+}
+
+// The width of the convex hull of four image points: over the six pairs'
+// directions, the extent of the points across the pair's line (largest minus
+// smallest signed distance), the smallest of those. The extent across any
+// direction is at least the width, and the width is attained across one of
+// the hull's edges, which are among the pairs; a diagonal's points lie on
+// both sides of it, hence signed distances.
+double projectedWidth(const std::array<glm::dvec2, 4>& p) {
+  double width = HUGE_VAL;
+  for (const auto& e : kTetEdges) {
+    const glm::dvec2 d = p[size_t(e[1])] - p[size_t(e[0])];
+    const double length = glm::length(d);
+    if (!(length > 0.0)) return 0.0;
+    const glm::dvec2 normal(-d.y / length, d.x / length);
+    double lo = 0.0, hi = 0.0;
+    for (const glm::dvec2& q : p) {
+      const double across = glm::dot(q - p[size_t(e[0])], normal);
+      lo = std::min(lo, across), hi = std::max(hi, across);
+    }
+    width = std::min(width, hi - lo);
+  }
+  return width;
+}
+
+}  // namespace
+
+ImageSegments varyingCellEdgeSegments(const Camera& camera, const std::vector<Volume>& volumes,
+                                      const TransferFunctionSpec& tfSpec, int64_t samples, double minWidthPx,
+                                      std::vector<glm::dvec2>* cellCentroids) {
+  const TransferFunction tf(tfSpec);
+  const double near = camera.view().near, far = camera.view().far;
+  // (score, volume, tet) of every tet whose properties vary.
+  struct Candidate {
+    double score;
+    uint32_t volume, tet;
+  };
+  std::vector<Candidate> candidates;
+  for (size_t v = 0; v < volumes.size(); ++v) {
+    const Volume& volume = volumes[v];
+    if (volume.location != FieldLocation::Vertex) continue;
+    const auto& points = volume.mesh.points;
+    for (size_t t = 0; t < volume.mesh.tets.size(); ++t) {
+      const auto& tet = volume.mesh.tets[t];
+      const auto [lo, hi] = scalarRange(volume, tet);
+      if (!(hi > lo)) continue;
+      const double variation = opticalVariation(tf, lo, hi);
+      if (!(variation > 0.0)) continue;
+      double longest = 0.0;
+      for (size_t k = 1; k < 4; ++k)
+        for (size_t m = 0; m < k; ++m)
+          longest = std::max(longest, glm::length(points[size_t(tet[k])] - points[size_t(tet[m])]));
+      candidates.push_back({variation * longest, uint32_t(v), uint32_t(t)});
+    }
+  }
+  // Most varying first (ties in mesh order, so the set is reproducible),
+  // taken from a heap: the budget is spent on a few hundred of them.
+  const auto later = [](const Candidate& a, const Candidate& b) {
+    return a.score != b.score ? a.score < b.score : std::tie(a.volume, a.tet) > std::tie(b.volume, b.tet);
+  };
+  std::make_heap(candidates.begin(), candidates.end(), later);
+  ImageSegments segments;
+  std::vector<std::vector<uint64_t>> seen(volumes.size());  // each volume's edge keys taken, sorted
+  int64_t taken = 0;
+  for (auto end = candidates.end(); end != candidates.begin(); --end) {
+    std::pop_heap(candidates.begin(), end, later);
+    const Candidate& c = end[-1];
+    const Volume& volume = volumes[c.volume];
+    const auto& tet = volume.mesh.tets[c.tet];
+    std::array<glm::dvec2, 4> projected;
+    bool inDepth = true;
+    for (size_t k = 0; k < 4; ++k) {
+      const glm::dvec3& p = volume.mesh.points[size_t(tet[k])];
+      const double depth = camera.depth(p);
+      inDepth &= depth >= near && depth <= far;
+      projected[k] = storedPixel(camera, camera.project(p));
+    }
+    if (!inDepth || projectedWidth(projected) < minWidthPx) continue;
+    const glm::dvec2 centroid = 0.25 * (projected[0] + projected[1] + projected[2] + projected[3]);
+    for (const auto& e : kTetEdges) {
+      const uint64_t key = edgeKey(tet[size_t(e[0])], tet[size_t(e[1])]);
+      std::vector<uint64_t>& keys = seen[c.volume];
+      const auto at = std::lower_bound(keys.begin(), keys.end(), key);
+      if (at != keys.end() && *at == key) continue;
+      keys.insert(at, key);
+      ImageSegment s;
+      if (!projectWorldSegment(camera, volume.mesh.points[size_t(key >> 32)], volume.mesh.points[size_t(key & 0xffffffffu)], s))
+        continue;
+      const int64_t n = int64_t(glm::length(s.b - s.a));
+      if (taken + n > samples) return segments;
+      taken += n;
+      segments.push_back(s);
+      if (cellCentroids) cellCentroids->push_back(centroid);
+    }
   }
   return segments;
 }

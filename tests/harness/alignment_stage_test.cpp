@@ -39,6 +39,8 @@ class RealRenders : public ::testing::Test {
 
   static fs::path spx() { return fs::path(VKVR_SOURCE_DIR) / "specs" / "spx.json"; }
   static fs::path bluntFin() { return fs::path(VKVR_SOURCE_DIR) / "specs" / "bluntfin.json"; }
+  // Its data lie in the shared data folder, not in the repository.
+  static bool haveBluntFin() { return fs::exists(fs::path(VKVR_SHARED_DATA) / "bluntfin_plot3d" / "bluntfinxyz.bin"); }
   // Two Gaussian blobs in a 13^3 lattice (13,182 tets), an 8-point transfer
   // function, perspective, 512 x 512 (make_gaussian_cube.py).
   static fs::path gaussianCube() { return fs::path(VKVR_TEST_DATA) / "alignment" / "gaussian_cube.json"; }
@@ -114,6 +116,25 @@ class RealRenders : public ::testing::Test {
     return compare(image, exact, spec);
   }
 
+  // Motion k of kMotions: lines turned by 10-30 degrees about the image
+  // centre and shifted by 5-15 px, which SD ignores (the line tests' null).
+  static constexpr int kMotions = 24;
+  static ImageSegments moved(const ImageSegments& lines, int k) {
+    const double angle = (10.0 + 20.0 * ((k * 7) % 24) / 24.0) * (k % 2 ? 1 : -1) * M_PI / 180.0;
+    const double shift = 5.0 + 10.0 * ((k * 5) % 24) / 24.0, direction = 2 * M_PI * k / 24.0;
+    const glm::dvec2 centre(0.5 * kSize), offset = shift * glm::dvec2(std::cos(direction), std::sin(direction));
+    ImageSegments out;
+    for (ImageSegment s : lines) {
+      for (glm::dvec2* p : {&s.a, &s.b}) {
+        const glm::dvec2 d = *p - centre;
+        *p = centre + glm::dvec2(std::cos(angle) * d.x - std::sin(angle) * d.y,
+                                 std::sin(angle) * d.x + std::cos(angle) * d.y) + offset;
+      }
+      out.push_back(s);
+    }
+    return out;
+  }
+
   static inline fs::path dir;
   static inline std::string skipReason;
 };
@@ -147,8 +168,7 @@ TEST_F(RealRenders, GouraudOnTheBluntFinIsGridAligned) {
   // 224,759 tets at 512 x 512: projected edges several to a pixel, so one
   // line in three is measured (LineEvidenceOptions::maxSamples). Measured:
   // grid z 8.0.
-  if (!fs::exists(fs::path(VKVR_SHARED_DATA) / "bluntfin_plot3d" / "bluntfinxyz.bin"))
-    GTEST_SKIP() << "the blunt fin is not in " << VKVR_SHARED_DATA;
+  if (!haveBluntFin()) GTEST_SKIP() << "the blunt fin is not in " << VKVR_SHARED_DATA;
   const Result r = pt(bluntFin(), "integration=gouraud");
   if (!skipReason.empty()) GTEST_SKIP() << skipReason;
   EXPECT_TRUE(present(r.combined, AlignmentLabel::Grid));
@@ -190,6 +210,71 @@ TEST_F(RealRenders, AverageIsGridAndPreClassificationTfAlignedOnSpx) {
   EXPECT_TRUE(present(pre.combined, AlignmentLabel::Tf));
 }
 
+TEST_F(RealRenders, AverageIsGridAlignedOnTheBluntFin) {
+  // Issue 19's average -> grid on the blunt fin (224,759 tets) at 512^2. One
+  // homogeneous piece per cell errs where the optical properties vary across
+  // the cell, and its error bends on the cell's projected edges; on all edges
+  // (one line in k measured, most of them less than a pixel apart) and on
+  // the breakpoint cells' edges that is lost among the cells where SD is flat
+  // (the tests' z <= 2.1 in every channel before the corrections). The edges of the most varying tets at
+  // least 3 px wide in projection (varyingCellEdgeSegments, 451 lines) show
+  // it: measured, R's sparse kink test z 8.7, grid z 8.2 after the
+  // corrections. The same lines moved off the mesh (24 rigid motions) stay
+  // under the threshold in every channel (measured: largest 2.6), and so do
+  // they turned each about its tet's projected centroid by 30 to 150 degrees,
+  // lines over the same high-|SD| cells but off their edges (measured, largest
+  // over 7 angles: R 2.1, G 1.9, B 2.0, combined 2.1; on the true edges 8.7,
+  // 4.9, 8.5, 8.5 before the corrections): the edges, not the region.
+  if (!haveBluntFin()) GTEST_SKIP() << "the blunt fin is not in " << VKVR_SHARED_DATA;
+  const Result r = pt(bluntFin(), "integration=average");
+  if (!skipReason.empty()) GTEST_SKIP() << skipReason;
+  EXPECT_TRUE(present(r.combined, AlignmentLabel::Grid));
+  EXPECT_EQ(r.combined.gridLinesDeciding, Alignment::GridLines::VaryingCells);
+  Spec spec = loadSpec(bluntFin());
+  spec.image.width = spec.image.height = kSize;
+  const AlignmentGeometry g = alignmentGeometry(spec, loadVolumes(spec), r.comparison.mask);
+  ASSERT_FALSE(g.varyingEdges.empty());
+  std::vector<cv::Mat> sd;
+  for (const ChannelAnalysis& ch : r.comparison.channels) sd.push_back(ch.SD);
+  LineEvidenceOptions options;
+  options.motionSamples = 0;  // as classifyAlignment takes this set
+  double largest = -HUGE_VAL;
+  for (int k = 0; k < kMotions; ++k)
+    for (const LineEvidence& e : lineEvidence(sd, g.region, g.region, moved(g.varyingEdges, k), options))
+      largest = std::max({largest, e.kink.z, e.step.z, e.kink.sparseZ, e.step.sparseZ});
+  std::cout << "  varying cells' edges moved: largest z " << largest << "\n";
+  EXPECT_LT(largest, AlignmentOptions().zThreshold);
+  // The local null: each tet's edges turned about its own projected centroid,
+  // lines over the same cells (where |SD| is) but off their edges.
+  std::vector<glm::dvec2> centroids;
+  const ImageSegments edges = varyingCellEdgeSegments(Camera(spec.view, spec.image), loadVolumes(spec), spec.transfer_function,
+                                                      16000, 3.0, &centroids);
+  ASSERT_EQ(edges.size(), g.varyingEdges.size());
+  const auto turned = [&](double degrees) {
+    const double c = std::cos(degrees * M_PI / 180.0), s = std::sin(degrees * M_PI / 180.0);
+    ImageSegments out = edges;
+    for (size_t k = 0; k < out.size(); ++k)
+      for (glm::dvec2* p : {&out[k].a, &out[k].b}) {
+        const glm::dvec2 d = *p - centroids[k];
+        *p = centroids[k] + glm::dvec2(c * d.x - s * d.y, s * d.x + c * d.y);
+      }
+    return out;
+  };
+  const auto strongest = [](const LineEvidence& e) { return std::max({e.kink.z, e.step.z, e.kink.sparseZ, e.step.sparseZ}); };
+  const std::vector<LineEvidence> truth = lineEvidence(sd, g.region, g.region, edges, options);
+  std::vector<double> local(sd.size(), -HUGE_VAL);
+  for (const double degrees : {30.0, 45.0, 60.0, 90.0, 120.0, 135.0, 150.0}) {
+    const std::vector<LineEvidence> e = lineEvidence(sd, g.region, g.region, turned(degrees), options);
+    for (size_t c = 0; c < sd.size(); ++c) local[c] = std::max(local[c], strongest(e[c]));
+  }
+  for (size_t c = 0; c < sd.size(); ++c) {
+    std::cout << "  channel " << c << ": true edges z " << strongest(truth[c]) << ", turned about the cells' centroids"
+              << " largest z " << local[c] << "\n";
+    EXPECT_LT(local[c], AlignmentOptions().zThreshold) << c;
+  }
+  EXPECT_GT(strongest(truth[3]), AlignmentOptions().zThreshold);
+}
+
 TEST_F(RealRenders, VtkProjectedTetrahedraAreGridAndTfAligned) {
   // VTK 9.1's vtkProjectedTetrahedraMapper (Shirley-Tuchman averaging at the
   // thick vertex, colours at the vertices, 8-bit vertex colours and output) on
@@ -217,7 +302,8 @@ TEST_F(RealRenders, VtkRayCasterIsBiasAndNotGridAligned) {
 
 TEST_F(RealRenders, LinesMovedOffTheMeshFindNothing) {
   // The calibration of the line tests on real structure: the projected edges
-  // (all of them and those of the tets that hold a breakpoint) and the
+  // (all of them, those of the tets that hold a breakpoint and those of the
+  // most varying tets) and the
   // iso-contours turned by 10-30 degrees and shifted by 5-15 px are lines
   // that SD (gouraud on SPX, grid z 19 on the true edges) ignores. Their z
   // stays below the threshold in all 24 motions, with spread about 1 (every
@@ -234,24 +320,11 @@ TEST_F(RealRenders, LinesMovedOffTheMeshFindNothing) {
 #else
   constexpr int kEvery = 1;
 #endif
-  for (int k = 0; k < 24; k += kEvery) {
-    const double angle = (10.0 + 20.0 * ((k * 7) % 24) / 24.0) * (k % 2 ? 1 : -1) * M_PI / 180.0;
-    const double shift = 5.0 + 10.0 * ((k * 5) % 24) / 24.0, direction = 2 * M_PI * k / 24.0;
-    const glm::dvec2 centre(0.5 * kSize), offset = shift * glm::dvec2(std::cos(direction), std::sin(direction));
-    for (const ImageSegments* lines : {&g.edges, &g.breakpointEdges, &g.isoContours}) {
-      ImageSegments moved;
-      for (ImageSegment s : *lines) {
-        for (glm::dvec2* p : {&s.a, &s.b}) {
-          const glm::dvec2 d = *p - centre;
-          *p = centre + glm::dvec2(std::cos(angle) * d.x - std::sin(angle) * d.y,
-                                   std::sin(angle) * d.x + std::cos(angle) * d.y) + offset;
-        }
-        moved.push_back(s);
-      }
-      const LineEvidence e = lineEvidence({sd}, g.region, g.region, moved)[0];
+  for (int k = 0; k < kMotions; k += kEvery)
+    for (const ImageSegments* lines : {&g.edges, &g.breakpointEdges, &g.varyingEdges, &g.isoContours}) {
+      const LineEvidence e = lineEvidence({sd}, g.region, g.region, moved(*lines, k))[0];
       for (double z : {e.kink.z, e.step.z, e.kink.sparseZ, e.step.sparseZ, e.kink.motionZ, e.step.motionZ}) zs.push_back(z);
     }
-  }
   double mean = 0.0, squares = 0.0, largest = -HUGE_VAL;
   for (double z : zs) mean += z, largest = std::max(largest, z);
   mean /= double(zs.size());
