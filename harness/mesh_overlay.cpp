@@ -155,8 +155,9 @@ ImageSegments breakpointCellEdgeSegments(const Camera& camera, const std::vector
     // A breakpoint c lies in the tet when some corner is below it and some
     // at or above it (isoPolygon's convention): its iso-polygon crosses the tet.
     addTetEdges(segments, camera, volume, [&](const std::array<int32_t, 4>& tet) {
-      const auto [lo, hi] = scalarRange(volume, tet);
-      return std::any_of(breakpoints.begin(), breakpoints.end(), [&](double c) { return lo < c && c <= hi; });
+      const std::pair<double, double> range = scalarRange(volume, tet);  // not bound: clang 14 cannot capture bindings
+      return std::any_of(breakpoints.begin(), breakpoints.end(),
+                         [&](double c) { return range.first < c && c <= range.second; });
     });
   }
   return segments;
