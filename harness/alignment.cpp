@@ -106,7 +106,7 @@ void gridClass(Alignment& a, double total) {
   a.gridLinesDeciding = Set::Edges;
   int sets = 1;
   for (const Set s : {Set::BreakpointCells, Set::VaryingCells}) {
-    const LineEvidence& e = s == Set::BreakpointCells ? a.breakpointCellLines : a.varyingCellLines;
+    const LineEvidence& e = a.gridLinesOf(s);
     if (e.lines == 0) continue;
     ++sets;
     if (strongest(e) > strongest(a.gridDecidingLines())) a.gridLinesDeciding = s;

@@ -125,12 +125,13 @@ struct Alignment {
   // (poolColourChannels): the colour channel whose evidence decided, or -1
   // (the channel's own).
   int gridChannel = -1, tfChannel = -1, viewChannel = -1;
-  // The line evidence that decided grid.
-  const LineEvidence& gridDecidingLines() const {
-    return gridLinesDeciding == GridLines::BreakpointCells ? breakpointCellLines
-           : gridLinesDeciding == GridLines::VaryingCells  ? varyingCellLines
-                                                           : gridLines;
+  // One edge set's line evidence, and that of the set that decided grid.
+  const LineEvidence& gridLinesOf(GridLines set) const {
+    return set == GridLines::BreakpointCells ? breakpointCellLines
+           : set == GridLines::VaryingCells  ? varyingCellLines
+                                             : gridLines;
   }
+  const LineEvidence& gridDecidingLines() const { return gridLinesOf(gridLinesDeciding); }
   RowColumnEvidence rowsColumns;
   DepthShellEvidence depthShells;
   bool viewByRows = true;  // which of the two carries the view class (its z and share)

@@ -116,6 +116,11 @@ class RealRenders : public ::testing::Test {
     return compare(image, exact, spec);
   }
 
+  // p turned by angle (radians) about centre.
+  static glm::dvec2 turnedAbout(const glm::dvec2& p, const glm::dvec2& centre, double angle) {
+    const glm::dvec2 d = p - centre;
+    return centre + glm::dvec2(std::cos(angle) * d.x - std::sin(angle) * d.y, std::sin(angle) * d.x + std::cos(angle) * d.y);
+  }
   // Motion k of kMotions: lines turned by 10-30 degrees about the image
   // centre and shifted by 5-15 px, which SD ignores (the line tests' null).
   static constexpr int kMotions = 24;
@@ -125,11 +130,7 @@ class RealRenders : public ::testing::Test {
     const glm::dvec2 centre(0.5 * kSize), offset = shift * glm::dvec2(std::cos(direction), std::sin(direction));
     ImageSegments out;
     for (ImageSegment s : lines) {
-      for (glm::dvec2* p : {&s.a, &s.b}) {
-        const glm::dvec2 d = *p - centre;
-        *p = centre + glm::dvec2(std::cos(angle) * d.x - std::sin(angle) * d.y,
-                                 std::sin(angle) * d.x + std::cos(angle) * d.y) + offset;
-      }
+      for (glm::dvec2* p : {&s.a, &s.b}) *p = turnedAbout(*p, centre, angle) + offset;
       out.push_back(s);
     }
     return out;
@@ -251,13 +252,9 @@ TEST_F(RealRenders, AverageIsGridAlignedOnTheBluntFin) {
                                                       16000, 3.0, &centroids);
   ASSERT_EQ(edges.size(), g.varyingEdges.size());
   const auto turned = [&](double degrees) {
-    const double c = std::cos(degrees * M_PI / 180.0), s = std::sin(degrees * M_PI / 180.0);
     ImageSegments out = edges;
     for (size_t k = 0; k < out.size(); ++k)
-      for (glm::dvec2* p : {&out[k].a, &out[k].b}) {
-        const glm::dvec2 d = *p - centroids[k];
-        *p = centroids[k] + glm::dvec2(c * d.x - s * d.y, s * d.x + c * d.y);
-      }
+      for (glm::dvec2* p : {&out[k].a, &out[k].b}) *p = turnedAbout(*p, centroids[k], degrees * M_PI / 180.0);
     return out;
   };
   const auto strongest = [](const LineEvidence& e) { return std::max({e.kink.z, e.step.z, e.kink.sparseZ, e.step.sparseZ}); };
